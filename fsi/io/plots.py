@@ -1,0 +1,75 @@
+"""The figures a user expects after a run, written as PNG with matplotlib's Agg backend."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from fsi.io.atomic import atomic_path
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def probe_plots(rows: list[list[float]], probes, folder: Path, reference_level=None) -> list[Path]:
+    """One figure per probe kind: every probe of that kind against time."""
+    if not rows:
+        return []
+    plt = _pyplot()
+    data = np.array(rows)
+    written = []
+    labels = {
+        "elevation": "free-surface elevation z [m]",
+        "pressure": "pressure [Pa]",
+        "displacement": "displacement [m]",
+        "force": "force [N]",
+    }
+    for kind, label in labels.items():
+        cols = [(j, p.name) for j, p in enumerate(probes, start=1) if p.kind == kind]
+        if not cols:
+            continue
+        fig, ax = plt.subplots(figsize=(8, 4))
+        for j, name in cols:
+            ax.plot(data[:, 0], data[:, j], label=name, lw=1.0)
+        if kind == "elevation" and reference_level is not None:
+            ax.axhline(reference_level, color="k", lw=0.6, ls="--", label="still water")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+        fig.tight_layout()
+        path = folder / f"{kind}.png"
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=120, format="png")
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def particle_side_view(points, fields, t: float, path: Path, colour: str = "pressure") -> Path:
+    """Fluid particles seen along y (the x-z plane), coloured by a field."""
+    plt = _pyplot()
+    kind = np.asarray(fields.get("kind", np.zeros(len(points))))
+    fluid = kind == 0
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.scatter(points[~fluid, 0], points[~fluid, 2], s=2, c="0.6", label="boundary")
+    values = np.asarray(fields[colour])[fluid] if colour in fields else None
+    sc = ax.scatter(points[fluid, 0], points[fluid, 2], s=3, c=values, cmap="viridis")
+    if values is not None:
+        fig.colorbar(sc, ax=ax, label=colour)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("z [m]")
+    ax.set_title(f"t = {t:.3f} s")
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120, format="png")
+    plt.close(fig)
+    return path

@@ -1,0 +1,836 @@
+"""Scenes: the one description of a run that every entry point (CLI, demos, tests) builds.
+
+A scene is a tree of frozen dataclasses in SI units (m, s, kg, Pa). It is read from TOML by
+:func:`load` (or built from a plain dict by :func:`from_dict`), validated once, and carries the
+derived values that every part needs (:class:`Derived`). :func:`to_dict` gives back the resolved
+scene, every default filled in, so that ``load(write(to_dict(s)))`` is ``s`` again.
+
+TOML layout (each section optional unless the scene needs it)::
+
+    [scene]               name, dimension (2|3), duration
+    [tank]                length (x), width (y), height (z), fill_depth, initial_surface, ...
+    [fluid]               density, viscosity (kinematic), gravity
+    [fluid.numerics]      spacing, h_ratio, kernel, viscosity, alpha, sound_speed, reinit, ...
+    [excitation]          kind = "harmonic" (amplitude | amplitude_g, frequency | frequency_ratio)
+                          or kind = "record" (record = CSV of t, a)
+    [[wall]]              a deformable tank side: side, thickness, material, elements, supports
+    [[shell]]             a plate or shell alone: kind, lx, ly, thickness, material, edges
+    [[load]]              a load on a shell (shell = its name when there are several)
+    [structure.numerics]  degree, geometry, analysis, Newmark β γ, damping, Newton tolerances
+    [[probe]]             name, kind (elevation|pressure|displacement|force), position
+    [output]              directory, interval, probe_interval, fields
+
+Every error is a :class:`SceneError` whose message names the file, the field, the bad value and
+what is allowed; an unknown key gets a "did you mean" hint.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import functools
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+GAMMA_TAIT = 7.0  # exponent of the Tait equation of state (paper, eq. 6)
+SUPPORTS = ("clamped", "simply_supported", "soft_simply_supported", "free")
+SIDES_3D = ("x-", "x+", "y-", "y+")
+SIDES_2D = ("x-", "x+")
+
+
+class SceneError(ValueError):
+    """A scene that cannot be run; the message says where and why."""
+
+
+# --------------------------------------------------------------------------------------------
+# Field declarations: the default, the allowed range or choices and the unit live next to the
+# field, so that validation and the messages come from one place.
+
+
+def _num(
+    default=dataclasses.MISSING,
+    *,
+    gt=None,
+    ge=None,
+    le=None,
+    lt=None,
+    unit="",
+    integer=False,
+    hint="",
+):
+    meta = {"kind": "int" if integer else "float", "gt": gt, "ge": ge, "le": le, "lt": lt}
+    meta.update(unit=unit, hint=hint)
+    return field(default=default, metadata=meta)
+
+
+def _choice(default, options):
+    return field(default=default, metadata={"kind": "choice", "options": tuple(options)})
+
+
+def _meta(kind, default=dataclasses.MISSING, **extra):
+    if isinstance(default, dict | list | tuple):
+        return field(default_factory=lambda: default, metadata={"kind": kind, **extra})
+    return field(default=default, metadata={"kind": kind, **extra})
+
+
+@dataclass(frozen=True, kw_only=True)
+class SceneInfo:
+    name: str = _meta("str", "scene")
+    dimension: int = _choice(3, (2, 3))
+    duration: float = _num(1.0, gt=0.0, unit="s")  # simulated time
+
+
+@dataclass(frozen=True, kw_only=True)
+class Tank:
+    """Inner size of a rectangular tank: 0 ≤ x ≤ length, 0 ≤ y ≤ width, 0 ≤ z ≤ height."""
+
+    length: float = _num(gt=0.0, unit="m")  # along x, the excitation direction
+    width: float = _num(0.0, ge=0.0, unit="m")  # along y; ignored in 2D
+    height: float = _num(gt=0.0, unit="m")
+    fill_depth: float = _num(gt=0.0, unit="m")  # still-water depth H
+    # "cosine": z = H + initial_amplitude·cos(πx/length), the first sloshing mode at rest
+    initial_surface: str = _choice("flat", ("flat", "cosine"))
+    initial_amplitude: float = _num(0.0, ge=0.0, unit="m")
+
+
+@dataclass(frozen=True, kw_only=True)
+class FluidNumerics:
+    spacing: float = _num(gt=0.0, unit="m")  # initial particle spacing dx
+    h_ratio: float = _num(
+        1.5, ge=1.0, le=3.0, hint="h = h_ratio·spacing must not be below the spacing"
+    )
+    kernel: str = _choice("cubic", ("cubic", "wendland"))
+    viscosity: str = _choice("artificial", ("artificial", "laminar"))
+    alpha: float = _num(0.01, ge=0.0, le=1.0)  # Monaghan artificial viscosity α
+    beta_visc: float = _num(0.0, ge=0.0, le=2.0)  # Monaghan artificial viscosity β
+    sound_speed: Any = _meta("sound_speed", "auto")  # m/s, or "auto": c0 = 10·sqrt(g·H)
+    reinit: str = _choice("mls", ("mls", "shepard", "none"))
+    reinit_interval: int = _num(30, ge=1, integer=True)  # steps between re-initialisations
+    density_diffusion: float = _num(0.0, ge=0.0, le=1.0)  # δ of δ-SPH (0 = off; 0.1 typical)
+    boundary_layers: int = _num(2, ge=1, le=6, integer=True)
+    cfl: float = _num(0.3, gt=0.0, le=1.0)  # Δt = cfl·min(Δt_f, Δt_cv), paper eq. (12)
+    energy: bool = _meta("bool", False)  # integrate the energy equation (11)
+    threads: int = _num(0, ge=0, integer=True)  # Numba threads; 0 = all cores
+
+
+@dataclass(frozen=True, kw_only=True)
+class Fluid:
+    density: float = _num(1000.0, gt=0.0, unit="kg/m3")  # reference density ρ0
+    viscosity: float = _num(1.0e-6, ge=0.0, unit="m2/s")  # kinematic viscosity ν
+    gravity: float = _num(9.81, ge=0.0, unit="m/s2")
+    numerics: FluidNumerics | None = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class Excitation:
+    """Base acceleration a_g(t) of the tank, applied in the tank frame."""
+
+    kind: str = _choice("none", ("none", "harmonic", "record"))
+    amplitude: float = _num(0.0, ge=0.0, unit="m/s2")  # a0 of a0·sin(2πft + phase)
+    frequency: float = _num(0.0, ge=0.0, unit="Hz")  # resolved from frequency_ratio·f1 if given
+    direction: str = _choice("x", ("x", "y"))
+    record: Path | None = _meta("path", None)  # CSV: t [s], a [m/s2]
+    record_scale: float = _num(1.0, unit="-")
+    phase: float = _num(0.0, unit="rad")
+
+    def acceleration(self, t: float) -> float:
+        """a_g(t): a0·sin(2πft + φ), or the record linearly interpolated (0 outside it)."""
+        if self.kind == "harmonic":
+            return self.amplitude * math.sin(2.0 * math.pi * self.frequency * t + self.phase)
+        if self.kind == "record":
+            ts, acc = self.samples()
+            return float(np.interp(t, ts, acc, left=0.0, right=0.0))
+        return 0.0
+
+    def samples(self) -> tuple[np.ndarray, np.ndarray]:
+        """The record as (t, a·record_scale) arrays, for kernels that interpolate it themselves."""
+        ts, acc = _read_record(str(self.record))
+        return ts, acc * self.record_scale
+
+
+@functools.lru_cache(maxsize=8)
+def _read_record(path: str) -> tuple[np.ndarray, np.ndarray]:
+    data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
+    if data.shape[1] < 2 or data.shape[0] < 2:
+        raise SceneError(f"{path}: an accelerogram needs two columns (t, a) and two rows at least")
+    ts, acc = data[:, 0].copy(), data[:, 1].copy()
+    if np.any(np.diff(ts) <= 0):
+        raise SceneError(f"{path}: the times of an accelerogram must increase strictly")
+    return ts, acc
+
+
+@dataclass(frozen=True, kw_only=True)
+class Material:
+    E: float = _num(gt=0.0, unit="Pa")
+    nu: float = _num(0.3, ge=0.0, lt=0.5)
+    density: float = _num(gt=0.0, unit="kg/m3")
+    yield_stress: float | None = _num(None, gt=0.0, unit="Pa")
+    hardening: float = _num(0.0, ge=0.0, unit="Pa")
+
+
+_WALL_SUPPORTS = {"bottom": "clamped", "left": "clamped", "right": "clamped", "top": "free"}
+_SHELL_EDGES = {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Wall:
+    """A deformable side of the tank (the others stay rigid)."""
+
+    side: str = _choice(None, SIDES_3D)
+    thickness: float = _num(gt=0.0, unit="m")
+    material: Material = _meta("material")
+    elements: int = _num(160, ge=1, integer=True)  # shell elements on this wall (approximate)
+    cell: str = _choice("quadrilateral", ("quadrilateral", "triangle"))
+    mesh_file: Path | None = _meta("path", None)
+    supports: dict = _meta("supports", _WALL_SUPPORTS, edges=("bottom", "top", "left", "right"))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Load:
+    """A load on a shell. Pressure acts along the shell normal (see fsi.structure.loads)."""
+
+    kind: str = _choice(None, ("uniform", "hydrostatic", "point", "self_weight"))
+    shell: str | None = _meta("str", None)  # name of the shell it acts on (the only one if None)
+    pressure: float = _num(0.0, unit="Pa")  # uniform
+    density: float = _num(1000.0, gt=0.0, unit="kg/m3")  # hydrostatic: p = ρ g max(level - s, 0)
+    gravity: float = _num(9.81, ge=0.0, unit="m/s2")
+    level: float = _num(0.0, unit="m")  # hydrostatic: free-surface coordinate along `axis`
+    axis: str = _choice("y", ("x", "y", "z"))
+    force: float = _num(0.0, unit="N")  # point load, along -normal for force > 0
+    position: tuple = _meta("vec3", (0.0, 0.0, 0.0))
+    time: str = _choice("constant", ("constant", "step"))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Shell:
+    """A plate or shell on its own (FEM only)."""
+
+    name: str = _meta("str", "plate")
+    kind: str = _choice("rectangle", ("rectangle", "folded", "mesh"))
+    lx: float = _num(1.0, gt=0.0, unit="m")
+    ly: float = _num(1.0, gt=0.0, unit="m")
+    mesh_file: Path | None = _meta("path", None)
+    thickness: float = _num(gt=0.0, unit="m")
+    material: Material = _meta("material")
+    nx: int = _num(16, ge=1, le=2000, integer=True)
+    ny: int = _num(16, ge=1, le=2000, integer=True)
+    cell: str = _choice("triangle", ("triangle", "quadrilateral"))
+    edges: dict = _meta("supports", _SHELL_EDGES, edges=("x0", "x1", "y0", "y1"))
+    loads: tuple = _meta("loads", ())
+
+
+@dataclass(frozen=True, kw_only=True)
+class StructureNumerics:
+    degree: int = _num(2, ge=1, le=3, integer=True)
+    geometry: str = _choice("linear", ("linear", "nonlinear"))
+    analysis: str = _choice("static", ("static", "modal", "dynamic"))
+    modes: int = _num(4, ge=1, le=100, integer=True)
+    time_step: float = _num(1.0e-3, gt=0.0, unit="s")
+    newmark_beta: float = _num(0.25, gt=0.0, le=0.5)
+    newmark_gamma: float = _num(0.5, ge=0.5, le=1.0)
+    rayleigh_alpha: float = _num(0.0, ge=0.0, unit="1/s")
+    rayleigh_beta: float = _num(0.0, ge=0.0, unit="s")
+    newton_rtol: float = _num(1.0e-8, gt=0.0, lt=1.0)
+    newton_atol: float = _num(1.0e-10, gt=0.0)
+    newton_max_it: int = _num(25, ge=1, integer=True)
+    shear_integration: str = _choice("reduced", ("reduced", "full", "mitc"))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Probe:
+    name: str = _meta("str")
+    kind: str = _choice(None, ("elevation", "pressure", "displacement", "force"))
+    position: tuple = _meta("vec3", (0.0, 0.0, 0.0))  # elevation: the gauge is the line at (x, y)
+    component: str = _choice("z", ("x", "y", "z", "magnitude"))
+    shell: str | None = _meta("str", None)  # shell name or wall side of a displacement probe
+
+
+@dataclass(frozen=True, kw_only=True)
+class Output:
+    directory: Path | None = _meta("path", None)
+    interval: float = _num(0.05, gt=0.0, unit="s")  # snapshot interval
+    probe_interval: float = _num(0.0, ge=0.0, unit="s")  # 0: every step
+    fields: tuple = _meta(
+        "strings",
+        ("position", "velocity", "density", "pressure"),
+        options=(
+            "position",
+            "velocity",
+            "density",
+            "pressure",
+            "displacement",
+            "rotation",
+            "stress",
+        ),
+    )
+
+
+@dataclass(frozen=True, kw_only=True)
+class Derived:
+    """Values derived once from the scene; printed by ``fsi check``."""
+
+    h: float | None = None  # smoothing length [m]
+    c0: float | None = None  # numerical sound speed [m/s]
+    B: float | None = None  # Tait constant c0²ρ0/γ [Pa]
+    dt_estimate: float | None = None  # 0.3·min(sqrt(h/g), h/c0) [s] at rest
+    n_fluid: int | None = None  # fluid particles (lattice count)
+    n_boundary: int | None = None  # boundary particles (estimate for the layered walls)
+    mass: float | None = None  # particle mass ρ0·dx^dim [kg, or kg/m in 2D]
+    f1: float | None = None  # first sloshing frequency of linear theory [Hz]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Scene:
+    scene: SceneInfo = field(default_factory=SceneInfo)
+    tank: Tank | None = None
+    fluid: Fluid | None = None
+    excitation: Excitation = field(default_factory=Excitation)
+    walls: tuple = ()
+    shells: tuple = ()
+    structure: StructureNumerics = field(default_factory=StructureNumerics)
+    probes: tuple = ()
+    output: Output = field(default_factory=Output)
+    source: Path | None = field(default=None, compare=False)
+    derived: Derived = field(default_factory=Derived, compare=False)
+
+    @property
+    def name(self) -> str:
+        return self.scene.name
+
+    @property
+    def dimension(self) -> int:
+        return self.scene.dimension
+
+    @property
+    def duration(self) -> float:
+        return self.scene.duration
+
+    @property
+    def has_fluid(self) -> bool:
+        return self.tank is not None and self.fluid is not None
+
+    @property
+    def has_structure(self) -> bool:
+        return bool(self.walls or self.shells)
+
+    @property
+    def is_coupled(self) -> bool:
+        return self.has_fluid and bool(self.walls)
+
+    def with_overrides(self, overrides: dict[str, Any]) -> Scene:
+        """A new, re-validated scene with dotted keys replaced: {"fluid.numerics.spacing": 0.01}.
+
+        List sections are addressed by index: ``"probe.0.position"``.
+        """
+        data = to_dict(self)
+        for key, value in overrides.items():
+            node: Any = data
+            parts = key.split(".")
+            for part in parts[:-1]:
+                node = node[int(part)] if isinstance(node, list) else node.setdefault(part, {})
+            if isinstance(node, list):
+                node[int(parts[-1])] = value
+            else:
+                node[parts[-1]] = value
+        return from_dict(data, source=self.source)
+
+
+# --------------------------------------------------------------------------------------------
+# Derived values
+
+
+def sloshing_frequency(length: float, depth: float, g: float = 9.81, mode: int = 1) -> float:
+    """Linear sloshing frequency [Hz] of a rectangular tank: ω² = g k tanh(k H), k = nπ/L."""
+    k = mode * math.pi / length
+    return math.sqrt(g * k * math.tanh(k * depth)) / (2.0 * math.pi)
+
+
+def _derive(s: Scene) -> Derived:
+    if not s.has_fluid:
+        return Derived()
+    tank, fluid, num = s.tank, s.fluid, s.fluid.numerics
+    dim, dx = s.dimension, num.spacing
+    h = num.h_ratio * dx
+    c0 = _sound_speed(num.sound_speed, fluid.gravity, tank.fill_depth)
+    nx, nz = round(tank.length / dx), round(tank.fill_depth / dx)
+    ny = round(tank.width / dx) if dim == 3 else 1
+    nzt, lay = round(tank.height / dx), num.boundary_layers
+    if dim == 3:
+        n_boundary = (nx + 2 * lay) * (ny + 2 * lay) * (nzt + lay) - nx * ny * nzt
+    else:
+        n_boundary = (nx + 2 * lay) * (nzt + lay) - nx * nzt
+    dt_f = math.sqrt(h / fluid.gravity) if fluid.gravity > 0 else math.inf
+    return Derived(
+        h=h,
+        c0=c0,
+        B=c0**2 * fluid.density / GAMMA_TAIT,
+        dt_estimate=num.cfl * min(dt_f, h / c0),
+        n_fluid=nx * ny * nz,
+        n_boundary=n_boundary,
+        mass=fluid.density * dx**dim,
+        f1=sloshing_frequency(tank.length, tank.fill_depth, fluid.gravity),
+    )
+
+
+def _sound_speed(value, g: float, depth: float) -> float:
+    if value == "auto":
+        return 10.0 * math.sqrt(max(g, 1e-12) * depth)
+    return float(value)
+
+
+# --------------------------------------------------------------------------------------------
+# Reading
+
+
+class _Ctx:
+    """Where a value came from, for the messages."""
+
+    def __init__(self, source: Path | None):
+        self.source = source
+        self.base = source.parent if source else Path.cwd()
+
+    def fail(self, path: str, value: Any, allowed: str) -> SceneError:
+        where = f"{self.source}: " if self.source else ""
+        return SceneError(f"{where}field '{path}' = {value!r}: {allowed}")
+
+
+def load(path: str | Path) -> Scene:
+    """Read, validate and resolve a TOML scene file."""
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(f"{path}: scene file not found")
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as err:
+        raise SceneError(f"{path}: not valid TOML: {err}") from None
+    return from_dict(data, source=path.resolve())
+
+
+_TOP = {
+    "scene": "scene",
+    "tank": "tank",
+    "fluid": "fluid",
+    "excitation": "excitation",
+    "wall": "walls",
+    "shell": "shells",
+    "load": None,
+    "structure": "structure",
+    "probe": "probes",
+    "output": "output",
+}
+
+
+def from_dict(data: dict, source: Path | None = None) -> Scene:
+    """Build and validate a scene from the TOML structure (a dict of sections)."""
+    ctx = _Ctx(Path(source) if source else None)
+    _check_keys(ctx, data, _TOP, "")
+    info = _build(ctx, SceneInfo, data.get("scene", {}), "scene")
+    tank = _build(ctx, Tank, data["tank"], "tank") if "tank" in data else None
+    fluid = None
+    if "fluid" in data:
+        fdata = dict(_table(ctx, data["fluid"], "fluid"))
+        numerics = fdata.pop("numerics", None)
+        fluid = _build(ctx, Fluid, fdata, "fluid")
+        if numerics is None:
+            raise ctx.fail(
+                "fluid.numerics", None, "a [fluid.numerics] table with spacing is required"
+            )
+        num = _build(ctx, FluidNumerics, numerics, "fluid.numerics")
+        fluid = dataclasses.replace(fluid, numerics=num)
+    walls = tuple(
+        _build(ctx, Wall, w, f"wall[{i}]") for i, w in enumerate(_array(ctx, data, "wall"))
+    )
+    shells = [
+        _build(ctx, Shell, s, f"shell[{i}]") for i, s in enumerate(_array(ctx, data, "shell"))
+    ]
+    shells = _attach_loads(ctx, shells, _array(ctx, data, "load"))
+    sdata = _table(ctx, data.get("structure", {}), "structure")
+    _check_keys(ctx, sdata, {"numerics": 1}, "structure")
+    structure = _build(ctx, StructureNumerics, sdata.get("numerics", {}), "structure.numerics")
+    probes = tuple(
+        _build(ctx, Probe, p, f"probe[{i}]") for i, p in enumerate(_array(ctx, data, "probe"))
+    )
+    output = _build(ctx, Output, data.get("output", {}), "output")
+    scene = Scene(
+        scene=info,
+        tank=tank,
+        fluid=fluid,
+        walls=walls,
+        shells=tuple(shells),
+        structure=structure,
+        probes=probes,
+        output=output,
+        source=ctx.source,
+    )
+    _check_scene(ctx, scene)
+    derived = _derive(scene)
+    excitation = _build_excitation(ctx, data.get("excitation", {}), derived, scene)
+    return dataclasses.replace(scene, excitation=excitation, derived=derived)
+
+
+def _attach_loads(ctx: _Ctx, shells: list[Shell], loads: list[dict]) -> list[Shell]:
+    built = [_build(ctx, Load, ld, f"load[{i}]") for i, ld in enumerate(loads)]
+    names = [s.name for s in shells]
+    if len(set(names)) != len(names):
+        raise ctx.fail("shell.name", names, "each [[shell]] needs a distinct name")
+    per_shell: dict[str, list[Load]] = {n: [] for n in names}
+    for i, ld in enumerate(built):
+        target = ld.shell
+        if target is None:
+            if len(shells) != 1:
+                raise ctx.fail(
+                    f"load[{i}].shell", None, f"name the shell it acts on, one of {names}"
+                )
+            target = names[0]
+        if target not in per_shell:
+            raise ctx.fail(f"load[{i}].shell", target, f"must be the name of a shell: {names}")
+        per_shell[target].append(dataclasses.replace(ld, shell=target))
+    return [dataclasses.replace(s, loads=tuple(per_shell[s.name])) for s in shells]
+
+
+def _build_excitation(ctx: _Ctx, table: Any, derived: Derived, scene: Scene) -> Excitation:
+    table = dict(_table(ctx, table, "excitation"))
+    if "amplitude_g" in table:
+        if "amplitude" in table:
+            raise ctx.fail(
+                "excitation.amplitude_g",
+                table["amplitude_g"],
+                "give amplitude or amplitude_g, not both",
+            )
+        g = scene.fluid.gravity if scene.fluid else 9.81
+        table["amplitude"] = _as_float(ctx, table.pop("amplitude_g"), "excitation.amplitude_g") * g
+    if "frequency_ratio" in table:
+        ratio = _as_float(ctx, table.pop("frequency_ratio"), "excitation.frequency_ratio")
+        if "frequency" in table:
+            raise ctx.fail(
+                "excitation.frequency_ratio", ratio, "give frequency or frequency_ratio, not both"
+            )
+        if ratio <= 0:
+            raise ctx.fail(
+                "excitation.frequency_ratio",
+                ratio,
+                "must be > 0 (ratio to the first sloshing mode)",
+            )
+        if derived.f1 is None:
+            raise ctx.fail(
+                "excitation.frequency_ratio", ratio, "needs a [tank] and [fluid] to define f1"
+            )
+        table["frequency"] = ratio * derived.f1
+    exc = _build(ctx, Excitation, table, "excitation")
+    if exc.kind == "harmonic":
+        if exc.frequency <= 0:
+            raise ctx.fail(
+                "excitation.frequency", exc.frequency, "must be > 0 Hz for a harmonic excitation"
+            )
+        if exc.amplitude <= 0:
+            raise ctx.fail(
+                "excitation.amplitude", exc.amplitude, "must be > 0 m/s2 for a harmonic excitation"
+            )
+    if exc.kind == "record":
+        if exc.record is None:
+            raise ctx.fail(
+                "excitation.record", None, "a CSV file (t, a) is required for kind = 'record'"
+            )
+        if not exc.record.is_file():
+            raise ctx.fail("excitation.record", str(exc.record), "file not found")
+        try:
+            _read_record(str(exc.record))
+        except (ValueError, SceneError) as err:
+            raise ctx.fail(
+                "excitation.record", str(exc.record), f"unreadable accelerogram: {err}"
+            ) from None
+    if scene.dimension == 2 and exc.direction != "x":
+        raise ctx.fail(
+            "excitation.direction", exc.direction, "a 2D scene lies in the x-z plane: only 'x'"
+        )
+    return exc
+
+
+def _check_scene(ctx: _Ctx, s: Scene) -> None:
+    """Checks that involve several fields."""
+    if s.fluid is not None and s.tank is None:
+        raise ctx.fail("tank", None, "a [tank] is required when [fluid] is given")
+    if s.tank is not None and s.fluid is None:
+        raise ctx.fail(
+            "fluid", None, "a [fluid] with [fluid.numerics] is required when [tank] is given"
+        )
+    if not s.has_fluid and not s.shells:
+        raise ctx.fail(
+            "scene", s.name, "nothing to compute: give a [tank] with [fluid], or a [[shell]]"
+        )
+    if s.walls and not s.has_fluid:
+        raise ctx.fail(
+            "wall", [w.side for w in s.walls], "a deformable [[wall]] needs a [tank] and [fluid]"
+        )
+    if s.tank is not None:
+        t, dim = s.tank, s.dimension
+        if dim == 3 and t.width <= 0:
+            raise ctx.fail("tank.width", t.width, "must be > 0 m in a 3D scene")
+        if t.fill_depth >= t.height:
+            raise ctx.fail(
+                "tank.fill_depth", t.fill_depth, f"must be below the tank height {t.height} m"
+            )
+        if t.fill_depth + t.initial_amplitude >= t.height:
+            raise ctx.fail(
+                "tank.initial_amplitude",
+                t.initial_amplitude,
+                "the wave crest must stay below the tank top",
+            )
+        if t.initial_surface == "cosine" and t.initial_amplitude <= 0:
+            raise ctx.fail(
+                "tank.initial_amplitude", t.initial_amplitude, "must be > 0 m for a cosine surface"
+            )
+        dx = s.fluid.numerics.spacing
+        smallest = min(t.length, t.fill_depth, *([t.width] if dim == 3 else []))
+        if dx > smallest / 4:
+            raise ctx.fail(
+                "fluid.numerics.spacing",
+                dx,
+                f"must be at most a quarter of the smallest liquid dimension ({smallest} m): "
+                f"<= {smallest / 4:g} m",
+            )
+        sides = SIDES_3D if dim == 3 else SIDES_2D
+        seen = set()
+        for i, w in enumerate(s.walls):
+            if w.side not in sides:
+                raise ctx.fail(
+                    f"wall[{i}].side", w.side, f"a {dim}D tank has the sides {list(sides)}"
+                )
+            if w.side in seen:
+                raise ctx.fail(f"wall[{i}].side", w.side, "each side can be deformable once")
+            seen.add(w.side)
+    for i, p in enumerate(s.probes):
+        _check_probe(ctx, s, i, p)
+    names = [p.name for p in s.probes]
+    if len(set(names)) != len(names):
+        raise ctx.fail("probe.name", names, "probe names must be distinct")
+
+
+def _check_probe(ctx: _Ctx, s: Scene, i: int, p: Probe) -> None:
+    x, y, z = p.position
+    if p.kind in ("elevation", "pressure"):
+        if s.tank is None:
+            raise ctx.fail(f"probe[{i}].kind", p.kind, "a fluid probe needs a [tank]")
+        t = s.tank
+        inside = 0 <= x <= t.length and (s.dimension == 2 or 0 <= y <= t.width)
+        if p.kind == "pressure":
+            inside = inside and 0 <= z <= t.height
+        if not inside:
+            box = f"[0, {t.length}] x [0, {t.width}] x [0, {t.height}] m"
+            raise ctx.fail(f"probe[{i}].position", list(p.position), f"outside the tank {box}")
+        return
+    targets = [sh.name for sh in s.shells] + [w.side for w in s.walls]
+    if not targets:
+        raise ctx.fail(
+            f"probe[{i}].kind", p.kind, "a structural probe needs a [[shell]] or a [[wall]]"
+        )
+    target = p.shell if p.shell is not None else (targets[0] if len(targets) == 1 else None)
+    if target not in targets:
+        raise ctx.fail(f"probe[{i}].shell", p.shell, f"must name one of {targets}")
+    shell = next((sh for sh in s.shells if sh.name == target), None)
+    if shell is not None and shell.kind == "rectangle":
+        if not (0 <= x <= shell.lx and 0 <= y <= shell.ly):
+            raise ctx.fail(
+                f"probe[{i}].position",
+                list(p.position),
+                f"outside the plate [0, {shell.lx}] x [0, {shell.ly}] m",
+            )
+
+
+# --------------------------------------------------------------------------------------------
+# Generic, metadata-driven building of one section
+
+
+def _table(ctx: _Ctx, value: Any, path: str) -> dict:
+    if not isinstance(value, dict):
+        raise ctx.fail(path, value, "must be a table")
+    return value
+
+
+def _array(ctx: _Ctx, data: dict, key: str) -> list[dict]:
+    value = data.get(key, [])
+    if isinstance(value, dict):
+        value = [value]
+    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+        raise ctx.fail(key, value, f"must be an array of tables ([[{key}]])")
+    return value
+
+
+def _check_keys(ctx: _Ctx, table: dict, allowed, path: str) -> None:
+    for key in table:
+        if key not in allowed:
+            hint = difflib.get_close_matches(key, list(allowed), n=1, cutoff=0.6)
+            where = f"{path}.{key}" if path else key
+            msg = (
+                f"unknown key; did you mean '{hint[0]}'?"
+                if hint
+                else f"unknown key; allowed: {sorted(allowed)}"
+            )
+            raise ctx.fail(where, table[key], msg)
+
+
+def _build(ctx: _Ctx, cls, table: Any, path: str):
+    table = _table(ctx, table, path)
+    fields = {
+        f.name: f for f in dataclasses.fields(cls) if f.init and f.name not in ("loads", "numerics")
+    }
+    _check_keys(ctx, table, fields, path)
+    kwargs = {}
+    for name, f in fields.items():
+        fpath = f"{path}.{name}"
+        if name in table:
+            kwargs[name] = _convert(ctx, f.metadata, table[name], fpath)
+        elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            raise ctx.fail(fpath, None, "is required" + _range_text(f.metadata))
+        elif f.metadata.get("kind") == "choice" and f.default is None:
+            raise ctx.fail(fpath, None, f"is required: one of {list(f.metadata['options'])}")
+        elif f.metadata.get("kind") == "str" and f.default is dataclasses.MISSING:
+            raise ctx.fail(fpath, None, "is required")
+    return cls(**kwargs)
+
+
+def _bounds(meta) -> str:
+    """'> 0 and <= 3 m': the allowed range of a numeric field, for the messages."""
+    ops = (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<="))
+    parts = [f"{op} {meta[key]}" for key, op in ops if meta.get(key) is not None]
+    unit = f" {meta['unit']}" if meta.get("unit") else ""
+    return " and ".join(parts) + unit if parts else unit.strip()
+
+
+def _range_text(meta) -> str:
+    bounds = _bounds(meta)
+    return f" ({bounds})" if bounds else ""
+
+
+def _as_float(ctx: _Ctx, value: Any, path: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ctx.fail(path, value, "must be a number")
+    if not math.isfinite(value):
+        raise ctx.fail(path, value, "must be finite")
+    return float(value)
+
+
+def _convert(ctx: _Ctx, meta, value: Any, path: str):
+    kind = meta.get("kind")
+    if kind in ("float", "int"):
+        if value is None:
+            return None
+        if kind == "int" and (isinstance(value, bool) or not isinstance(value, int)):
+            raise ctx.fail(path, value, "must be an integer" + _range_text(meta))
+        number = _as_float(ctx, value, path)
+        for key, ok in (
+            ("gt", lambda b: number > b),
+            ("ge", lambda b: number >= b),
+            ("lt", lambda b: number < b),
+            ("le", lambda b: number <= b),
+        ):
+            if meta.get(key) is not None and not ok(meta[key]):
+                hint = f" ({meta['hint']})" if meta.get("hint") else ""
+                raise ctx.fail(path, value, f"must be {_bounds(meta)}{hint}")
+        return int(value) if kind == "int" else number
+    if kind == "choice":
+        if value not in meta["options"]:
+            hint = difflib.get_close_matches(str(value), [str(o) for o in meta["options"]], n=1)
+            extra = f"; did you mean {hint[0]!r}?" if hint else ""
+            raise ctx.fail(path, value, f"must be one of {list(meta['options'])}{extra}")
+        return value
+    if kind == "str":
+        if not isinstance(value, str) or not value:
+            raise ctx.fail(path, value, "must be a non-empty string")
+        return value
+    if kind == "bool":
+        if not isinstance(value, bool):
+            raise ctx.fail(path, value, "must be true or false")
+        return value
+    if kind == "path":
+        if not isinstance(value, str) or not value:
+            raise ctx.fail(path, value, "must be a file path (string)")
+        p = Path(value)
+        return p if p.is_absolute() else (ctx.base / p).resolve()
+    if kind == "vec3":
+        if not isinstance(value, list) or len(value) not in (2, 3):
+            raise ctx.fail(path, value, "must be a list [x, y, z] (or [x, y]) in m")
+        vec = [_as_float(ctx, v, f"{path}[{j}]") for j, v in enumerate(value)]
+        return tuple(vec + [0.0] * (3 - len(vec)))
+    if kind == "sound_speed":
+        if value == "auto":
+            return value
+        number = _as_float(ctx, value, path) if not isinstance(value, str) else None
+        if number is None or number <= 0:
+            raise ctx.fail(path, value, "must be 'auto' (c0 = 10 sqrt(g H)) or a number > 0 m/s")
+        return number
+    if kind == "material":
+        return _build(ctx, Material, value, path)
+    if kind == "supports":
+        table = _table(ctx, value, path)
+        edges = meta["edges"]
+        _check_keys(ctx, table, edges, path)
+        for edge, cond in table.items():
+            if cond not in SUPPORTS:
+                hint = difflib.get_close_matches(str(cond), SUPPORTS, n=1)
+                extra = f"; did you mean {hint[0]!r}?" if hint else ""
+                raise ctx.fail(f"{path}.{edge}", cond, f"must be one of {list(SUPPORTS)}{extra}")
+        default = _WALL_SUPPORTS if "bottom" in edges else _SHELL_EDGES
+        return {**default, **table}
+    if kind == "strings":
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            raise ctx.fail(path, value, "must be a list of strings")
+        bad = [v for v in value if v not in meta["options"]]
+        if bad:
+            raise ctx.fail(path, bad, f"allowed: {list(meta['options'])}")
+        return tuple(value)
+    raise AssertionError(f"no conversion for {kind!r}")  # a declaration error, not a user error
+
+
+# --------------------------------------------------------------------------------------------
+# Back to a plain structure (what scene.resolved.toml holds)
+
+
+def _plain(obj: Any) -> Any:
+    if dataclasses.is_dataclass(obj):
+        out = {}
+        for f in dataclasses.fields(obj):
+            if f.compare is False or f.name == "loads":
+                continue
+            value = _plain(getattr(obj, f.name))
+            if value is not None:
+                out[f.name] = value
+        return out
+    if isinstance(obj, Path):
+        return str(obj)
+    if isinstance(obj, tuple | list):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, dict):
+        return {k: _plain(v) for k, v in obj.items()}
+    return obj
+
+
+def to_dict(s: Scene) -> dict:
+    """The resolved scene as TOML-ready data: every default filled in, frequency in Hz."""
+    data: dict[str, Any] = {"scene": _plain(s.scene)}
+    if s.tank is not None:
+        data["tank"] = _plain(s.tank)
+    if s.fluid is not None:
+        data["fluid"] = _plain(s.fluid)
+    data["excitation"] = _plain(s.excitation)
+    if s.walls:
+        data["wall"] = _plain(s.walls)
+    if s.shells:
+        data["shell"] = _plain(s.shells)
+        loads = [_plain(ld) for sh in s.shells for ld in sh.loads]
+        if loads:
+            data["load"] = loads
+    data["structure"] = {"numerics": _plain(s.structure)}
+    if s.probes:
+        data["probe"] = _plain(s.probes)
+    data["output"] = _plain(s.output)
+    return data
+
+
+def derived_dict(s: Scene) -> dict:
+    return {k: v for k, v in dataclasses.asdict(s.derived).items() if v is not None}

@@ -1,0 +1,28 @@
+"""Every literate demo runs at small size (``--quick``) and asserts its own claim."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+DEMOS = sorted((Path(__file__).resolve().parents[1] / "demos").glob("*.py"))
+
+
+@pytest.mark.parametrize("demo", DEMOS, ids=[d.stem for d in DEMOS])
+def test_demo_runs_quick(demo, tmp_path):
+    env = {**os.environ, "FSI_QUICK": "1", "MPLBACKEND": "Agg"}
+    proc = subprocess.run(
+        [sys.executable, str(demo), "--quick"],
+        cwd=tmp_path,  # whatever a demo writes lands in the test's folder
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
+    assert proc.returncode == 0, (
+        f"{demo.name} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
+    )
