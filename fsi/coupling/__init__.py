@@ -1,0 +1,1 @@
+"""Coupling between fsi.fluid and fsi.structure: interface, transfer, staggered scheme."""
