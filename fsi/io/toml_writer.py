@@ -22,7 +22,7 @@ def _value(v) -> str:
             return "nan"
         return repr(v)
     if isinstance(v, str):
-        return json.dumps(v, ensure_ascii=False)  # a JSON string is a valid TOML basic string
+        return _string(v)
     if isinstance(v, list | tuple):
         return "[" + ", ".join(_value(x) for x in v) + "]"
     if isinstance(v, dict):
@@ -30,8 +30,13 @@ def _value(v) -> str:
     raise TypeError(f"cannot write {type(v).__name__} to TOML")
 
 
+def _string(s: str) -> str:
+    # A JSON string is a TOML basic string, except that TOML also forbids a raw DEL (U+007F).
+    return json.dumps(s, ensure_ascii=False).replace("\x7f", "\\u007f")
+
+
 def _key(k: str) -> str:
-    return k if k.replace("_", "").replace("-", "").isalnum() else json.dumps(k)
+    return k if k.isascii() and k.replace("_", "").replace("-", "").isalnum() else _string(k)
 
 
 def _is_table_array(v) -> bool:
