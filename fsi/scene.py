@@ -219,7 +219,7 @@ class Shell:
     material: Material = _meta("material")
     nx: int = _num(16, ge=1, le=2000, integer=True)
     ny: int = _num(16, ge=1, le=2000, integer=True)
-    cell: str = _choice("triangle", ("triangle", "quadrilateral"))
+    cell: str = _choice("quadrilateral", ("quadrilateral", "triangle"))
     edges: dict = _meta("supports", _SHELL_EDGES, edges=("x0", "x1", "y0", "y1"))
     loads: tuple = _meta("loads", ())
 

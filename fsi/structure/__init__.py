@@ -1,0 +1,15 @@
+"""Structure: Reissner–Mindlin shells (3D) and Timoshenko beams (2D) in DOLFINx.
+
+Modules, one concept each:
+
+- :mod:`meshing`    gmsh plates, folded L panels, tank walls; named edges; interval beams
+- :mod:`kinematics` per-cell frame (DG0), linear strain measures ε, κ, γ, ε_d
+- :mod:`materials`  plane-stress resultants N, M, Q (k_s = 5/6), drilling penalty
+- :mod:`shell`      ShellModel: spaces, forms, element choices (reduced / mitc / full), supports
+- :mod:`beam`       BeamModel: the 2D degeneration with the same interface
+- :mod:`loads`      the one pressure load term (interaction matrix Q), hydrostatic, point, weight
+- :mod:`modal`      K φ = ω² M φ with SLEPc
+- :mod:`dynamics`   Newmark-β with a Newton-form step, Rayleigh damping, base acceleration
+- :mod:`solver`     ShellSolver(scene) for the runner and the coupling interface
+- :mod:`analytic`   Navier series and plate frequencies (studies, demos)
+"""

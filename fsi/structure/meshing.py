@@ -1,0 +1,355 @@
+"""Shell meshes with gmsh: rectangular plates, folded (L) panels and tank walls.
+
+Every mesh is a surface (2D cells) embedded in 3D (``gdim = 3``), built with the gmsh Python API
+as a transfinite (structured) mesh so that the element counts of the scene are met exactly,
+recombined into quadrilaterals or left as triangles, and read into DOLFINx with
+``dolfinx.io.gmshio.model_to_mesh``. Edges carry gmsh physical groups, so supports are set by
+name: a :class:`ShellMesh` holds the DOLFINx mesh, the facet tags, ``edges`` (name -> tag) and,
+per edge, its tangent and in-plane normal axis (needed for the hard simply supported condition,
+which fixes the rotation about the in-plane edge normal).
+
+Every cell also gets a reference normal (``normal_ref``): the local frame of a cell
+(:mod:`fsi.structure.kinematics`) orients its normal along it, so a pressure has a definite side
+(plates: +z; tank walls and the folded L: towards the liquid / inside).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import dolfinx
+import dolfinx.io.gmshio
+import numpy as np
+from mpi4py import MPI
+
+AXES = {"x": 0, "y": 1, "z": 2}
+
+
+@dataclass
+class EdgeInfo:
+    """A named boundary edge: gmsh physical tag, tangent axis and in-plane outward normal axis."""
+
+    tag: int
+    tangent: int
+    normal: int
+
+
+@dataclass
+class ShellMesh:
+    """A DOLFINx surface mesh in 3D with named edges and a per-cell reference normal."""
+
+    mesh: dolfinx.mesh.Mesh
+    facet_tags: dolfinx.mesh.MeshTags
+    cell_tags: dolfinx.mesh.MeshTags
+    edges: dict[str, EdgeInfo]
+    normal_ref: Callable[[np.ndarray], np.ndarray]  # (N,3) cell midpoints -> (N,3) directions
+    e1_ref: Callable[[np.ndarray], np.ndarray]  # preferred in-plane first local direction
+    cell: str = "quadrilateral"
+    info: dict = field(default_factory=dict)
+
+    def facets(self, name: str) -> np.ndarray:
+        """Indices of the facets (lines) of edge ``name``."""
+        return self.facet_tags.find(self.edges[name].tag)
+
+
+_GMSH_READY = False
+
+
+def _gmsh():
+    """The gmsh module, initialised once per process (gmsh 4.8 has no ``isInitialized``)."""
+    global _GMSH_READY
+    import gmsh
+
+    if not _GMSH_READY:
+        gmsh.initialize(readConfigFiles=False)
+        _GMSH_READY = True
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.clear()
+    return gmsh
+
+
+def _constrain(gmsh, cell: str, surfaces: list[int]) -> None:
+    """Transfinite (structured) surfaces, recombined for quads; then synchronise the model."""
+    geo = gmsh.model.geo
+    for s in surfaces:
+        geo.mesh.setTransfiniteSurface(s)
+        if cell == "quadrilateral":
+            geo.mesh.setRecombine(2, s)
+    geo.synchronize()
+
+
+def _finish(gmsh, cell: str, surfaces: list[int]) -> tuple:
+    gmsh.model.mesh.generate(2)
+    msh, ct, ft = dolfinx.io.gmshio.model_to_mesh(gmsh.model, MPI.COMM_WORLD, 0, gdim=3)
+    gmsh.clear()
+    return msh, ct, ft
+
+
+def _check_cell(cell: str) -> None:
+    if cell not in ("quadrilateral", "triangle"):
+        raise ValueError(f"cell must be 'quadrilateral' or 'triangle', got {cell!r}")
+
+
+def panel(
+    origin,
+    u_vec,
+    v_vec,
+    nu: int,
+    nv: int,
+    cell: str = "quadrilateral",
+    edge_names=("v0", "v1", "u0", "u1"),
+    normal=None,
+) -> ShellMesh:
+    """A flat parallelogram panel ``origin + s*u_vec + r*v_vec``, s, r in [0, 1].
+
+    ``nu`` x ``nv`` elements (triangles: each quad split in two). Edges: ``edge_names`` name the
+    edges s = 0, s = 1, r = 0, r = 1 in that order. ``normal`` is the reference normal (default
+    u_vec x v_vec). Both vectors must be parallel to global axes (supports use axis components).
+    """
+    _check_cell(cell)
+    o, a, b = (np.asarray(x, dtype=float) for x in (origin, u_vec, v_vec))
+    ia, ib = int(np.argmax(np.abs(a))), int(np.argmax(np.abs(b)))
+    gmsh = _gmsh()
+    geo = gmsh.model.geo
+    p = [geo.addPoint(*(o + s * a + r * b)) for s, r in ((0, 0), (1, 0), (1, 1), (0, 1))]
+    lines = [geo.addLine(p[0], p[1]), geo.addLine(p[1], p[2]), geo.addLine(p[2], p[3])]
+    lines.append(geo.addLine(p[3], p[0]))
+    loop = geo.addCurveLoop(lines)
+    surf = geo.addPlaneSurface([loop])
+    for ln, n in zip(lines, (nu, nv, nu, nv), strict=True):
+        geo.mesh.setTransfiniteCurve(ln, n + 1)
+    _constrain(gmsh, cell, [surf])
+    # lines: r=0 (tangent a), s=1 (tangent b), r=1, s=0
+    n0, n1, n2, n3 = edge_names
+    groups = {n2: (lines[0], ia, ib), n1: (lines[1], ib, ia), n3: (lines[2], ia, ib)}
+    groups[n0] = (lines[3], ib, ia)
+    edges = {}
+    for k, (name, (ln, tan, nrm)) in enumerate(groups.items(), start=1):
+        gmsh.model.addPhysicalGroup(1, [ln], k)
+        gmsh.model.setPhysicalName(1, k, name)
+        edges[name] = EdgeInfo(k, tan, nrm)
+    gmsh.model.addPhysicalGroup(2, [surf], 1)
+    msh, ct, ft = _finish(gmsh, cell, [surf])
+    nref = np.cross(a, b) if normal is None else np.asarray(normal, dtype=float)
+    nref = nref / np.linalg.norm(nref)
+    e1 = a / np.linalg.norm(a)
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        normal_ref=lambda x: np.tile(nref, (len(x), 1)),
+        e1_ref=lambda x: np.tile(e1, (len(x), 1)),
+        cell=cell,
+        info={"elements": nu * nv * (1 if cell == "quadrilateral" else 2)},
+    )
+
+
+def rectangle(lx: float, ly: float, nx: int, ny: int, cell: str = "quadrilateral") -> ShellMesh:
+    """Plate 0<=x<=lx, 0<=y<=ly in the x-y plane; edges "x0", "x1", "y0", "y1"; normal +z."""
+    return panel(
+        (0, 0, 0), (lx, 0, 0), (0, ly, 0), nx, ny, cell, edge_names=("x0", "x1", "y0", "y1")
+    )
+
+
+def folded(lx: float, ly: float, nx: int, ny: int, cell: str = "quadrilateral") -> ShellMesh:
+    """Two lx x ly panels meeting at 90 degrees along the edge x = lx (an L-section of wall).
+
+    Panel 1: 0<=x<=lx, 0<=y<=ly, z = 0. Panel 2 (panel 1 rotated 90 degrees up about the edge
+    x = lx): x = lx, 0<=y<=ly, 0<=z<=lx. Conforming at the fold. Edges: "x0" (x = 0, panel 1),
+    "z1" (z = lx, panel 2), "y0" and "y1" (both panels). Reference normals point inside the L
+    (panel 1: +z, panel 2: -x), so a positive pressure on the inside pushes both panels outward.
+    """
+    _check_cell(cell)
+    gmsh = _gmsh()
+    geo = gmsh.model.geo
+    pts = [(0, 0, 0), (lx, 0, 0), (lx, ly, 0), (0, ly, 0), (lx, 0, lx), (lx, ly, lx)]
+    p = [geo.addPoint(*x) for x in pts]
+    l01, l12, l23, l30 = (geo.addLine(p[i], p[j]) for i, j in ((0, 1), (1, 2), (2, 3), (3, 0)))
+    l14, l45, l52 = (geo.addLine(p[i], p[j]) for i, j in ((1, 4), (4, 5), (5, 2)))
+    s1 = geo.addPlaneSurface([geo.addCurveLoop([l01, l12, l23, l30])])
+    s2 = geo.addPlaneSurface([geo.addCurveLoop([l14, l45, l52, -l12])])
+    for ln, n in ((l01, nx), (l23, nx), (l14, nx), (l52, nx)):
+        geo.mesh.setTransfiniteCurve(ln, n + 1)
+    for ln in (l12, l30, l45):
+        geo.mesh.setTransfiniteCurve(ln, ny + 1)
+    _constrain(gmsh, cell, [s1, s2])
+    groups = {"x0": ([l30], 1, 0), "z1": ([l45], 1, 2), "y0": ([l01, l14], -1, 1)}
+    groups["y1"] = ([l23, l52], -1, 1)
+    groups["fold"] = ([l12], 1, 0)
+    edges = {}
+    for k, (name, (lns, tan, nrm)) in enumerate(groups.items(), start=1):
+        gmsh.model.addPhysicalGroup(1, lns, k)
+        gmsh.model.setPhysicalName(1, k, name)
+        edges[name] = EdgeInfo(k, tan, nrm)  # tangent -1: mixed (edges y0/y1 tangent x or z)
+    gmsh.model.addPhysicalGroup(2, [s1], 1)
+    gmsh.model.addPhysicalGroup(2, [s2], 2)
+    msh, ct, ft = _finish(gmsh, cell, [s1, s2])
+    tol = 1e-9 * lx
+
+    def normal_ref(x):
+        out = np.zeros((len(x), 3))
+        on2 = x[:, 2] > tol
+        out[~on2, 2] = 1.0
+        out[on2, 0] = -1.0
+        return out
+
+    def e1_ref(x):
+        out = np.zeros((len(x), 3))
+        on2 = x[:, 2] > tol
+        out[~on2, 0] = 1.0
+        out[on2, 2] = 1.0
+        return out
+
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        normal_ref,
+        e1_ref,
+        cell,
+        {"elements": 2 * nx * ny * (1 if cell == "quadrilateral" else 2)},
+    )
+
+
+def wall_counts(width: float, height: float, elements: int) -> tuple[int, int]:
+    """Element counts (n_width, n_height) with n_w*n_h close to ``elements``, cells near square."""
+    nw = max(1, round(np.sqrt(elements * width / height)))
+    nh = max(1, round(elements / nw))
+    return int(nw), int(nh)
+
+
+def tank_wall(
+    side: str,
+    length: float,
+    width: float,
+    height: float,
+    elements: int = 160,
+    cell: str = "quadrilateral",
+    counts: tuple[int, int] | None = None,
+) -> ShellMesh:
+    """One tank wall (tank 0<=x<=length, 0<=y<=width, 0<=z<=height) as a flat panel.
+
+    ``side`` in "x-", "x+", "y-", "y+". Edges "bottom", "top", "left", "right" (left/right are
+    the vertical edges at the lower/upper horizontal coordinate). Reference normal points into
+    the tank, so a positive (liquid) pressure pushes the wall outward. ``elements`` is the
+    approximate element count (quadrilaterals; the paper uses 160 a wall) unless ``counts``
+    = (n_horizontal, n_vertical) is given.
+    """
+    if side not in ("x-", "x+", "y-", "y+"):
+        raise ValueError(f"side must be one of x-, x+, y-, y+, got {side!r}")
+    span = width if side[0] == "x" else length
+    nh_, nv_ = counts if counts is not None else wall_counts(span, height, elements)
+    if side[0] == "x":
+        x0 = 0.0 if side == "x-" else length
+        origin, u_vec, normal = (x0, 0, 0), (0, width, 0), (1 if side == "x-" else -1, 0, 0)
+    else:
+        y0 = 0.0 if side == "y-" else width
+        origin, u_vec, normal = (0, y0, 0), (length, 0, 0), (0, 1 if side == "y-" else -1, 0)
+    sm = panel(
+        origin,
+        u_vec,
+        (0, 0, height),
+        nh_,
+        nv_,
+        cell,
+        edge_names=("left", "right", "bottom", "top"),
+        normal=normal,
+    )
+    sm.info.update({"side": side, "counts": (nh_, nv_), "span": span, "height": height})
+    return sm
+
+
+def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
+    """Read a gmsh ``.msh`` surface mesh; named 1D physical groups become edges.
+
+    ``normal`` is the reference normal (the pressure side). An edge whose facets all run along
+    one global axis, on a flat region whose normal is a global axis, gets its tangent and
+    in-plane normal axes (so hard simple supports work); otherwise they are -1 and only
+    clamped, soft simply supported and free supports apply to it.
+    """
+    gmsh = _gmsh()
+    gmsh.open(str(path))
+    groups = {}
+    for dim, tag in gmsh.model.getPhysicalGroups(1):
+        groups[gmsh.model.getPhysicalName(dim, tag) or f"edge{tag}"] = tag
+    msh, ct, ft = dolfinx.io.gmshio.model_to_mesh(gmsh.model, MPI.COMM_WORLD, 0, gdim=3)
+    gmsh.clear()
+    n = np.asarray(normal, float) / np.linalg.norm(normal)
+    e = np.asarray(e1, float)
+    msh.topology.create_connectivity(1, 0)
+    f2v = msh.topology.connectivity(1, 0)
+    x = msh.geometry.x
+    # geometry node of each topology vertex
+    msh.topology.create_connectivity(2, 0)
+    c2v = msh.topology.connectivity(2, 0)
+    v2x = np.zeros(msh.topology.index_map(0).size_local, dtype=np.int64)
+    for c in range(msh.topology.index_map(2).size_local):
+        v2x[c2v.links(c)] = msh.geometry.dofmap.links(c)[: len(c2v.links(c))]
+    edges = {}
+    for name, tag in groups.items():
+        facets = ft.find(tag)
+        tan, nrm = -1, -1
+        if len(facets):
+            d = np.array([x[v2x[f2v.links(f)[1]]] - x[v2x[f2v.links(f)[0]]] for f in facets])
+            d /= np.linalg.norm(d, axis=1)[:, None]
+            ax = int(np.argmax(np.abs(d[0])))
+            nax = int(np.argmax(np.abs(n)))
+            if np.allclose(np.abs(d[:, ax]), 1.0) and np.isclose(abs(n[nax]), 1.0) and ax != nax:
+                tan, nrm = ax, 3 - ax - nax
+        edges[name] = EdgeInfo(tag, tan, nrm)
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        lambda y: np.tile(n, (len(y), 1)),
+        lambda y: np.tile(e, (len(y), 1)),
+        msh.topology.cell_name(),
+    )
+
+
+def line(p0, p1, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> ShellMesh:
+    """A straight interval mesh p0 -> p1 with ``n`` cells, embedded in 3D (a 2D-scene beam).
+
+    The two end vertices are tagged ``end_names`` (1, 2); ``normal`` is the in-plane (x–z)
+    reference normal. Built directly with ``dolfinx.mesh.create_mesh`` (no gmsh needed).
+    """
+    import ufl
+
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    s = np.linspace(0.0, 1.0, n + 1)[:, None]
+    x = p0 + s * (p1 - p0)
+    cells = np.stack([np.arange(n), np.arange(1, n + 1)], axis=1).astype(np.int64)
+    cell = ufl.Cell("interval", geometric_dimension=3)
+    domain = ufl.Mesh(ufl.VectorElement("Lagrange", cell, 1, dim=3))
+    msh = dolfinx.mesh.create_mesh(MPI.COMM_WORLD, cells, x, domain)
+    xg = msh.geometry.x
+    v0 = dolfinx.mesh.locate_entities_boundary(
+        msh, 0, lambda y: np.isclose(np.linalg.norm(y.T - p0, axis=1), 0.0)
+    )
+    v1 = dolfinx.mesh.locate_entities_boundary(
+        msh, 0, lambda y: np.isclose(np.linalg.norm(y.T - p1, axis=1), 0.0)
+    )
+    idx = np.concatenate([v0, v1]).astype(np.int32)
+    val = np.concatenate([np.full(len(v0), 1), np.full(len(v1), 2)]).astype(np.int32)
+    order = np.argsort(idx)
+    ft = dolfinx.mesh.meshtags(msh, 0, idx[order], val[order])
+    nc = msh.topology.index_map(1).size_local
+    ct = dolfinx.mesh.meshtags(msh, 1, np.arange(nc, dtype=np.int32), np.ones(nc, dtype=np.int32))
+    del xg
+    edges = {end_names[0]: EdgeInfo(1, -1, -1), end_names[1]: EdgeInfo(2, -1, -1)}
+    nref = np.asarray(normal, float) / np.linalg.norm(normal)
+    tan = (p1 - p0) / np.linalg.norm(p1 - p0)
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        lambda y: np.tile(nref, (len(y), 1)),
+        lambda y: np.tile(tan, (len(y), 1)),
+        "interval",
+        {"elements": n},
+    )

@@ -1,0 +1,380 @@
+"""Reissner–Mindlin shell model on a manifold mesh: spaces, energy forms, supports, point values.
+
+Weak form (linear statics): find (u, θ) in V with the supports such that for all (δu, δθ)
+
+    a((u,θ),(δu,δθ)) = ∫ N(ε):ε(δ) + M(κ):κ(δ) dx + ∫_red Q(γ)·γ(δ) dx + ∫ m_d ε_d(δ) dx
+                     = L(δu) = ∫ f·δu dx (+ point forces)
+
+6 DOF per node: u (3) and θ (3) in Lagrange P_p (Q_p on quads), p = ``degree`` (2 by default).
+Shear locking is treated by the element choice (registry ``ELEMENTS``, chosen by name):
+
+- ``reduced``: the shear energy at a reduced rule, membrane and bending at the full rule
+  (selective reduced integration, Hughes, *The Finite Element Method*, §5.8). Quadrilaterals:
+  Q_p with p x p Gauss points for shear (Q2: 2x2, the 9-node 'SRI' element). Triangles: P2 with
+  a 3-point rule locks (-34 % at t/a = 1e-3, measured) and a 1-point rule is singular, so the
+  triangle version is P3 with the degree-3 (6-point) rule for shear: the degree is raised to 3;
+- ``mitc``: MITC4 (Q1) / MITC9-type (Q2) assumed covariant transverse shear, tied along
+  lines, assembled with anisotropic Gauss rules (:meth:`ShellModel._mitc_shear`);
+  quadrilaterals only;
+- ``full``: every term at the full rule (locks for thin plates; the reference point of the
+  study).
+
+Membrane locking cannot occur on flat cells (membrane and bending decouple within a cell).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import dolfinx
+import dolfinx.fem.petsc
+import dolfinx.geometry
+import numpy as np
+import ufl
+from dolfinx import fem
+from petsc4py import PETSc
+
+from .kinematics import LinearKinematics, cell_frames, frame_functions
+from .materials import LinearElastic
+
+CONDITIONS = ("clamped", "simply_supported", "soft_simply_supported", "free")
+
+
+@dataclass(frozen=True)
+class ElementChoice:
+    """Quadrature rules (as UFL degrees) for each energy term, given the Lagrange degree p."""
+
+    name: str
+    shear: str  # "reduced" | "full" | "mitc"
+
+    def degrees(self, p: int, cell: str = "quadrilateral") -> dict[str, int]:
+        full = 2 * p
+        # quads: Gauss (p x p points) = degree 2(p-1); triangles: degree 2p-3 (6 points for P3)
+        red = 2 * (p - 1) if cell == "quadrilateral" else 2 * p - 3
+        return {
+            "membrane": full,
+            "bending": full,
+            "shear": red if self.shear == "reduced" else full,
+        }
+
+    def min_degree(self, cell: str) -> int:
+        """P2 triangles lock with any stable reduced rule (measured): reduced triangles are P3."""
+        if self.shear == "mitc" and cell != "quadrilateral":
+            raise NotImplementedError("the 'mitc' element is implemented on quadrilaterals only")
+        return 3 if (cell == "triangle" and self.shear == "reduced") else 1
+
+
+ELEMENTS = {
+    "reduced": ElementChoice("reduced", "reduced"),
+    "full": ElementChoice("full", "full"),
+    "mitc": ElementChoice("mitc", "mitc"),
+}
+
+
+def gauss_01(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """n-point Gauss–Legendre rule on [0, 1]."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (x + 1.0), 0.5 * w
+
+
+def tensor_rule(n0: int, n1: int) -> dict:
+    """UFL metadata of an anisotropic n0 x n1 Gauss rule on the reference square."""
+    x0, w0 = gauss_01(n0)
+    x1, w1 = gauss_01(n1)
+    # tuples, not arrays: UFL hashes metadata (str() of an array is not a safe signature)
+    pts = tuple((float(a), float(b)) for a in x0 for b in x1)
+    wts = tuple(float(wa * wb) for wa in w0 for wb in w1)
+    return {"quadrature_rule": "custom", "quadrature_points": pts, "quadrature_weights": wts}
+
+
+def cell_size(msh) -> float:
+    """Mean cell diameter (longest vertex distance of the first cell edges) of a mesh."""
+    x = msh.geometry.x
+    dm = msh.geometry.dofmap
+    nc = msh.topology.index_map(msh.topology.dim).size_local
+    nodes = dm.array.reshape(-1, len(dm.links(0)))[:nc, :3]
+    a = np.linalg.norm(x[nodes[:, 1]] - x[nodes[:, 0]], axis=1)
+    b = np.linalg.norm(x[nodes[:, 2]] - x[nodes[:, 0]], axis=1)
+    return float(np.mean(np.maximum(a, b)))
+
+
+class ShellModel:
+    """Linear Reissner–Mindlin shell on a :class:`fsi.structure.meshing.ShellMesh`.
+
+    Parameters: ``E`` [Pa], ``nu``, ``rho`` [kg/m3], ``t`` [m]; ``degree`` of the Lagrange
+    spaces; ``element`` name in ``ELEMENTS``; ``supports`` edge name -> condition in
+    ``CONDITIONS`` (edges not named are free).
+    """
+
+    def __init__(
+        self,
+        shell_mesh,
+        E: float,
+        nu: float,
+        rho: float,
+        t: float,
+        degree: int = 2,
+        element: str = "reduced",
+        supports: dict[str, str] | None = None,
+        material_cls=LinearElastic,
+        kinematics_cls=LinearKinematics,
+    ):
+        if element not in ELEMENTS:
+            raise ValueError(f"element must be one of {sorted(ELEMENTS)}, got {element!r}")
+        self.sm = shell_mesh
+        self.mesh = msh = shell_mesh.mesh
+        self.element = ELEMENTS[element]
+        self.cell = msh.topology.cell_name()
+        degree = max(degree, self.element.min_degree(self.cell))
+        self.degree = degree
+        cell = msh.ufl_cell()
+        ve = ufl.VectorElement("Lagrange", cell, degree, dim=3)
+        self.V = fem.FunctionSpace(msh, ufl.MixedElement([ve, ve]))
+        self.e1, self.e2, self.e3 = frame_functions(shell_mesh)
+        self.kin = kinematics_cls(self.e1, self.e2, self.e3)
+        self.h = cell_size(msh)
+        self.mat = material_cls.create(msh, E, nu, rho, t, self.h)
+        q = self.element.degrees(degree, self.cell)
+        self.dx = {k: ufl.dx(domain=msh, metadata={"quadrature_degree": v}) for k, v in q.items()}
+        self.dx_load = ufl.dx(domain=msh, metadata={"quadrature_degree": 2 * degree})
+        self.supports = dict(supports or {})
+        self.bcs = self.make_bcs(self.supports)
+
+    #: displacement component index of a global axis name
+    components = {"x": 0, "y": 1, "z": 2}
+
+    # ---- forms -------------------------------------------------------------------------
+    def strains(self, w):
+        """Generalised strains (ε, κ, γ, ε_d) of a mixed (trial, test or Function) argument."""
+        u, th = ufl.split(w) if not isinstance(w, tuple) else w
+        k = self.kin
+        return (k.membrane(u, th), k.bending(u, th), k.shear(u, th), k.drilling(u, th))
+
+    def stresses(self, w):
+        """Stress resultants (N, M, Q, m_d) of a mixed argument."""
+        e, kap, g, d = self.strains(w)
+        m = self.mat
+        return m.membrane(e), m.bending(kap), m.shear(g), m.drilling(d)
+
+    def stiffness_form(self):
+        w, v = ufl.TrialFunction(self.V), ufl.TestFunction(self.V)
+        N, M, Q, md = self.stresses(w)
+        e, kap, g, d = self.strains(v)
+        dx = self.dx
+        a = ufl.inner(N, e) * dx["membrane"] + ufl.inner(M, kap) * dx["bending"]
+        a = a + md * d * dx["membrane"]
+        if self.element.shear == "mitc":
+            return a + self._mitc_shear(w, v)
+        return a + ufl.inner(Q, g) * dx["shear"]
+
+    def _mitc_shear(self, w, v):
+        """MITC4 / MITC9-type assumed transverse shear on (rectangular) quadrilaterals.
+
+        The covariant shear components γ_ξ = γ·J₀ and γ_η = γ·J₁ (J = ∂x/∂X, X in [0,1]²) are
+        tied along lines: MITC4 ties γ_ξ at the edge midpoints ξ = ½ and interpolates it
+        linearly in η, which on a Q1 cell equals γ_ξ(½, η) itself; MITC9 ties γ_ξ at the
+        2 x 3 Gauss points (Bucalem & Bathe 1993). Either way the assumed-strain shear energy
+        of a rectangular cell is exactly ∫ γ_ξ²/|J₀|² evaluated with a p x (p+1) Gauss rule
+        plus ∫ γ_η²/|J₁|² with (p+1) x p, which is how it is assembled here. Cross terms of a
+        skewed cell (J₀·J₁ ≠ 0) are not included: use rectangular cells (the generated meshes).
+        """
+        p = self.degree
+        J = ufl.Jacobian(self.mesh)
+        J0 = ufl.as_vector([J[i, 0] for i in range(3)])
+        J1 = ufl.as_vector([J[i, 1] for i in range(3)])
+        P = self.kin.P
+        gw = P * self.strains(w)[2]
+        gv = P * self.strains(v)[2]
+        c = self.mat.k_s * self.mat.G * self.mat.t
+        dxa = ufl.dx(domain=self.mesh, metadata=tensor_rule(p, p + 1))
+        dxb = ufl.dx(domain=self.mesh, metadata=tensor_rule(p + 1, p))
+        return (
+            c * ufl.dot(gw, J0) * ufl.dot(gv, J0) / ufl.dot(J0, J0) * dxa
+            + c * ufl.dot(gw, J1) * ufl.dot(gv, J1) / ufl.dot(J1, J1) * dxb
+        )
+
+    def mass_form(self):
+        """Consistent mass with rotary inertia: ∫ ρt u·δu + ρt³/12 θ·δθ dx."""
+        u, th = ufl.split(ufl.TrialFunction(self.V))
+        du, dth = ufl.split(ufl.TestFunction(self.V))
+        m = self.mat
+        return (
+            m.rho * m.t * ufl.dot(u, du) + m.rho * m.t**3 / 12 * ufl.dot(th, dth)
+        ) * self.dx_load
+
+    def traction_form(self, f):
+        """∫ f·δu dx for a (3-vector) UFL traction f [N/m²]."""
+        du, _ = ufl.split(ufl.TestFunction(self.V))
+        return ufl.dot(f, du) * self.dx_load
+
+    # ---- supports ----------------------------------------------------------------------
+    def _fix(self, facets, sub: int, comps) -> list:
+        out = []
+        for i in comps:
+            Vi = self.V.sub(sub).sub(i)
+            dofs = fem.locate_dofs_topological(Vi, self.mesh.topology.dim - 1, facets)
+            out.append(fem.dirichletbc(PETSc.ScalarType(0), dofs, Vi))
+        return out
+
+    def make_bcs(self, supports: dict[str, str]) -> list:
+        """Dirichlet conditions per named edge.
+
+        clamped: u = 0, θ = 0. simply_supported (hard): u = 0 and the rotation about the
+        in-plane edge normal θ·n_e = 0 (no twist of the edge; θ about the edge and the drilling
+        rotation free). soft_simply_supported: u = 0, θ free. free: nothing.
+        """
+        self.mesh.topology.create_connectivity(self.mesh.topology.dim - 1, 0)
+        bcs = []
+        for name, cond in supports.items():
+            if cond not in CONDITIONS:
+                raise ValueError(
+                    f"support {name!r}: condition must be in {CONDITIONS}, got {cond!r}"
+                )
+            if name not in self.sm.edges:
+                raise ValueError(
+                    f"support on unknown edge {name!r}; edges: {sorted(self.sm.edges)}"
+                )
+            if cond == "free":
+                continue
+            facets = self.sm.facets(name)
+            bcs += self._fix(facets, 0, range(3))
+            if cond == "clamped":
+                bcs += self._fix(facets, 1, range(3))
+            elif cond == "simply_supported":
+                ax = self.sm.edges[name].normal
+                if ax < 0:
+                    raise ValueError(
+                        f"edge {name!r}: hard simple support needs an axis-aligned edge"
+                    )
+                bcs += self._fix(facets, 1, [ax])
+        return bcs
+
+    # ---- assembly and solves -----------------------------------------------------------
+    def assemble_matrix(self, form, diagonal: float = 1.0) -> PETSc.Mat:
+        A = dolfinx.fem.petsc.assemble_matrix(fem.form(form), bcs=self.bcs, diagonal=diagonal)
+        A.assemble()
+        return A
+
+    def assemble_vector(self, form, point_loads=()) -> PETSc.Vec:
+        """Load vector with point loads added and the (homogeneous) supports applied."""
+        b = dolfinx.fem.petsc.assemble_vector(fem.form(form))
+        b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        for dof, value in point_loads:
+            b.setValue(dof, value, addv=PETSc.InsertMode.ADD_VALUES)
+        b.assemble()
+        dolfinx.fem.petsc.set_bc(b, self.bcs)
+        return b
+
+    def solver(self, A: PETSc.Mat) -> PETSc.KSP:
+        """A direct (LU, MUMPS) solver; the factorisation is kept for repeated solves (PETSc
+        options from the command line / environment still apply via setFromOptions)."""
+        ksp = PETSc.KSP().create(self.mesh.comm)
+        ksp.setOperators(A)
+        ksp.setType("preonly")
+        ksp.getPC().setType("lu")
+        ksp.getPC().setFactorSolverType("mumps")
+        ksp.setFromOptions()
+        return ksp
+
+    def function(self, name: str = "w") -> fem.Function:
+        return fem.Function(self.V, name=name)
+
+    def solve_static(self, L, point_loads=()) -> fem.Function:
+        """Linear static solve K w = f; returns the mixed Function (u, θ)."""
+        K = self.assemble_matrix(self.stiffness_form())
+        b = self.assemble_vector(L, point_loads)
+        w = self.function("static")
+        ksp = self.solver(K)
+        ksp.solve(b, w.vector)
+        w.x.scatter_forward()
+        ksp.destroy()
+        K.destroy()
+        b.destroy()
+        return w
+
+    # ---- post-processing ---------------------------------------------------------------
+    def num_dofs(self) -> int:
+        im = self.V.dofmap.index_map
+        return im.size_global * self.V.dofmap.index_map_bs
+
+    def translation(self, direction: str) -> fem.Function:
+        """A mixed Function holding a unit rigid translation along ``direction`` (θ = 0)."""
+        f = fem.Function(self.V)
+        Vu, dmap = self.V.sub(0).sub(self.components[direction]).collapse()
+        f.x.array[np.asarray(dmap)] = 1.0
+        return f
+
+    def nearest_dof(self, point, component: int, sub: int = 0) -> int:
+        """Mixed-space dof of ``component`` of u (sub 0) or θ (sub 1) at the node nearest point."""
+        Vs, dmap = self.V.sub(sub).sub(component).collapse()
+        X = Vs.tabulate_dof_coordinates()
+        i = int(np.argmin(np.linalg.norm(X - np.asarray(point, float), axis=1)))
+        return int(np.asarray(dmap)[i])
+
+    def _cells_at(self, points: np.ndarray) -> list[np.ndarray]:
+        """For each point, every cell that contains it (all cells around a vertex or an edge)."""
+        msh = self.mesh
+        tree = dolfinx.geometry.BoundingBoxTree(msh, msh.topology.dim, padding=1e-8 * self.h)
+        cand = dolfinx.geometry.compute_collisions(tree, points)
+        x, dm = msh.geometry.x, msh.geometry.dofmap
+        out = []
+        for i, p in enumerate(points):
+            cs = [
+                c
+                for c in cand.links(i)
+                if np.linalg.norm(dolfinx.geometry.compute_distance_gjk(p, x[dm.links(c)]))
+                < 1e-8 * self.h
+            ]
+            out.append(np.array(cs, dtype=np.int32))
+        return out
+
+    def evaluate(self, f: fem.Function, points) -> np.ndarray:
+        """Values of Function ``f`` at points (M,3), averaged over the cells touching a point."""
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        cells = self._cells_at(points)
+        out = []
+        for i, p in enumerate(points):
+            cs = cells[i]
+            if len(cs) == 0:
+                raise ValueError(f"point {p} is not on the shell mesh")
+            vals = [np.atleast_1d(f.eval(p[None, :], np.array([c], dtype=np.int32))) for c in cs]
+            out.append(np.mean(vals, axis=0))
+        return np.array(out)
+
+    def interpolate(self, expr, space) -> fem.Function:
+        f = fem.Function(space)
+        f.interpolate(fem.Expression(expr, space.element.interpolation_points()))
+        return f
+
+    def resultants(self, w: fem.Function, family: str = "DG", degree: int = 0) -> dict:
+        """Stress resultants in the local cell frame (e1, e2; e3 the normal, see
+        :mod:`~fsi.structure.kinematics`) as Functions with 3 components each:
+        N = (N11, N22, N12) [N/m], M = (M11, M22, M12) [N m/m], Q = (Q1, Q2, 0) [N/m]."""
+        N, M, Q, _ = self.stresses(w)
+        W = fem.VectorFunctionSpace(self.mesh, (family, degree), dim=3)
+        out = {}
+        for name, S in (("membrane_forces", N), ("bending_moments", M)):
+            out[name] = self.interpolate(ufl.as_vector([S[0, 0], S[1, 1], S[0, 1]]), W)
+        out["shear_forces"] = self.interpolate(ufl.as_vector([Q[0], Q[1], 0 * Q[0]]), W)
+        for k, f in out.items():
+            f.name = k
+        return out
+
+    def normal_at(self, point) -> np.ndarray:
+        """The unit normal e3 of the cell nearest ``point``."""
+        _, _, n, mid = cell_frames(self.sm)
+        c = int(np.argmin(np.linalg.norm(mid - np.asarray(point, float), axis=1)))
+        return n[c]
+
+    def output_functions(self, w) -> list:
+        """P1 displacement and rotation and DG0 stress resultants of ``w``, for XDMF."""
+        V1 = fem.VectorFunctionSpace(self.mesh, ("Lagrange", 1), dim=3)
+        u1 = fem.Function(V1, name="displacement")
+        th1 = fem.Function(V1, name="rotation")
+        u1.interpolate(w.sub(0))
+        th1.interpolate(w.sub(1))
+        return [u1, th1, *self.resultants(w).values(), self.e1, self.e2, self.e3]
+
+    def deflection(self, w: fem.Function, points) -> np.ndarray:
+        """Displacement vectors u at points (M,3)."""
+        return self.evaluate(w.sub(0).collapse(), points)

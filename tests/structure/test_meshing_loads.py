@@ -1,0 +1,133 @@
+"""Unit tests: gmsh meshes (counts, named edges, conformity, frames) and the load terms."""
+
+import dolfinx.fem.petsc
+import numpy as np
+import pytest
+from dolfinx import fem
+
+from fsi.structure import loads, meshing
+from fsi.structure.kinematics import cell_frames
+from fsi.structure.shell import ShellModel
+
+
+def _ncells(sm):
+    return sm.mesh.topology.index_map(2).size_local
+
+
+def _nverts(sm):
+    return sm.mesh.geometry.x.shape[0]
+
+
+@pytest.mark.parametrize("cell, factor", [("quadrilateral", 1), ("triangle", 2)])
+def test_rectangle_counts_and_edges(cell, factor):
+    sm = meshing.rectangle(2.0, 1.0, 6, 3, cell)
+    assert _ncells(sm) == factor * 18
+    assert _nverts(sm) == 7 * 4
+    assert sm.mesh.geometry.dim == 3 and sm.mesh.topology.dim == 2
+    assert {e: len(sm.facets(e)) for e in sm.edges} == {"x0": 3, "x1": 3, "y0": 6, "y1": 6}
+    x = sm.mesh.geometry.x
+    sm.mesh.topology.create_connectivity(1, 0)
+    f2v = sm.mesh.topology.connectivity(1, 0)
+    for name, coord, value in (("x0", 0, 0.0), ("x1", 0, 2.0), ("y0", 1, 0.0), ("y1", 1, 1.0)):
+        verts = np.unique(np.concatenate([f2v.links(f) for f in sm.facets(name)]))
+        assert np.allclose(x[verts, coord], value), f"edge {name} not at {'xy'[coord]}={value}"
+
+
+def test_folded_is_conforming_and_oriented():
+    sm = meshing.folded(1.0, 2.0, 4, 5)
+    assert _ncells(sm) == 2 * 20
+    assert _nverts(sm) == 2 * 5 * 6 - 6  # the fold line is shared
+    e1, e2, e3, mid = cell_frames(sm)
+    on2 = mid[:, 2] > 1e-9
+    assert np.allclose(e3[~on2], [0, 0, 1]) and np.allclose(e3[on2], [-1, 0, 0])
+    for a, b in ((e1, e2), (e2, e3), (e1, e3)):
+        assert np.allclose(np.sum(a * b, axis=1), 0.0)
+    assert len(sm.facets("fold")) == 5
+
+
+def test_tank_wall_160_elements_and_normal():
+    sm = meshing.tank_wall("x+", 5.0, 5.5, 8.0, elements=160)
+    assert sm.info["counts"] == (10, 16) and _ncells(sm) == 160
+    _, _, e3, _ = cell_frames(sm)
+    assert np.allclose(e3, [-1, 0, 0]), "normal must point into the tank (towards the liquid)"
+    assert np.allclose(sm.mesh.geometry.x[:, 0], 5.0)
+    sm = meshing.tank_wall("y-", 5.0, 5.5, 8.0, elements=40)
+    _, _, e3, _ = cell_frames(sm)
+    assert np.allclose(e3, [0, 1, 0])
+
+
+def _free_plate(lx=2.0, ly=1.0):
+    return ShellModel(meshing.rectangle(lx, ly, 4, 2), 1e9, 0.3, 2500.0, 0.05, supports={})
+
+
+def _sum_z(model, form, point_loads=()):
+    b = model.assemble_vector(form, point_loads)
+    _, dmap = model.V.sub(0).sub(2).collapse()
+    return float(np.sum(b.array[np.asarray(dmap)]))
+
+
+def test_self_weight_and_uniform_resultants():
+    m = _free_plate()
+    weight = 2500.0 * 0.05 * 9.81 * 2.0
+    assert np.isclose(_sum_z(m, loads.self_weight_form(m)), -weight, rtol=1e-12)
+    assert np.isclose(_sum_z(m, loads.pressure_form(m, 100.0)), -100.0 * 2.0, rtol=1e-12)
+
+
+def test_hydrostatic_resultant_on_wall():
+    """∫ ρ g max(H - z, 0) dA = ρ g W H²/2 over a wall W wide (fill H below the wall top)."""
+    sm = meshing.tank_wall("x-", 5.0, 5.5, 8.0, counts=(4, 16))
+    m = ShellModel(sm, 1e9, 0.3, 2500.0, 0.1, supports={})
+    p = loads.hydrostatic_pressure(m, 1000.0, 9.81, 4.0, "z")
+    b = m.assemble_vector(loads.pressure_form(m, p))
+    _, dmap = m.V.sub(0).sub(0).collapse()
+    fx = float(np.sum(b.array[np.asarray(dmap)]))
+    assert np.isclose(fx, -1000.0 * 9.81 * 5.5 * 4.0**2 / 2, rtol=1e-10)  # pushes along -e3 = -x
+
+
+def test_point_load_and_interaction_matrix():
+    m = _free_plate()
+    pts = loads.point_load(m, 50.0, (1.0, 0.5, 0.0))
+    assert np.isclose(_sum_z(m, loads.zero_load(m), pts), -50.0)
+    # Q p equals the load vector of the pressure Function p (one load term)
+    Vp = fem.FunctionSpace(m.mesh, ("Lagrange", 1))
+    p = fem.Function(Vp)
+    p.interpolate(lambda x: 1000.0 * (1.0 + x[0] - 0.3 * x[1]))
+    Q = loads.interaction_matrix(m, Vp)
+    fq = Q.createVecLeft()
+    Q.mult(p.vector, fq)
+    fb = dolfinx.fem.petsc.assemble_vector(fem.form(loads.pressure_form(m, p)))
+    assert np.allclose(fq.array, fb.array, rtol=1e-12, atol=1e-9)
+    assert Q.getSize() == (m.num_dofs(), Vp.dofmap.index_map.size_global)
+
+
+def test_mesh_file_round_trip(tmp_path):
+    """A .msh written by gmsh and read back gives the same plate solution (hard SS works)."""
+    import gmsh
+
+    meshing._gmsh()
+    geo = gmsh.model.geo
+    p = [geo.addPoint(*c) for c in ((0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0))]
+    ln = [geo.addLine(p[i], p[(i + 1) % 4]) for i in range(4)]
+    s = geo.addPlaneSurface([geo.addCurveLoop(ln)])
+    for c in ln:
+        geo.mesh.setTransfiniteCurve(c, 5)
+    geo.mesh.setTransfiniteSurface(s)
+    geo.mesh.setRecombine(2, s)
+    geo.synchronize()
+    for k, (name, c) in enumerate(zip(("y0", "x1", "y1", "x0"), ln, strict=True), start=1):
+        gmsh.model.addPhysicalGroup(1, [c], k)
+        gmsh.model.setPhysicalName(1, k, name)
+    gmsh.model.addPhysicalGroup(2, [s], 1)
+    gmsh.model.mesh.generate(2)
+    path = tmp_path / "plate.msh"
+    gmsh.write(str(path))
+    gmsh.clear()
+    sm = meshing.from_file(path)
+    assert sm.edges["x0"].normal == 0 and sm.edges["y1"].normal == 1
+    ss = {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
+    w = []
+    for mesh in (sm, meshing.rectangle(1.0, 1.0, 4, 4)):
+        m = ShellModel(mesh, 210e9, 0.3, 7800.0, 0.01, supports=ss)
+        sol = m.solve_static(loads.pressure_form(m, 1e3))
+        w.append(m.deflection(sol, [[0.5, 0.5, 0.0]])[0, 2])
+    assert np.isclose(w[0], w[1], rtol=1e-10)

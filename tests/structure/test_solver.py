@@ -1,0 +1,158 @@
+"""ShellSolver through a Scene: static, modal and dynamic runs, outputs and coupling interface."""
+
+import json
+
+import numpy as np
+import pytest
+
+import fsi.scene as scenes
+from fsi.io import RunOutput
+from fsi.structure.solver import ShellSolver
+
+E, NU, RHO, A, T, Q0 = 210e9, 0.3, 7800.0, 1.0, 0.01, 1.0e3
+
+
+def plate_scene(analysis="static", load_time="step", excitation=None, **numerics):
+    return scenes.from_dict(
+        {
+            "scene": {"name": "plate", "dimension": 3, "duration": 0.02},
+            "shell": [
+                {
+                    "name": "plate",
+                    "lx": A,
+                    "ly": A,
+                    "thickness": T,
+                    "nx": 4,
+                    "ny": 4,
+                    "cell": "quadrilateral",
+                    "material": {"E": E, "nu": NU, "density": RHO},
+                }
+            ],
+            "load": [{"kind": "uniform", "pressure": Q0, "time": load_time}],
+            **({"excitation": excitation} if excitation else {}),
+            "structure": {"numerics": {"analysis": analysis, **numerics}},
+            "probe": [
+                {"name": "w_c", "kind": "displacement", "position": [A / 2, A / 2, 0.0]},
+            ],
+            "output": {"interval": 0.005},
+        }
+    )
+
+
+def test_static_run_writes_outputs(tmp_path):
+    scene = plate_scene()
+    out = RunOutput(tmp_path / "run", scene)
+    summary = ShellSolver(scene).run(out)
+    out.finish(summary)
+    D = E * T**3 / (12 * (1 - NU**2))
+    w_c = -summary["parts"]["plate"]["centre_deflection"][2]
+    # Navier (Kirchhoff) 0.00406 q a^4/D (T&WK Table 8); 4x4 Q2 is within 0.5 %
+    assert abs(w_c / (0.00406 * Q0 * A**4 / D) - 1) < 5e-3
+    assert (tmp_path / "run" / "shell" / "plate.xdmf").exists()
+    assert (tmp_path / "run" / "shell" / "plate.h5").exists()
+    assert not list((tmp_path / "run" / "shell").glob(".tmp-*"))
+    s = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert s["dofs"] == summary["dofs"] > 0
+    assert abs(out.rows[0][1] + w_c) < 1e-12
+
+
+def test_modal_run():
+    scene = plate_scene("modal", modes=2)
+    summary = ShellSolver(scene).run(_NullOut())
+    D = E * T**3 / (12 * (1 - NU**2))
+    f11 = np.pi * np.sqrt(D / (RHO * T))  # (π/2)(2/a²)√(D/ρt), a = 1
+    assert abs(summary["frequencies_hz"][0] / f11 - 1) < 0.01
+
+
+def test_dynamic_run_and_coupling_interface():
+    scene = plate_scene("dynamic", time_step=1e-3)
+    solver = ShellSolver(scene)
+    out = _NullOut()
+    summary = solver.run(out)
+    assert summary["steps"] == 20 and len(out.rows) == 21
+    # state save / restore reproduces a step exactly
+    s = solver.save_state()
+    x1, v1 = solver.wall_state()
+    solver.advance(1e-3)
+    x2, _ = solver.wall_state()
+    solver.restore_state(s)
+    solver.advance(1e-3)
+    x3, _ = solver.wall_state()
+    assert np.allclose(x2, x3) and not np.allclose(x1, x2)
+    assert solver.wall_points().shape == x1.shape == v1.shape
+    # a pressure Function through the same load term: p = -Q0 cancels the step load
+    solver.restore_state(s)
+    solver.apply_pressure(lambda x: np.full(x.shape[1], -Q0))
+    n = solver.parts[0].integrator
+    a_before = n.a.norm()
+    solver.advance(1e-3)
+    assert n.a.norm() < a_before
+
+
+def test_dynamic_constant_load_starts_in_equilibrium():
+    """time = "constant": the run starts from the static state and stays there."""
+    static = ShellSolver(plate_scene())
+    out_s = _NullOut()
+    static.run(out_s)
+    out = _NullOut()
+    ShellSolver(plate_scene("dynamic", load_time="constant", time_step=1e-3)).run(out)
+    w = np.array([r[1] for r in out.rows])
+    assert np.allclose(w, out_s.rows[0][1], rtol=1e-9), "the plate moved under a constant load"
+
+
+class _NullOut:
+    """A minimal RunOutput stand-in (rows in memory, shell files to a temp dir)."""
+
+    def __init__(self):
+        import tempfile
+        from pathlib import Path
+
+        self.rows = []
+        self.shell_dir = Path(tempfile.mkdtemp())
+
+    def probe_row(self, t, values):
+        self.rows.append([t, *values.values()])
+
+
+@pytest.mark.parametrize("bad", [{"geometry": "nonlinear"}])
+def test_unimplemented_choices_are_refused(bad):
+    with pytest.raises(NotImplementedError):
+        ShellSolver(plate_scene(**bad))
+
+
+def test_mitc_on_triangles_is_refused():
+    from fsi.structure import meshing
+    from fsi.structure.shell import ShellModel
+
+    with pytest.raises(NotImplementedError):
+        ShellModel(meshing.rectangle(1, 1, 2, 2, "triangle"), E, NU, RHO, T, element="mitc")
+
+
+def test_base_excitation_path_runs():
+    """A harmonic base acceleration along x enters as -M r a_g(t): in-plane motion appears."""
+    exc = {"kind": "harmonic", "amplitude": 1.0, "frequency": 50.0, "direction": "x"}
+    solver = ShellSolver(plate_scene("dynamic", excitation=exc, time_step=1e-3))
+    solver.run(_NullOut())
+    _, v = solver.wall_state()
+    assert np.abs(v[:, 0]).max() > 0.0
+
+
+def test_deformable_tank_walls_static_hydrostatic(tmp_path):
+    """The paper's walls from scenes/deformable_tank.toml, static under the liquid at rest:
+    both walls deflect outward alike, and as in `fsi study wall` (160 elements)."""
+    import dataclasses
+    from pathlib import Path
+
+    from fsi.studies.wall import analyse
+
+    path = Path(__file__).resolve().parents[2] / "scenes" / "deformable_tank.toml"
+    scene = scenes.load(path)
+    scene = dataclasses.replace(
+        scene, structure=dataclasses.replace(scene.structure, analysis="static")
+    )
+    summary = ShellSolver(scene).run(_NullOut())
+    ref = analyse((10, 16), modes=1)["max_deflection"]
+    for side in ("x-", "x+"):
+        part = summary["parts"][side]
+        assert part["cells"] == 160
+        assert abs(part["max_deflection"] / ref - 1) < 1e-9, (side, part["max_deflection"], ref)
