@@ -105,3 +105,22 @@ def test_quick_variant_is_coarser_and_shorter(rigid_2d):
     assert quick.duration == pytest.approx(1.0)
     assert quick.fluid.numerics.spacing == pytest.approx(0.04)
     assert quick.derived.n_fluid < scene.derived.n_fluid / 3
+
+
+def test_plate_scene_runs_fem_only_and_matches_navier(root, tmp_path):
+    # Navier's double sine series for a simply supported plate under uniform q (Timoshenko &
+    # Woinowsky-Krieger 1959, §30, eq. 131): w = 16 q / (π^6 D) Σ sin(mπ/2) sin(nπ/2) / (m n
+    # (m²/a² + n²/b²)²), m, n odd. Tolerance 0.5 % (issue 4, item 1).
+    scene = scenes.load(root / "scenes/plate_navier.toml")
+    sh = scene.shells[0]
+    E, nu, t, q = sh.material.E, sh.material.nu, sh.thickness, scene.shells[0].loads[0].pressure
+    D = E * t**3 / (12 * (1 - nu**2))
+    odd = np.arange(1, 200, 2.0)
+    m, n = np.meshgrid(odd, odd)
+    terms = np.sin(m * np.pi / 2) * np.sin(n * np.pi / 2) / (m * n * (m**2 + n**2) ** 2)
+    w_navier = 16 * q / (np.pi**6 * D) * terms.sum()
+    summary = runner.run(scene, tmp_path / "out")
+    assert summary["model"] == "structure" and summary["particles"] == 0 and summary["dofs"] > 0
+    w = -summary["probes"]["w_centre"]["final"]  # pressure pushes along -z
+    assert w == pytest.approx(w_navier, rel=5e-3)
+    assert (tmp_path / "out" / "shell" / "plate.xdmf").is_file()
