@@ -42,29 +42,41 @@ def quick_variant(scene: scenes.Scene) -> scenes.Scene:
 
 
 class Progress:
-    """A progress bar over simulated time (tqdm) showing steps/s and the ETA."""
+    """A progress bar over simulated time (tqdm) showing steps/s and the ETA.
+
+    When the output is not a terminal (a log file, CI) the bar is replaced by a log line at
+    every tenth of the simulated time.
+    """
 
     def __init__(self, total: float, enabled: bool):
         self.bar = None
-        self.steps = 0
+        self.total = total
+        self.next_log = 0.1 * total
         self.start = time.perf_counter()
         if enabled:
             from tqdm import tqdm
 
             self.bar = tqdm(
                 total=total,
-                unit="s(sim)",
+                unit="s",
+                mininterval=0.5,
+                disable=None,  # no bar when the output is not a terminal (logs, CI)
                 bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]",
             )
 
     def __call__(self, t: float, steps: int | None = None) -> None:
         if self.bar is None:
             return
-        self.bar.n = min(t, self.bar.total)
-        if steps is not None:
-            rate = steps / max(time.perf_counter() - self.start, 1e-9)
-            self.bar.set_postfix_str(f"{steps} steps, {rate:.0f} steps/s", refresh=False)
-        self.bar.refresh()
+        elapsed = time.perf_counter() - self.start
+        rate = f"{steps} steps, {steps / max(elapsed, 1e-9):.0f} steps/s" if steps else ""
+        if self.bar.disable:
+            if t >= self.next_log:
+                eta = elapsed * (self.total - t) / max(t, 1e-12)
+                log.info("t = %.4g / %.4g s, %s, ETA %.0f s", t, self.total, rate, eta)
+                self.next_log += 0.1 * self.total
+            return
+        self.bar.set_postfix_str(rate, refresh=False)
+        self.bar.update(min(t, self.total) - self.bar.n)  # redraws at most every mininterval
 
     def close(self) -> None:
         if self.bar is not None:
