@@ -18,14 +18,17 @@
 #
 # where ∫_red is the reduced (2x2 Gauss) rule on Q2 quadrilaterals that removes shear locking.
 #
-# **Reference.** For hard simple supports the sine series is the exact Mindlin solution:
+# **Reference.** Navier's double sine series (Timoshenko & Woinowsky-Krieger, *Theory of
+# Plates and Shells*, 2nd ed., §28–30). For hard simple supports each term times the shear
+# factor 1 + D k²/(k_s G t) is the exact Mindlin solution (Reddy, *Theory and Analysis of
+# Elastic Plates and Shells*, §10.2):
 #
 #     w(x, y) = Σ_{m,n odd} 16 q / (π² m n D k⁴) (1 + D k²/(k_s G t)) sin(mπx/a) sin(nπy/a),
 #     k² = (m² + n²) π²/a²,   M_x = Σ 16 q (m² + ν n²)π²/a² / (π² m n k⁴) sin sin.
 #
 # **Claim.** At t/a = 0.01 the centre deflection is within 0.5 % and the centre moment within
-# 2 % of the series on a 8 x 8 mesh, and the normalised deflection stays within 1 % of the
-# Mindlin value down to t/a = 1e-4 (no locking).
+# 2 % of the series on a 16 x 16 mesh (8 x 8 with `--quick`), and the normalised deflection
+# stays within 1 % of the Mindlin value down to t/a = 1e-4 (no locking).
 
 import argparse
 import os

@@ -10,7 +10,8 @@ direction, ' = d/ds):
     N = E t/(1-ν²) ε,  M = D κ,  Q = k_s G t γ,  D = E t³/(12(1-ν²))  (per unit width).
 
 Element: P2 for U and β with the shear at the 2-point Gauss rule (reduced, locking-free; full:
-3 points). Supports at the two ends: clamped (U = 0, β = 0), simply supported (U = 0), free.
+3 points; 'mitc' is the reduced rule on a beam). Supports at the two ends: clamped (U = 0,
+β = 0), simply supported, hard or soft (U = 0), free.
 Same interface as :class:`~fsi.structure.shell.ShellModel`, so loads, modes and Newmark are
 shared. Loads: pressure along -n (``loads.pressure_form``), self-weight along -z.
 """
@@ -22,78 +23,50 @@ import ufl
 from dolfinx import fem
 from petsc4py import PETSc
 
-from .materials import LinearElastic
-from .shell import ELEMENTS, ShellModel
-
-
-def _dg0_vector(shell_mesh, vectors):
-    msh = shell_mesh.mesh
-    V0 = fem.VectorFunctionSpace(msh, ("DG", 0), dim=3)
-    f = fem.Function(V0)
-    nc = vectors.shape[0]
-    dofs = V0.dofmap.list.array.reshape(-1, 1)[:nc, 0]
-    f.x.array.reshape(-1, 3)[dofs] = vectors
-    return f
+from .kinematics import cell_vectors
+from .meshing import cell_nodes
+from .shell import ShellModel
 
 
 class BeamModel(ShellModel):
-    """Linear Timoshenko beam on an interval mesh in the x–z plane (see module docstring)."""
+    """Linear Timoshenko beam on an interval mesh in the x–z plane (see module docstring).
+
+    Built by :class:`~fsi.structure.shell.ShellModel`'s constructor (same arguments; the element
+    choice gives the shear rule, 'mitc' being the reduced rule on a beam), with the beam's
+    space, frame, strains and supports below.
+    """
 
     components = {"x": 0, "z": 1}
 
-    def __init__(
-        self,
-        shell_mesh,
-        E: float,
-        nu: float,
-        rho: float,
-        t: float,
-        degree: int = 2,
-        element: str = "reduced",
-        supports: dict[str, str] | None = None,
-        material_cls=LinearElastic,
-    ):
-        if element not in ELEMENTS:
-            raise ValueError(f"element must be one of {sorted(ELEMENTS)}, got {element!r}")
-        self.sm = shell_mesh
-        self.mesh = msh = shell_mesh.mesh
-        self.element = ELEMENTS[element]
-        self.cell = "interval"
-        self.degree = degree
-        cell = msh.ufl_cell()
-        self.V = fem.FunctionSpace(
-            msh,
+    def function_space(self) -> fem.FunctionSpace:
+        """Mixed space of U = (u_x, u_z) and the fibre rotation β, both Lagrange P_p."""
+        cell = self.mesh.ufl_cell()
+        return fem.FunctionSpace(
+            self.mesh,
             ufl.MixedElement(
                 [
-                    ufl.VectorElement("Lagrange", cell, degree, dim=2),
-                    ufl.FiniteElement("Lagrange", cell, degree),
+                    ufl.VectorElement("Lagrange", cell, self.degree, dim=2),
+                    ufl.FiniteElement("Lagrange", cell, self.degree),
                 ]
             ),
         )
-        # frame: e1 = tangent (3D), e3 = normal (3D); 2-vectors (x, z) for U
-        x = msh.geometry.x
-        dm = msh.geometry.dofmap
-        nc = msh.topology.index_map(1).size_local
-        nodes = dm.array.reshape(-1, len(dm.links(0)))[:nc]
+
+    def make_frame(self, kinematics_cls=None) -> float:
+        """Cell tangent t and normal n (x–z plane; n along the mesh's reference normal, towards
+        the liquid) as DG0 3-vectors, their (x, z) parts for U; returns the mean cell length."""
+        x, nodes = self.mesh.geometry.x, cell_nodes(self.mesh)
         tan = x[nodes[:, 1]] - x[nodes[:, 0]]
-        tan /= np.linalg.norm(tan, axis=1)[:, None]
-        ref = shell_mesh.normal_ref(0.5 * (x[nodes[:, 0]] + x[nodes[:, 1]]))
+        length = np.linalg.norm(tan, axis=1)
+        tan /= length[:, None]
+        ref = self.sm.normal_ref(0.5 * (x[nodes[:, 0]] + x[nodes[:, 1]]))
         nrm = np.cross(np.array([0.0, 1.0, 0.0]), tan)  # in-plane normal (x-z)
         nrm *= np.where(np.sum(nrm * ref, axis=1) < 0, -1.0, 1.0)[:, None]
-        self.t3 = _dg0_vector(shell_mesh, tan)
-        self.n3 = _dg0_vector(shell_mesh, nrm)
+        self.t3 = cell_vectors(self.mesh, tan)
+        self.n3 = cell_vectors(self.mesh, nrm)
         self.e1 = self.t3
         self.t2 = ufl.as_vector([self.t3[0], self.t3[2]])
         self.e3 = ufl.as_vector([self.n3[0], self.n3[2]])  # the pressure direction (2-vector)
-        self.h = float(np.mean(np.linalg.norm(x[nodes[:, 1]] - x[nodes[:, 0]], axis=1)))
-        self.mat = material_cls.create(msh, E, nu, rho, t, self.h)
-        full = 2 * degree
-        red = 2 * (degree - 1) if self.element.shear == "reduced" else full
-        md = {"membrane": full, "bending": full, "shear": max(red, 0)}
-        self.dx = {k: ufl.dx(domain=msh, metadata={"quadrature_degree": v}) for k, v in md.items()}
-        self.dx_load = ufl.dx(domain=msh, metadata={"quadrature_degree": 2 * degree})
-        self.supports = dict(supports or {})
-        self.bcs = self.make_bcs(self.supports)
+        return float(np.mean(length))
 
     def d_ds(self, f):
         """Derivative along the beam axis of a scalar or a 2-vector (x, z) field."""
@@ -138,8 +111,6 @@ class BeamModel(ShellModel):
     def make_bcs(self, supports):
         bcs = []
         for name, cond in supports.items():
-            if name not in self.sm.edges:
-                raise ValueError(f"support on unknown end {name!r}; ends: {sorted(self.sm.edges)}")
             if cond == "free":
                 continue
             facets = self.sm.facets(name)

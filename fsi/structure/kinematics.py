@@ -27,15 +27,13 @@ import numpy as np
 import ufl
 from dolfinx import fem
 
+from .meshing import cell_nodes
+
 
 def cell_frames(shell_mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Per-cell (e1, e2, e3, midpoint) arrays, shape (num_cells, 3) each."""
     msh = shell_mesh.mesh
-    x = msh.geometry.x
-    dm = msh.geometry.dofmap
-    nc = msh.topology.index_map(msh.topology.dim).size_local
-    nodes = dm.array.reshape(-1, len(dm.links(0)))[:nc]
-    xv = x[nodes]  # (nc, nn, 3)
+    xv = msh.geometry.x[cell_nodes(msh)]  # (nc, nn, 3)
     # DOLFINx vertex order: triangles 0,1,2; quads 0,1,2,3 tensor order (0-1 and 0-2 edges)
     a = xv[:, 1] - xv[:, 0]
     b = xv[:, 2] - xv[:, 0]
@@ -55,21 +53,19 @@ def cell_frames(shell_mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndar
     return e1, e2, n, mid
 
 
+def cell_vectors(msh, vectors: np.ndarray, name: str | None = None) -> fem.Function:
+    """A DG0 3-vector Function holding one vector per local cell (``vectors``: (num_cells, 3))."""
+    V0 = fem.VectorFunctionSpace(msh, ("DG", 0), dim=3)
+    f = fem.Function(V0, name=name)
+    f.x.array.reshape(-1, 3)[V0.dofmap.list.array[: len(vectors)]] = vectors
+    f.x.scatter_forward()
+    return f
+
+
 def frame_functions(shell_mesh):
     """(e1, e2, e3) as DG0 vector Functions (one frame per cell)."""
-    msh = shell_mesh.mesh
-    V0 = fem.VectorFunctionSpace(msh, ("DG", 0), dim=3)
     e = cell_frames(shell_mesh)[:3]
-    nc = e[0].shape[0]
-    dofs = V0.dofmap.list.array.reshape(-1, 1)[:nc, 0]
-    out = []
-    for k, vec in enumerate(e):
-        f = fem.Function(V0, name=f"e{k + 1}")
-        arr = f.x.array.reshape(-1, 3)
-        arr[dofs] = vec
-        f.x.scatter_forward()
-        out.append(f)
-    return tuple(out)
+    return tuple(cell_vectors(shell_mesh.mesh, v, f"e{k + 1}") for k, v in enumerate(e))
 
 
 class LinearKinematics:

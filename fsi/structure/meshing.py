@@ -53,6 +53,28 @@ class ShellMesh:
         return self.facet_tags.find(self.edges[name].tag)
 
 
+def cell_nodes(msh) -> np.ndarray:
+    """Geometry node indices of each local cell, shape (num_cells, nodes per cell), in DOLFINx
+    vertex order (triangles 0,1,2; quadrilaterals 0,1,2,3 in tensor order; intervals 0,1)."""
+    dm = msh.geometry.dofmap
+    nc = msh.topology.index_map(msh.topology.dim).size_local
+    return dm.array.reshape(-1, len(dm.links(0)))[:nc]
+
+
+def constant_direction(v) -> Callable[[np.ndarray], np.ndarray]:
+    """A reference-direction field (N,3) -> (N,3) that is the unit vector along ``v`` everywhere."""
+    v = np.asarray(v, dtype=float) / np.linalg.norm(v)
+    return lambda x: np.tile(v, (len(x), 1))
+
+
+#: unit normal of each tank wall pointing into the tank (towards the liquid)
+INWARD = {
+    "x-": (1.0, 0.0, 0.0),
+    "x+": (-1.0, 0.0, 0.0),
+    "y-": (0.0, 1.0, 0.0),
+    "y+": (0.0, -1.0, 0.0),
+}
+
 _GMSH_READY = False
 
 
@@ -131,16 +153,13 @@ def panel(
         edges[name] = EdgeInfo(k, tan, nrm)
     gmsh.model.addPhysicalGroup(2, [surf], 1)
     msh, ct, ft = _finish(gmsh, cell, [surf])
-    nref = np.cross(a, b) if normal is None else np.asarray(normal, dtype=float)
-    nref = nref / np.linalg.norm(nref)
-    e1 = a / np.linalg.norm(a)
     return ShellMesh(
         msh,
         ft,
         ct,
         edges,
-        normal_ref=lambda x: np.tile(nref, (len(x), 1)),
-        e1_ref=lambda x: np.tile(e1, (len(x), 1)),
+        normal_ref=constant_direction(np.cross(a, b) if normal is None else normal),
+        e1_ref=constant_direction(a),
         cell=cell,
         info={"elements": nu * nv * (1 if cell == "quadrilateral" else 2)},
     )
@@ -238,16 +257,14 @@ def tank_wall(
     approximate element count (quadrilaterals; the paper uses 160 a wall) unless ``counts``
     = (n_horizontal, n_vertical) is given.
     """
-    if side not in ("x-", "x+", "y-", "y+"):
+    if side not in INWARD:
         raise ValueError(f"side must be one of x-, x+, y-, y+, got {side!r}")
     span = width if side[0] == "x" else length
     nh_, nv_ = counts if counts is not None else wall_counts(span, height, elements)
     if side[0] == "x":
-        x0 = 0.0 if side == "x-" else length
-        origin, u_vec, normal = (x0, 0, 0), (0, width, 0), (1 if side == "x-" else -1, 0, 0)
+        origin, u_vec = (0.0 if side == "x-" else length, 0, 0), (0, width, 0)
     else:
-        y0 = 0.0 if side == "y-" else width
-        origin, u_vec, normal = (0, y0, 0), (length, 0, 0), (0, 1 if side == "y-" else -1, 0)
+        origin, u_vec = (0, 0.0 if side == "y-" else width, 0), (length, 0, 0)
     sm = panel(
         origin,
         u_vec,
@@ -256,7 +273,7 @@ def tank_wall(
         nv_,
         cell,
         edge_names=("left", "right", "bottom", "top"),
-        normal=normal,
+        normal=INWARD[side],
     )
     sm.info.update({"side": side, "counts": (nh_, nv_), "span": span, "height": height})
     return sm
@@ -278,7 +295,6 @@ def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
     msh, ct, ft = dolfinx.io.gmshio.model_to_mesh(gmsh.model, MPI.COMM_WORLD, 0, gdim=3)
     gmsh.clear()
     n = np.asarray(normal, float) / np.linalg.norm(normal)
-    e = np.asarray(e1, float)
     msh.topology.create_connectivity(1, 0)
     f2v = msh.topology.connectivity(1, 0)
     x = msh.geometry.x
@@ -305,8 +321,8 @@ def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
         ft,
         ct,
         edges,
-        lambda y: np.tile(n, (len(y), 1)),
-        lambda y: np.tile(e, (len(y), 1)),
+        constant_direction(n),
+        constant_direction(e1),
         msh.topology.cell_name(),
     )
 
@@ -326,7 +342,6 @@ def line(p0, p1, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> 
     cell = ufl.Cell("interval", geometric_dimension=3)
     domain = ufl.Mesh(ufl.VectorElement("Lagrange", cell, 1, dim=3))
     msh = dolfinx.mesh.create_mesh(MPI.COMM_WORLD, cells, x, domain)
-    xg = msh.geometry.x
     v0 = dolfinx.mesh.locate_entities_boundary(
         msh, 0, lambda y: np.isclose(np.linalg.norm(y.T - p0, axis=1), 0.0)
     )
@@ -339,17 +354,14 @@ def line(p0, p1, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> 
     ft = dolfinx.mesh.meshtags(msh, 0, idx[order], val[order])
     nc = msh.topology.index_map(1).size_local
     ct = dolfinx.mesh.meshtags(msh, 1, np.arange(nc, dtype=np.int32), np.ones(nc, dtype=np.int32))
-    del xg
     edges = {end_names[0]: EdgeInfo(1, -1, -1), end_names[1]: EdgeInfo(2, -1, -1)}
-    nref = np.asarray(normal, float) / np.linalg.norm(normal)
-    tan = (p1 - p0) / np.linalg.norm(p1 - p0)
     return ShellMesh(
         msh,
         ft,
         ct,
         edges,
-        lambda y: np.tile(nref, (len(y), 1)),
-        lambda y: np.tile(tan, (len(y), 1)),
+        constant_direction(normal),
+        constant_direction(p1 - p0),
         "interval",
         {"elements": n},
     )

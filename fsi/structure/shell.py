@@ -36,6 +36,7 @@ from petsc4py import PETSc
 
 from .kinematics import LinearKinematics, cell_frames, frame_functions
 from .materials import LinearElastic
+from .meshing import cell_nodes
 
 CONDITIONS = ("clamped", "simply_supported", "soft_simply_supported", "free")
 
@@ -48,19 +49,20 @@ class ElementChoice:
     shear: str  # "reduced" | "full" | "mitc"
 
     def degrees(self, p: int, cell: str = "quadrilateral") -> dict[str, int]:
+        """Quadrilaterals and intervals: degree 2(p-1) is the p-point Gauss rule (p x p on
+        quads); triangles: degree 2p-3 (the 6-point rule for P3). The 'mitc' shear of a quad
+        has its own rules (:meth:`ShellModel._mitc_shear`); on an interval (the beam) the
+        assumed shear strain tied at the p Gauss points is the reduced rule itself (Bathe,
+        *Finite Element Procedures*, 1996, §5.4.1)."""
         full = 2 * p
-        # quads: Gauss (p x p points) = degree 2(p-1); triangles: degree 2p-3 (6 points for P3)
-        red = 2 * (p - 1) if cell == "quadrilateral" else 2 * p - 3
-        return {
-            "membrane": full,
-            "bending": full,
-            "shear": red if self.shear == "reduced" else full,
-        }
+        red = 2 * (p - 1) if cell != "triangle" else 2 * p - 3
+        reduced = self.shear == "reduced" or (self.shear == "mitc" and cell == "interval")
+        return {"membrane": full, "bending": full, "shear": red if reduced else full}
 
     def min_degree(self, cell: str) -> int:
         """P2 triangles lock with any stable reduced rule (measured): reduced triangles are P3."""
-        if self.shear == "mitc" and cell != "quadrilateral":
-            raise NotImplementedError("the 'mitc' element is implemented on quadrilaterals only")
+        if self.shear == "mitc" and cell == "triangle":
+            raise NotImplementedError("the 'mitc' element is not implemented on triangles")
         return 3 if (cell == "triangle" and self.shear == "reduced") else 1
 
 
@@ -88,14 +90,43 @@ def tensor_rule(n0: int, n1: int) -> dict:
 
 
 def cell_size(msh) -> float:
-    """Mean cell diameter (longest vertex distance of the first cell edges) of a mesh."""
-    x = msh.geometry.x
-    dm = msh.geometry.dofmap
-    nc = msh.topology.index_map(msh.topology.dim).size_local
-    nodes = dm.array.reshape(-1, len(dm.links(0)))[:nc, :3]
+    """Mean cell size: the longer of the edges 0-1 and 0-2 of each cell, averaged."""
+    x, nodes = msh.geometry.x, cell_nodes(msh)
     a = np.linalg.norm(x[nodes[:, 1]] - x[nodes[:, 0]], axis=1)
     b = np.linalg.norm(x[nodes[:, 2]] - x[nodes[:, 0]], axis=1)
     return float(np.mean(np.maximum(a, b)))
+
+
+def check_rectangular(msh, tol: float = 1e-8) -> None:
+    """Raise unless every quadrilateral is a rectangle: edges 0-1 and 0-2 orthogonal and
+    x3 = x1 + x2 - x0. The 'mitc' shear form leaves out the J₀·J₁ cross terms of a skewed cell.
+    """
+    x, n = msh.geometry.x, cell_nodes(msh)
+    a, b = x[n[:, 1]] - x[n[:, 0]], x[n[:, 2]] - x[n[:, 0]]
+    la, lb = np.linalg.norm(a, axis=1), np.linalg.norm(b, axis=1)
+    skew = np.abs(np.sum(a * b, axis=1)) / (la * lb)
+    off = np.linalg.norm(x[n[:, 3]] - x[n[:, 1]] - b, axis=1) / lb
+    if max(skew.max(), off.max()) > tol:
+        raise NotImplementedError(
+            "the 'mitc' element needs rectangular cells (its skewed-cell cross terms are not "
+            f"implemented): worst cos(angle) {skew.max():.1e}, non-parallelogram {off.max():.1e}"
+        )
+
+
+def vertex_mean(f0: fem.Function, V1: fem.FunctionSpace) -> fem.Function:
+    """The P1 (vector) Function whose value at a vertex is the mean of the DG0 (vector)
+    Function ``f0`` over the cells around it (serial)."""
+    bs = V1.dofmap.index_map_bs
+    nc = f0.function_space.mesh.topology.index_map(2).size_local
+    vals = f0.x.array.reshape(-1, bs)[f0.function_space.dofmap.list.array[:nc]]  # (nc, bs)
+    nodes = V1.dofmap.list.array.reshape(nc, -1)  # P1 dof blocks of each cell
+    g = fem.Function(V1, name=f0.name)
+    out = g.x.array.reshape(-1, bs)
+    count = np.zeros(len(out))
+    np.add.at(out, nodes, np.repeat(vals[:, None, :], nodes.shape[1], axis=1))
+    np.add.at(count, nodes, 1.0)
+    out /= count[:, None]
+    return g
 
 
 class ShellModel:
@@ -125,20 +156,37 @@ class ShellModel:
         self.mesh = msh = shell_mesh.mesh
         self.element = ELEMENTS[element]
         self.cell = msh.topology.cell_name()
-        degree = max(degree, self.element.min_degree(self.cell))
-        self.degree = degree
-        cell = msh.ufl_cell()
-        ve = ufl.VectorElement("Lagrange", cell, degree, dim=3)
-        self.V = fem.FunctionSpace(msh, ufl.MixedElement([ve, ve]))
-        self.e1, self.e2, self.e3 = frame_functions(shell_mesh)
-        self.kin = kinematics_cls(self.e1, self.e2, self.e3)
-        self.h = cell_size(msh)
+        self.degree = max(degree, self.element.min_degree(self.cell))
+        if self.element.shear == "mitc" and self.cell == "quadrilateral":
+            check_rectangular(msh)
+        self.V = self.function_space()
+        self.h = self.make_frame(kinematics_cls)
         self.mat = material_cls.create(msh, E, nu, rho, t, self.h)
-        q = self.element.degrees(degree, self.cell)
+        q = self.element.degrees(self.degree, self.cell)
         self.dx = {k: ufl.dx(domain=msh, metadata={"quadrature_degree": v}) for k, v in q.items()}
-        self.dx_load = ufl.dx(domain=msh, metadata={"quadrature_degree": 2 * degree})
+        self.dx_load = ufl.dx(domain=msh, metadata={"quadrature_degree": 2 * self.degree})
         self.supports = dict(supports or {})
+        for name, cond in self.supports.items():
+            if cond not in CONDITIONS:
+                raise ValueError(
+                    f"support {name!r}: condition must be in {CONDITIONS}, got {cond!r}"
+                )
+            if name not in self.sm.edges:
+                raise ValueError(
+                    f"support on unknown edge {name!r}; edges: {sorted(self.sm.edges)}"
+                )
         self.bcs = self.make_bcs(self.supports)
+
+    def function_space(self) -> fem.FunctionSpace:
+        """Mixed space of u (3 components) and θ (3 components), both Lagrange P_p."""
+        ve = ufl.VectorElement("Lagrange", self.mesh.ufl_cell(), self.degree, dim=3)
+        return fem.FunctionSpace(self.mesh, ufl.MixedElement([ve, ve]))
+
+    def make_frame(self, kinematics_cls) -> float:
+        """Set the cell frame (e1, e2, e3) and the kinematics; return the mean cell size."""
+        self.e1, self.e2, self.e3 = frame_functions(self.sm)
+        self.kin = kinematics_cls(self.e1, self.e2, self.e3)
+        return cell_size(self.mesh)
 
     #: displacement component index of a global axis name
     components = {"x": 0, "y": 1, "z": 2}
@@ -176,7 +224,8 @@ class ShellModel:
         2 x 3 Gauss points (Bucalem & Bathe 1993). Either way the assumed-strain shear energy
         of a rectangular cell is exactly ∫ γ_ξ²/|J₀|² evaluated with a p x (p+1) Gauss rule
         plus ∫ γ_η²/|J₁|² with (p+1) x p, which is how it is assembled here. Cross terms of a
-        skewed cell (J₀·J₁ ≠ 0) are not included: use rectangular cells (the generated meshes).
+        skewed cell (J₀·J₁ ≠ 0) are not included, so the constructor refuses non-rectangular
+        cells (:func:`check_rectangular`); the generated meshes are rectangular.
         """
         p = self.degree
         J = ufl.Jacobian(self.mesh)
@@ -226,14 +275,6 @@ class ShellModel:
         self.mesh.topology.create_connectivity(self.mesh.topology.dim - 1, 0)
         bcs = []
         for name, cond in supports.items():
-            if cond not in CONDITIONS:
-                raise ValueError(
-                    f"support {name!r}: condition must be in {CONDITIONS}, got {cond!r}"
-                )
-            if name not in self.sm.edges:
-                raise ValueError(
-                    f"support on unknown edge {name!r}; edges: {sorted(self.sm.edges)}"
-                )
             if cond == "free":
                 continue
             facets = self.sm.facets(name)
@@ -367,13 +408,18 @@ class ShellModel:
         return n[c]
 
     def output_functions(self, w) -> list:
-        """P1 displacement and rotation and DG0 stress resultants of ``w``, for XDMF."""
+        """P1 displacement and rotation, and the stress resultants of ``w``, for XDMF.
+
+        DOLFINx 0.5 writes a vector DG0 Function on this mesh as node data, taking one
+        arbitrary cell's value at each vertex. So each resultant is written as a P1 field:
+        at a vertex, the mean of its DG0 (cell) values over the cells around that vertex."""
         V1 = fem.VectorFunctionSpace(self.mesh, ("Lagrange", 1), dim=3)
         u1 = fem.Function(V1, name="displacement")
         th1 = fem.Function(V1, name="rotation")
         u1.interpolate(w.sub(0))
         th1.interpolate(w.sub(1))
-        return [u1, th1, *self.resultants(w).values(), self.e1, self.e2, self.e3]
+        means = [vertex_mean(f, V1) for f in self.resultants(w).values()]
+        return [u1, th1, *means, self.e1, self.e2, self.e3]
 
     def deflection(self, w: fem.Function, points) -> np.ndarray:
         """Displacement vectors u at points (M,3)."""

@@ -43,11 +43,9 @@ from .beam import BeamModel
 from .dynamics import Newmark
 from .meshing import AXES
 from .modal import natural_modes
-from .shell import ShellModel
+from .shell import ELEMENTS, ShellModel
 
 log = logging.getLogger(__name__)
-
-ELEMENT_OF = {"reduced": "reduced", "full": "full", "mitc": "mitc"}
 
 
 @dataclass
@@ -88,12 +86,12 @@ def _element(scene) -> str:
     s = scene.structure
     if s.geometry != "linear":
         raise NotImplementedError("structure.geometry = 'nonlinear' comes with a later issue")
-    if s.shear_integration not in ELEMENT_OF:
+    if s.shear_integration not in ELEMENTS:
         raise NotImplementedError(
             f"structure.shear_integration = {s.shear_integration!r} is not implemented; "
             "use 'reduced' (selective reduced integration), 'mitc' or 'full'"
         )
-    return ELEMENT_OF[s.shear_integration]
+    return s.shear_integration
 
 
 def _shell_part(shell, scene, element) -> Part:
@@ -115,8 +113,8 @@ def _wall_part(wall, scene, element) -> Part:
     tank = scene.tank
     if tank is None:
         raise ValueError("a [[wall]] needs a [tank] for its size")
-    if wall.mesh_file is not None:
-        sm = meshing.from_file(wall.mesh_file)
+    if wall.mesh_file is not None:  # its pressure side is the inside of the tank, as generated
+        sm = meshing.from_file(wall.mesh_file, normal=meshing.INWARD[wall.side])
     else:
         sm = meshing.tank_wall(
             wall.side, tank.length, tank.width, tank.height, wall.elements, wall.cell
@@ -455,10 +453,7 @@ class ShellSolver:
             Vp = fem.FunctionSpace(prt.model.mesh, ("Lagrange", 1))
             prt.pressure = fem.Function(Vp, name="pressure")
             prt._pressure_form = fem.form(loads_mod.pressure_form(prt.model, prt.pressure))
-        if isinstance(p, fem.Function):
-            prt.pressure.interpolate(p)
-        else:
-            prt.pressure.interpolate(p)
+        prt.pressure.interpolate(p)  # a Function on the same mesh, or a callable
         prt.pressure.x.scatter_forward()
 
     def advance(self, dt: float) -> float:

@@ -10,6 +10,7 @@ f_1 = 1.8751² /(2π L²) √(D/(ρ t)) (Euler–Bernoulli; t/L small).
 """
 
 import numpy as np
+import pytest
 
 from fsi.structure import loads, meshing
 from fsi.structure.beam import BeamModel
@@ -19,13 +20,15 @@ E, NU, RHO, T = 5.0e9, 0.3, 7860.0, 0.11034
 L, H, RHO_W, G_ACC = 8.0, 4.0, 1000.0, 9.81
 
 
-def wall_beam(n=16):
+def wall_beam(n=16, element="reduced"):
     sm = meshing.line((5.0, 0, 0), (5.0, 0, L), n, ("bottom", "top"), normal=(-1.0, 0, 0))
-    return BeamModel(sm, E, NU, RHO, T, supports={"bottom": "clamped", "top": "free"})
+    supports = {"bottom": "clamped", "top": "free"}
+    return BeamModel(sm, E, NU, RHO, T, element=element, supports=supports)
 
 
-def test_cantilever_wall_hydrostatic():
-    m = wall_beam()
+@pytest.mark.parametrize("element", ["reduced", "mitc"])  # on a beam mitc is the reduced rule
+def test_cantilever_wall_hydrostatic(element):
+    m = wall_beam(element=element)
     p = loads.hydrostatic_pressure(m, RHO_W, G_ACC, H, "z")
     w = m.solve_static(loads.pressure_form(m, p))
     D = E * T**3 / (12 * (1 - NU**2))
@@ -34,7 +37,9 @@ def test_cantilever_wall_hydrostatic():
     ref = q0 * H**4 / (30 * D) + q0 * H**3 / (24 * D) * (L - H) + q0 * H**2 / (6 * S)
     top = m.deflection(w, [[5.0, 0, L]])[0]
     print(f"top u_x = {top[0]:.6e} m, reference {ref:.6e} m, err {top[0] / ref - 1:+.3%}")
-    assert abs(top[0] / ref - 1) < 1e-3  # outward (+x for the x+ wall), exact up to rounding
+    # Outward (+x for the x+ wall). 16 P2 elements: the measured discretisation error is 4e-6,
+    # so 1e-4 still catches a lost shear term (q0 H²/(6S) is 5e-4 of the total).
+    assert abs(top[0] / ref - 1) < 1e-4
     assert abs(top[2]) < 1e-9 * abs(top[0]) + 1e-12
 
 
@@ -45,6 +50,12 @@ def test_cantilever_first_frequency():
     freqs, _ = natural_modes(m, 2)
     print(f"f1 = {freqs[0]:.5f} Hz, Euler-Bernoulli {f1:.5f} Hz, err {freqs[0] / f1 - 1:+.3%}")
     assert abs(freqs[0] / f1 - 1) < 0.01
+
+
+def test_unknown_support_condition_is_refused():
+    sm = meshing.line((0, 0, 0), (1, 0, 0), 2, ("x0", "x1"), normal=(0, 0, 1))
+    with pytest.raises(ValueError, match="condition"):
+        BeamModel(sm, E, NU, RHO, T, supports={"x0": "clampd"})
 
 
 def test_2d_scene_runs_beam_wall(tmp_path):
@@ -92,7 +103,7 @@ def test_2d_scene_runs_beam_wall(tmp_path):
     S = 5 / 6 * E / 2 / (1 + NU) * T
     q0 = RHO_W * G_ACC * H
     ref = q0 * H**4 / (30 * D) + q0 * H**3 / (24 * D) * (L - H) + q0 * H**2 / (6 * S)
-    assert abs(out.rows[0][1]["top"] / ref - 1) < 1e-3
+    assert abs(out.rows[0][1]["top"] / ref - 1) < 1e-4  # as in test_cantilever_wall_hydrostatic
     assert summary["dofs"] == 3 * (2 * 16 + 1)
     assert (tmp_path / "x+.xdmf").exists()
 

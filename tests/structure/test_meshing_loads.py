@@ -100,17 +100,18 @@ def test_point_load_and_interaction_matrix():
     assert Q.getSize() == (m.num_dofs(), Vp.dofmap.index_map.size_global)
 
 
-def test_mesh_file_round_trip(tmp_path):
-    """A .msh written by gmsh and read back gives the same plate solution (hard SS works)."""
+def _write_square_msh(path, corners, n=4):
+    """A transfinite n x n quad mesh of the quadrilateral ``corners`` written by gmsh, with edges
+    named y0, x1, y1, x0 (in the order corner 0-1, 1-2, 2-3, 3-0)."""
     import gmsh
 
     meshing._gmsh()
     geo = gmsh.model.geo
-    p = [geo.addPoint(*c) for c in ((0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0))]
+    p = [geo.addPoint(*c) for c in corners]
     ln = [geo.addLine(p[i], p[(i + 1) % 4]) for i in range(4)]
     s = geo.addPlaneSurface([geo.addCurveLoop(ln)])
     for c in ln:
-        geo.mesh.setTransfiniteCurve(c, 5)
+        geo.mesh.setTransfiniteCurve(c, n + 1)
     geo.mesh.setTransfiniteSurface(s)
     geo.mesh.setRecombine(2, s)
     geo.synchronize()
@@ -119,9 +120,14 @@ def test_mesh_file_round_trip(tmp_path):
         gmsh.model.setPhysicalName(1, k, name)
     gmsh.model.addPhysicalGroup(2, [s], 1)
     gmsh.model.mesh.generate(2)
-    path = tmp_path / "plate.msh"
     gmsh.write(str(path))
     gmsh.clear()
+
+
+def test_mesh_file_round_trip(tmp_path):
+    """A .msh written by gmsh and read back gives the same plate solution (hard SS works)."""
+    path = tmp_path / "plate.msh"
+    _write_square_msh(path, ((0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)))
     sm = meshing.from_file(path)
     assert sm.edges["x0"].normal == 0 and sm.edges["y1"].normal == 1
     ss = {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
@@ -131,3 +137,40 @@ def test_mesh_file_round_trip(tmp_path):
         sol = m.solve_static(loads.pressure_form(m, 1e3))
         w.append(m.deflection(sol, [[0.5, 0.5, 0.0]])[0, 2])
     assert np.isclose(w[0], w[1], rtol=1e-10)
+
+
+def test_wall_mesh_file_normal_points_into_the_tank(tmp_path):
+    """A wall read from a .msh gets the inward normal of its side, as a generated wall does
+    (the default +z reference is normal to a vertical wall and would leave the side to chance).
+    """
+    path = tmp_path / "wall.msh"
+    _write_square_msh(path, ((5, 0, 0), (5, 2, 0), (5, 2, 3), (5, 0, 3)))
+    for side in ("x-", "x+"):
+        sm = meshing.from_file(path, normal=meshing.INWARD[side])
+        _, _, e3, _ = cell_frames(sm)
+        assert np.allclose(e3, meshing.INWARD[side]), side
+
+
+def test_mitc_on_skewed_quads_is_refused():
+    """The 'mitc' form omits the cross terms of skewed cells: a parallelogram is refused."""
+    sm = meshing.panel((0, 0, 0), (1, 0, 0), (0.5, 1, 0), 2, 2)
+    with pytest.raises(NotImplementedError, match="rectangular"):
+        ShellModel(sm, 210e9, 0.3, 7800.0, 0.01, element="mitc")
+
+
+def test_vertex_mean_of_cell_values():
+    """A DG0 field equal to the cell's x-midpoint averages, at a vertex, to the mean of the
+    midpoints of the cells around it: x at interior vertices of a uniform mesh."""
+    from fsi.structure.shell import vertex_mean
+
+    sm = meshing.rectangle(1.0, 1.0, 4, 4)
+    W0 = fem.VectorFunctionSpace(sm.mesh, ("DG", 0), dim=3)
+    V1 = fem.VectorFunctionSpace(sm.mesh, ("Lagrange", 1), dim=3)
+    f0 = fem.Function(W0)
+    f0.interpolate(lambda x: np.stack([x[0], 2 * x[0], np.ones_like(x[0])]))
+    g = vertex_mean(f0, V1)
+    X = V1.tabulate_dof_coordinates()
+    v = g.x.array.reshape(-1, 3)
+    inner = (X[:, 0] > 1e-9) & (X[:, 0] < 1 - 1e-9)
+    assert np.allclose(v[inner, 0], X[inner, 0]) and np.allclose(v[:, 2], 1.0)
+    assert np.allclose(v[~inner, 0], np.where(X[~inner, 0] < 0.5, 0.125, 0.875))

@@ -20,9 +20,9 @@ SS = {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
 CENTRE = [AX / 2, BY / 2, 0.0]
 
 
-def f_mn(m, n):
+def f_mn(m, n, by=BY):
     D = E * T**3 / (12 * (1 - NU**2))
-    return np.pi / 2 * (m**2 / AX**2 + n**2 / BY**2) * np.sqrt(D / (RHO * T))
+    return np.pi / 2 * (m**2 / AX**2 + n**2 / by**2) * np.sqrt(D / (RHO * T))
 
 
 def model(n=8, by=BY):
@@ -75,27 +75,40 @@ def test_free_vibration_period_and_energy():
     print(f"energy drift over {periods} periods: {drift:.2e}")
     assert abs(1 / period / f11 - 1) < 0.01
     assert drift < 1e-6
+    # Sharper: the trapezoidal rule maps ω to ω̄ with ω̄Δt = 2 arctan(ωΔt/2) (Hughes, *The Finite
+    # Element Method*, §9.3; -0.205 % at 40 steps a period), applied to the FE model's own f_11
+    # (+0.022 % on 4x4). The higher modes in the static shape shift the zero crossings by
+    # about 0.002 %.
+    fh = natural_modes(m, 1)[0][0]
+    w_dt = 2 * np.pi * fh * nm.dt
+    f_newmark = fh * 2 * np.arctan(w_dt / 2) / w_dt
+    print(f"FE f_11 {fh:.4f} Hz -> Newmark {f_newmark:.4f} Hz; measured {1 / period:.4f} Hz")
+    assert abs(1 / period / f_newmark - 1) < 5e-4
 
 
 def test_step_load_dynamic_amplification():
     """Item 6c: suddenly applied uniform pressure from rest: peak / static = 2 within 2 %.
 
     Square plate: there every odd-odd mode is at its maximum at t = T₁₁/2 (see module doc), so
-    the peak at the centre is 2 for the sum of modes, not only for the first one."""
-    m = model(4, by=AX)
-    D = E * T**3 / (12 * (1 - NU**2))
-    f11 = np.pi * 2 / AX**2 * np.sqrt(D / (RHO * T)) / 2
+    the peak at the centre is 2, at T₁₁/2, for the sum of modes, not only for the first one.
+    That needs the FE's higher modes to be close to odd multiples of f₁₁: on 4x4 cells they
+    are not, and the modes beat to 2.024 at 1.5 T₁₁ (measured); on 8x8 the peak is 2.0001 at
+    T₁₁/2."""
+    m = model(8, by=AX)
+    f11 = f_mn(1, 1, by=AX)
     nm = Newmark(m, dt=1.0 / f11 / 200)
     f = m.assemble_vector(loads.pressure_form(m, 1.0e3))
     dof = _centre_dof(m)
     w_static = m.solve_static(loads.pressure_form(m, 1.0e3)).x.array[dof]
     nm.initialise(f0=f)
-    peak = 0.0
+    peak, t_peak = 0.0, 0.0
     for _ in range(300):  # 1.5 periods of f_11
         nm.step(f)
-        peak = max(peak, nm.d.array[dof] / w_static)
-    print(f"dynamic amplification {peak:.4f}")
+        if nm.d.array[dof] / w_static > peak:
+            peak, t_peak = nm.d.array[dof] / w_static, nm.t
+    print(f"dynamic amplification {peak:.4f} at t = {t_peak * f11:.3f} T11")
     assert abs(peak / 2 - 1) < 0.02
+    assert abs(t_peak * f11 - 0.5) < 0.01, "the peak must come at T11/2"
 
 
 def test_rayleigh_damping_decay_and_energy_balance():

@@ -69,8 +69,16 @@ def test_simply_supported_uniform_navier_and_rate():
     print(f"M_x centre {mx:.6f} ref {m_ref:.6f} err {mx / m_ref - 1:+.3%}; fitted rate {rate:.2f}")
     assert errs[-1] < 5e-3, f"centre deflection error {errs[-1]:.2e} >= 0.5 %"
     assert abs(mx / m_ref - 1) < 0.02, f"centre moment {mx} vs series {m_ref}"
-    # Q2 with selective reduced shear: nodal deflection converges like h^4 on uniform meshes
-    assert 3.5 < rate < 4.8, f"deflection error rate {rate:.2f}, expected about 4 (Q2)"
+    # Q_k Lagrange elements, k >= 2, on uniform rectangular meshes: for second-order elliptic
+    # problems the nodal values converge like h^(k+2) (superconvergence; Wahlbin,
+    # *Superconvergence in Galerkin Finite Element Methods*, LNM 1605, 1995), so h^4 is
+    # expected for Q2 (with the Mindlin system and reduced shear this is an expectation, not
+    # a theorem). Measured: 4.13 fitted over the four meshes (2x2 is pre-asymptotic) and 4.02
+    # between the last two.
+    last = np.log(errs[-2] / errs[-1]) / np.log(hs[-2] / hs[-1])
+    print(f"rate between the two finest meshes {last:.2f}")
+    assert abs(rate - 4) < 0.3, f"fitted deflection error rate {rate:.2f}, expected 4 (Q2)"
+    assert abs(last - 4) < 0.2, f"asymptotic deflection error rate {last:.2f}, expected 4 (Q2)"
 
 
 def test_simply_supported_hydrostatic():
@@ -87,13 +95,20 @@ def test_simply_supported_hydrostatic():
 
 
 def test_clamped_uniform_timoshenko():
-    """Item 2b: clamped square plate, w_c = 0.00126 q a⁴/D (T&WK Table 35) within 1 %."""
+    """Item 2b: clamped square plate, w_c = 0.00126 q a⁴/D (T&WK Table 35) within 1 %.
+
+    T&WK give three digits, so 1 % is also about what their table can resolve. The precise
+    value 0.00126532 q a⁴/D (Taylor & Govindjee, Commun. Numer. Meth. Engng 20 (2004) 757,
+    Table I) is checked to 0.2 %. That covers the 8x8 discretisation error (measured +0.05 %)
+    and the Mindlin correction at t/a = 1e-3 (O(1e-5)).
+    """
     t = 0.001 * A  # thin: the tabulated value is Kirchhoff's
     model, w = solve(8, t, CLAMPED)
-    ref = 0.00126 * Q0 * A**4 / rigidity(t)
     wc = -model.deflection(w, CENTRE)[0, 2]
-    print(f"clamped: w={wc:.6e} ref={ref:.6e} err={wc / ref - 1:+.3%}")
-    assert abs(wc / ref - 1) < 0.01
+    for alpha, tol in ((0.00126, 0.01), (0.00126532, 0.002)):
+        ref = alpha * Q0 * A**4 / rigidity(t)
+        print(f"clamped: w={wc:.6e} ref {alpha} q a^4/D = {ref:.6e} err={wc / ref - 1:+.3%}")
+        assert abs(wc / ref - 1) < tol, f"clamped centre deflection vs {alpha} q a^4/D"
 
 
 @pytest.mark.parametrize(

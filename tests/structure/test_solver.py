@@ -80,13 +80,31 @@ def test_dynamic_run_and_coupling_interface():
     x3, _ = solver.wall_state()
     assert np.allclose(x2, x3) and not np.allclose(x1, x2)
     assert solver.wall_points().shape == x1.shape == v1.shape
-    # a pressure Function through the same load term: p = -Q0 cancels the step load
-    solver.restore_state(s)
-    solver.apply_pressure(lambda x: np.full(x.shape[1], -Q0))
-    n = solver.parts[0].integrator
-    a_before = n.a.norm()
+
+
+def test_apply_pressure_goes_through_the_scene_load_term():
+    """The coupling's pressure goes through the same term, with the same sign, as the scene's
+    uniform load Q0 (a "step" load, so the plate starts at rest with a₀ = M⁻¹F).
+
+    One Newmark step from rest: d* = Δt²(½-β)a₀ and J d₁ = f₁ + M d*/(βΔt²), with
+    J = K + M/(βΔt²). The scene load alone (f₁ = F) gives d₁ = J⁻¹F/(2β). An extra pressure
+    that enters at t₁ adds J⁻¹f_p. With f_p = cF that is d₁ = (1 + 2βc) d_scene, i.e.
+    (1 + c/2) d_scene for β = 1/4.
+    """
+    solver = ShellSolver(plate_scene("dynamic", time_step=1e-3))
+    solver.setup_dynamics()
+    x0 = solver.wall_points()
+    s = solver.save_state()
     solver.advance(1e-3)
-    assert n.a.norm() < a_before
+    u_scene = solver.wall_state()[0] - x0
+    assert np.abs(u_scene).max() > 0
+    for c in (-1.0, 1.0):
+        solver.restore_state(s)
+        solver.apply_pressure(lambda x, c=c: np.full(x.shape[1], c * Q0))
+        solver.advance(1e-3)
+        u = solver.wall_state()[0] - x0
+        err = np.abs(u - (1 + c / 2) * u_scene).max() / np.abs(u_scene).max()
+        assert err < 1e-9, f"p = {c:+} Q0: displacement {err:.1e} off (1 + c/2) x scene"
 
 
 def test_dynamic_constant_load_starts_in_equilibrium():
@@ -128,13 +146,31 @@ def test_mitc_on_triangles_is_refused():
         ShellModel(meshing.rectangle(1, 1, 2, 2, "triangle"), E, NU, RHO, T, element="mitc")
 
 
-def test_base_excitation_path_runs():
-    """A harmonic base acceleration along x enters as -M r a_g(t): in-plane motion appears."""
-    exc = {"kind": "harmonic", "amplitude": 1.0, "frequency": 50.0, "direction": "x"}
-    solver = ShellSolver(plate_scene("dynamic", excitation=exc, time_step=1e-3))
+def test_base_excitation_is_minus_m_r_a_g():
+    """A harmonic base acceleration a_g along x enters as -M r a_g(t) (tank frame).
+
+    At 5 Hz, far below the plate's lowest in-plane frequency (kHz), the in-plane response is
+    quasi-static: K u = -M r a_g(t). The start-up transient is O(f/f_in) of it (measured
+    0.3 %). Checked to 2 %, which also fixes the sign: the plate lags behind the ground.
+    """
+    from fsi.structure import loads
+
+    exc = {"kind": "harmonic", "amplitude": 1.0, "frequency": 5.0, "direction": "x"}
+    scene = plate_scene("dynamic", excitation=exc, time_step=1e-3, load_time="constant")
+    solver = ShellSolver(scene)
     solver.run(_NullOut())
-    _, v = solver.wall_state()
-    assert np.abs(v[:, 0]).max() > 0.0
+    part = solver.parts[0]
+    m, nm = part.model, part.integrator
+    L, pts = loads.load_terms(m, part.loads)
+    b = m.assemble_vector(L, pts)
+    b.axpy(-scene.excitation.acceleration(solver.t), nm.ground_load("x"))
+    u_qs = m.function()
+    m.solver(m.assemble_matrix(m.stiffness_form())).solve(b, u_qs.vector)
+    ux = np.asarray(m.V.sub(0).sub(0).collapse()[1])
+    ref = u_qs.x.array[ux]
+    assert ref.min() < 0 < scene.excitation.acceleration(solver.t), "inertia load sign"
+    err = np.abs(nm.d.array[ux] - ref).max() / np.abs(ref).max()
+    assert err < 0.02, f"in-plane response {err:.2%} off the quasi-static -K⁻¹M r a_g"
 
 
 def test_deformable_tank_walls_static_hydrostatic(tmp_path):
