@@ -1,0 +1,65 @@
+# # Free sloshing in a rigid tank: the first mode against linear theory
+#
+# **Problem.** Water of depth H = 0.3 m in a rigid tank L = 0.8 m long (2D, the x–z plane) is
+# released at rest with its surface in the shape of the first sloshing mode,
+# η(x, 0) = H + A cos(π x / L), A = 2 mm. The liquid then oscillates freely.
+#
+# **Model.** Weakly-compressible SPH (`fsi.fluid`): continuity (5), momentum (4) with Monaghan
+# artificial viscosity (α = 0.01), the Tait equation (6) with c0 = 10 √(g H), MLS density
+# re-initialisation every 30 steps, dynamic boundary particles in two layers, predictor–corrector
+# time stepping with Δt = 0.3 min(Δt_f, Δt_cv) (12). Wendland C2 kernel, h = 1.5 dx.
+#
+# **Reference.** Linear potential theory (Lamb 1932, §257): ω1² = g k tanh(k H), k = π / L,
+# so f1 = 0.898 Hz and T1 = 1.113 s.
+#
+# **Claim checked at the end.** The period of the wave gauge at the right wall is within 2 % of
+# T1 (`--quick`: the same spacing over 2.2 periods instead of 3.1).
+
+# +
+import argparse
+import math
+import os
+import time
+
+from fsi.fluid.cases import fit_period, sloshing_scene
+from fsi.fluid.solver import FluidSolver
+
+ap = argparse.ArgumentParser(description=__doc__)
+ap.add_argument("--quick", action="store_true", default=os.environ.get("FSI_QUICK") == "1")
+args, _ = ap.parse_known_args()
+# -
+
+# The linear-theory frequency, with the same symbols as above.
+
+L, H, g, A = 0.8, 0.3, 9.81, 0.002
+k = math.pi / L
+omega1 = math.sqrt(g * k * math.tanh(k * H))
+f1 = omega1 / (2 * math.pi)
+print(f"linear theory: f1 = {f1:.4f} Hz, T1 = {1 / f1:.4f} s")
+
+# The scene (the same dataclasses a TOML file gives), then the time loop: the gauge at x = L
+# is sampled every 10 steps.
+
+dx = 0.01
+duration = 2.5 if args.quick else 3.5
+scene = sloshing_scene(spacing=dx, duration=duration, amplitude=A, kernel="wendland")
+t0 = time.perf_counter()
+solver = FluidSolver(scene)
+ts, eta = [], []
+while solver.time < duration:
+    solver.step()
+    if solver.n_steps % 10 == 0:
+        ts.append(solver.time)
+        eta.append(solver.probe_values()["eta_right"])
+wall = time.perf_counter() - t0
+print(f"{solver.n_fluid} fluid + {solver.n_boundary} boundary particles, {solver.n_steps} steps,"
+      f" {wall:.1f} s")  # fmt: skip
+
+# The period is fitted (a decaying cosine on a slowly drifting mean level) and compared.
+
+period, amplitude = fit_period(ts, eta, f1)
+error = period * f1 - 1
+print(f"SPH: period {period:.4f} s (error {error:+.2%}), gauge amplitude {1e3 * amplitude:.2f} mm")
+limit = 0.02
+assert abs(error) < limit, f"sloshing period off by {error:+.2%} (limit {limit:.0%})"
+print("claim holds: the first-mode period matches linear theory")

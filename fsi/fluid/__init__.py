@@ -1,0 +1,10 @@
+"""Weakly-compressible SPH for liquids in tanks (issue 3).
+
+Modules, one concept each: `kernels` (cubic spline, Wendland C2, registry), `eos` (Tait),
+`equations` (continuity, momentum, viscosity, δ-SPH, energy; the pair loop), `reinit` (MLS and
+Shepard density re-initialisation), `neighbours` (sorted cell lists, Verlet neighbour table),
+`particles` (lattice, hydrostatic state), `boundaries` (dynamic boundary particles),
+`integrators` (predictor–corrector, time step (12)), `probes` (wave gauge, pressure probe),
+`solver` (`FluidSolver`, the interface of the runner and the coupling), `cases` (validation
+scenes and their observables).
+"""

@@ -1,0 +1,57 @@
+"""Tait equation of state, eq. (6) of the paper (Batchelor 1967; Monaghan 1994).
+
+    P = B [(ρ/ρ0)^γ − 1],   γ = 7,   B = c0² ρ0 / γ
+
+with c0 the numerical speed of sound, by default c0 = 10·√(g H) ("auto", H = fill depth), so that
+the density varies by about 1 % (weakly compressible). The local sound speed is
+c = c0 (ρ/ρ0)^((γ−1)/2).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+GAMMA = 7.0
+
+
+def sound_speed_auto(gravity: float, fill_depth: float) -> float:
+    """c0 = 10 √(g H): ten times the largest shallow-water wave speed (Monaghan 1994)."""
+    return 10.0 * math.sqrt(gravity * fill_depth)
+
+
+def tait_b(c0: float, rho0: float, gamma: float = GAMMA) -> float:
+    """B = c0² ρ0 / γ [Pa]."""
+    return c0 * c0 * rho0 / gamma
+
+
+@njit(cache=True, inline="always")
+def tait_pressure(rho, rho0, b, gamma):
+    """P = B [(ρ/ρ0)^γ − 1] (eq. 6)."""
+    return b * ((rho / rho0) ** gamma - 1.0)
+
+
+@njit(cache=True, inline="always")
+def tait_density(p, rho0, b, gamma):
+    """Inverse of eq. (6): ρ = ρ0 (1 + P/B)^(1/γ)."""
+    return rho0 * (1.0 + p / b) ** (1.0 / gamma)
+
+
+@njit(cache=True, parallel=True)
+def pressures(rho, kind, rho0, b, gamma, p):
+    """p[i] = P(ρ[i]) (eq. 6) in place; boundary particles (kind != 0) get max(P, 0), so that a
+    wall pushes but never sucks liquid in."""
+    for i in prange(rho.shape[0]):
+        pi = tait_pressure(rho[i], rho0, b, gamma)
+        p[i] = pi if (kind[i] == 0 or pi > 0.0) else 0.0
+
+
+def hydrostatic_density(depth: np.ndarray, rho0: float, g: float, b: float, gamma: float = GAMMA):
+    """Density in hydrostatic equilibrium at ``depth`` below the free surface.
+
+    P = ρ0 g depth inverted with eq. (6): ρ = ρ0 (1 + ρ0 g depth / B)^(1/γ); depth <= 0 gives ρ0.
+    """
+    p = rho0 * g * np.maximum(depth, 0.0)
+    return rho0 * (1.0 + p / b) ** (1.0 / gamma)

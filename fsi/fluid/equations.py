@@ -1,0 +1,370 @@
+"""The SPH equations: one small function per physical term, and the loop over particle pairs.
+
+Notation (PySPH / DualSPHysics): particle a (``d_``, destination) receives from its neighbour b
+(``s_``, source); r_ab = r_a − r_b, v_ab = v_a − v_b, ∇_a W_ab = F(r) r_ab with F = (dW/dr)/r
+(`kernels.kernel_fac`), η² = 0.01 h² keeps 1/r² finite.
+
+Terms (equation numbers are the paper's; all summed over the neighbours b of a):
+
+- continuity (5):      dρ_a/dt = Σ m_b v_ab·∇_a W_ab
+- momentum (4):        dv_a/dt = −Σ m_b (P_a/ρ_a² + P_b/ρ_b² + Π_ab) ∇_a W_ab + g (+ body force)
+- artificial viscosity (Monaghan 1992): Π_ab = (−α c̄ μ_ab + β μ_ab²) / ρ̄_ab when v_ab·r_ab < 0,
+                         μ_ab = h v_ab·r_ab / (r_ab² + η²), else 0
+- laminar viscosity (Lo & Shao 2002; Morris et al. 1997), replaces Π:
+                         dv_a/dt += Σ m_b 4 ν (r_ab·∇_a W_ab) / ((ρ_a + ρ_b)(r_ab² + η²)) v_ab
+- density diffusion (δ-SPH, Molteni & Colagrossi 2009), fluid–fluid pairs:
+                         dρ_a/dt += 2 δ h c0 Σ (ρ_a − ρ_b + Δρ^H_ba)(r_ab·∇_a W_ab)/(r_ab² + η²) V_b
+                         V_b = m_b/ρ_b; Δρ^H_ba = ρ0 g (z_a − z_b)/c0² removes the hydrostatic part
+                         of the density difference (Fourtakas et al. 2019, linearised), so that a
+                         fluid at rest stays at rest; ``hydrostatic=False`` gives the original.
+- energy (11), optional: de_a/dt = ½ Σ m_b (P_a/ρ_a² + P_b/ρ_b² + Π_ab) v_ab·∇_a W_ab
+
+Dynamic boundary particles (Crespo et al. 2007) obey the continuity equation with their fluid
+neighbours only (boundary–boundary pairs of one wall have v_ab = 0 for a rigid wall and would be
+spurious for a deforming one); they exert the pressure and viscous forces of (4) on the fluid.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .kernels import SUPPORT, kernel_fac
+
+FLUID = 0
+BOUNDARY = 1
+
+VISC_ARTIFICIAL = 0
+VISC_LAMINAR = 1
+VISCOSITY = {"artificial": VISC_ARTIFICIAL, "laminar": VISC_LAMINAR}
+
+# indices into the parameter vector `par` handed to the loops
+P_H, P_RHO0, P_B, P_GAMMA, P_C0, P_ALPHA, P_BETA, P_NU, P_DELTA, P_G = range(10)
+P_HYDRO = 10  # 1.0: hydrostatic correction of the δ-SPH term, 0.0: original Molteni–Colagrossi
+P_WALLVISC = 11  # factor on the viscous term of fluid–boundary pairs (1 = as fluid–fluid)
+N_PAR = 12
+
+
+def make_par(
+    h, rho0, b, gamma, c0, alpha, beta, nu, delta, g, hydrostatic=True, wall_visc=1.0
+) -> np.ndarray:
+    """Pack the scalar parameters of the loops into one float64 vector (indices P_*)."""
+    par = np.zeros(N_PAR)
+    par[P_H], par[P_RHO0], par[P_B], par[P_GAMMA], par[P_C0] = h, rho0, b, gamma, c0
+    par[P_ALPHA], par[P_BETA], par[P_NU], par[P_DELTA], par[P_G] = alpha, beta, nu, delta, g
+    par[P_HYDRO] = 1.0 if hydrostatic else 0.0
+    par[P_WALLVISC] = wall_visc
+    return par
+
+
+@njit(cache=True, inline="always")
+def pressure_term(p_a, rho_a, p_b, rho_b):
+    """P_a/ρ_a² + P_b/ρ_b², the symmetric pressure factor of the momentum equation (4)."""
+    return p_a / (rho_a * rho_a) + p_b / (rho_b * rho_b)
+
+
+@njit(cache=True, inline="always")
+def artificial_viscosity(vr, r2, h, cbar, rhobar, alpha, beta, eta2):
+    """Π_ab of Monaghan (1992): (−α c̄ μ + β μ²)/ρ̄ for approaching pairs (v_ab·r_ab < 0), else 0,
+    with μ = h v_ab·r_ab / (r_ab² + η²)."""
+    if vr >= 0.0:
+        return 0.0
+    mu = h * vr / (r2 + eta2)
+    return (-alpha * cbar * mu + beta * mu * mu) / rhobar
+
+
+@njit(cache=True, inline="always")
+def monaghan_pi(mu, cbar, rhobar, alpha, beta):
+    """Π_ab from a precomputed μ_ab < 0 (the form `artificial_viscosity` uses in the loop)."""
+    return (-alpha * cbar * mu + beta * mu * mu) / rhobar
+
+
+@njit(cache=True, inline="always")
+def laminar_viscosity(rdw, r2, rho_a, rho_b, nu, eta2):
+    """Scalar s of the Lo & Shao (2002) laminar term dv_a/dt += m_b s v_ab,
+    s = 4 ν (r_ab·∇_a W_ab) / ((ρ_a + ρ_b)(r_ab² + η²)) (s <= 0: it damps v_ab)."""
+    return 4.0 * nu * rdw / ((rho_a + rho_b) * (r2 + eta2))
+
+
+@njit(cache=True, inline="always")
+def continuity_term(m_b, vdw):
+    """m_b v_ab·∇_a W_ab, one pair's share of the continuity equation (5)."""
+    return m_b * vdw
+
+
+@njit(cache=True, inline="always")
+def density_diffusion(rho_a, rho_b, drho_h, rdw, r2, v_b, dhc, eta2):
+    """δ-SPH term (Molteni & Colagrossi 2009): 2 δ h c0 (ρ_a − ρ_b + Δρ^H_ba) (r_ab·∇W)/(r²+η²) V_b.
+
+    ``dhc`` = δ h c0; ``drho_h`` = Δρ^H_ba = ρ^H_b − ρ^H_a, the hydrostatic density difference
+    (0 for the original scheme)."""
+    return 2.0 * dhc * (rho_a - rho_b + drho_h) * rdw / (r2 + eta2) * v_b
+
+
+@njit(cache=True, inline="always")
+def energy_term(m_b, pterm, pi_ab, vdw):
+    """½ m_b (P_a/ρ_a² + P_b/ρ_b² + Π_ab) v_ab·∇_a W_ab, one pair's share of eq. (11)."""
+    return 0.5 * m_b * (pterm + pi_ab) * vdw
+
+
+@njit(cache=True, parallel=True)
+def pressure_over_rho2(p, rho):
+    """P_a/ρ_a² per particle, so that a pair of (4) costs no division."""
+    pr = np.empty(p.shape[0])
+    for a in prange(p.shape[0]):
+        pr[a] = p[a] / (rho[a] * rho[a])
+    return pr
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def compute_rates(
+    pos,
+    vel,
+    rho,
+    p,
+    mass,
+    kind,
+    nbr,
+    count,
+    par,
+    kid,
+    dim,
+    visc,
+    energy,
+    acc,
+    drho,
+    de,
+    vsig,
+    npair,
+):
+    """Rates of every particle a from its neighbour list (both stages of the integrator).
+
+    Writes acc[a] (interaction part of dv/dt, gravity and body force excluded), drho[a],
+    de[a] (when ``energy``), vsig[a] = max_b |h v_ab·r_ab/(r_ab² + η²)| (time step (12)) and
+    npair[a], the number of pairs evaluated (r_ab < 2h; the list also holds the skin).
+    """
+    h = par[P_H]
+    rho0 = par[P_RHO0]
+    c0 = par[P_C0]
+    alpha = par[P_ALPHA]
+    beta = par[P_BETA]
+    nu = par[P_NU]
+    dhc = par[P_DELTA] * h * c0
+    hydro = par[P_HYDRO] * par[P_G] * rho0 / (c0 * c0)
+    wvisc = par[P_WALLVISC]
+    eta2 = 0.01 * h * h
+    r2max = (SUPPORT * h) ** 2
+    npart = pos.shape[0]
+    pr = pressure_over_rho2(p, rho)  # a separate function: the two loops must not be fused
+    for a in prange(npart):
+        xa = pos[a, 0]
+        ya = pos[a, 1]
+        za = pos[a, 2]
+        ua = vel[a, 0]
+        va = vel[a, 1]
+        wa = vel[a, 2]
+        rho_a = rho[a]
+        ax = 0.0
+        ay = 0.0
+        az = 0.0
+        dr = 0.0
+        ea = 0.0
+        vs = 0.0
+        fluid_a = kind[a] == FLUID
+        ni = 0
+        for k in range(count[a]):
+            b = nbr[a, k]
+            if b == a:
+                continue
+            if not fluid_a and kind[b] != FLUID:
+                continue
+            dx = xa - pos[b, 0]
+            dy = ya - pos[b, 1]
+            dz = za - pos[b, 2]
+            r2 = dx * dx + dy * dy + dz * dz
+            if r2 >= r2max:
+                continue
+            ni += 1
+            fac = kernel_fac(kid, math.sqrt(r2), h, dim)
+            dvx = ua - vel[b, 0]
+            dvy = va - vel[b, 1]
+            dvz = wa - vel[b, 2]
+            vr = dvx * dx + dvy * dy + dvz * dz
+            m_b = mass[b]
+            dr += continuity_term(m_b, fac * vr)
+            if not fluid_a:
+                continue
+            rho_b = rho[b]
+            inv = 1.0 / (r2 + eta2)
+            mu = h * vr * inv  # μ_ab of Monaghan's viscosity, also the signal speed of (12)
+            fluid_b = kind[b] == FLUID
+            pterm = pr[a] + pr[b]  # = pressure_term(p_a, rho_a, p_b, rho_b)
+            pi_ab = 0.0
+            if visc == VISC_ARTIFICIAL:
+                if vr < 0.0:  # = artificial_viscosity(vr, r2, h, c0, ρ̄, α, β, η²)
+                    pi_ab = monaghan_pi(mu, c0, 0.5 * (rho_a + rho_b), alpha, beta)
+                    if not fluid_b:
+                        pi_ab *= wvisc
+            else:
+                sl = m_b * 4.0 * nu * fac * r2 * inv / (rho_a + rho_b)  # = laminar_viscosity
+                if not fluid_b:
+                    sl *= wvisc
+                ax += sl * dvx
+                ay += sl * dvy
+                az += sl * dvz
+            f = -m_b * (pterm + pi_ab) * fac
+            ax += f * dx
+            ay += f * dy
+            az += f * dz
+            if dhc > 0.0 and fluid_b:
+                dr += 2.0 * dhc * (rho_a - rho_b + hydro * dz) * fac * r2 * inv * (m_b / rho_b)
+            if energy:
+                ea += energy_term(m_b, pterm, pi_ab, fac * vr)
+            mu = abs(mu)
+            if mu > vs:
+                vs = mu
+        acc[a, 0] = ax
+        acc[a, 1] = ay
+        acc[a, 2] = az
+        drho[a] = dr
+        de[a] = ea
+        vsig[a] = vs
+        npair[a] = ni
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def compute_rates_sym(
+    pos, vel, rho, p, mass, kind, nbr, count, par, kid, dim, visc, energy, acc, drho, de, vsig,
+    npair, nchunk,
+):  # fmt: skip
+    """The same rates as `compute_rates`, each pair evaluated once (b > a) and given to both.
+
+    ∇_b W_ba = −∇_a W_ab and v_ba = −v_ab, so one kernel evaluation serves both particles:
+    continuity m_b F v_ab·r_ab → a and m_a F v_ab·r_ab → b; momentum −m_b(...)F r_ab → a and
+    +m_a(...)F r_ab → b; δ-SPH and the laminar term change sign for b. The particles are cut
+    into blocks of 256 dealt round-robin to ``nchunk`` workers (one per thread), each
+    accumulating into its own buffer (no races, no atomics); the buffers are summed at the end.
+    """
+    h = par[P_H]
+    rho0 = par[P_RHO0]
+    c0 = par[P_C0]
+    alpha = par[P_ALPHA]
+    beta = par[P_BETA]
+    nu = par[P_NU]
+    dhc = par[P_DELTA] * h * c0
+    hydro = par[P_HYDRO] * par[P_G] * rho0 / (c0 * c0)
+    wvisc = par[P_WALLVISC]
+    eta2 = 0.01 * h * h
+    r2max = (SUPPORT * h) ** 2
+    n = pos.shape[0]
+    pr = pressure_over_rho2(p, rho)
+    buf = np.zeros((nchunk, n, 6))  # ax, ay, az, drho, de, vsig
+    cnt = np.zeros((nchunk, n), dtype=np.int32)
+    block = 256
+    nblocks = (n + block - 1) // block
+    for c in prange(nchunk):
+        bc = buf[c]
+        nc = cnt[c]
+        for blk in range(c, nblocks, nchunk):  # blocks dealt round-robin: balanced load
+            for a in range(blk * block, min((blk + 1) * block, n)):
+                xa = pos[a, 0]
+                ya = pos[a, 1]
+                za = pos[a, 2]
+                ua = vel[a, 0]
+                va = vel[a, 1]
+                wa = vel[a, 2]
+                rho_a = rho[a]
+                m_a = mass[a]
+                fluid_a = kind[a] == FLUID
+                for k in range(count[a]):
+                    b = nbr[a, k]
+                    if b <= a:
+                        continue
+                    fluid_b = kind[b] == FLUID
+                    if not fluid_a and not fluid_b:
+                        continue
+                    dx = xa - pos[b, 0]
+                    dy = ya - pos[b, 1]
+                    dz = za - pos[b, 2]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    if r2 >= r2max:
+                        continue
+                    nc[a] += 1
+                    nc[b] += 1
+                    fac = kernel_fac(kid, math.sqrt(r2), h, dim)
+                    dvx = ua - vel[b, 0]
+                    dvy = va - vel[b, 1]
+                    dvz = wa - vel[b, 2]
+                    vr = dvx * dx + dvy * dy + dvz * dz
+                    m_b = mass[b]
+                    bc[a, 3] += continuity_term(m_b, fac * vr)
+                    bc[b, 3] += continuity_term(m_a, fac * vr)
+                    rho_b = rho[b]
+                    inv = 1.0 / (r2 + eta2)
+                    mu = h * vr * inv
+                    pterm = pr[a] + pr[b]
+                    pi_ab = 0.0
+                    if visc == VISC_ARTIFICIAL:
+                        if vr < 0.0:
+                            pi_ab = monaghan_pi(mu, c0, 0.5 * (rho_a + rho_b), alpha, beta)
+                            if not (fluid_a and fluid_b):
+                                pi_ab *= wvisc
+                    else:
+                        sl = 4.0 * nu * fac * r2 * inv / (rho_a + rho_b)
+                        if not (fluid_a and fluid_b):
+                            sl *= wvisc
+                        if fluid_a:
+                            bc[a, 0] += m_b * sl * dvx
+                            bc[a, 1] += m_b * sl * dvy
+                            bc[a, 2] += m_b * sl * dvz
+                        if fluid_b:
+                            bc[b, 0] -= m_a * sl * dvx
+                            bc[b, 1] -= m_a * sl * dvy
+                            bc[b, 2] -= m_a * sl * dvz
+                    f = (pterm + pi_ab) * fac
+                    amu = abs(mu)
+                    if fluid_a:
+                        bc[a, 0] -= m_b * f * dx
+                        bc[a, 1] -= m_b * f * dy
+                        bc[a, 2] -= m_b * f * dz
+                        if energy:
+                            bc[a, 4] += energy_term(m_b, pterm, pi_ab, fac * vr)
+                        if amu > bc[a, 5]:
+                            bc[a, 5] = amu
+                    if fluid_b:
+                        bc[b, 0] += m_a * f * dx
+                        bc[b, 1] += m_a * f * dy
+                        bc[b, 2] += m_a * f * dz
+                        if energy:
+                            bc[b, 4] += energy_term(m_a, pterm, pi_ab, fac * vr)
+                        if amu > bc[b, 5]:
+                            bc[b, 5] = amu
+                    if dhc > 0.0 and fluid_a and fluid_b:
+                        d = 2.0 * dhc * (rho_a - rho_b + hydro * dz) * fac * r2 * inv
+                        bc[a, 3] += d * (m_b / rho_b)
+                        bc[b, 3] -= d * (m_a / rho_a)
+    for a in prange(n):
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        s3 = 0.0
+        s4 = 0.0
+        s5 = 0.0
+        ni = 0
+        for c in range(nchunk):
+            s0 += buf[c, a, 0]
+            s1 += buf[c, a, 1]
+            s2 += buf[c, a, 2]
+            s3 += buf[c, a, 3]
+            s4 += buf[c, a, 4]
+            s5 = max(s5, buf[c, a, 5])
+            ni += cnt[c, a]
+        acc[a, 0] = s0
+        acc[a, 1] = s1
+        acc[a, 2] = s2
+        drho[a] = s3
+        de[a] = s4
+        vsig[a] = s5
+        npair[a] = ni

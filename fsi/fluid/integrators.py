@@ -1,0 +1,84 @@
+"""Predictor–corrector time integration (Monaghan 1989) with the variable step of eq. (12).
+
+Stage 1 (rates F^n at t^n):    v^½ = v^n + Δt/2 F^n,  r^½ = r^n + Δt/2 v^n,  ρ^½ = ρ^n + Δt/2 D^n
+Stage 2 (rates F^½ at t^½):    v^{n+1} = v^n + Δt F^½,  r^{n+1} = r^n + Δt (v^n + Δt/2 F^½),
+                               ρ^{n+1} = ρ^n + Δt D^½
+(the corrector v^½ = v^n + Δt/2 F^½ followed by v^{n+1} = 2 v^½ − v^n, written out).
+
+Time step (12):  Δt = CFL · min(Δt_f, Δt_cv),  CFL = 0.3,
+    Δt_f  = min_a √(h / |f_a|)                       (f_a: acceleration of fluid particle a)
+    Δt_cv = min_a h / (c_s + max_b |h v_ab·r_ab / (r_ab² + η²)|)
+
+F = dv/dt is the interaction part plus gravity g = (0, 0, −g) and the body force −a_g(t) e_dir
+of the base excitation in the tank frame. Boundary particles keep their prescribed position and
+velocity; their density follows the continuity equation freely (it is their pressure that is kept
+>= 0, see `eos.pressures`: clamping the density instead, as DualSPHysics does, forgets the
+decompression when the liquid falls along a wall and ratchets the wall stiffer every cycle).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .equations import FLUID
+
+
+@njit(cache=True, parallel=True)
+def time_step(acc, vsig, kind, rho, h, c0, rho0, gamma, body, cfl):
+    """Δt = CFL · min(Δt_f, Δt_cv) of eq. (12) from the stage-1 rates; ``body`` (3,) is g plus
+    the excitation body force."""
+    n = acc.shape[0]
+    tf = np.full(n, np.inf)
+    tcv = np.full(n, np.inf)
+    cexp = 0.5 * (gamma - 1.0)
+    for a in prange(n):
+        if kind[a] != FLUID:
+            continue
+        fx = acc[a, 0] + body[0]
+        fy = acc[a, 1] + body[1]
+        fz = acc[a, 2] + body[2]
+        f = math.sqrt(fx * fx + fy * fy + fz * fz)
+        if f > 0.0:
+            tf[a] = math.sqrt(h / f)
+        cs = c0 * (rho[a] / rho0) ** cexp
+        tcv[a] = h / (cs + vsig[a])
+    dt = min(tf.min(), tcv.min())
+    return cfl * dt
+
+
+@njit(cache=True, parallel=True)
+def predictor(pos, vel, rho, ene, pos0, vel0, rho0_, ene0, acc, drho, de, kind, body, dt, rho0):
+    """Stage 1: save the state at t^n in ``*0`` and advance everything to t^{n+½}."""
+    half = 0.5 * dt
+    for a in prange(pos.shape[0]):
+        rho0_[a] = rho[a]
+        ene0[a] = ene[a]
+        if kind[a] == FLUID:
+            for k in range(3):
+                pos0[a, k] = pos[a, k]
+                vel0[a, k] = vel[a, k]
+                pos[a, k] += half * vel[a, k]
+                vel[a, k] += half * (acc[a, k] + body[k])
+            rho[a] += half * drho[a]
+            ene[a] += half * de[a]
+        else:
+            rho[a] += half * drho[a]
+
+
+@njit(cache=True, parallel=True)
+def corrector(pos, vel, rho, ene, pos0, vel0, rho0_, ene0, acc, drho, de, kind, body, dt, rho0):
+    """Stage 2: advance from the saved t^n state with the rates at t^{n+½} to t^{n+1}."""
+    half = 0.5 * dt
+    for a in prange(pos.shape[0]):
+        if kind[a] == FLUID:
+            for k in range(3):
+                f = acc[a, k] + body[k]
+                pos[a, k] = pos0[a, k] + dt * (vel0[a, k] + half * f)
+                vel[a, k] = vel0[a, k] + dt * f
+            rho[a] = rho0_[a] + dt * drho[a]
+            ene[a] = ene0[a] + dt * de[a]
+        else:
+            rho[a] = rho0_[a] + dt * drho[a]

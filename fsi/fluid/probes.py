@@ -1,0 +1,171 @@
+"""Probes: kernel interpolation at arbitrary points, the free-surface gauge, the pressure probe.
+
+Both read the fluid particles only (boundary particles are not part of the liquid) through the
+solver's cell lists, for any search radius.
+
+- Pressure at a point x (and `FluidSolver.sample_pressure`): kernel interpolation, first-order
+  MLS-corrected, P(x) = Σ_b P_b V_b β(x)·(1, (x − x_b)/h) W(x − x_b), which reproduces a linear
+  (hydrostatic) field exactly even where the support is cut by a wall or the bottom; it falls
+  back to the Shepard-normalised sum Σ P_b V_b W / Σ V_b W where the moment matrix is near
+  singular, and gives 0 where no fluid particle is within reach (a dry point). ``order=0``
+  gives Shepard everywhere (what the issue text names; biased by the one-sided support near a
+  wall, about ρ0 g h, so at coarse spacing the MLS form is the default).
+- Free-surface elevation on the vertical line (x, y) (wave gauge): the colour function
+  c(z) = Σ_b V_b W(x − x_b) is sampled every dx/4 from the bottom to the top of the tank; the
+  surface is the highest z where c falls through ½ max_z c, linearly interpolated between the
+  samples. Normalising by the column's own maximum keeps the gauge right at a wall, where c is
+  about ½ in the bulk (one-sided support); an isolated droplet (c ≈ 0.2) does not count.
+  A dry column returns 0 (the bottom).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .equations import FLUID
+from .kernels import kernel_w
+from .reinit import COND_MAX, invert_small
+
+
+@njit(cache=True, inline="always")
+def _range(q, r, lo, cs, n):
+    c0 = int(math.floor((q - r - lo) / cs))
+    c1 = int(math.floor((q + r - lo) / cs))
+    return max(c0, 0), min(c1, n - 1)
+
+
+@njit(cache=True)
+def _interp_one(q, radius, reach, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order):
+    """(value, colour) at point q (3,): MLS-corrected (order 1) or Shepard (order 0).
+
+    Cells are searched out to ``reach`` >= radius (radius + the distance particles may have moved
+    since they were sorted into the cells)."""
+    h = 0.5 * radius
+    m = dim + 1
+    x0, x1 = _range(q[0], reach, lo[0], cs, n[0])
+    y0, y1 = _range(q[1], reach, lo[1], cs, n[1])
+    z0, z1 = _range(q[2], reach, lo[2], cs, n[2])
+    mat = np.zeros((m, m))
+    rhs = np.zeros(m)
+    vec = np.empty(m)
+    num = 0.0
+    den = 0.0
+    nf = 0
+    r2 = radius * radius
+    for z in range(z0, z1 + 1):
+        for y in range(y0, y1 + 1):
+            row = n[0] * (y + n[1] * z)
+            for b in range(start[row + x0], start[row + x1 + 1]):
+                if kind[b] != FLUID:
+                    continue
+                dx = q[0] - pos[b, 0]
+                dy = q[1] - pos[b, 1]
+                dz = q[2] - pos[b, 2]
+                d2 = dx * dx + dy * dy + dz * dz
+                if d2 >= r2:
+                    continue
+                w = kernel_w(kid, math.sqrt(d2), h, dim) * vol[b]
+                nf += 1
+                num += vals[b] * w
+                den += w
+                if order > 0:
+                    vec[0] = 1.0
+                    if dim == 2:
+                        vec[1] = dx / h
+                        vec[2] = dz / h
+                    else:
+                        vec[1] = dx / h
+                        vec[2] = dy / h
+                        vec[3] = dz / h
+                    for i in range(m):
+                        rhs[i] += vals[b] * w * vec[i]
+                        for j in range(m):
+                            mat[i, j] += w * vec[i] * vec[j]
+    if den <= 0.0:
+        return 0.0, 0.0
+    shep = num / den
+    if order == 0 or nf <= m:
+        return shep, den
+    inv = np.empty((m, m))
+    if invert_small(mat, inv) > COND_MAX:
+        return shep, den
+    s = 0.0
+    for j in range(m):
+        s += inv[0, j] * rhs[j]
+    if not math.isfinite(s):
+        return shep, den
+    return s, den
+
+
+@njit(cache=True, parallel=True)
+def interpolate(
+    points, radius, reach, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, out
+):
+    """out[k] = interpolated ``vals`` at points[k] (see module docstring)."""
+    for k in prange(points.shape[0]):
+        out[k] = _interp_one(
+            points[k], radius, reach, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order
+        )[0]
+
+
+@njit(cache=True)
+def colour_column(x, y, ztop, dzs, radius, reach, pos, vol, kind, start, lo, cs, n, kid, dim):
+    """c(z_s) = Σ_b V_b W(|(x, y, z_s) − r_b|) at z_s = s·dzs, 0 <= z_s <= ztop, fluid b only.
+
+    Each particle within ``radius`` of the vertical line adds to the samples within its reach
+    (a scatter: O(particles near the line × radius/dzs), not O(samples × cells))."""
+    ns = int(ztop / dzs) + 2
+    c = np.zeros(ns)
+    h = 0.5 * radius
+    r2 = radius * radius
+    x0, x1 = _range(x, reach, lo[0], cs, n[0])
+    y0, y1 = _range(y, reach, lo[1], cs, n[1])
+    for z in range(n[2]):
+        for yy in range(y0, y1 + 1):
+            row = n[0] * (yy + n[1] * z)
+            for b in range(start[row + x0], start[row + x1 + 1]):
+                if kind[b] != FLUID:
+                    continue
+                dx = x - pos[b, 0]
+                dy = y - pos[b, 1]
+                dh2 = dx * dx + dy * dy
+                if dh2 >= r2:
+                    continue
+                half = math.sqrt(r2 - dh2)
+                zb = pos[b, 2]
+                s0 = max(int(math.ceil((zb - half) / dzs)), 0)
+                s1 = min(int(math.floor((zb + half) / dzs)), ns - 1)
+                for k in range(s0, s1 + 1):
+                    dz = k * dzs - zb
+                    c[k] += vol[b] * kernel_w(kid, math.sqrt(dh2 + dz * dz), h, dim)
+    return c
+
+
+@njit(cache=True, parallel=True)
+def surface_elevation(
+    gauges, ztop, dzs, radius, reach, pos, vol, kind, start, lo, cs, n, kid, dim, out
+):
+    """out[k] = free-surface z on the vertical line gauges[k] = (x, y) (colour function ½ max)."""
+    for k in prange(gauges.shape[0]):
+        c = colour_column(
+            gauges[k, 0], gauges[k, 1], ztop, dzs, radius, reach, pos, vol, kind, start, lo, cs,
+            n, kid, dim,
+        )  # fmt: skip
+        ns = c.shape[0]
+        cmax = c.max()
+        if cmax <= 0.0:
+            out[k] = 0.0
+            continue
+        thr = 0.5 * cmax
+        top = -1
+        for s in range(ns - 1, -1, -1):
+            if c[s] >= thr:
+                top = s
+                break
+        if top == ns - 1:
+            out[k] = top * dzs
+        else:
+            out[k] = (top + (c[top] - thr) / (c[top] - c[top + 1])) * dzs

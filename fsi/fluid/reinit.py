@@ -1,0 +1,169 @@
+"""Density re-initialisation: moving-least-squares (MLS) correction, eqs. (7)–(10), and Shepard.
+
+Every N steps (default 30) the density of each fluid particle a is replaced by a kernel sum over
+its fluid neighbours b (self included), V_b = m_b/ρ_b:
+
+- Shepard (zeroth order):  ρ_a = Σ m_b W_ab / Σ V_b W_ab
+- MLS (first order; Dilts 1999, Colagrossi & Landrini 2003; the paper's (7)–(10)):
+      ρ_a = Σ m_b W^MLS_ab,   W^MLS_ab = β_a · (1, r_ab/h) W_ab,
+      β_a = A_a⁻¹ e_1,        A_a = Σ W_ab Ã_ab V_b,   Ã_ab = (1, r_ab/h) ⊗ (1, r_ab/h)
+  A is 3×3 in 2D (x, z) and 4×4 in 3D; r_ab is scaled by h so that A is O(1). W^MLS reproduces
+  linear fields exactly, hence a linear density field is kept to round-off. Where A is near
+  singular (few neighbours, a thin jet, a corner of the free surface: 1-norm condition number
+  above ``COND_MAX`` or a zero pivot) the particle falls back to Shepard, so no NaN can appear.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .equations import FLUID
+from .kernels import kernel_w
+
+COND_MAX = 1.0e5
+REINIT = {"none": 0, "shepard": 1, "mls": 2}
+
+
+@njit(cache=True)
+def invert_small(a, inv):
+    """Gauss–Jordan inverse with partial pivoting of the small matrix ``a`` (overwritten) into
+    ``inv``. Returns the 1-norm condition number ‖A‖₁‖A⁻¹‖₁ (inf when a pivot vanishes)."""
+    n = a.shape[0]
+    norm = 0.0
+    for j in range(n):
+        s = 0.0
+        for i in range(n):
+            s += abs(a[i, j])
+        norm = max(norm, s)
+    for i in range(n):
+        for j in range(n):
+            inv[i, j] = 1.0 if i == j else 0.0
+    for c in range(n):
+        piv = c
+        for r in range(c + 1, n):
+            if abs(a[r, c]) > abs(a[piv, c]):
+                piv = r
+        if abs(a[piv, c]) <= 1e-14 * norm or not math.isfinite(a[piv, c]):
+            return np.inf
+        if piv != c:
+            for j in range(n):
+                t = a[c, j]
+                a[c, j] = a[piv, j]
+                a[piv, j] = t
+                t = inv[c, j]
+                inv[c, j] = inv[piv, j]
+                inv[piv, j] = t
+        d = 1.0 / a[c, c]
+        for j in range(n):
+            a[c, j] *= d
+            inv[c, j] *= d
+        for r in range(n):
+            if r != c:
+                f = a[r, c]
+                if f != 0.0:
+                    for j in range(n):
+                        a[r, j] -= f * a[c, j]
+                        inv[r, j] -= f * inv[c, j]
+    ninv = 0.0
+    for j in range(n):
+        s = 0.0
+        for i in range(n):
+            s += abs(inv[i, j])
+        ninv = max(ninv, s)
+    return norm * ninv
+
+
+@njit(cache=True, parallel=True)
+def shepard_density(pos, rho, mass, kind, nbr, count, h, kid, dim, out):
+    """out[a] = Σ m_b W_ab / Σ V_b W_ab over fluid neighbours (fluid a; boundary a copied)."""
+    for a in prange(pos.shape[0]):
+        if kind[a] != FLUID:
+            out[a] = rho[a]
+            continue
+        num = 0.0
+        den = 0.0
+        for k in range(count[a]):
+            b = nbr[a, k]
+            if kind[b] != FLUID:
+                continue
+            dx = pos[a, 0] - pos[b, 0]
+            dy = pos[a, 1] - pos[b, 1]
+            dz = pos[a, 2] - pos[b, 2]
+            w = kernel_w(kid, math.sqrt(dx * dx + dy * dy + dz * dz), h, dim)
+            num += mass[b] * w
+            den += mass[b] / rho[b] * w
+        out[a] = num / den if den > 0.0 else rho[a]
+
+
+@njit(cache=True, parallel=True)
+def mls_density(pos, rho, mass, kind, nbr, count, h, kid, dim, out):
+    """out[a] = Σ m_b β_a·(1, r_ab/h) W_ab (first-order MLS, eqs. 7–10) with Shepard fallback.
+
+    Returns the number of fluid particles that fell back to Shepard."""
+    n = pos.shape[0]
+    m = dim + 1
+    fell = np.zeros(n, dtype=np.int64)
+    for a in prange(n):
+        if kind[a] != FLUID:
+            out[a] = rho[a]
+            continue
+        mat = np.zeros((m, m))
+        inv = np.empty((m, m))
+        vec = np.empty(m)
+        num0 = 0.0
+        den0 = 0.0
+        nf = 0
+        for k in range(count[a]):
+            b = nbr[a, k]
+            if kind[b] != FLUID:
+                continue
+            dx = pos[a, 0] - pos[b, 0]
+            dy = pos[a, 1] - pos[b, 1]
+            dz = pos[a, 2] - pos[b, 2]
+            w = kernel_w(kid, math.sqrt(dx * dx + dy * dy + dz * dz), h, dim)
+            if w <= 0.0:
+                continue
+            nf += 1
+            vw = mass[b] / rho[b] * w
+            num0 += mass[b] * w
+            den0 += vw
+            vec[0] = 1.0
+            if dim == 2:
+                vec[1] = dx / h
+                vec[2] = dz / h
+            else:
+                vec[1] = dx / h
+                vec[2] = dy / h
+                vec[3] = dz / h
+            for i in range(m):
+                for j in range(m):
+                    mat[i, j] += vw * vec[i] * vec[j]
+        shep = num0 / den0 if den0 > 0.0 else rho[a]
+        cond = invert_small(mat, inv) if nf > m else np.inf
+        if cond > COND_MAX:
+            out[a] = shep
+            fell[a] = 1
+            continue
+        s = 0.0
+        for k in range(count[a]):
+            b = nbr[a, k]
+            if kind[b] != FLUID:
+                continue
+            dx = pos[a, 0] - pos[b, 0]
+            dy = pos[a, 1] - pos[b, 1]
+            dz = pos[a, 2] - pos[b, 2]
+            w = kernel_w(kid, math.sqrt(dx * dx + dy * dy + dz * dz), h, dim)
+            if dim == 2:
+                wm = inv[0, 0] + inv[0, 1] * dx / h + inv[0, 2] * dz / h
+            else:
+                wm = inv[0, 0] + inv[0, 1] * dx / h + inv[0, 2] * dy / h + inv[0, 3] * dz / h
+            s += mass[b] * wm * w
+        if math.isfinite(s) and s > 0.0:
+            out[a] = s
+        else:
+            out[a] = shep
+            fell[a] = 1
+    return fell.sum()

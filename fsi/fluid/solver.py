@@ -1,0 +1,466 @@
+"""`FluidSolver`: the weakly-compressible SPH time loop of a liquid in a tank.
+
+One step (all particle work in Numba, see the modules named):
+
+1. (every ``reinit_interval`` steps) density re-initialisation, MLS or Shepard  — `reinit`
+2. pressures from the Tait equation (6)                                         — `eos`
+3. rates at t^n: continuity (5), momentum (4), viscosity, δ-SPH, energy (11)   — `equations`
+4. Δt = CFL·min(Δt_f, Δt_cv), eq. (12); predictor to t^{n+½}                   — `integrators`
+5. rates at t^{n+½}; corrector to t^{n+1}
+6. particles re-sorted by cell, neighbour list rebuilt for the next step       — `neighbours`
+
+Gravity is (0, 0, −g); a base excitation a_g(t) along x (or y) enters as the body force
+−a_g(t) in the tank frame. The arrays are structure-of-arrays, sorted by cell after every step;
+``pid`` keeps each particle's stable id (fluid ids first, then boundary ids), which is what
+`wall_particles` returns and `set_wall_motion` takes.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import time
+
+import numba
+import numpy as np
+
+from . import eos
+from .boundaries import SIDES, tank_boundary
+from .equations import BOUNDARY, FLUID, VISCOSITY, compute_rates_sym, make_par
+from .integrators import corrector, predictor, time_step
+from .kernels import SUPPORT, get_kernel, kernel_w_array
+from .neighbours import NeighbourSearch, make_grid, max_displacement
+from .particles import fluid_block, make_lattice, surface_function
+from .probes import interpolate, surface_elevation
+from .reinit import REINIT, mls_density, shepard_density
+
+_ARRAYS = ("pos", "vel", "rho", "ene", "mass", "kind", "side", "pid")
+
+
+class FluidSolver:
+    """SPH model of the liquid in a rigid (or externally moved) tank, built from a `Scene`.
+
+    Keyword options beyond the scene (for studies and tests):
+      column_length: the liquid fills only 0 <= x <= column_length (dam break); default: the tank
+      ddt_hydrostatic: hydrostatic correction of the δ-SPH term (see `equations`), default True
+      probe_order: 1 = MLS-corrected pressure probe (default), 0 = plain Shepard
+      wall_viscosity: factor on the viscous term between fluid and boundary particles (1.0)
+      skin: Verlet skin of the neighbour list as a fraction of 2h (0.1; 0 = rebuild every step)
+      threads: Numba threads (overrides fluid.numerics.threads; 0 = all)
+    """
+
+    def __init__(
+        self,
+        scene,
+        *,
+        column_length: float | None = None,
+        ddt_hydrostatic: bool = True,
+        probe_order: int = 1,
+        wall_viscosity: float = 1.0,
+        skin: float = 0.1,
+        threads: int | None = None,
+        warmup: bool = True,
+    ):
+        if not scene.has_fluid:
+            raise ValueError("FluidSolver needs a scene with [tank] and [fluid]")
+        self.scene = scene
+        tank, fluid, num = scene.tank, scene.fluid, scene.fluid.numerics
+        self.dim = dim = int(scene.dimension)
+        nthreads = num.threads if threads is None else threads
+        most = numba.config.NUMBA_NUM_THREADS
+        numba.set_num_threads(min(int(nthreads), most) if nthreads and nthreads > 0 else most)
+        self.threads = numba.get_num_threads()
+
+        dx = num.spacing
+        self.rho0 = fluid.density
+        self.g = fluid.gravity
+        self.h = num.h_ratio * dx
+        depth = tank.fill_depth
+        self.c0 = (
+            eos.sound_speed_auto(self.g, depth)
+            if num.sound_speed == "auto"
+            else float(num.sound_speed)
+        )
+        self.gamma = eos.GAMMA
+        self.B = eos.tait_b(self.c0, self.rho0, self.gamma)
+        self.kernel = get_kernel(num.kernel)
+        if num.viscosity not in VISCOSITY:
+            raise ValueError(f"unknown viscosity {num.viscosity!r}; choose from {list(VISCOSITY)}")
+        self.visc = VISCOSITY[num.viscosity]
+        self.reinit = REINIT[num.reinit]
+        self.reinit_interval = int(num.reinit_interval)
+        self.cfl = num.cfl
+        self.energy = bool(num.energy)
+        self.probe_order = probe_order
+        self.par = make_par(
+            self.h,
+            self.rho0,
+            self.B,
+            self.gamma,
+            self.c0,
+            num.alpha,
+            num.beta_visc,
+            fluid.viscosity,
+            num.density_diffusion,
+            self.g,
+            ddt_hydrostatic,
+            wall_viscosity,
+        )
+
+        # --- particles: fluid lattice in hydrostatic equilibrium, boundary layers
+        lat = make_lattice(tank.length, tank.width, depth, dx, dim)
+        self.lattice = lat
+        eta = surface_function(tank.initial_surface, depth, tank.initial_amplitude, tank.length)
+        xcol = tank.length if column_length is None else column_length
+        fpos, fvol = fluid_block(lat, xcol, tank.width, eta)
+        bpos, bside = tank_boundary(lat, tank.length, tank.width, tank.height, num.boundary_layers)
+        nf, nb = len(fpos), len(bpos)
+        self.n_fluid, self.n_boundary = nf, nb
+        pos = np.concatenate([fpos, bpos])
+        depth_f = eta(fpos[:, 0]) - fpos[:, 2]
+        # walls beside / below the liquid carry its hydrostatic head; a dry bed (dam break) none
+        wet = np.ones(nb, dtype=bool) if column_length is None else bpos[:, 0] <= column_length
+        depth_b = np.where(wet, depth - bpos[:, 2], 0.0)
+        rho = np.concatenate(
+            [
+                eos.hydrostatic_density(depth_f, self.rho0, self.g, self.B, self.gamma),
+                eos.hydrostatic_density(depth_b, self.rho0, self.g, self.B, self.gamma),
+            ]
+        )
+        # m = ρ V with V the lattice volume (not ρ0 V): with it the symmetric pressure term of
+        # (4) balances the hydrostatic gradient dP/dz = −ρ g exactly to first order, whereas
+        # ρ0 V leaves a deficit 2P/(ρ c0²) of g (2 % at the bottom) and the fluid settles.
+        self.mass = rho * np.concatenate([fvol, np.full(nb, lat.volume)])
+        self._fvol = fvol
+        # the wall offset is density bookkeeping only (taken after the masses are set)
+        rho[nf:] -= self._wall_deficit(lat, fpos, bpos, bside, tank, column_length is None)
+        self.pos = np.ascontiguousarray(pos)
+        self.vel = np.zeros_like(self.pos)
+        self.rho = rho
+        self.ene = np.zeros(nf + nb)
+        self.kind = np.concatenate([np.full(nf, FLUID), np.full(nb, BOUNDARY)]).astype(np.int8)
+        self.side = np.concatenate([np.full(nf, -1, dtype=np.int8), bside])
+        self.pid = np.arange(nf + nb, dtype=np.int64)
+        n = nf + nb
+        self.p = np.empty(n)
+        self.acc = np.zeros((n, 3))
+        self.drho = np.zeros(n)
+        self.de = np.zeros(n)
+        self.vsig = np.zeros(n)
+        self.pos0 = np.empty_like(self.pos)
+        self.vel0 = np.empty_like(self.vel)
+        self.rho_n = np.empty(n)
+        self.ene_n = np.empty(n)
+        self.rho_tmp = np.empty(n)
+
+        # --- cell grid over the tank and its walls (particles outside are clamped in)
+        lay = (num.boundary_layers + 1) * max(lat.dx, lat.dz)
+        top = max(tank.height, depth + tank.initial_amplitude) + 2 * self.h
+        lo = np.array([-lay, -lay, -lay])
+        hi = np.array([tank.length + lay, (tank.width if dim == 3 else 0.0) + lay, top])
+        self.radius = SUPPORT * self.h
+        self.skin = skin * self.radius  # Verlet skin of the neighbour list
+        self.grid = make_grid(lo, hi, self.radius + self.skin, dim)
+        self.search = NeighbourSearch(self.grid, self.radius + self.skin, n, cap=self._cap_guess())
+        self.npair = np.zeros(n, dtype=np.int64)
+        self.pos_sorted = np.empty_like(self.pos)
+        self.n_rebuilds = 0
+        self.ztop = top
+
+        self.time = 0.0
+        self.n_steps = 0
+        self.n_reinit_fallback = 0
+        self.interactions = 0
+        self.run_time_s = 0.0
+        self.last_dt = 0.0
+        self.min_dt = math.inf
+        self.compile_time_s = 0.0
+        exc = scene.excitation
+        self._exc = exc if exc is not None and exc.kind != "none" else None
+        self._exc_axis = 0 if (exc is None or exc.direction == "x") else 1
+        if self._exc is not None and dim == 2 and self._exc_axis == 1:
+            raise ValueError("a 2D tank (x-z plane) can only be excited along x")
+        self._probes = [p for p in scene.probes if p.kind in ("elevation", "pressure")]
+        self._stale = True
+        self._resort()
+        if warmup:
+            self._warm_up()
+
+    # ------------------------------------------------------------------ internals
+    def _wall_deficit(self, lat, fpos, bpos, bside, tank, full_tank: bool) -> np.ndarray:
+        """Density offset of the side-wall particles near and above the free surface.
+
+        A boundary particle's continuity equation integrates the change of its fluid kernel sum
+        S = Σ_fluid m W, so a wall particle above the surface, started at ρ0, would be
+        compressed by the liquid rising past it (S grows from ~0) and block the run-up. Starting
+        it at ρ_hydro − (S_full − S), with S_full the sum of a tank full to the brim, makes it
+        reach its hydrostatic density exactly when the liquid covers it."""
+        from scipy.spatial import cKDTree
+
+        walls = np.isin(bside, [SIDES["x-"], SIDES["x+"], SIDES["y-"], SIDES["y+"]])
+        if not full_tank or not walls.any():
+            return np.zeros(len(bpos))
+        top = tank.height + 2 * self.h
+        full, fvol = fluid_block(lat, tank.length, tank.width, lambda x: np.full(np.shape(x), top))
+        radius = SUPPORT * self.h
+
+        def ksum(src, vol, dst):  # Σ_src V W(|dst − src|) at each dst point
+            m = cKDTree(dst).sparse_distance_matrix(cKDTree(src), radius, output_type="coo_matrix")
+            w = kernel_w_array(self.kernel.id, np.ascontiguousarray(m.data), self.h, self.dim)
+            return self.rho0 * np.bincount(m.row, weights=w * vol[m.col], minlength=len(dst))
+
+        d = np.zeros(len(bpos))
+        near = walls & (bpos[:, 2] > tank.fill_depth - radius - tank.initial_amplitude)
+        pts = bpos[near]
+        d[near] = ksum(full, fvol, pts) - ksum(fpos, self._fvol, pts)
+        return d
+
+    def _cap_guess(self) -> int:
+        r = (self.radius + self.skin) / self.lattice.dx
+        lattice_count = math.pi * r * r if self.dim == 2 else 4.0 / 3.0 * math.pi * r**3
+        return int(1.5 * lattice_count) + 16
+
+    def _resort(self) -> None:
+        """Sort all particle arrays by cell and rebuild the neighbour list."""
+        order = self.search.sort_order(self.pos)
+        for name in _ARRAYS:
+            setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
+        self.search.rebuild(self.pos, self.kind)
+        self.pos_sorted[:] = self.pos
+        self.n_rebuilds += 1
+        self._stale = False
+        self._slot = None
+
+    def _moved(self) -> float:
+        """How far any particle has moved since the last sort (bounds the cell-list error)."""
+        return max_displacement(self.pos, self.pos_sorted)
+
+    def _reach(self, radius: float) -> float:
+        return radius + self._moved()
+
+    def _body(self, t: float) -> np.ndarray:
+        body = np.array([0.0, 0.0, -self.g])
+        if self._exc is not None:
+            body[self._exc_axis] -= self._exc.acceleration(t)
+        return body
+
+    def _rates(self) -> None:
+        eos.pressures(self.rho, self.kind, self.rho0, self.B, self.gamma, self.p)
+        s = self.search
+        compute_rates_sym(
+            self.pos, self.vel, self.rho, self.p, self.mass, self.kind, s.nbr, s.count, self.par,
+            self.kernel.id, self.dim, self.visc, self.energy, self.acc, self.drho, self.de,
+            self.vsig, self.npair, numba.get_num_threads(),
+        )  # fmt: skip
+
+    def _reinitialise(self) -> None:
+        s = self.search
+        args = (self.pos, self.rho, self.mass, self.kind, s.nbr, s.count, self.h)
+        args = (*args, self.kernel.id, self.dim, self.rho_tmp)
+        if self.reinit == REINIT["mls"]:
+            self.n_reinit_fallback += int(mls_density(*args))
+        else:
+            shepard_density(*args)
+        self.rho[:] = self.rho_tmp
+
+    def _warm_up(self) -> None:
+        """Compile (or load from the cache) every kernel on the real data; time it apart."""
+        state = self.save_state()
+        t0 = time.perf_counter()
+        self._step_impl(reinit=True)
+        self.sample_pressure(self.pos[:1], self.radius)
+        self._surface(np.zeros((1, 2)))
+        t1 = time.perf_counter()
+        self.restore_state(state)
+        self._step_impl(reinit=True)
+        t2 = time.perf_counter()
+        self.restore_state(state)
+        self.compile_time_s = max((t1 - t0) - (t2 - t1), 0.0)
+
+    def _step_impl(self, reinit: bool) -> float:
+        if self._stale or self._moved() > 0.5 * self.skin:  # e.g. walls moved by the coupling
+            self._resort()
+        if reinit and self.reinit:
+            self._reinitialise()
+        self._rates()
+        body = self._body(self.time)
+        dt = time_step(
+            self.acc, self.vsig, self.kind, self.rho, self.h, self.c0, self.rho0, self.gamma,
+            body, self.cfl,
+        )  # fmt: skip
+        state = (self.pos, self.vel, self.rho, self.ene, self.pos0, self.vel0, self.rho_n)
+        state = (*state, self.ene_n, self.acc, self.drho, self.de, self.kind)
+        predictor(*state, body, dt, self.rho0)
+        self._rates()
+        corrector(*state, self._body(self.time + 0.5 * dt), dt, self.rho0)
+        if self.skin <= 0.0 or self._moved() > 0.5 * self.skin:
+            self._resort()
+        return dt
+
+    # ------------------------------------------------------------------ the runner's interface
+    def step(self) -> float:
+        """One predictor–corrector step; returns the Δt used."""
+        t0 = time.perf_counter()
+        reinit = self.n_steps > 0 and self.n_steps % self.reinit_interval == 0
+        dt = self._step_impl(reinit)
+        pairs = int(self.npair.sum())  # pairs evaluated per rate evaluation (r < 2h)
+        self.run_time_s += time.perf_counter() - t0
+        self.interactions += 2 * pairs
+        self.time += dt
+        self.n_steps += 1
+        self.last_dt = dt
+        self.min_dt = min(self.min_dt, dt)
+        return dt
+
+    def advance(self, t_end: float, callback=None) -> None:
+        """Step until ``time >= t_end``; ``callback(solver)`` after every step if given."""
+        while self.time < t_end - 1e-12:
+            self.step()
+            if callback is not None:
+                callback(self)
+
+    def pressure(self) -> np.ndarray:
+        """Current particle pressures from eq. (6) (sorted storage order; walls >= 0)."""
+        p = np.empty_like(self.rho)
+        eos.pressures(self.rho, self.kind, self.rho0, self.B, self.gamma, p)
+        return p
+
+    def _surface(self, gauges: np.ndarray) -> np.ndarray:
+        g = self.grid
+        out = np.empty(len(gauges))
+        vol = self.mass / self.rho
+        surface_elevation(
+            np.ascontiguousarray(gauges, dtype=np.float64), self.ztop, 0.25 * self.lattice.dz,
+            self.radius, self._reach(self.radius), self.pos, vol, self.kind, self.search.start,
+            g.lo, g.cs, g.n, self.kernel.id, self.dim, out,
+        )  # fmt: skip
+        return out
+
+    def sample_pressure(self, points, radius: float | None = None, order: int | None = None):
+        """Pressure [Pa] at points (M, 3) from the fluid particles within ``radius`` (default 2h):
+        MLS-corrected kernel interpolation with Shepard fallback, 0 at dry points."""
+        pts = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
+        if self.dim == 2:
+            pts = pts.copy()
+            pts[:, 1] = 0.0
+        g = self.grid
+        out = np.empty(len(pts))
+        r = float(radius or self.radius)
+        interpolate(
+            pts, r, self._reach(r), self.pos, self.pressure(), self.mass / self.rho, self.kind,
+            self.search.start, g.lo, g.cs, g.n, self.kernel.id, self.dim,
+            self.probe_order if order is None else order, out,
+        )  # fmt: skip
+        return out
+
+    def probe_values(self) -> dict[str, float]:
+        """{name: value} of every elevation [m, absolute surface z] and pressure [Pa] probe."""
+        vals: dict[str, float] = {}
+        elev = [p for p in self._probes if p.kind == "elevation"]
+        pres = [p for p in self._probes if p.kind == "pressure"]
+        if elev:
+            z = self._surface(np.array([[p.position[0], p.position[1]] for p in elev]))
+            vals.update({p.name: float(v) for p, v in zip(elev, z, strict=True)})
+        if pres:
+            pr = self.sample_pressure(np.array([p.position for p in pres]))
+            vals.update({p.name: float(v) for p, v in zip(pres, pr, strict=True)})
+        return {p.name: vals[p.name] for p in self._probes}
+
+    def elevation(self, x: float, y: float = 0.0) -> float:
+        """Free-surface elevation [m] on the vertical line (x, y)."""
+        return float(self._surface(np.array([[x, y]]))[0])
+
+    def snapshot(self) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """(points (N, 3), fields) in stable id order; 2D points have y = 0.
+
+        Fields: velocity (N, 3), density, pressure, kind (0 fluid, 1 boundary), id."""
+        order = np.argsort(self.pid)
+        fields = {
+            "velocity": self.vel[order].copy(),
+            "density": self.rho[order].copy(),
+            "pressure": self.pressure()[order],
+            "kind": self.kind[order].astype(np.int32),
+            "id": self.pid[order].astype(np.int64),
+        }
+        if self.energy:
+            fields["energy"] = self.ene[order].copy()
+        return self.pos[order].copy(), fields
+
+    def fluid_state(self) -> dict[str, np.ndarray]:
+        """Fluid particles only, stable order: position, velocity, density, pressure."""
+        f = (self.kind == FLUID)[np.argsort(self.pid)]
+        points, fields = self.snapshot()
+        return {"position": points[f], **{k: v[f] for k, v in fields.items()}}
+
+    def summary(self) -> dict:
+        """Run figures: particle counts, neighbours, compile and run time, throughput."""
+        fl = self.kind == FLUID
+        vmax = float(np.sqrt((self.vel[fl] ** 2).sum(axis=1)).max()) if fl.any() else 0.0
+        rt = self.run_time_s
+        return {
+            "solver": "sph",
+            "particles": int(self.pos.shape[0]),
+            "n_fluid": self.n_fluid,
+            "n_boundary": self.n_boundary,
+            "neighbours_per_particle": float(self.npair.mean()),
+            "neighbour_list_rebuilds": self.n_rebuilds,
+            "compile_time_s": self.compile_time_s,
+            "run_time_s": rt,
+            "sph_steps": self.n_steps,
+            "dt_last_s": self.last_dt,
+            "dt_min_s": self.min_dt if self.n_steps else 0.0,
+            "ms_per_step": 1e3 * rt / self.n_steps if self.n_steps else 0.0,
+            "interactions_per_s": self.interactions / rt if rt > 0 else 0.0,
+            "threads": self.threads,
+            "h": self.h,
+            "c0": self.c0,
+            "kernel": self.kernel.name,
+            "max_speed": vmax,
+            "mls_fallbacks": self.n_reinit_fallback,
+        }
+
+    # ------------------------------------------------------------------ coupling interface
+    def _slots(self, ids) -> np.ndarray:
+        if self._slot is None:
+            self._slot = np.empty_like(self.pid)
+            self._slot[self.pid] = np.arange(self.pid.size)
+        return self._slot[np.asarray(ids, dtype=np.int64)]
+
+    def wall_particles(self, side: str) -> np.ndarray:
+        """Stable ids of the boundary particles of ``side`` ("bottom", "x-", "x+", "y-", "y+")."""
+        if side not in SIDES:
+            raise ValueError(f"unknown wall side {side!r}; choose from {list(SIDES)}")
+        return np.sort(self.pid[self.side == SIDES[side]])
+
+    def wall_positions(self, ids) -> tuple[np.ndarray, np.ndarray]:
+        """(positions, velocities) of the particles with stable ids ``ids``."""
+        s = self._slots(ids)
+        return self.pos[s].copy(), self.vel[s].copy()
+
+    def set_wall_motion(self, indices, positions, velocities) -> None:
+        """Move the boundary particles with stable ids ``indices`` to ``positions`` (M, 3) with
+        ``velocities`` (M, 3); held during the next steps until set again."""
+        s = self._slots(indices)
+        if np.any(self.kind[s] != BOUNDARY):
+            raise ValueError("set_wall_motion moves boundary particles only")
+        self.pos[s] = positions
+        self.vel[s] = velocities  # the next step re-sorts only if this moved them by skin/2
+
+    def save_state(self) -> dict:
+        """A deep copy of everything that evolves (for sub-cycling and the warm-up)."""
+        st = {name: getattr(self, name).copy() for name in _ARRAYS}
+        st.update(time=self.time, n_steps=self.n_steps, interactions=self.interactions)
+        st.update(run_time_s=self.run_time_s, n_reinit_fallback=self.n_reinit_fallback)
+        st.update(last_dt=self.last_dt, min_dt=self.min_dt)
+        return st
+
+    def restore_state(self, state: dict) -> None:
+        """Return to a state from `save_state`."""
+        st = copy.copy(state)
+        for name in _ARRAYS:
+            setattr(self, name, st[name].copy())
+        for key in ("time", "n_steps", "interactions", "run_time_s", "n_reinit_fallback"):
+            setattr(self, key, st[key])
+        self.last_dt, self.min_dt = st["last_dt"], st["min_dt"]
+        self._stale = True
+        self._resort()

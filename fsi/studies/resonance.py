@@ -1,0 +1,112 @@
+"""Resonance sweep of the rigid tank (issue 3, item 6; the paper's Fig. 10).
+
+Harmonic base acceleration a_g = a0 sin(ω_f t) along x (body force in the tank frame) at
+ω_f/ω1 = 0.8 … 1.2; for each run A_max, the highest level at the right-wall gauge above the
+initial level (as the gauge reads it at t = 0; tank 0.8 m long, 0.7 m high, water 0.3 m deep,
+as in scenes/rigid_tank.toml), is divided by the base displacement amplitude
+w = a0/ω_f². 2D by default (minutes); --dim 3 runs the 3D tank (width --width) at the
+coarser --spacing.
+
+    fsi study resonance --out runs/resonance [--quick] [--dim 3] [--spacing 0.02]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def run_ratio(ratio, a0, spacing, duration, dim, width, kernel) -> dict:
+    from fsi.fluid.cases import sloshing_scene
+    from fsi.fluid.solver import FluidSolver
+    from fsi.studies.sloshing_refinement import f1_theory
+
+    f = ratio * f1_theory()
+    exc = {"kind": "harmonic", "amplitude": a0, "frequency": f, "direction": "x"}
+    scene = sloshing_scene(spacing=spacing, duration=duration, amplitude=0.0, dim=dim,
+                           width=width, excitation=exc, kernel=kernel, height=0.7)  # fmt: skip
+    t0 = time.perf_counter()
+    s = FluidSolver(scene)
+    eta0 = s.probe_values()["eta_right"]  # initial level as read by the gauge (≈ H)
+    amax = -np.inf
+    while s.time < duration:
+        s.step()
+        if s.n_steps % 10 == 0:
+            amax = max(amax, s.probe_values()["eta_right"] - eta0)
+    w = a0 / (2 * math.pi * f) ** 2
+    return {
+        "ratio": ratio,
+        "frequency_hz": f,
+        "A_max_m": amax,
+        "w_m": w,
+        "A_max_over_w": amax / w,
+        "wall_time_s": time.perf_counter() - t0,
+        "particles": s.n_fluid + s.n_boundary,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="fsi study resonance", description=__doc__.split("\n")[0])
+    ap.add_argument("--out", type=Path, default=Path("runs/resonance"))
+    ap.add_argument("--quick", action="store_true", help="3 ratios, 2 s, dx = 0.04")
+    ap.add_argument("--dim", type=int, default=2, choices=[2, 3])
+    ap.add_argument("--spacing", type=float, default=None, help="default 0.02 (2D), 0.03 (3D)")
+    ap.add_argument("--width", type=float, default=0.5, help="tank width in 3D [m] (paper: 0.5)")
+    ap.add_argument("--duration", type=float, default=None, help="default 8 s")
+    ap.add_argument(
+        "--a0",
+        type=float,
+        default=0.05 * 9.81,
+        help="peak base acceleration [m/s2] (0.05 g, scenes/rigid_tank.toml)",
+    )
+    ap.add_argument("--kernel", default="wendland", choices=["cubic", "wendland"])
+    ap.add_argument("--ratios", default=None, help="comma list of ω_f/ω1 (default 0.8 … 1.2)")
+    args = ap.parse_args(argv)
+    ratios = [0.8, 1.0, 1.2] if args.quick else [0.8, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2]
+    if args.ratios:
+        ratios = [float(r) for r in args.ratios.split(",")]
+    dx = args.spacing or (0.04 if args.quick else (0.02 if args.dim == 2 else 0.03))
+    duration = args.duration or (2.0 if args.quick else 8.0)
+    print(f"resonance sweep, {args.dim}D, dx = {dx} m, a0 = {args.a0} m/s2, {duration} s")
+    print(
+        f"{'w_f/w1':>7} {'f [Hz]':>7} {'A_max [mm]':>10} {'w [mm]':>8} {'A_max/w':>8} {'wall':>6}"
+    )
+    rows = []
+    for r in ratios:
+        row = run_ratio(r, args.a0, dx, duration, args.dim, args.width, args.kernel)
+        rows.append(row)
+        print(f"{r:7.2f} {row['frequency_hz']:7.3f} {1e3 * row['A_max_m']:10.2f} "
+              f"{1e3 * row['w_m']:8.3f} {row['A_max_over_w']:8.2f} {row['wall_time_s']:6.1f}",
+              flush=True)  # fmt: skip
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "resonance.json").write_text(json.dumps({"rows": rows, "dim": args.dim,
+                                                         "spacing": dx}, indent=1))  # fmt: skip
+    with open(args.out / "resonance.csv", "w", newline="") as f:
+        wr = csv.DictWriter(f, fieldnames=list(rows[0]))
+        wr.writeheader()
+        wr.writerows(rows)
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(5, 3.5))
+        ax.plot([r["ratio"] for r in rows], [r["A_max_over_w"] for r in rows], "o-")
+        ax.set(xlabel="ω_f / ω1", ylabel="A_max / w", title=f"{args.dim}D, dx = {dx} m")
+        fig.tight_layout()
+        fig.savefig(args.out / "resonance.png", dpi=120)
+        plt.close(fig)
+    except ImportError:
+        pass
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,254 @@
+"""SPH throughput benchmark (issue 3, item 7): `fsi bench sph`.
+
+Liquid at rest in a rigid tank (the full step: sorting, neighbour list, two rate evaluations,
+integration), in 2D and 3D at three sizes, on 1 and 2 threads. Prints particles, neighbours per
+particle, neighbour interactions per second (Σ_i neighbours_i × 2 rate evaluations per step ÷
+wall time) in total and per thread, milliseconds per step, the log–log slope of the cost
+against N, and the interactions per second of a plain cell-list loop over the same particles
+(`plain_rates`: linked lists, cells of side 2h, unsorted particles, no neighbour table) for
+comparison; writes sph_bench.json into --out. JIT compile time is reported apart (the first
+step is not timed).
+
+    fsi bench sph --out runs/bench [--quick] [--threads 1,2] [--steps 5] [--dims 2,3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+from fsi.fluid.equations import FLUID, P_ALPHA, P_C0, P_H, artificial_viscosity
+from fsi.fluid.kernels import kernel_fac
+
+
+@njit(cache=True)
+def linked_cells(pos, lo, cs, n):
+    """head[c] / nxt[i] linked lists of a cell grid of side ``cs`` (the textbook cell list)."""
+    head = np.full(n[0] * n[1] * n[2], -1, dtype=np.int64)
+    nxt = np.full(pos.shape[0], -1, dtype=np.int64)
+    for i in range(pos.shape[0]):
+        cx = min(max(int((pos[i, 0] - lo[0]) / cs), 0), n[0] - 1)
+        cy = min(max(int((pos[i, 1] - lo[1]) / cs), 0), n[1] - 1)
+        cz = min(max(int((pos[i, 2] - lo[2]) / cs), 0), n[2] - 1)
+        c = cx + n[0] * (cy + n[1] * cz)
+        nxt[i] = head[c]
+        head[c] = i
+    return head, nxt
+
+
+@njit(cache=True, parallel=True)
+def plain_rates(pos, vel, rho, p, mass, kind, head, nxt, lo, cs, n, par, kid, dim, acc, drho):
+    """Baseline: the same continuity (5) and momentum (4) with artificial viscosity, by a plain
+    cell-list loop (cells of side 2h, 3^d cells per particle, linked lists, particles in their
+    original order, no neighbour table). Returns the number of pairs evaluated."""
+    h = par[P_H]
+    c0 = par[P_C0]
+    alpha = par[P_ALPHA]
+    eta2 = 0.01 * h * h
+    r2max = 4.0 * h * h
+    npart = pos.shape[0]
+    cnt = np.zeros(npart, dtype=np.int64)
+    for a in prange(npart):
+        cx = min(max(int((pos[a, 0] - lo[0]) / cs), 0), n[0] - 1)
+        cy = min(max(int((pos[a, 1] - lo[1]) / cs), 0), n[1] - 1)
+        cz = min(max(int((pos[a, 2] - lo[2]) / cs), 0), n[2] - 1)
+        ax = 0.0
+        ay = 0.0
+        az = 0.0
+        dr = 0.0
+        k = 0
+        for z in range(max(cz - 1, 0), min(cz + 1, n[2] - 1) + 1):
+            for y in range(max(cy - 1, 0), min(cy + 1, n[1] - 1) + 1):
+                for x in range(max(cx - 1, 0), min(cx + 1, n[0] - 1) + 1):
+                    b = head[x + n[0] * (y + n[1] * z)]
+                    while b >= 0:
+                        if b != a and (kind[a] == FLUID or kind[b] == FLUID):
+                            dx = pos[a, 0] - pos[b, 0]
+                            dy = pos[a, 1] - pos[b, 1]
+                            dz = pos[a, 2] - pos[b, 2]
+                            r2 = dx * dx + dy * dy + dz * dz
+                            if r2 < r2max:
+                                k += 1
+                                fac = kernel_fac(kid, math.sqrt(r2), h, dim)
+                                vr = (vel[a, 0] - vel[b, 0]) * dx + (vel[a, 1] - vel[b, 1]) * dy
+                                vr += (vel[a, 2] - vel[b, 2]) * dz
+                                dr += mass[b] * fac * vr
+                                if kind[a] == FLUID:
+                                    pt = p[a] / rho[a] ** 2 + p[b] / rho[b] ** 2
+                                    rb = 0.5 * (rho[a] + rho[b])
+                                    pi = artificial_viscosity(vr, r2, h, c0, rb, alpha, 0.0, eta2)
+                                    f = -mass[b] * (pt + pi) * fac
+                                    ax += f * dx
+                                    ay += f * dy
+                                    az += f * dz
+                        b = nxt[b]
+        acc[a, 0] = ax
+        acc[a, 1] = ay
+        acc[a, 2] = az
+        drho[a] = dr
+        cnt[a] = k
+    return cnt.sum()
+
+
+def plain_baseline(s, evals: int = 4) -> dict:
+    """Interactions per second of `plain_rates` on the solver's particles, shuffled (the order
+    of a code that never sorts), cell lists rebuilt once per evaluation as such codes do."""
+    rng = np.random.default_rng(0)
+    perm = rng.permutation(s.pos.shape[0])
+    pos, vel = np.ascontiguousarray(s.pos[perm]), np.ascontiguousarray(s.vel[perm])
+    rho, mass, kind = s.rho[perm].copy(), s.mass[perm].copy(), s.kind[perm].copy()
+    p = s.pressure()[perm]
+    g = s.grid
+    cs = s.radius
+    n = np.maximum(np.ceil(g.n * g.cs / cs).astype(np.int64), 1)
+    if s.dim == 2:
+        n[1] = 1
+    acc, drho = np.zeros_like(pos), np.zeros(len(rho))
+    args = (pos, vel, rho, p, mass, kind)
+    head, nxt = linked_cells(pos, g.lo, cs, n)
+    plain_rates(*args, head, nxt, g.lo, cs, n, s.par, s.kernel.id, s.dim, acc, drho)  # compile
+    t0 = time.perf_counter()
+    pairs = 0
+    for _ in range(evals):
+        head, nxt = linked_cells(pos, g.lo, cs, n)
+        pairs += plain_rates(*args, head, nxt, g.lo, cs, n, s.par, s.kernel.id, s.dim, acc, drho)
+    wall = time.perf_counter() - t0
+    return {"interactions_per_s": pairs / wall, "ms_per_evaluation": 1e3 * wall / evals}
+
+
+SIZES = {2: (1.0e4, 5.0e4, 2.0e5), 3: (1.0e4, 5.0e4, 2.0e5)}
+QUICK_SIZES = {2: (2.0e3, 8.0e3, 3.2e4), 3: (2.0e3, 8.0e3, 3.2e4)}
+
+
+def _scene(dim: int, n_target: float, h_ratio: float = 1.5):
+    from fsi.fluid.cases import hydrostatic_scene
+
+    dx = 0.01
+    if dim == 2:  # tank 2H x H
+        nz = max(int(round(math.sqrt(n_target / 2))), 8)
+        return hydrostatic_scene(dim=2, length=2 * nz * dx, depth=nz * dx, spacing=dx,
+                                 h_ratio=h_ratio)  # fmt: skip
+    n = max(int(round(n_target ** (1 / 3))), 6)
+    return hydrostatic_scene(dim=3, length=n * dx, width=n * dx, depth=n * dx, spacing=dx,
+                             h_ratio=h_ratio)  # fmt: skip
+
+
+def measure(dim: int, n_target: float, threads: int, steps: int, baseline=True) -> dict:
+    from fsi.fluid.solver import FluidSolver
+
+    t0 = time.perf_counter()
+    s = FluidSolver(_scene(dim, n_target), threads=threads)
+    setup = time.perf_counter() - t0
+    s.step()  # not timed (first-touch of the arrays)
+    s.run_time_s, s.interactions, s.n_steps = 0.0, 0, 0
+    t1 = time.perf_counter()
+    for _ in range(steps):
+        s.step()
+    wall = time.perf_counter() - t1
+    summ = s.summary()
+    rate = s.interactions / wall
+    base = plain_baseline(s) if baseline else {"interactions_per_s": float("nan")}
+    return {
+        "plain_cell_list_interactions_per_s": base["interactions_per_s"],
+        "speedup_over_plain": rate / base["interactions_per_s"],
+        "dim": dim,
+        "threads": threads,
+        "particles": summ["particles"],
+        "n_fluid": s.n_fluid,
+        "neighbours_per_particle": summ["neighbours_per_particle"],
+        "steps": steps,
+        "wall_s": wall,
+        "ms_per_step": 1e3 * wall / steps,
+        "interactions_per_s": rate,
+        "interactions_per_s_per_thread": rate / threads,
+        "compile_time_s": s.compile_time_s,
+        "setup_s": setup,
+    }
+
+
+def slope(rows: list[dict], per_pair: bool = False) -> float:
+    """Fitted exponent p of ms_per_step ∝ N^p (log–log least squares); ``per_pair``: against
+    the number of pairs N × neighbours instead (the boundary share, hence the neighbours per
+    particle, changes with the tank size)."""
+    n = np.log([r["particles"] * (r["neighbours_per_particle"] if per_pair else 1) for r in rows])
+    t = np.log([r["ms_per_step"] for r in rows])
+    return float(np.polyfit(n, t, 1)[0])
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="fsi bench sph", description=__doc__.split("\n")[0])
+    ap.add_argument("--out", type=Path, default=Path("runs/bench-sph"))
+    ap.add_argument("--quick", action="store_true", help="smaller sizes (2e3..3e4), 3 steps")
+    ap.add_argument("--threads", default=None, help="comma list (default 1,2 or all cores)")
+    ap.add_argument("--steps", type=int, default=None)
+    ap.add_argument("--dims", default="2,3")
+    args = ap.parse_args(argv)
+    maxt = numba.config.NUMBA_NUM_THREADS
+    threads = (
+        [int(x) for x in args.threads.split(",")] if args.threads else sorted({1, min(2, maxt)})
+    )
+    steps = args.steps or (3 if args.quick else 5)
+    sizes = QUICK_SIZES if args.quick else SIZES
+    rows = []
+    print(f"{'dim':>3} {'thr':>3} {'particles':>9} {'nbrs':>6} {'ms/step':>9} "
+          f"{'interact/s':>11} {'per thread':>11} {'plain loop':>11} {'speed-up':>8}")  # fmt: skip
+    for dim in [int(d) for d in args.dims.split(",")]:
+        for th in threads:
+            for n in sizes[dim]:
+                r = measure(dim, n, th, steps)
+                rows.append(r)
+                print(f"{dim:>3} {th:>3} {r['particles']:>9} {r['neighbours_per_particle']:6.1f} "
+                      f"{r['ms_per_step']:9.2f} {r['interactions_per_s']:11.3e} "
+                      f"{r['interactions_per_s_per_thread']:11.3e} "
+                      f"{r['plain_cell_list_interactions_per_s']:11.3e} "
+                      f"{r['speedup_over_plain']:8.2f}", flush=True)  # fmt: skip
+    slopes, pair_slopes = {}, {}
+    for dim in {r["dim"] for r in rows}:
+        for th in threads:
+            sel = [r for r in rows if r["dim"] == dim and r["threads"] == th]
+            if len(sel) >= 2:
+                slopes[f"{dim}d_{th}t"] = slope(sel)
+                pair_slopes[f"{dim}d_{th}t"] = slope(sel, per_pair=True)
+    print("log-log slope of ms/step against N:", {k: round(v, 3) for k, v in slopes.items()})
+    print("... against N x neighbours:", {k: round(v, 3) for k, v in pair_slopes.items()})
+    compile_s = max(r["compile_time_s"] for r in rows)
+    print(f"JIT compile (first solver, apart from the timings): {compile_s:.1f} s")
+    args.out.mkdir(parents=True, exist_ok=True)
+    out = {"rows": rows, "slopes": slopes, "slopes_per_pair": pair_slopes,
+           "compile_time_s": compile_s,
+           "cores": maxt, "h_ratio": 1.5}  # fmt: skip
+    (args.out / "sph_bench.json").write_text(json.dumps(out, indent=1))
+    _plot(rows, args.out / "sph_bench.png")
+    return 0
+
+
+def _plot(rows: list[dict], path: Path) -> None:
+    """ms/step against particles, log–log, one line per (dim, threads)."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for key in sorted({(r["dim"], r["threads"]) for r in rows}):
+        sel = [r for r in rows if (r["dim"], r["threads"]) == key]
+        ax.loglog([r["particles"] for r in sel], [r["ms_per_step"] for r in sel], "o-",
+                  label=f"{key[0]}D, {key[1]} thread(s)")  # fmt: skip
+    ax.set(xlabel="particles", ylabel="ms per step", title="SPH step cost")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

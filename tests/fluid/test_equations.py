@@ -1,0 +1,133 @@
+"""The pair loop `compute_rates` against a plain NumPy evaluation of eqs. (4), (5), (11), the
+viscosity terms and δ-SPH, on a small random particle set (all pairs, no cell lists)."""
+
+import numpy as np
+import pytest
+
+from fsi.fluid.equations import (
+    BOUNDARY,
+    FLUID,
+    VISC_ARTIFICIAL,
+    VISC_LAMINAR,
+    artificial_viscosity,
+    compute_rates,
+    compute_rates_sym,
+    make_par,
+)
+from fsi.fluid.kernels import CUBIC, WENDLAND, cubic_fac, wendland_fac
+from fsi.fluid.neighbours import NeighbourSearch, make_grid
+
+
+def numpy_rates(pos, vel, rho, p, m, kind, par, kid, dim, visc):
+    h, rho0, c0, alpha, beta, nu, delta, g = (par[i] for i in (0, 1, 4, 5, 6, 7, 8, 9))
+    fac_fn = cubic_fac if kid == CUBIC else wendland_fac
+    eta2 = 0.01 * h * h
+    n = len(pos)
+    acc, drho, de = np.zeros((n, 3)), np.zeros(n), np.zeros(n)
+    for a in range(n):
+        r = pos[a] - pos  # r_ab
+        v = vel[a] - vel  # v_ab
+        r2 = (r**2).sum(axis=1)
+        near = (r2 < 4 * h * h) & (np.arange(n) != a)
+        if kind[a] == BOUNDARY:
+            near &= kind == FLUID
+        for b in np.flatnonzero(near):
+            F = fac_fn(np.sqrt(r2[b]), h, dim)
+            vr = v[b] @ r[b]
+            drho[a] += m[b] * F * vr  # (5)
+            if kind[a] == BOUNDARY:
+                continue
+            pt = p[a] / rho[a] ** 2 + p[b] / rho[b] ** 2
+            pi = 0.0
+            if visc == VISC_ARTIFICIAL and vr < 0:
+                mu = h * vr / (r2[b] + eta2)
+                pi = (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rho[a] + rho[b]))
+            if visc == VISC_LAMINAR:
+                acc[a] += m[b] * 4 * nu * F * r2[b] / ((rho[a] + rho[b]) * (r2[b] + eta2)) * v[b]
+            acc[a] -= m[b] * (pt + pi) * F * r[b]  # (4)
+            de[a] += 0.5 * m[b] * (pt + pi) * F * vr  # (11)
+            if delta > 0 and kind[b] == FLUID:
+                dh = g * rho0 / c0**2 * r[b][2]
+                drho[a] += (
+                    2 * delta * h * c0 * (rho[a] - rho[b] + dh) * F * r2[b] / (r2[b] + eta2)
+                ) * (m[b] / rho[b])
+    return acc, drho, de
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("kid", [CUBIC, WENDLAND])
+@pytest.mark.parametrize("visc", [VISC_ARTIFICIAL, VISC_LAMINAR])
+def test_rates_match_numpy(dim, kid, visc):
+    rng = np.random.default_rng(7 + dim + 10 * kid + 100 * visc)
+    n, h = 60, 0.15
+    pos = rng.uniform(0, 0.5, size=(n, 3))
+    if dim == 2:
+        pos[:, 1] = 0.0
+    vel = rng.normal(0, 0.3, size=(n, 3))
+    rho = 1000 * (1 + 0.01 * rng.normal(size=n))
+    kind = np.where(rng.uniform(size=n) < 0.3, BOUNDARY, FLUID).astype(np.int8)
+    c0, rho0 = 10.0, 1000.0
+    b = c0**2 * rho0 / 7
+    p = b * ((rho / rho0) ** 7 - 1)
+    m = np.full(n, 0.02)
+    par = make_par(h, rho0, b, 7.0, c0, 0.1, 0.2, 1e-3, 0.1, 9.81)
+    nbr = np.tile(np.arange(n, dtype=np.int32), (n, 1))  # everybody is a candidate
+    count = np.full(n, n, dtype=np.int32)
+    acc, drho, de, vs = np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.zeros(n)
+    npair = np.zeros(n, dtype=np.int64)
+    compute_rates(
+        pos, vel, rho, p, m, kind, nbr, count, par, kid, dim, visc, True, acc, drho, de, vs, npair
+    )
+    ra, rd, re = numpy_rates(pos, vel, rho, p, m, kind, par, kid, dim, visc)
+    d2 = ((pos[:, None] - pos[None]) ** 2).sum(axis=2)
+    close = (d2 < 4 * h * h) & ~np.eye(n, dtype=bool)
+    close[kind == BOUNDARY] &= (kind == FLUID)[None, :].repeat((kind == BOUNDARY).sum(), 0)
+    np.testing.assert_array_equal(npair, close.sum(axis=1), err_msg="pairs evaluated")
+    np.testing.assert_allclose(acc, ra, rtol=1e-9, atol=1e-9 * np.abs(ra).max(), err_msg="dv/dt")
+    np.testing.assert_allclose(drho, rd, rtol=1e-9, atol=1e-9 * np.abs(rd).max(), err_msg="drho")
+    np.testing.assert_allclose(de, re, rtol=1e-9, atol=1e-9 * np.abs(re).max(), err_msg="de/dt")
+
+
+def test_artificial_viscosity_only_for_approaching_pairs():
+    assert artificial_viscosity(0.1, 0.01, 0.1, 10.0, 1000.0, 0.1, 0.0, 1e-4) == 0.0
+    pi = artificial_viscosity(-0.1, 0.01, 0.1, 10.0, 1000.0, 0.1, 0.0, 1e-4)
+    mu = 0.1 * -0.1 / (0.01 + 1e-4)
+    assert pi == pytest.approx(-0.1 * 10.0 * mu / 1000.0) and pi > 0
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("visc", [VISC_ARTIFICIAL, VISC_LAMINAR])
+@pytest.mark.parametrize("nchunk", [1, 3])
+def test_symmetric_loop_matches_the_full_loop(dim, visc, nchunk):
+    # each pair once, given to both particles (compute_rates_sym) = every pair from both sides
+    rng = np.random.default_rng(3 + dim + 10 * visc + 100 * nchunk)
+    n, h = 700, 0.06
+    pos = rng.uniform(0, 0.5, size=(n, 3))
+    if dim == 2:
+        pos[:, 1] = 0.0
+    vel = rng.normal(0, 0.3, size=(n, 3))
+    rho = 1000 * (1 + 0.01 * rng.normal(size=n))
+    kind = np.where(rng.uniform(size=n) < 0.3, BOUNDARY, FLUID).astype(np.int8)
+    b = 100.0**2 * 1000 / 7
+    p = b * ((rho / 1000) ** 7 - 1)
+    m = 0.02 * (1 + 0.1 * rng.uniform(size=n))
+    par = make_par(h, 1000.0, b, 7.0, 100.0, 0.1, 0.2, 1e-3, 0.1, 9.81, wall_visc=0.5)
+    grid = make_grid([0, 0, 0], [0.5, 0.5, 0.5], 2.2 * h, dim)
+    ns = NeighbourSearch(grid, 2.2 * h, n)
+    order = ns.sort_order(pos)
+    pos, vel, rho, p, m, kind = (
+        np.ascontiguousarray(x[order]) for x in (pos, vel, rho, p, m, kind)
+    )
+    ns.rebuild(pos, kind)
+    out = []
+    for sym in (False, True):
+        acc, drho, de, vs = np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.zeros(n)
+        npair = np.zeros(n, dtype=np.int64)
+        args = (pos, vel, rho, p, m, kind, ns.nbr, ns.count, par, CUBIC, dim, visc, True)
+        if sym:
+            compute_rates_sym(*args, acc, drho, de, vs, npair, nchunk)
+        else:
+            compute_rates(*args, acc, drho, de, vs, npair)
+        out.append((acc, drho, de, vs, npair))
+    for name, x, y in zip(("acc", "drho", "de", "vsig", "npair"), *out, strict=True):
+        np.testing.assert_allclose(y, x, rtol=1e-9, atol=1e-10 * np.abs(x).max(), err_msg=name)

@@ -1,0 +1,34 @@
+"""Cell-list neighbour search against a brute-force NumPy search."""
+
+import numpy as np
+import pytest
+
+from fsi.fluid.neighbours import NeighbourSearch, counting_sort, make_grid
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_neighbour_list_matches_brute_force(dim):
+    rng = np.random.default_rng(1)
+    n, radius = 400, 0.15
+    pos = rng.uniform(-0.1, 1.1, size=(n, 3))  # some outside the grid box [0, 1]: clamped
+    if dim == 2:
+        pos[:, 1] = 0.0
+    grid = make_grid([0, 0, 0], [1, 1, 1], radius, dim)
+    ns = NeighbourSearch(grid, radius, n, cap=4)  # too small on purpose: must grow
+    order = ns.sort_order(pos)
+    pos = np.ascontiguousarray(pos[order])
+    kind = (rng.uniform(size=n) < 0.3).astype(np.int8)  # 1 = boundary: lists fluid only
+    ns.rebuild(pos, kind)
+    d2 = ((pos[:, None, :] - pos[None, :, :]) ** 2).sum(axis=2)
+    for i in range(n):
+        got = np.sort(ns.nbr[i, : ns.count[i]])
+        want = np.flatnonzero((d2[i] < radius**2) & ((kind[i] == 0) | (kind == 0)))
+        np.testing.assert_array_equal(got, want, err_msg=f"particle {i} (kind {kind[i]})")
+    assert (np.diff(ns.cell) >= 0).all(), "particles not sorted by cell"
+
+
+def test_counting_sort_is_a_stable_permutation():
+    cell = np.array([3, 1, 3, 0, 2, 1], dtype=np.int64)
+    order, start = counting_sort(cell, 5)
+    np.testing.assert_array_equal(order, np.argsort(cell, kind="stable"))
+    np.testing.assert_array_equal(start, [0, 1, 3, 4, 6, 6])
