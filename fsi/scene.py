@@ -96,6 +96,8 @@ class Tank:
     # "cosine": z = H + initial_amplitude·cos(πx/length), the first sloshing mode at rest
     initial_surface: str = _choice("flat", ("flat", "cosine"))
     initial_amplitude: float = _num(0.0, ge=0.0, unit="m")
+    # the liquid fills only 0 ≤ x ≤ column_length (a dam-break column on a dry bed); None: all
+    column_length: float | None = _num(None, gt=0.0, unit="m")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -357,7 +359,7 @@ def _derive(s: Scene) -> Derived:
     dim, dx = s.dimension, num.spacing
     h = num.h_ratio * dx
     c0 = _sound_speed(num.sound_speed, fluid.gravity, tank.fill_depth)
-    nx, nz = round(tank.length / dx), round(tank.fill_depth / dx)
+    nx, nz = round((tank.column_length or tank.length) / dx), round(tank.fill_depth / dx)
     ny = round(tank.width / dx) if dim == 3 else 1
     nzt, lay = round(tank.height / dx), num.boundary_layers
     if dim == 3:
@@ -585,8 +587,13 @@ def _check_scene(ctx: _Ctx, s: Scene) -> None:
             raise ctx.fail(
                 "tank.initial_amplitude", t.initial_amplitude, "must be > 0 m for a cosine surface"
             )
+        if t.column_length is not None and t.column_length > t.length:
+            raise ctx.fail(
+                "tank.column_length", t.column_length, f"must be <= the tank length {t.length} m"
+            )
         dx = s.fluid.numerics.spacing
-        smallest = min(t.length, t.fill_depth, *([t.width] if dim == 3 else []))
+        liquid_length = t.column_length or t.length
+        smallest = min(liquid_length, t.fill_depth, *([t.width] if dim == 3 else []))
         if dx > smallest / 4:
             raise ctx.fail(
                 "fluid.numerics.spacing",

@@ -155,6 +155,7 @@ BAD = [
         ["wall[0].thickness", "required"],
     ),
     ("tank.initial_surface", "cosine", ["tank.initial_amplitude", "> 0"]),
+    ("tank.column_length", 0.9, ["tank.column_length", "<= the tank length 0.8"]),
 ]
 
 

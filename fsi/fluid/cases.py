@@ -2,8 +2,8 @@
 
 - `hydrostatic_scene`: liquid at rest in a rigid tank, pressure probes at 0.1 H and 0.5 H.
 - `sloshing_scene`: free oscillation of the first mode, 0.8 m x 0.3 m (paper), cosine surface.
-- `dam_break_scene`: water column a x 2a on a dry bed (Martin & Moyce 1952), with the column
-  length passed to `FluidSolver(scene, column_length=a)`.
+- `dam_break_scene`: water column a x 2a on a dry bed (Martin & Moyce 1952), the column given
+  by `tank.column_length = a`.
 """
 
 from __future__ import annotations
@@ -69,7 +69,12 @@ def dam_break_scene(a=0.1, spacing=0.01, duration=None, tank_length=None, **nume
         duration = 3.5 / (2 * g / a) ** 0.5
     data = {
         "scene": {"name": "dam-break-2d", "dimension": 2, "duration": duration},
-        "tank": {"length": tank_length or 5 * a, "height": 3 * a, "fill_depth": 2 * a},
+        "tank": {
+            "length": tank_length or 5 * a,
+            "height": 3 * a,
+            "fill_depth": 2 * a,
+            "column_length": a,
+        },
         "fluid": {"numerics": _numerics(spacing, **numerics)},
     }
     return scenes.from_dict(data)

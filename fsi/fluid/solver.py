@@ -41,7 +41,6 @@ class FluidSolver:
     """SPH model of the liquid in a rigid (or externally moved) tank, built from a `Scene`.
 
     Keyword options beyond the scene (for studies and tests):
-      column_length: the liquid fills only 0 <= x <= column_length (dam break); default: the tank
       ddt_hydrostatic: hydrostatic correction of the δ-SPH term (see `equations`), default True
       probe_order: 1 = MLS-corrected pressure probe (default), 0 = plain Shepard
       wall_viscosity: factor on the viscous term between fluid and boundary particles (1.0)
@@ -53,7 +52,6 @@ class FluidSolver:
         self,
         scene,
         *,
-        column_length: float | None = None,
         ddt_hydrostatic: bool = True,
         probe_order: int = 1,
         wall_viscosity: float = 1.0,
@@ -65,6 +63,7 @@ class FluidSolver:
             raise ValueError("FluidSolver needs a scene with [tank] and [fluid]")
         self.scene = scene
         tank, fluid, num = scene.tank, scene.fluid, scene.fluid.numerics
+        column_length = tank.column_length  # None: the liquid spans the tank (no dry bed)
         self.dim = dim = int(scene.dimension)
         nthreads = num.threads if threads is None else threads
         most = numba.config.NUMBA_NUM_THREADS

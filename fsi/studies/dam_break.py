@@ -55,7 +55,7 @@ def simulate(a=0.1, ratio=20, t_end=3.5, kernel="cubic", threads=None, **numeric
     tscale = math.sqrt(2 * g / a)
     scene = dam_break_scene(a=a, spacing=a / ratio, duration=t_end / tscale, kernel=kernel,
                             **numerics)  # fmt: skip
-    s = FluidSolver(scene, column_length=a, threads=threads)
+    s = FluidSolver(scene, threads=threads)
     ts, zs = [0.0], [front_position(s) / a]
     while s.time < scene.duration:
         s.step()
