@@ -32,3 +32,38 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 def write_text(path: str | Path, text: str) -> None:
     with atomic_path(path) as tmp:
         tmp.write_text(text)
+
+
+def write_json(path: str | Path, data) -> None:
+    """JSON (indented) written atomically; NumPy scalars and arrays become plain numbers/lists."""
+    import json
+
+    write_text(path, json.dumps(data, indent=1, default=_plain) + "\n")
+
+
+def write_csv(path: str | Path, rows: list, header: list[str] | None = None) -> None:
+    """CSV written atomically: ``rows`` are dicts (header = their keys) or sequences (give it)."""
+    import csv
+
+    with atomic_path(path) as tmp:
+        with open(tmp, "w", newline="") as f:
+            if rows and isinstance(rows[0], dict):
+                writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+                writer.writeheader()
+            else:
+                writer = csv.writer(f)
+                if header:
+                    writer.writerow(header)
+            writer.writerows(rows)
+
+
+def _plain(obj):
+    import numpy as np
+
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")

@@ -24,7 +24,7 @@ import numpy as np
 import fsi
 from fsi import scene as scenes
 from fsi.io import toml_writer
-from fsi.io.atomic import atomic_path, write_text
+from fsi.io.atomic import atomic_path, write_json, write_text
 from fsi.io.vtk import PvdSeries
 
 
@@ -115,18 +115,8 @@ class RunOutput:
             "probes": self.probe_stats(),
             **extra,
         }
-        write_text(self.directory / "summary.json", json.dumps(summary, indent=2, default=_json))
+        write_json(self.directory / "summary.json", summary)
         return summary
-
-
-def _json(obj):
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, Path):
-        return str(obj)
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
 
 
 def resolved_toml(scene: scenes.Scene) -> str:

@@ -9,7 +9,8 @@ import numpy as np
 from fsi.io.atomic import atomic_path
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib.pyplot on the Agg backend (no display needed)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -18,11 +19,19 @@ def _pyplot():
     return plt
 
 
+def save_figure(fig, path: Path, dpi: int = 120) -> Path:
+    """Write a figure as PNG atomically and close it."""
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, format="png")
+    pyplot().close(fig)
+    return path
+
+
 def probe_plots(rows: list[list[float]], probes, folder: Path, reference_level=None) -> list[Path]:
     """One figure per probe kind: every probe of that kind against time."""
     if not rows:
         return []
-    plt = _pyplot()
+    plt = pyplot()
     data = np.array(rows)
     written = []
     labels = {
@@ -45,17 +54,13 @@ def probe_plots(rows: list[list[float]], probes, folder: Path, reference_level=N
         ax.grid(alpha=0.3)
         ax.legend(loc="best", fontsize=8)
         fig.tight_layout()
-        path = folder / f"{kind}.png"
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=120, format="png")
-        plt.close(fig)
-        written.append(path)
+        written.append(save_figure(fig, folder / f"{kind}.png"))
     return written
 
 
 def particle_side_view(points, fields, t: float, path: Path, colour: str = "pressure") -> Path:
     """Fluid particles seen along y (the x-z plane), coloured by a field."""
-    plt = _pyplot()
+    plt = pyplot()
     kind = np.asarray(fields.get("kind", np.zeros(len(points))))
     fluid = kind == 0
     fig, ax = plt.subplots(figsize=(8, 4))
@@ -69,7 +74,4 @@ def particle_side_view(points, fields, t: float, path: Path, colour: str = "pres
     ax.set_ylabel("z [m]")
     ax.set_title(f"t = {t:.3f} s")
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

@@ -7,19 +7,20 @@ t = 0. Non-dimensional front Z = z/a (z from the back wall) against T = t √(2g
     fsi study dam_break --out runs/dam-break [--quick] [--spacing-ratio 40]
 
 Prints Z(T) of the SPH run beside both references with the error per point, writes JSON/CSV
-(and a PNG when matplotlib is there) into --out.
+and a PNG into --out.
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
-import json
 import math
 import time
 from pathlib import Path
 
 import numpy as np
+
+from fsi.io.atomic import write_csv, write_json
+from fsi.io.plots import pyplot, save_figure
 
 # Martin, J. C. & Moyce, W. J. (1952), Phil. Trans. R. Soc. A 244:312–324, Fig. 3, column
 # a = 2.25 in (digitised; ../shared/reference/dam_break.md). Columns: T, Z.
@@ -106,28 +107,16 @@ def main(argv: list[str] | None = None) -> int:
     result = {"spacing_ratio": ratio, "alpha": args.alpha, "wall_time_s": wall,
               "summary": s.summary(), "worst_error_mm_1_3": worst, "comparison": table,
               "series": {"T": T.tolist(), "Z": Z.tolist()}}  # fmt: skip
-    (args.out / "dam_break.json").write_text(json.dumps(result, indent=1))
-    with open(args.out / "dam_break.csv", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["T", "Z_sph"])
-        w.writerows(zip(T.tolist(), Z.tolist(), strict=True))
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(6, 4))
-        ax.plot(T, Z, label=f"SPH a/dx = {ratio}")
-        ax.plot(*MARTIN_MOYCE_225.T, "o", label="Martin & Moyce 1952, a = 2.25 in")
-        ax.plot(*MARTIN_MOYCE_1125.T, "s", label="Martin & Moyce 1952, a = 1.125 in")
-        ax.plot(*KOSHIZUKA_OKA.T, "^", label="Koshizuka & Oka 1996")
-        ax.set(xlabel="T = t sqrt(2g/a)", ylabel="Z = z/a", xlim=(0, 3.6), ylim=(0.9, 5))
-        ax.legend()
-        fig.savefig(args.out / "dam_break.png", dpi=120)
-        plt.close(fig)
-    except ImportError:
-        pass
+    write_json(args.out / "dam_break.json", result)
+    write_csv(args.out / "dam_break.csv", list(zip(T, Z, strict=True)), header=["T", "Z_sph"])
+    fig, ax = pyplot().subplots(figsize=(6, 4))
+    ax.plot(T, Z, label=f"SPH a/dx = {ratio}")
+    ax.plot(*MARTIN_MOYCE_225.T, "o", label="Martin & Moyce 1952, a = 2.25 in")
+    ax.plot(*MARTIN_MOYCE_1125.T, "s", label="Martin & Moyce 1952, a = 1.125 in")
+    ax.plot(*KOSHIZUKA_OKA.T, "^", label="Koshizuka & Oka 1996")
+    ax.set(xlabel="T = t sqrt(2g/a)", ylabel="Z = z/a", xlim=(0, 3.6), ylim=(0.9, 5))
+    ax.legend()
+    save_figure(fig, args.out / "dam_break.png")
     return 0
 
 

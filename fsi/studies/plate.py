@@ -13,12 +13,13 @@ and plate_study.png (error against time and against dofs, log–log) into ``--ou
 from __future__ import annotations
 
 import argparse
-import csv
-import json
 import time
 from pathlib import Path
 
 import numpy as np
+
+from fsi.io.atomic import write_csv, write_json
+from fsi.io.plots import pyplot, save_figure
 
 E, NU, A, Q0 = 210e9, 0.3, 1.0, 1.0e3
 
@@ -124,23 +125,15 @@ def main(argv: list[str] | None = None) -> int:
         "rows": rows,
         "rates": rates,
     }
-    (args.out / "plate_study.json").write_text(json.dumps(summary, indent=2))
-    with open(args.out / "plate_study.csv", "w", newline="") as f:
-        wr = csv.DictWriter(f, fieldnames=list(rows[0]))
-        wr.writeheader()
-        wr.writerows(rows)
+    write_json(args.out / "plate_study.json", summary)
+    write_csv(args.out / "plate_study.csv", rows)
     _plot(rows, args.elements, args.out / "plate_study.png", args.thickness)
     print(f"wrote {args.out}/plate_study.{{json,csv,png}}")
     return 0
 
 
 def _plot(rows, names, path, ta):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    fig, ax = pyplot().subplots(1, 2, figsize=(10, 4))
     for name in names:
         r = [x for x in rows if x["element"] == name]
         ax[0].loglog([x["time_s"] for x in r], [x["error"] for x in r], "o-", label=name)
@@ -153,8 +146,7 @@ def _plot(rows, names, path, ta):
         a.legend()
     fig.suptitle(f"Simply supported plate, t/a = {ta:g}: error against cost")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 if __name__ == "__main__":

@@ -13,13 +13,14 @@ coarser --spacing.
 from __future__ import annotations
 
 import argparse
-import csv
-import json
 import math
 import time
 from pathlib import Path
 
 import numpy as np
+
+from fsi.io.atomic import write_csv, write_json
+from fsi.io.plots import pyplot, save_figure
 
 
 def run_ratio(ratio, a0, spacing, duration, dim, width, kernel) -> dict:
@@ -85,26 +86,13 @@ def main(argv: list[str] | None = None) -> int:
               f"{1e3 * row['w_m']:8.3f} {row['A_max_over_w']:8.2f} {row['wall_time_s']:6.1f}",
               flush=True)  # fmt: skip
     args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "resonance.json").write_text(json.dumps({"rows": rows, "dim": args.dim,
-                                                         "spacing": dx}, indent=1))  # fmt: skip
-    with open(args.out / "resonance.csv", "w", newline="") as f:
-        wr = csv.DictWriter(f, fieldnames=list(rows[0]))
-        wr.writeheader()
-        wr.writerows(rows)
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(5, 3.5))
-        ax.plot([r["ratio"] for r in rows], [r["A_max_over_w"] for r in rows], "o-")
-        ax.set(xlabel="ω_f / ω1", ylabel="A_max / w", title=f"{args.dim}D, dx = {dx} m")
-        fig.tight_layout()
-        fig.savefig(args.out / "resonance.png", dpi=120)
-        plt.close(fig)
-    except ImportError:
-        pass
+    write_json(args.out / "resonance.json", {"rows": rows, "dim": args.dim, "spacing": dx})
+    write_csv(args.out / "resonance.csv", rows)
+    fig, ax = pyplot().subplots(figsize=(5, 3.5))
+    ax.plot([r["ratio"] for r in rows], [r["A_max_over_w"] for r in rows], "o-")
+    ax.set(xlabel="ω_f / ω1", ylabel="A_max / w", title=f"{args.dim}D, dx = {dx} m")
+    fig.tight_layout()
+    save_figure(fig, args.out / "resonance.png")
     return 0
 
 

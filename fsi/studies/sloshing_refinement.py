@@ -11,11 +11,12 @@ writes sloshing_refinement.json/.csv into --out.
 from __future__ import annotations
 
 import argparse
-import csv
-import json
 import math
 import time
 from pathlib import Path
+
+from fsi.io.atomic import write_csv, write_json
+from fsi.io.plots import pyplot, save_figure
 
 L, H, G = 0.8, 0.3, 9.81
 
@@ -82,27 +83,15 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['period_s']:10.4f} {r['error']:+8.2%} {r['wall_time_s']:8.1f} "
               f"{r['ms_per_step']:8.2f}", flush=True)  # fmt: skip
     args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "sloshing_refinement.json").write_text(json.dumps({"rows": rows}, indent=1))
-    with open(args.out / "sloshing_refinement.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(5, 3.6))
-        ax.loglog([r["wall_time_s"] for r in rows], [abs(r["error"]) for r in rows], "o-")
-        for r in rows:
-            ax.annotate(f"H/dx={r['H_over_dx']:.0f}", (r["wall_time_s"], abs(r["error"])))
-        ax.set(xlabel="wall time [s]", ylabel="|period error|", title="first-mode sloshing")
-        fig.tight_layout()
-        fig.savefig(args.out / "sloshing_refinement.png", dpi=120)
-        plt.close(fig)
-    except ImportError:
-        pass
+    write_json(args.out / "sloshing_refinement.json", {"rows": rows})
+    write_csv(args.out / "sloshing_refinement.csv", rows)
+    fig, ax = pyplot().subplots(figsize=(5, 3.6))
+    ax.loglog([r["wall_time_s"] for r in rows], [abs(r["error"]) for r in rows], "o-")
+    for r in rows:
+        ax.annotate(f"H/dx={r['H_over_dx']:.0f}", (r["wall_time_s"], abs(r["error"])))
+    ax.set(xlabel="wall time [s]", ylabel="|period error|", title="first-mode sloshing")
+    fig.tight_layout()
+    save_figure(fig, args.out / "sloshing_refinement.png")
     return 0
 
 

@@ -15,7 +15,6 @@ step is not timed).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import time
 from pathlib import Path
@@ -26,6 +25,8 @@ from numba import njit, prange
 
 from fsi.fluid.equations import FLUID, P_ALPHA, P_C0, P_H, artificial_viscosity
 from fsi.fluid.kernels import kernel_fac
+from fsi.io.atomic import write_json
+from fsi.io.plots import pyplot, save_figure
 
 
 @njit(cache=True)
@@ -224,21 +225,14 @@ def main(argv: list[str] | None = None) -> int:
     out = {"rows": rows, "slopes": slopes, "slopes_per_pair": pair_slopes,
            "compile_time_s": compile_s,
            "cores": maxt, "h_ratio": 1.5}  # fmt: skip
-    (args.out / "sph_bench.json").write_text(json.dumps(out, indent=1))
+    write_json(args.out / "sph_bench.json", out)
     _plot(rows, args.out / "sph_bench.png")
     return 0
 
 
 def _plot(rows: list[dict], path: Path) -> None:
     """ms/step against particles, log–log, one line per (dim, threads)."""
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        return
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, ax = pyplot().subplots(figsize=(5.5, 4))
     for key in sorted({(r["dim"], r["threads"]) for r in rows}):
         sel = [r for r in rows if (r["dim"], r["threads"]) == key]
         ax.loglog([r["particles"] for r in sel], [r["ms_per_step"] for r in sel], "o-",
@@ -246,8 +240,7 @@ def _plot(rows: list[dict], path: Path) -> None:
     ax.set(xlabel="particles", ylabel="ms per step", title="SPH step cost")
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 if __name__ == "__main__":

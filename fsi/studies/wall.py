@@ -16,11 +16,13 @@ wall_study.png (centre-line profiles and the deflection field) and wall_160.xdmf
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from pathlib import Path
 
 import numpy as np
+
+from fsi.io.atomic import write_json
+from fsi.io.plots import pyplot, save_figure
 
 LENGTH, WIDTH, HEIGHT, FILL = 5.0, 5.5, 8.0, 4.0
 E, NU, RHO, T = 5.0e9, 0.3, 7860.0, 0.11034
@@ -109,19 +111,14 @@ def main(argv: list[str] | None = None) -> int:
             f"top {c['top_centre_displacement']:+.3%}, f1 {c['f1']:+.3%}"
         )
     fields = [r.pop("field") for r in results]
-    (args.out / "wall_study.json").write_text(json.dumps({"meshes": results}, indent=2))
+    write_json(args.out / "wall_study.json", {"meshes": results})
     _plot(results, fields[0], args.out / "wall_study.png")
     print(f"wrote {args.out}/wall_study.{{json,png}} and wall_160.xdmf (deflection field)")
     return 0
 
 
 def _plot(results, field, path):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9, 6))
+    fig, (ax, ax2) = pyplot().subplots(1, 2, figsize=(9, 6))
     cs = ax2.tricontourf(field["y"], field["z"], 1e3 * np.array(field["ux"]), levels=20)
     fig.colorbar(cs, ax=ax2, label="u_x [mm]")
     ax2.set_aspect("equal")
@@ -137,8 +134,7 @@ def _plot(results, field, path):
     ax.legend()
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 if __name__ == "__main__":
