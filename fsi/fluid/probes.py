@@ -27,7 +27,7 @@ from numba import njit, prange
 
 from .equations import FLUID
 from .kernels import kernel_w
-from .reinit import COND_MAX, invert_small
+from .reinit import COND_MAX, invert_small, linear_basis
 
 
 @njit(cache=True, inline="always")
@@ -72,14 +72,7 @@ def _interp_one(q, radius, reach, pos, vals, vol, kind, start, lo, cs, n, kid, d
                 num += vals[b] * w
                 den += w
                 if order > 0:
-                    vec[0] = 1.0
-                    if dim == 2:
-                        vec[1] = dx / h
-                        vec[2] = dz / h
-                    else:
-                        vec[1] = dx / h
-                        vec[2] = dy / h
-                        vec[3] = dz / h
+                    linear_basis(vec, dx, dy, dz, h, dim)
                     for i in range(m):
                         rhs[i] += vals[b] * w * vec[i]
                         for j in range(m):

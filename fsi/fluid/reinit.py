@@ -27,6 +27,18 @@ COND_MAX = 1.0e5
 REINIT = {"none": 0, "shepard": 1, "mls": 2}
 
 
+@njit(cache=True, inline="always")
+def linear_basis(vec, dx, dy, dz, h, dim):
+    """vec = p(r_ab) = (1, x/h, [y/h,] z/h): the first-order MLS basis of eq. (8), scaled by h."""
+    vec[0] = 1.0
+    vec[1] = dx / h
+    if dim == 2:
+        vec[2] = dz / h
+    else:
+        vec[2] = dy / h
+        vec[3] = dz / h
+
+
 @njit(cache=True)
 def invert_small(a, inv):
     """Gauss–Jordan inverse with partial pivoting of the small matrix ``a`` (overwritten) into
@@ -130,14 +142,7 @@ def mls_density(pos, rho, mass, kind, nbr, count, h, kid, dim, out):
             vw = mass[b] / rho[b] * w
             num0 += mass[b] * w
             den0 += vw
-            vec[0] = 1.0
-            if dim == 2:
-                vec[1] = dx / h
-                vec[2] = dz / h
-            else:
-                vec[1] = dx / h
-                vec[2] = dy / h
-                vec[3] = dz / h
+            linear_basis(vec, dx, dy, dz, h, dim)
             for i in range(m):
                 for j in range(m):
                     mat[i, j] += vw * vec[i] * vec[j]
