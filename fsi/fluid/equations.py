@@ -118,6 +118,24 @@ def pressure_over_rho2(p, rho):
     return pr
 
 
+@njit(cache=True, inline="always")
+def scheme_constants(par):
+    """The scheme's constants from ``par``, shared by both pair loops so they cannot drift apart.
+
+    Returns h, ρ0, c0, α, β, ν, δ h c0 (δ-SPH), the hydrostatic δ-SPH factor g ρ0 / c0², the wall
+    viscosity factor, η² = 0.01 h² (the singularity guard of Π and Δt_cv) and (2h)².
+    """
+    h = par[P_H]
+    rho0 = par[P_RHO0]
+    c0 = par[P_C0]
+    dhc = par[P_DELTA] * h * c0
+    hydro = par[P_HYDRO] * par[P_G] * rho0 / (c0 * c0)
+    eta2 = 0.01 * h * h
+    r2max = (SUPPORT * h) ** 2
+    return (h, rho0, c0, par[P_ALPHA], par[P_BETA], par[P_NU], dhc, hydro, par[P_WALLVISC],
+            eta2, r2max)  # fmt: skip
+
+
 @njit(cache=True, parallel=True, fastmath=True)
 def compute_rates(
     pos,
@@ -145,17 +163,7 @@ def compute_rates(
     de[a] (when ``energy``), vsig[a] = max_b |h v_ab·r_ab/(r_ab² + η²)| (time step (12)) and
     npair[a], the number of pairs evaluated (r_ab < 2h; the list also holds the skin).
     """
-    h = par[P_H]
-    rho0 = par[P_RHO0]
-    c0 = par[P_C0]
-    alpha = par[P_ALPHA]
-    beta = par[P_BETA]
-    nu = par[P_NU]
-    dhc = par[P_DELTA] * h * c0
-    hydro = par[P_HYDRO] * par[P_G] * rho0 / (c0 * c0)
-    wvisc = par[P_WALLVISC]
-    eta2 = 0.01 * h * h
-    r2max = (SUPPORT * h) ** 2
+    h, rho0, c0, alpha, beta, nu, dhc, hydro, wvisc, eta2, r2max = scheme_constants(par)
     npart = pos.shape[0]
     pr = pressure_over_rho2(p, rho)  # a separate function: the two loops must not be fused
     for a in prange(npart):
@@ -247,17 +255,7 @@ def compute_rates_sym(
     into blocks of 256 dealt round-robin to ``nchunk`` workers (one per thread), each
     accumulating into its own buffer (no races, no atomics); the buffers are summed at the end.
     """
-    h = par[P_H]
-    rho0 = par[P_RHO0]
-    c0 = par[P_C0]
-    alpha = par[P_ALPHA]
-    beta = par[P_BETA]
-    nu = par[P_NU]
-    dhc = par[P_DELTA] * h * c0
-    hydro = par[P_HYDRO] * par[P_G] * rho0 / (c0 * c0)
-    wvisc = par[P_WALLVISC]
-    eta2 = 0.01 * h * h
-    r2max = (SUPPORT * h) ** 2
+    h, rho0, c0, alpha, beta, nu, dhc, hydro, wvisc, eta2, r2max = scheme_constants(par)
     n = pos.shape[0]
     pr = pressure_over_rho2(p, rho)
     buf = np.zeros((nchunk, n, 6))  # ax, ay, az, drho, de, vsig
