@@ -14,9 +14,9 @@ import logging
 import time
 from pathlib import Path
 
+from fsi import driver
 from fsi import scene as scenes
 from fsi.io import RunOutput
-from fsi.io.plots import particle_side_view, probe_plots
 
 log = logging.getLogger("fsi")
 
@@ -91,97 +91,32 @@ def run(
     progress: bool = False,
 ) -> dict:
     """Run a scene; returns the summary that is also written to OUT/summary.json."""
-    if scene.is_coupled:
-        raise NotAvailableError(
-            "a tank with deformable walls needs the fluid-structure coupling (fsi/coupling), "
-            "which is not available yet; make the walls rigid (remove [[wall]]) to run the "
-            "fluid alone"
-        )
     out = RunOutput(out_dir or default_output(scene), scene, force=force)
-    if scene.has_fluid:
-        return _run_fluid(scene, out, progress)
-    return _run_structure(scene, out, progress)
-
-
-def _run_fluid(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
-    from fsi.fluid.solver import FluidSolver
-
+    if not scene.has_fluid and scene.structure.analysis != "dynamic":
+        return _run_structure_analysis(scene, out)
     t0 = time.perf_counter()
-    solver = FluidSolver(scene)
+    model = driver.model_for(scene)
     setup_s = time.perf_counter() - t0
-    log.info("fluid: %d fluid + %d boundary particles", solver.n_fluid, solver.n_boundary)
     bar = Progress(scene.duration, progress)
-    every, snap_every = scene.output.probe_interval, scene.output.interval
-    next_probe, next_snap = 0.0, 0.0
-    status = "complete"
-    eps = 1e-9 * scene.duration
-    t_loop = time.perf_counter()
     try:
-        while True:
-            t = solver.time
-            if t >= next_probe - eps:
-                out.probe_row(t, solver.probe_values())
-                next_probe = t + every if every > 0 else t
-            if t >= next_snap - eps:
-                out.particles(t, *solver.snapshot())
-                while next_snap <= t + eps:
-                    next_snap += snap_every
-            if t >= scene.duration - eps:
-                break
-            solver.step()
-            bar(solver.time, solver.n_steps)
-    except KeyboardInterrupt:
-        status = "interrupted"
-        log.warning("interrupted at t = %.4f s: writing what was computed", solver.time)
+        return driver.run_model(model, scene, out, bar, setup_s)
     finally:
         bar.close()
-    loop_s = time.perf_counter() - t_loop
-    points, fields = solver.snapshot()
-    plots = probe_plots(out.rows, scene.probes, out.plots_dir, scene.tank.fill_depth)
-    plots.append(particle_side_view(points, fields, solver.time, out.plots_dir / "final_state.png"))
-    extra = {
-        "status": status,
-        "model": "fluid",
-        "dimension": scene.dimension,
-        "time": solver.time,
-        "steps": solver.n_steps,
-        "particles": solver.n_fluid + solver.n_boundary,
-        "dofs": 0,
-        "setup_time_s": setup_s,
-        "loop_time_s": loop_s,
-        "derived": scenes.derived_dict(scene),
-        **solver.summary(),
-        "plots": [str(p.relative_to(out.directory)) for p in plots],
-        "probes": _with_amplitudes(out.probe_stats(), scene),
-    }
-    return out.finish(extra)
 
 
-def _with_amplitudes(stats: dict, scene: scenes.Scene) -> dict:
-    """A_max: the highest level at each elevation gauge above the still-water level."""
-    for p in scene.probes:
-        if p.kind == "elevation" and p.name in stats:
-            stats[p.name]["A_max"] = stats[p.name]["max"] - scene.tank.fill_depth
-    return stats
-
-
-def _run_structure(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
+def _run_structure_analysis(scene: scenes.Scene, out: RunOutput) -> dict:
+    """Statics or natural modes of the shells alone (no time loop)."""
     from fsi.structure.solver import ShellSolver
 
     t0 = time.perf_counter()
     model = ShellSolver(scene)
     setup_s = time.perf_counter() - t0
-    dynamic = scene.structure.analysis == "dynamic"
-    bar = Progress(scene.duration, progress and dynamic)
     status = "complete"
     try:
-        results = model.run(out, progress=bar)
+        results = model.run(out)
     except KeyboardInterrupt:
         status, results = "interrupted", {}
         log.warning("interrupted: writing what was computed")
-    finally:
-        bar.close()
-    plots = probe_plots(out.rows, scene.probes, out.plots_dir) if dynamic else []
     extra = {
         "status": status,
         "model": "structure",
@@ -189,6 +124,6 @@ def _run_structure(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
         "setup_time_s": setup_s,
         "particles": 0,
         **results,
-        "plots": [str(p.relative_to(out.directory)) for p in plots],
+        "plots": [],
     }
     return out.finish(extra)

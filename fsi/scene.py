@@ -39,8 +39,8 @@ import numpy as np
 
 GAMMA_TAIT = 7.0  # exponent of the Tait equation of state (paper, eq. 6)
 SUPPORTS = ("clamped", "simply_supported", "soft_simply_supported", "free")
-SIDES_3D = ("x-", "x+", "y-", "y+")
-SIDES_2D = ("x-", "x+")
+SIDES_3D = ("x-", "x+", "y-", "y+", "bottom")
+SIDES_2D = ("x-", "x+", "bottom")
 
 
 class SceneError(ValueError):
@@ -181,7 +181,13 @@ _SHELL_EDGES = {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
 
 @dataclass(frozen=True, kw_only=True)
 class Wall:
-    """A deformable side of the tank (the others stay rigid)."""
+    """A deformable side of the tank (the others stay rigid).
+
+    Its mid-surface lies t/2 outside the tank's inner face, so the wet face is the tank's inner
+    face of the scene. Edges of a side wall: bottom, top, left, right (left/right at the lower /
+    upper horizontal coordinate); of the bottom (side = "bottom"): left/right at x = 0 / length
+    and, in 3D, bottom/top at y = 0 / width.
+    """
 
     side: str = _choice(None, SIDES_3D)
     thickness: float = _num(gt=0.0, unit="m")
@@ -233,6 +239,7 @@ class StructureNumerics:
     analysis: str = _choice("static", ("static", "modal", "dynamic"))
     modes: int = _num(4, ge=1, le=100, integer=True)
     time_step: float = _num(1.0e-3, gt=0.0, unit="s")
+    # average acceleration by default; with [[wall]]s (coupled) γ = 0.6, β = 0.3025
     newmark_beta: float = _num(0.25, gt=0.0, le=0.5)
     newmark_gamma: float = _num(0.5, ge=0.5, le=1.0)
     rayleigh_alpha: float = _num(0.0, ge=0.0, unit="1/s")
@@ -241,6 +248,21 @@ class StructureNumerics:
     newton_atol: float = _num(1.0e-10, gt=0.0)
     newton_max_it: int = _num(25, ge=1, integer=True)
     shear_integration: str = _choice("reduced", ("reduced", "full", "mitc"))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Coupling:
+    """The partitioned fluid–structure scheme (fsi.coupling.scheme)."""
+
+    # "staggered": one fluid pass per structure step (conventional serial staggering, CSS);
+    # "implicit": fixed-point iterations per structure step with Aitken relaxation
+    scheme: str = _choice("staggered", ("staggered", "implicit"))
+    tolerance: float = _num(1.0e-4, gt=0.0, lt=1.0)  # implicit: |r| / |Δd| of the interface
+    max_iterations: int = _num(20, ge=1, le=200, integer=True)  # implicit: per structure step
+    relaxation: float = _num(0.5, gt=0.0, le=1.0)  # implicit: first Aitken factor ω0
+    # wall pressure from the fluid: "mls" first-order corrected, "shepard" the kernel-weighted
+    # average of eq. (27)
+    pressure: str = _choice("mls", ("mls", "shepard"))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -295,6 +317,7 @@ class Scene:
     walls: tuple = ()
     shells: tuple = ()
     structure: StructureNumerics = field(default_factory=StructureNumerics)
+    coupling: Coupling = field(default_factory=Coupling)
     probes: tuple = ()
     output: Output = field(default_factory=Output)
     source: Path | None = field(default=None, compare=False)
@@ -422,6 +445,7 @@ _TOP = {
     "shell": "shells",
     "load": None,
     "structure": "structure",
+    "coupling": "coupling",
     "probe": "probes",
     "output": "output",
 }
@@ -454,6 +478,10 @@ def from_dict(data: dict, source: Path | None = None) -> Scene:
     sdata = _table(ctx, data.get("structure", {}), "structure")
     _check_keys(ctx, sdata, {"numerics": 1}, "structure")
     structure = _build(ctx, StructureNumerics, sdata.get("numerics", {}), "structure.numerics")
+    if data.get("wall") and not {"newmark_gamma", "newmark_beta"} & set(sdata.get("numerics", {})):
+        # a coupled wall needs numerical damping of its unresolved modes (fsi.coupling.scheme)
+        structure = dataclasses.replace(structure, newmark_gamma=0.6, newmark_beta=0.3025)
+    coupling = _build(ctx, Coupling, data.get("coupling", {}), "coupling")
     probes = tuple(
         _build(ctx, Probe, p, f"probe[{i}]") for i, p in enumerate(_array(ctx, data, "probe"))
     )
@@ -465,6 +493,7 @@ def from_dict(data: dict, source: Path | None = None) -> Scene:
         walls=walls,
         shells=tuple(shells),
         structure=structure,
+        coupling=coupling,
         probes=probes,
         output=output,
         source=ctx.source,
@@ -833,6 +862,8 @@ def to_dict(s: Scene) -> dict:
         if loads:
             data["load"] = loads
     data["structure"] = {"numerics": _plain(s.structure)}
+    if s.is_coupled:
+        data["coupling"] = _plain(s.coupling)
     if s.probes:
         data["probe"] = _plain(s.probes)
     data["output"] = _plain(s.output)

@@ -366,3 +366,59 @@ def compute_rates_sym(
         de[a] = s4
         vsig[a] = s5
         npair[a] = ni
+
+
+@njit(cache=True)
+def boundary_force(ids, pos, vel, rho, p, mass, kind, nbr, count, par, kid, dim, visc):
+    """Force (3,) of the fluid on the boundary particles ``ids``: minus the sum of the forces of
+    (4) that these particles exert on their fluid neighbours f,
+
+        F = Σ_b Σ_f m_f m_b (P_f/ρ_f² + P_b/ρ_b² + Π_fb) ∇_f W_fb  (− the laminar term),
+
+    i.e. what the coupling hands to the structure, evaluated pair by pair as the fluid sees it
+    (the neighbour list of a boundary particle holds its fluid neighbours only)."""
+    h, rho0, c0, alpha, beta, nu, dhc, hydro, wvisc, eta2, r2max = scheme_constants(par)
+    fx = 0.0
+    fy = 0.0
+    fz = 0.0
+    for i in range(ids.shape[0]):
+        b = ids[i]
+        m_b = mass[b]
+        pb = p[b] / (rho[b] * rho[b])
+        for k in range(count[b]):
+            f = nbr[b, k]
+            if kind[f] != FLUID:
+                continue
+            dx = pos[f, 0] - pos[b, 0]
+            dy = pos[f, 1] - pos[b, 1]
+            dz = pos[f, 2] - pos[b, 2]
+            r2 = dx * dx + dy * dy + dz * dz
+            if r2 >= r2max:
+                continue
+            fac = kernel_fac(kid, math.sqrt(r2), h, dim)
+            dvx = vel[f, 0] - vel[b, 0]
+            dvy = vel[f, 1] - vel[b, 1]
+            dvz = vel[f, 2] - vel[b, 2]
+            vr = dvx * dx + dvy * dy + dvz * dz
+            inv = 1.0 / (r2 + eta2)
+            m_f = mass[f]
+            pi_fb = 0.0
+            if visc == VISC_ARTIFICIAL:
+                if vr < 0.0:
+                    pi_fb = wvisc * monaghan_pi(
+                        h * vr * inv, c0, 0.5 * (rho[f] + rho[b]), alpha, beta
+                    )
+            else:
+                sl = wvisc * m_f * m_b * 4.0 * nu * fac * r2 * inv / (rho[f] + rho[b])
+                fx -= sl * dvx
+                fy -= sl * dvy
+                fz -= sl * dvz
+            c = m_f * m_b * (p[f] / (rho[f] * rho[f]) + pb + pi_fb) * fac
+            fx += c * dx
+            fy += c * dy
+            fz += c * dz
+    out = np.empty(3)
+    out[0] = fx
+    out[1] = fy
+    out[2] = fz
+    return out

@@ -26,7 +26,7 @@ import numpy as np
 
 from . import eos
 from .boundaries import SIDES, tank_boundary
-from .equations import BOUNDARY, FLUID, VISCOSITY, compute_rates_sym, make_par
+from .equations import BOUNDARY, FLUID, VISCOSITY, boundary_force, compute_rates_sym, make_par
 from .integrators import corrector, predictor, time_step
 from .kernels import SUPPORT, get_kernel, kernel_w_array
 from .neighbours import NeighbourSearch, make_grid, max_displacement
@@ -276,7 +276,7 @@ class FluidSolver:
         self.restore_state(state)
         self.compile_time_s = max((t1 - t0) - (t2 - t1), 0.0)
 
-    def _step_impl(self, reinit: bool) -> float:
+    def _step_impl(self, reinit: bool, dt_max: float = math.inf) -> float:
         if self._stale or self._moved() > 0.5 * self.skin:  # e.g. walls moved by the coupling
             self._resort()
         if reinit and self.reinit:
@@ -287,6 +287,7 @@ class FluidSolver:
             self.acc, self.vsig, self.kind, self.rho, self.h, self.c0, self.rho0, self.gamma,
             body, self.cfl,
         )  # fmt: skip
+        dt = min(dt, dt_max)
         state = (self.pos, self.vel, self.rho, self.ene, self.pos0, self.vel0, self.rho_n)
         state = (*state, self.ene_n, self.acc, self.drho, self.de, self.kind)
         predictor(*state, body, dt, self.rho0)
@@ -297,11 +298,11 @@ class FluidSolver:
         return dt
 
     # ------------------------------------------------------------------ the runner's interface
-    def step(self) -> float:
-        """One predictor–corrector step; returns the Δt used."""
+    def step(self, dt_max: float = math.inf) -> float:
+        """One predictor–corrector step of Δt = min(eq. (12), ``dt_max``); returns the Δt used."""
         t0 = time.perf_counter()
         reinit = self.n_steps > 0 and self.n_steps % self.reinit_interval == 0
-        dt = self._step_impl(reinit)
+        dt = self._step_impl(reinit, dt_max)
         pairs = int(self.npair.sum())  # pairs evaluated per rate evaluation (r < 2h)
         self.run_time_s += time.perf_counter() - t0
         self.interactions += 2 * pairs
@@ -311,12 +312,25 @@ class FluidSolver:
         self.min_dt = min(self.min_dt, dt)
         return dt
 
-    def advance(self, t_end: float, callback=None) -> None:
-        """Step until ``time >= t_end``; ``callback(solver)`` after every step if given."""
-        while self.time < t_end - 1e-12:
-            self.step()
+    def advance(self, t_end: float, before_step=None, callback=None) -> int:
+        """Step until ``time == t_end`` exactly, the last step shortened so as not to overshoot
+        (a step shorter than 1e-9 of the last is folded into the one before).
+
+        ``before_step(solver)`` runs before every step (the coupling moves the wall particles
+        there), ``callback(solver)`` after it. Returns the number of steps taken."""
+        n = 0
+        tol = 1e-12 * max(1.0, abs(t_end))
+        while self.time < t_end - tol:
+            if before_step is not None:
+                before_step(self)
+            left = t_end - self.time
+            self.step(dt_max=left)
+            if abs(t_end - self.time) <= tol:
+                self.time = t_end  # land on t_end exactly (round-off of the sum of steps)
+            n += 1
             if callback is not None:
                 callback(self)
+        return n
 
     def pressure(self) -> np.ndarray:
         """Current particle pressures from eq. (6) (sorted storage order; walls >= 0)."""
@@ -436,6 +450,19 @@ class FluidSolver:
         s = self._slots(ids)
         return self.pos[s].copy(), self.vel[s].copy()
 
+    def wall_force(self, ids) -> np.ndarray:
+        """Force [N] (3,) the fluid exerts on the boundary particles with stable ids ``ids``
+        (pressure and viscous terms of (4), the reaction of what they exert on the fluid), at
+        the pressures and rates of the last step; [N/m] in 2D."""
+        s = self._slots(ids)
+        if self._stale:
+            self._resort()
+            s = self._slots(ids)
+        return boundary_force(
+            s.astype(np.int64), self.pos, self.vel, self.rho, self.pressure(), self.mass, self.kind,
+            self.search.nbr, self.search.count, self.par, self.kernel.id, self.dim, self.visc,
+        )  # fmt: skip
+
     def set_wall_motion(self, indices, positions, velocities) -> None:
         """Move the boundary particles with stable ids ``indices`` to ``positions`` (M, 3) with
         ``velocities`` (M, 3); held during the next steps until set again."""
@@ -446,11 +473,16 @@ class FluidSolver:
         self.vel[s] = velocities  # the next step re-sorts only if this moved them by skin/2
 
     def save_state(self) -> dict:
-        """A deep copy of everything that evolves (for sub-cycling and the warm-up)."""
+        """A deep copy of everything that evolves, the neighbour table included, so that
+        `restore_state` continues bitwise as the run would have (sub-cycling, checkpoints)."""
         st = {name: getattr(self, name).copy() for name in _ARRAYS}
         st.update(time=self.time, n_steps=self.n_steps, interactions=self.interactions)
         st.update(run_time_s=self.run_time_s, n_reinit_fallback=self.n_reinit_fallback)
-        st.update(last_dt=self.last_dt, min_dt=self.min_dt)
+        st.update(last_dt=self.last_dt, min_dt=self.min_dt, n_rebuilds=self.n_rebuilds)
+        sr = self.search
+        st["search"] = {k: getattr(sr, k).copy() for k in ("nbr", "count", "cell", "start")}
+        st["pos_sorted"] = self.pos_sorted.copy()
+        st["stale"] = self._stale
         return st
 
     def restore_state(self, state: dict) -> None:
@@ -461,5 +493,13 @@ class FluidSolver:
         for key in ("time", "n_steps", "interactions", "run_time_s", "n_reinit_fallback"):
             setattr(self, key, st[key])
         self.last_dt, self.min_dt = st["last_dt"], st["min_dt"]
-        self._stale = True
-        self._resort()
+        self._slot = None
+        if "search" in st:
+            for k, v in st["search"].items():
+                setattr(self.search, k, v.copy())
+            self.pos_sorted[:] = st["pos_sorted"]
+            self.n_rebuilds = st["n_rebuilds"]
+            self._stale = st["stale"]
+        else:
+            self._stale = True
+            self._resort()

@@ -248,8 +248,12 @@ def tank_wall(
     elements: int = 160,
     cell: str = "quadrilateral",
     counts: tuple[int, int] | None = None,
+    offset: float = 0.0,
 ) -> ShellMesh:
     """One tank wall (tank 0<=x<=length, 0<=y<=width, 0<=z<=height) as a flat panel.
+
+    ``offset``: the mid-surface lies that far outside the tank's inner face (t/2 for a coupled
+    wall, whose wet face is then the inner face).
 
     ``side`` in "x-", "x+", "y-", "y+". Edges "bottom", "top", "left", "right" (left/right are
     the vertical edges at the lower/upper horizontal coordinate). Reference normal points into
@@ -265,6 +269,7 @@ def tank_wall(
         origin, u_vec = (0.0 if side == "x-" else length, 0, 0), (0, width, 0)
     else:
         origin, u_vec = (0, 0.0 if side == "y-" else width, 0), (length, 0, 0)
+    origin = np.asarray(origin, float) - offset * np.asarray(INWARD[side])
     sm = panel(
         origin,
         u_vec,
@@ -276,6 +281,31 @@ def tank_wall(
         normal=INWARD[side],
     )
     sm.info.update({"side": side, "counts": (nh_, nv_), "span": span, "height": height})
+    return sm
+
+
+def tank_bottom(
+    length: float,
+    width: float,
+    elements: int = 160,
+    cell: str = "quadrilateral",
+    offset: float = 0.0,
+) -> ShellMesh:
+    """The bottom of the tank as a flat panel at z = -offset, normal +z (into the tank).
+
+    Edges "left"/"right" at x = 0 / length, "bottom"/"top" at y = 0 / width."""
+    nx, ny = wall_counts(length, width, elements)
+    sm = panel(
+        (0.0, 0.0, -offset),
+        (length, 0, 0),
+        (0, width, 0),
+        nx,
+        ny,
+        cell,
+        edge_names=("left", "right", "bottom", "top"),
+        normal=(0.0, 0.0, 1.0),
+    )
+    sm.info.update({"side": "bottom", "counts": (nx, ny), "span": length, "height": width})
     return sm
 
 

@@ -1,7 +1,7 @@
 """``ShellSolver(scene)``: the structure alone (plates, shells, tank walls), for the runner.
 
 One :class:`Part` per ``[[shell]]`` and per ``[[wall]]`` of the scene, each its own mesh and
-:class:`~fsi.structure.shell.ShellModel`. ``run(out, progress)`` performs
+:class:`~fsi.structure.shell.ShellModel`. ``run(out)`` performs
 ``scene.structure.analysis``:
 
 - ``static``: K w = f for the scene loads; writes OUT/shell/<part>.xdmf (+ .h5) with
@@ -9,33 +9,36 @@ One :class:`Part` per ``[[shell]]`` and per ``[[wall]]`` of the scene, each its 
   shear forces; DG0, local cell frame) and one probe row at t = 0;
 - ``modal``: ``structure.modes`` frequencies (SLEPc) and mode shapes (OUT/shell/<part>_modes.xdmf,
   "time" = mode number);
-- ``dynamic``: Newmark from the static state of the ``time = "constant"`` loads, ``"step"``
-  loads applied at t = 0+, base acceleration ``excitation`` as -M r a_g(t); snapshots every
-  ``output.interval``, displacement probes every ``output.probe_interval`` (0: every step).
+- ``dynamic`` (driven by the time loop of :mod:`fsi.driver`, one `advance` a step): Newmark
+  from the static state of the ``time = "constant"`` loads, ``"step"`` loads applied at t = 0+,
+  base acceleration ``excitation`` as -M r a_g(t).
 
 2D scenes: every part is a Timoshenko beam in the x–z plane (:mod:`fsi.structure.beam`): a
 wall x-/x+ is vertical (ends "bottom", "top"), a rectangle shell lies along x (ends "x0", "x1").
 
-Walls: with a tank and a fluid in the scene, a wall carries the hydrostatic pressure of the
-liquid at rest (ρ g max(fill_depth - z, 0)), the fake partner of the coupling.
+Walls (``[[wall]]``): the mid-surface lies t/2 outside the tank's inner face (the wet face). In a
+coupled run a wall carries its self-weight and the pressure the coupling sets; alone
+(``fake_fluid=True``: studies, tests) the hydrostatic pressure of the liquid at rest instead.
 
-Coupling interface (design.md): ``wall_points``, ``wall_state``, ``apply_pressure``, ``advance``,
-``save_state``, ``restore_state`` (on the first part, or the part named ``part``).
+Coupling interface (`fsi.coupling.interface.Structure`): ``time``, ``time_step``, ``bind``,
+``pressure_binding``, ``state_arrays``, ``surface_state``, ``set_pressure``,
+``interface_force``, ``setup_dynamics`` (the static initial state under the pressure set),
+``advance``, ``save_state``/``restore_state``; ``wall_points``/``wall_state``/``apply_pressure``
+for simple partners.
 """
 
 from __future__ import annotations
 
 import logging
-import shutil
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from dolfinx import fem, io
-from mpi4py import MPI
+from dolfinx import fem
 from petsc4py import PETSc
+
+from fsi.io.shell import ShellSeries
 
 from . import loads as loads_mod
 from . import meshing
@@ -61,6 +64,15 @@ class _Hydro:
 
 
 @dataclass
+class _SelfWeight:
+    """Self-weight (duck-typed like a ``fsi.scene.Load`` of kind "self_weight")."""
+
+    gravity: float
+    kind: str = "self_weight"
+    time: str = "constant"
+
+
+@dataclass
 class Part:
     """One shell or wall: its mesh, model, loads and probes."""
 
@@ -72,6 +84,7 @@ class Part:
     integrator: Newmark | None = None
     pressure: fem.Function | None = None
     result: dict = field(default_factory=dict)
+    thickness: float = 0.0
     # caches filled on first use
     _probes: list | None = None  # (name, component, position, cells)
     _u_probe: tuple | None = None  # (collapsed displacement Function, dof map)
@@ -80,6 +93,8 @@ class Part:
     _ground: PETSc.Vec | None = None  # M r of the base excitation
     _w0: fem.Function | None = None  # static initial state (kept alive for its vector)
     _pressure_form: fem.FormMetaClass | None = None
+    _resultant_forms: list | None = None
+    _rot: tuple | None = None  # (collapsed rotation Function, dof map)
 
 
 def _element(scene) -> str:
@@ -109,21 +124,34 @@ def _shell_part(shell, scene, element) -> Part:
     return Part(shell.name, sm, m, list(shell.loads))
 
 
-def _wall_part(wall, scene, element) -> Part:
+def _wall_loads(scene, fake_fluid: bool) -> list:
+    """A coupled wall carries its self-weight, and its pressure comes from the fluid alone (the
+    coupling's `set_pressure`). With ``fake_fluid`` (the structure alone, for studies and
+    tests) it carries instead the hydrostatic pressure of the liquid at rest,
+    ρ g max(fill_depth − z, 0), and no self-weight."""
+    fl = scene.fluid
+    if fake_fluid:
+        return [_Hydro(fl.density, fl.gravity, scene.tank.fill_depth)] if fl is not None else []
+    g = fl.gravity if fl is not None else 0.0
+    return [_SelfWeight(g)] if g > 0 else []
+
+
+def _wall_part(wall, scene, element, fake_fluid: bool) -> Part:
     tank = scene.tank
     if tank is None:
         raise ValueError("a [[wall]] needs a [tank] for its size")
+    half = 0.5 * wall.thickness
     if wall.mesh_file is not None:  # its pressure side is the inside of the tank, as generated
-        sm = meshing.from_file(wall.mesh_file, normal=meshing.INWARD[wall.side])
+        normal = (0.0, 0.0, 1.0) if wall.side == "bottom" else meshing.INWARD[wall.side]
+        sm = meshing.from_file(wall.mesh_file, normal=normal)
+    elif wall.side == "bottom":
+        sm = meshing.tank_bottom(tank.length, tank.width, wall.elements, wall.cell, half)
     else:
         sm = meshing.tank_wall(
-            wall.side, tank.length, tank.width, tank.height, wall.elements, wall.cell
+            wall.side, tank.length, tank.width, tank.height, wall.elements, wall.cell, offset=half
         )
     m = _model(sm, wall, dict(wall.supports), scene, element)
-    lds = []
-    if scene.fluid is not None:
-        lds.append(_Hydro(scene.fluid.density, scene.fluid.gravity, tank.fill_depth))
-    return Part(wall.side, sm, m, lds)
+    return Part(wall.side, sm, m, _wall_loads(scene, fake_fluid), thickness=wall.thickness)
 
 
 def _beam_shell_part(shell, scene, element) -> Part:
@@ -136,18 +164,22 @@ def _beam_shell_part(shell, scene, element) -> Part:
     return Part(shell.name, sm, m, list(shell.loads))
 
 
-def _beam_wall_part(wall, scene, element) -> Part:
-    """2D scene: a wall x- / x+ is a vertical Timoshenko beam (``wall.elements`` cells)."""
+def _beam_wall_part(wall, scene, element, fake_fluid: bool) -> Part:
+    """2D scene: a wall x- / x+ is a vertical Timoshenko beam (``wall.elements`` cells), ends
+    "bottom", "top"; the bottom (side = "bottom") a horizontal one, ends "left", "right"; the
+    mid-line t/2 outside the tank's inner face."""
     tank = scene.tank
-    x0 = 0.0 if wall.side == "x-" else tank.length
-    nrm = (1.0, 0, 0) if wall.side == "x-" else (-1.0, 0, 0)
-    sm = meshing.line((x0, 0, 0), (x0, 0, tank.height), wall.elements, ("bottom", "top"), nrm)
-    supports = {k: v for k, v in wall.supports.items() if k in ("bottom", "top")}
+    half = 0.5 * wall.thickness
+    if wall.side == "bottom":
+        p0, p1, names, nrm = (0, 0, -half), (tank.length, 0, -half), ("left", "right"), (0, 0, 1.0)
+    else:
+        x0 = -half if wall.side == "x-" else tank.length + half
+        nrm = (1.0, 0, 0) if wall.side == "x-" else (-1.0, 0, 0)
+        p0, p1, names = (x0, 0, 0), (x0, 0, tank.height), ("bottom", "top")
+    sm = meshing.line(p0, p1, wall.elements, names, nrm)
+    supports = {k: v for k, v in wall.supports.items() if k in names}
     m = _model(sm, wall, supports, scene, element, BeamModel)
-    lds = []
-    if scene.fluid is not None:
-        lds.append(_Hydro(scene.fluid.density, scene.fluid.gravity, tank.fill_depth))
-    return Part(wall.side, sm, m, lds)
+    return Part(wall.side, sm, m, _wall_loads(scene, fake_fluid), thickness=wall.thickness)
 
 
 def _model(sm, obj, supports, scene, element, cls=None) -> ShellModel:
@@ -167,15 +199,15 @@ def _model(sm, obj, supports, scene, element, cls=None) -> ShellModel:
 class ShellSolver:
     """The structure of a scene (see the module docstring)."""
 
-    def __init__(self, scene):
+    def __init__(self, scene, *, fake_fluid: bool = False):
         self.scene = scene
         element = _element(scene)
         if scene.dimension == 2:
             self.parts = [_beam_shell_part(s, scene, element) for s in scene.shells]
-            self.parts += [_beam_wall_part(w, scene, element) for w in scene.walls]
+            self.parts += [_beam_wall_part(w, scene, element, fake_fluid) for w in scene.walls]
         else:
             self.parts = [_shell_part(s, scene, element) for s in scene.shells]
-            self.parts += [_wall_part(w, scene, element) for w in scene.walls]
+            self.parts += [_wall_part(w, scene, element, fake_fluid) for w in scene.walls]
         if not self.parts:
             raise ValueError("the scene has no [[shell]] or [[wall]]")
         for p in scene.probes:
@@ -198,10 +230,9 @@ class ShellSolver:
         return sum(p.model.num_dofs() for p in self.parts)
 
     def _load(self, part: Part, which=("constant", "step")):
+        """The scene loads of a part (the coupling pressure apart: `_pressure_vector`)."""
         sel = [ld for ld in part.loads if getattr(ld, "time", "constant") in which]
         L, pts = loads_mod.load_terms(part.model, sel)
-        if part.pressure is not None:
-            L = L + loads_mod.pressure_form(part.model, part.pressure)
         return part.model.assemble_vector(L, pts)
 
     def _probe_setup(self, part: Part) -> list:
@@ -252,7 +283,7 @@ class ShellSolver:
         return w.x.array if w is not None else np.zeros(part.model.V.dofmap.index_map.size_local)
 
     # ---- analyses ----------------------------------------------------------------------
-    def run(self, out, progress=None) -> dict:
+    def run(self, out) -> dict:
         analysis = self.scene.structure.analysis
         t0 = time.perf_counter()
         summary = {"dofs": self.num_dofs(), "parts": {}}
@@ -264,7 +295,7 @@ class ShellSolver:
             for part in self.parts:
                 summary["parts"][part.name] = self._modal(part, out)
         elif analysis == "dynamic":
-            summary.update(self._dynamic(out, progress))
+            raise ValueError("a dynamic analysis runs in the time loop of fsi.driver")
         else:
             raise ValueError(f"unknown analysis {analysis!r}")
         first = summary["parts"][self.parts[0].name] if summary["parts"] else {}
@@ -335,17 +366,19 @@ class ShellSolver:
         )
 
     def setup_dynamics(self) -> None:
-        """Integrators at the static state of the constant loads, step loads on at t = 0+."""
+        """Integrators at the static state of the constant loads and of the pressure set by the
+        coupling (`set_pressure`; the hydrostatic initial state), step loads on at t = 0+."""
         exc = self.scene.excitation
         self._ground = exc is not None and exc.kind != "none"
         for part in self.parts:
             nm = part.integrator = self._integrator(part)
             m = part.model
+            const = [ld for ld in part.loads if getattr(ld, "time", "constant") == "constant"]
             d0 = None
-            if any(getattr(ld, "time", "constant") == "constant" for ld in part.loads):
-                L, pts = loads_mod.load_terms(
-                    m, [ld for ld in part.loads if getattr(ld, "time", "constant") == "constant"]
-                )
+            if const or part.pressure is not None:
+                L, pts = loads_mod.load_terms(m, const)
+                if part.pressure is not None:
+                    L = L + loads_mod.pressure_form(m, part.pressure)
                 part._w0 = m.solve_static(L, pts)  # keep it: .vector wraps its memory
                 d0 = part._w0.vector
             part._f_loads = self._load(part)
@@ -354,56 +387,15 @@ class ShellSolver:
         self.t = 0.0
 
     def _force(self, part: Part, t: float) -> PETSc.Vec:
+        """f(t): scene loads, the coupling pressure and the ground inertia −M r a_g(t)."""
         f = part._f_loads.copy()
         if part._ground is not None:
             f.axpy(-self.scene.excitation.acceleration(t), part._ground)
+        if part.pressure is not None:
+            fp = self._pressure_vector(part, bcs=True)
+            f.axpy(1.0, fp)
+            fp.destroy()
         return f
-
-    def _dynamic(self, out, progress) -> dict:
-        sc = self.scene
-        self.setup_dynamics()
-        dt, T = sc.structure.time_step, sc.duration
-        n_steps = int(round(T / dt))
-        snap_every = max(1, int(round(sc.output.interval / dt)))
-        probe_every = (
-            max(1, int(round(sc.output.probe_interval / dt))) if sc.output.probe_interval else 1
-        )
-        series = {p.name: ShellSeries(p.model, out.shell_dir, f"{p.name}.xdmf") for p in self.parts}
-        for p in self.parts:
-            series[p.name].write(0.0, p.integrator.function("d"))
-        out.probe_row(0.0, self.probe_values())
-        e0 = {p.name: p.integrator.energies() for p in self.parts}
-        t0 = time.perf_counter()
-        k = 0
-        try:
-            for k in range(1, n_steps + 1):
-                self.advance(dt)
-                if k % probe_every == 0:
-                    out.probe_row(self.t, self.probe_values())
-                if k % snap_every == 0:
-                    for p in self.parts:
-                        series[p.name].write(self.t, p.integrator.function("d"))
-                if progress is not None:
-                    progress(self.t, k)
-        finally:  # an interrupted run keeps the snapshots written so far
-            for s_ in series.values():
-                s_.close()
-        wall = time.perf_counter() - t0
-        parts = {}
-        for p in self.parts:
-            e = p.integrator.energies()
-            parts[p.name] = {
-                "dofs": p.model.num_dofs(),
-                "energy_initial": e0[p.name],
-                "energy_final": e,
-                "newton_iterations": p.integrator.newton_its,
-            }
-        return {
-            "steps": k,
-            "time_step_s": dt,
-            "step_time_s": wall / max(k, 1),
-            "parts": parts,
-        }
 
     # ---- output ------------------------------------------------------------------------
     def _write(self, part: Part, out, frames, filename: str) -> Path:
@@ -416,7 +408,18 @@ class ShellSolver:
             series.close()
         return series.target
 
-    # ---- coupling interface --------------------------------------------------------------
+    # ---- coupling interface (fsi.coupling.interface.Structure) ----------------------------
+    @property
+    def time(self) -> float:
+        return self.t
+
+    @property
+    def time_step(self) -> float:
+        return self.scene.structure.time_step
+
+    def part_names(self) -> list[str]:
+        return [p.name for p in self.parts]
+
     def _wall_cache(self, p: Part):
         if p._wall is None:
             m = p.model
@@ -429,7 +432,7 @@ class ShellSolver:
         return p._wall
 
     def wall_points(self, part: str | None = None) -> np.ndarray:
-        """Material points of the wet surface: the displacement nodes (M,3) of a part."""
+        """Material points of the mid-surface: the displacement nodes (M,3) of a part."""
         return self._wall_cache(self._part(part))[0].copy()
 
     def wall_state(self, part: str | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -445,16 +448,147 @@ class ShellSolver:
             v[:, AXES[ax]] = nm.v.array[d]
         return X + u, v
 
+    def bind(self, points, part: str | None = None, offset=None) -> Binding:
+        """Bind spatial points (M,3) to material points of a flat part: each is projected along
+        the reference normal n0 onto the mid-surface (clipped to the part, so points beyond an
+        edge follow the edge) and keeps its signed distance d along n0 (``offset``: given
+        instead, a number or (M,) array). The fibre through the material point carries it."""
+        p = self._part(part)
+        m = p.model
+        pts = np.atleast_2d(np.asarray(points, dtype=float))
+        x = m.mesh.geometry.x
+        n0 = np.asarray(m.normal_at(x[0]), dtype=float)
+        if m.cell != "interval":
+            nc = m.mesh.topology.index_map(m.mesh.topology.dim).size_local
+            normals = np.array([m.normal_at(c) for c in x[:: max(1, len(x) // 50)]])
+            if nc and np.abs(normals @ n0).min() < 1.0 - 1e-9:
+                raise NotImplementedError(
+                    f"part {p.name!r}: binding particles to a curved shell is not implemented"
+                )
+        d = (pts - x[0]) @ n0
+        xi = pts - d[:, None] * n0
+        xi = np.clip(xi, x.min(axis=0), x.max(axis=0))
+        cells = m._cells_at(xi)
+        if any(len(c) == 0 for c in cells):
+            raise ValueError(f"part {p.name!r}: a bound point found no cell")
+        off = d if offset is None else np.broadcast_to(np.asarray(offset, float), d.shape).copy()
+        return Binding(
+            p.name,
+            xi + off[:, None] * n0 + (pts - d[:, None] * n0 - xi),
+            xi,
+            np.array([c[0] for c in cells], dtype=np.int32),
+            off,
+            np.tile(n0, (len(xi), 1)),
+            np.tile(np.asarray(m.sm.e1_ref(x[:1])[0], float), (len(xi), 1)),
+        )
+
+    def pressure_binding(self, part: str | None = None) -> Binding:
+        """The dof points of the part's pressure space, bound with the offset t/2 towards the
+        liquid: where the wet face is, and so where the fluid pressure is sampled."""
+        p = self._pressure_space(self._part(part))
+        X = p.pressure.function_space.tabulate_dof_coordinates()
+        return self.bind(X, p.name, offset=0.5 * p.thickness)
+
+    def state_arrays(self, predict: float = 0.0) -> dict:
+        """(d, v) mixed-space arrays of every part: now, or predicted ``predict`` ahead by the
+        Taylor series d + Δt v + Δt²/2 a, v + Δt a (the staggered scheme's wall predictor)."""
+        if any(p.integrator is None for p in self.parts):
+            self.setup_dynamics()
+        out = {}
+        for p in self.parts:
+            nm, dt = p.integrator, predict
+            d = nm.d.array + dt * nm.v.array + 0.5 * dt * dt * nm.a.array
+            out[p.name] = (d, nm.v.array + dt * nm.a.array)
+        return out
+
+    def surface_state(self, binding: Binding, state=None) -> tuple[np.ndarray, np.ndarray]:
+        """Positions and velocities (M,3) of the bound points: x0 + u(ξ) + d θ(ξ) × n0 for a
+        shell (the fibre displacement u + ζ θ × e3, `kinematics`), x0 + U + d β t0 for a beam
+        (U + ζ β t, `beam`); ``state`` = (d, v) arrays of the part (default: now)."""
+        p = self._part(binding.part)
+        if state is None:
+            state = self.state_arrays()[p.name]
+        u_d, r_d = self._eval_fields(p, state[0], binding)
+        u_v, r_v = self._eval_fields(p, state[1], binding)
+        d, n0, t0 = binding.offset[:, None], binding.normal, binding.tangent
+        if p.model.cell == "interval":  # beam in the x-z plane: U = (u_x, u_z), β scalar
+
+            def lift(u, r):
+                full = np.zeros((len(u), 3))
+                full[:, 0], full[:, 2] = u[:, 0], u[:, 1]
+                return full + d * r[:, :1] * t0
+
+            return binding.x0 + lift(u_d, r_d), lift(u_v, r_v)
+        return binding.x0 + u_d + d * np.cross(r_d, n0), u_v + d * np.cross(r_v, n0)
+
+    def _eval_fields(self, p: Part, array: np.ndarray, b: Binding):
+        """(u, rotation) at the bound points from a mixed-space array."""
+        if p._u_probe is None:
+            self._probe_setup(p)
+        if p._rot is None:
+            Vr, rmap = p.model.V.sub(1).collapse()
+            p._rot = (fem.Function(Vr), np.asarray(rmap))
+        (u, umap), (r, rmap) = p._u_probe, p._rot
+        u.x.array[:] = array[umap]
+        r.x.array[:] = array[rmap]
+        uv = np.atleast_2d(u.eval(b.xi, b.cells))
+        rv = np.atleast_2d(r.eval(b.xi, b.cells)).reshape(len(b.xi), -1)
+        return uv.reshape(len(b.xi), -1), rv
+
+    def _pressure_space(self, p: Part) -> Part:
+        """Create the part's pressure Function (Lagrange of the displacement degree) once."""
+        if p.pressure is None:
+            Vp = fem.FunctionSpace(p.model.mesh, ("Lagrange", p.model.degree))
+            p.pressure = fem.Function(Vp, name="pressure")
+            p._pressure_form = fem.form(loads_mod.pressure_form(p.model, p.pressure))
+        return p
+
+    def set_pressure(self, values, part: str | None = None) -> None:
+        """The wet-face pressure [Pa] at the dofs of the pressure space (`pressure_binding`)."""
+        p = self._pressure_space(self._part(part))
+        p.pressure.x.array[:] = values
+        p.pressure.x.scatter_forward()
+
     def apply_pressure(self, p, part: str | None = None) -> None:
-        """Set the wall pressure: a DOLFINx Function on the part's mesh, or a callable
-        x (3,N) -> p (N,) interpolated into P1. Added to the scene loads by :meth:`advance`."""
-        prt = self._part(part)
-        if prt.pressure is None:
-            Vp = fem.FunctionSpace(prt.model.mesh, ("Lagrange", 1))
-            prt.pressure = fem.Function(Vp, name="pressure")
-            prt._pressure_form = fem.form(loads_mod.pressure_form(prt.model, prt.pressure))
-        prt.pressure.interpolate(p)  # a Function on the same mesh, or a callable
+        """Set the wall pressure from a DOLFINx Function on the part's mesh or a callable
+        x (3,N) -> p (N,), interpolated into the pressure space."""
+        prt = self._pressure_space(self._part(part))
+        prt.pressure.interpolate(p)
         prt.pressure.x.scatter_forward()
+
+    def _pressure_vector(self, p: Part, bcs: bool) -> PETSc.Vec:
+        """f_fs = −Q·P (eqs. 26, 28): the assembled −∫ p e3·δu dA of the current pressure."""
+        import dolfinx.fem.petsc
+
+        fp = dolfinx.fem.petsc.assemble_vector(p._pressure_form)
+        fp.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        if bcs:
+            dolfinx.fem.petsc.set_bc(fp, p.model.bcs)
+        return fp
+
+    def interface_force(self, part: str | None = None) -> dict:
+        """Resultant [N] (3,) of the interface load: ``nodal`` the sum of the nodal forces −Q·P
+        over every node (the supports' rows included), ``integral`` ∫ −p e3 dA; equal to
+        round-off since the shape functions sum to one."""
+        p = self._part(part)
+        if p.pressure is None:
+            return {"nodal": np.zeros(3), "integral": np.zeros(3)}
+        fp = self._pressure_vector(p, bcs=False)
+        arr = fp.array.copy()
+        fp.destroy()
+        X, dofs, axes = self._wall_cache(p)
+        nodal = np.zeros(3)
+        for dd, ax in zip(dofs, axes, strict=True):
+            nodal[AXES[ax]] = arr[dd].sum()
+        if p._resultant_forms is None:
+            e3 = p.model.e3
+            comps = [e3[i] for i in range(e3.ufl_shape[0])]
+            p._resultant_forms = [fem.form(-p.pressure * c * p.model.dx_load) for c in comps]
+        vals = [fem.assemble_scalar(f) for f in p._resultant_forms]
+        integral = np.zeros(3)
+        for ax in axes:
+            integral[AXES[ax]] = vals[p.model.components[ax]]
+        return {"nodal": nodal, "integral": integral}
 
     def advance(self, dt: float) -> float:
         """One Newmark step of every part (``dt`` must equal structure.time_step)."""
@@ -466,54 +600,46 @@ class ShellSolver:
                     f"advance(dt={dt}) but the integrator was built for {p.integrator.dt}"
                 )
             f = self._force(p, self.t + dt)
-            if p.pressure is not None:
-                import dolfinx.fem.petsc
-
-                fp = dolfinx.fem.petsc.assemble_vector(p._pressure_form)
-                fp.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
-                dolfinx.fem.petsc.set_bc(fp, p.model.bcs)
-                f.axpy(1.0, fp)
-                fp.destroy()
             p.integrator.step(f)
             f.destroy()
         self.t += dt
         return self.t
 
     def save_state(self):
-        return {"t": self.t, "parts": {p.name: p.integrator.state() for p in self.parts}}
+        """Everything that evolves (set up first if needed): exact round trip."""
+        if any(p.integrator is None for p in self.parts):
+            self.setup_dynamics()
+        pressures = {
+            p.name: p.pressure.x.array.copy() for p in self.parts if p.pressure is not None
+        }
+        parts = {p.name: p.integrator.state() for p in self.parts}
+        return {"t": self.t, "parts": parts, "pressure": pressures}
 
     def restore_state(self, s) -> None:
+        if any(p.integrator is None for p in self.parts):
+            self.setup_dynamics()
         self.t = s["t"]
         for p in self.parts:
             p.integrator.restore(s["parts"][p.name])
+            if p.name in s.get("pressure", {}):
+                self.set_pressure(s["pressure"][p.name], p.name)
 
 
-class ShellSeries:
-    """An XDMF + HDF5 time series written in a temporary folder of ``shell_dir`` and renamed
-    into place by :meth:`close` (both files keep their names, so the .xdmf still finds its .h5;
-    a crashed run leaves only the hidden temporary folder, never a half-written .xdmf)."""
+@dataclass
+class Binding:
+    """Spatial points bound to material points of a part: their reference positions ``x0``
+    (M,3), the material points ξ (M,3) on the mid-surface in cells ``cells``, the signed
+    distance ``offset`` (M,) along the reference normal ``normal`` (M,3, towards the liquid)
+    and the reference tangent ``tangent`` (M,3; the beam's axis). A point beyond an edge keeps
+    its tangential distance from ξ and moves with the fibre at ξ."""
 
-    def __init__(self, model, shell_dir, filename: str):
-        self.model = model
-        self.target = Path(shell_dir) / filename
-        self.tmpdir = Path(tempfile.mkdtemp(prefix=".tmp-", dir=shell_dir))
-        self.file = io.XDMFFile(MPI.COMM_WORLD, str(self.tmpdir / filename), "w")
-        self.file.write_mesh(model.mesh)
-
-    def write(self, t: float, w) -> None:
-        for g in self.model.output_functions(w):
-            self.file.write_function(g, t)
-
-    def close(self) -> None:
-        if self.file is None:
-            return
-        self.file.close()
-        self.file = None
-        try:
-            for src in self.tmpdir.iterdir():
-                src.replace(self.target.parent / src.name)
-        finally:
-            shutil.rmtree(self.tmpdir, ignore_errors=True)
+    part: str
+    x0: np.ndarray
+    xi: np.ndarray
+    cells: np.ndarray
+    offset: np.ndarray
+    normal: np.ndarray
+    tangent: np.ndarray
 
 
 def hydrostatic_load(density: float, gravity: float, level: float, axis: str = "z") -> _Hydro:
@@ -521,4 +647,4 @@ def hydrostatic_load(density: float, gravity: float, level: float, axis: str = "
     return _Hydro(density, gravity, level, axis)
 
 
-__all__ = ["AXES", "Part", "ShellSeries", "ShellSolver", "hydrostatic_load"]
+__all__ = ["AXES", "Binding", "Part", "ShellSolver", "hydrostatic_load"]

@@ -51,7 +51,7 @@ def analyse(counts, modes=3, cell="quadrilateral", out=None):
     i = int(np.argmax(np.abs(ux)))
     field = {"y": X[:, 1].tolist(), "z": X[:, 2].tolist(), "ux": ux.tolist()}
     if out is not None:
-        from fsi.structure.solver import ShellSeries
+        from fsi.io.shell import ShellSeries
 
         series = ShellSeries(m, out, f"wall_{counts[0] * counts[1]}.xdmf")
         series.write(0.0, w)

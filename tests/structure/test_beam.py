@@ -88,7 +88,7 @@ def test_2d_scene_runs_beam_wall(tmp_path):
             ],
         }
     )
-    solver = ShellSolver(scene)
+    solver = ShellSolver(scene, fake_fluid=True)
 
     class Out:
         shell_dir = tmp_path

@@ -64,12 +64,21 @@ def test_modal_run():
     assert abs(summary["frequencies_hz"][0] / f11 - 1) < 0.01
 
 
+def _drive(solver):
+    """The dynamic run of a solver through the driver's time loop (in-memory output)."""
+    from fsi.driver import StructureModel, drive
+
+    out = _NullOut()
+    model = StructureModel(solver.scene, solver)
+    drive(model, solver.scene, out)
+    return model, out
+
+
 def test_dynamic_run_and_coupling_interface():
     scene = plate_scene("dynamic", time_step=1e-3)
     solver = ShellSolver(scene)
-    out = _NullOut()
-    summary = solver.run(out)
-    assert summary["steps"] == 20 and len(out.rows) == 21
+    model, out = _drive(solver)
+    assert model.steps == 20 and len(out.rows) == 21
     # state save / restore reproduces a step exactly
     s = solver.save_state()
     x1, v1 = solver.wall_state()
@@ -112,8 +121,7 @@ def test_dynamic_constant_load_starts_in_equilibrium():
     static = ShellSolver(plate_scene())
     out_s = _NullOut()
     static.run(out_s)
-    out = _NullOut()
-    ShellSolver(plate_scene("dynamic", load_time="constant", time_step=1e-3)).run(out)
+    _, out = _drive(ShellSolver(plate_scene("dynamic", load_time="constant", time_step=1e-3)))
     w = np.array([r[1] for r in out.rows])
     assert np.allclose(w, out_s.rows[0][1], rtol=1e-9), "the plate moved under a constant load"
 
@@ -130,6 +138,9 @@ class _NullOut:
 
     def probe_row(self, t, values):
         self.rows.append([t, *values.values()])
+
+    def particles(self, t, points, fields):
+        pass
 
 
 @pytest.mark.parametrize("bad", [{"geometry": "nonlinear"}])
@@ -158,7 +169,7 @@ def test_base_excitation_is_minus_m_r_a_g():
     exc = {"kind": "harmonic", "amplitude": 1.0, "frequency": 5.0, "direction": "x"}
     scene = plate_scene("dynamic", excitation=exc, time_step=1e-3, load_time="constant")
     solver = ShellSolver(scene)
-    solver.run(_NullOut())
+    _drive(solver)
     part = solver.parts[0]
     m, nm = part.model, part.integrator
     L, pts = loads.load_terms(m, part.loads)
@@ -186,7 +197,7 @@ def test_deformable_tank_walls_static_hydrostatic(tmp_path):
     scene = dataclasses.replace(
         scene, structure=dataclasses.replace(scene.structure, analysis="static")
     )
-    summary = ShellSolver(scene).run(_NullOut())
+    summary = ShellSolver(scene, fake_fluid=True).run(_NullOut())
     ref = analyse((10, 16), modes=1)["max_deflection"]
     for side in ("x-", "x+"):
         part = summary["parts"][side]

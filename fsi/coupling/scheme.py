@@ -1,0 +1,242 @@
+"""Partitioned time stepping of the fluid and the structure (paper, section 4).
+
+Both sides live in one frame, the tank's: the tank moves with the ground, the fluid feels the
+body force −a_g(t) (`fsi.fluid.solver`), the structure the load −M r a_g(t) of eq. (15)
+(`fsi.structure.dynamics`), so a tank whose walls are stiff responds as the rigid tank.
+
+Initial state (hydrostatic): the fluid starts at rest in hydrostatic equilibrium; the pressure
+it exerts on each wall is sampled, the walls take their static deflection under it (and their
+self-weight), and the wall particles are put on the deflected walls, so nothing rings at t = 0.
+
+One structure step t_n → t_{n+1} = t_n + Δt_s (the structure's own step, scene
+``structure.numerics.time_step``), the fluid sub-cycling with its variable Δt (eq. 12):
+
+- ``staggered`` (conventional serial staggering, CSS): the wall is predicted at t_{n+1} by
+  d^P = d_n + Δt v_n + Δt²/2 a_n, v^P = v_n + Δt a_n; the fluid sub-cycles to t_{n+1} with its
+  wall particles moved along the straight line between the wall at t_n and the prediction
+  (eq. 25 at every sub-step); the wet-face pressure is sampled after every sub-step and its
+  time average over the step (trapezoidal rule) P̄ is the load of the structure's Newmark step
+  to t_{n+1}, f = −Q·P̄. One fluid pass per structure step: cheap, and stable as long as the
+  weak compressibility keeps the added mass small over a step (`shared/reference/added_mass.md`:
+  the group ρf c0 Δt / (ρs t)); the default.
+
+The structure's Newmark step must damp its unresolved high modes (the shear and membrane modes
+of the shell, ω Δt_s ≫ 1): the average-acceleration rule (γ = ½) keeps them undamped, their
+velocities alternate in sign from step to step, the wall particles carry those velocities into
+the fluid, and the fluid's pressure response feeds them back with the lag of a partitioned
+step — measured: the Fourey plate (tests/coupling) diverges after 0.3 s with γ = ½, whether
+staggered or implicit, and is stable with γ = 0.6, β = (γ + ½)²/4 = 0.3025, which damps the
+modes with ω Δt ≫ 1 and keeps the resolved ones (their numerical damping ratio is about
+(γ − ½) ω Δt / 2: 0.1 % for the paper's wall, 3.2 Hz at Δt_s = 5 ms). So a coupled scene's
+default Newmark is γ = 0.6, β = 0.3025 (`fsi.scene`).
+- ``implicit``: fixed-point iterations on the interface displacement d̃ at t_{n+1}: both sides
+  restart from t_n, the fluid sub-cycles towards the wall d̃^k, the structure steps under the
+  resulting P̄^k to d^k; r^k = d^k − d̃^k; Aitken's relaxation
+  ω_k = −ω_{k−1} r^{k−1}·(r^k − r^{k−1}) / |r^k − r^{k−1}|², d̃^{k+1} = d̃^k + ω_k r^k
+  (ω_0 = ``coupling.relaxation``), until |r^k| ≤ tol·|d^k − d_n|. For walls light against the
+  water they carry, where the staggered scheme is unstable (the added-mass effect).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+
+from .interface import Fluid, Structure
+from .transfer import (
+    PRESSURE_ORDER,
+    SurfaceMotion,
+    WetSide,
+    displacement_to_fluid,
+    pressure_from_fluid,
+)
+
+log = logging.getLogger(__name__)
+
+SCHEMES = ("staggered", "implicit")
+
+
+class CouplingDivergedError(RuntimeError):
+    """The implicit iterations did not converge."""
+
+
+class CoupledScheme:
+    """The coupled fluid + structure of a scene; `step` advances one structure step."""
+
+    def __init__(self, fluid: Fluid, structure: Structure, sides, config):
+        if not isinstance(fluid, Fluid) or not isinstance(structure, Structure):
+            raise TypeError("CoupledScheme needs a coupling.Fluid and a coupling.Structure")
+        if config.scheme not in SCHEMES:
+            raise ValueError(f"coupling.scheme must be one of {SCHEMES}, got {config.scheme!r}")
+        self.fluid, self.structure, self.config = fluid, structure, config
+        self.order = PRESSURE_ORDER[config.pressure]
+        self.dt = structure.time_step
+        self.timers = {"fluid": 0.0, "structure": 0.0, "transfer": 0.0}
+        self.iterations: list[int] = []
+        t0 = time.perf_counter()
+        self.wet = [WetSide.build(fluid, structure, s) for s in sides]
+        self._p_last = {}
+        self.timers["transfer"] += time.perf_counter() - t0
+        self.steps = 0
+
+    @property
+    def time(self) -> float:
+        return self.structure.time
+
+    # ------------------------------------------------------------------ helpers
+    def _motions(self, states) -> dict:
+        return {w.side: SurfaceMotion.of(self.structure, w, states[w.side]) for w in self.wet}
+
+    def _set_pressures(self, pressures: dict) -> None:
+        for side, p in pressures.items():
+            self.structure.set_pressure(p, side)
+
+    def initialise(self) -> None:
+        """The hydrostatic initial state (module docstring)."""
+        t0 = time.perf_counter()
+        s = self.structure
+        s.setup_dynamics()  # self-weight alone: where the wet faces are before the water
+        m = self._motions(s.state_arrays())
+        self._p_last = {w.side: pressure_from_fluid(self.fluid, m[w.side], self.order)
+                        for w in self.wet}  # fmt: skip
+        self._set_pressures(self._p_last)
+        t1 = time.perf_counter()
+        s.setup_dynamics()  # static under self-weight and the fluid's pressure
+        t2 = time.perf_counter()
+        for w, mo in zip(self.wet, self._motions(s.state_arrays()).values(), strict=True):
+            displacement_to_fluid(self.fluid, w, SurfaceMotion(mo.x, 0 * mo.v, mo.xp))
+        self.timers["transfer"] += (t1 - t0) + (time.perf_counter() - t2)
+        self.timers["structure"] += t2 - t1
+
+    def _fluid_pass(self, m0: dict, m1: dict) -> dict:
+        """Sub-cycle the fluid to t_n + Δt_s with the walls moving from m0 to m1; returns the
+        time-averaged wet-face pressure of each side (trapezoidal over the sub-steps)."""
+        f, dt = self.fluid, self.dt
+        t0 = f.time
+        acc = {side: np.zeros_like(p) for side, p in self._p_last.items()}
+        last = dict(self._p_last)
+        spent = [0.0]
+        prev_t = [t0]
+
+        def before(fl):
+            c = time.perf_counter()
+            a = (fl.time - t0) / dt
+            for w in self.wet:
+                displacement_to_fluid(fl, w, m0[w.side].blend(m1[w.side], a))
+            spent[0] += time.perf_counter() - c
+
+        def after(fl):
+            c = time.perf_counter()
+            a = (fl.time - t0) / dt
+            h = fl.time - prev_t[0]
+            for w in self.wet:
+                p = pressure_from_fluid(fl, m0[w.side].blend(m1[w.side], a), self.order)
+                acc[w.side] += 0.5 * h * (last[w.side] + p)
+                last[w.side] = p
+            prev_t[0] = fl.time
+            spent[0] += time.perf_counter() - c
+
+        c0 = time.perf_counter()
+        f.advance(t0 + dt, before_step=before, callback=after)
+        total = time.perf_counter() - c0
+        self.timers["fluid"] += total - spent[0]
+        self.timers["transfer"] += spent[0]
+        self._p_end = last
+        return {side: a / dt for side, a in acc.items()}
+
+    def _structure_step(self, pbar: dict) -> None:
+        c = time.perf_counter()
+
+        self._set_pressures(pbar)
+        self.structure.advance(self.dt)
+        self.timers["structure"] += time.perf_counter() - c
+
+    # ------------------------------------------------------------------ stepping
+    def step(self) -> None:
+        """One structure step with the fluid sub-cycling inside it."""
+        if self.config.scheme == "staggered":
+            self._staggered()
+        else:
+            self._implicit()
+        self._p_last = self._p_end
+        self.steps += 1
+
+    def _staggered(self) -> None:
+        s = self.structure
+        c = time.perf_counter()
+        m0 = self._motions(s.state_arrays())
+        m1 = self._motions(s.state_arrays(predict=self.dt))
+        self.timers["transfer"] += time.perf_counter() - c
+        self._structure_step(self._fluid_pass(m0, m1))
+
+    def _implicit(self) -> None:
+        s, f, cfg = self.structure, self.fluid, self.config
+        f_state, s_state = f.save_state(), s.save_state()
+        start = s.state_arrays()
+        guess = s.state_arrays(predict=self.dt)
+        c = time.perf_counter()
+        m0 = self._motions(start)
+        self.timers["transfer"] += time.perf_counter() - c
+        sides = [w.side for w in self.wet]
+        omega, r_prev = cfg.relaxation, None
+        for k in range(1, cfg.max_iterations + 1):
+            c = time.perf_counter()
+            m1 = self._motions(guess)
+            self.timers["transfer"] += time.perf_counter() - c
+            self._structure_step(self._fluid_pass(m0, m1))
+            new = s.state_arrays()
+            r = np.concatenate([new[p][0] - guess[p][0] for p in sides])
+            step = np.concatenate([new[p][0] - start[p][0] for p in sides])
+            rn, sn = np.linalg.norm(r), np.linalg.norm(step)
+            log.debug("coupling iteration %d: |r| = %.3e, |Δd| = %.3e", k, rn, sn)
+            if rn <= cfg.tolerance * max(sn, 1e-300) or rn == 0.0:
+                self.iterations.append(k)
+                return
+            if r_prev is not None:
+                dr = r - r_prev
+                omega = float(np.clip(-omega * (r_prev @ dr) / max(dr @ dr, 1e-300), -1.0, 1.0))
+            r_prev = r
+            guess = {
+                p: (guess[p][0] + omega * (new[p][0] - guess[p][0]),
+                    guess[p][1] + omega * (new[p][1] - guess[p][1]))
+                for p in sides
+            }  # fmt: skip
+            f.restore_state(f_state)
+            s.restore_state(s_state)
+        raise CouplingDivergedError(
+            f"implicit coupling: no convergence in {cfg.max_iterations} iterations at "
+            f"t = {s.time:.6g} s (|r|/|Δd| = {rn / max(sn, 1e-300):.2e}, tolerance "
+            f"{cfg.tolerance:g}); raise coupling.max_iterations or lower structure.time_step"
+        )
+
+    # ------------------------------------------------------------------ diagnostics
+    def forces(self) -> dict:
+        """Per side: the resultant [N] of the nodal forces −Q·P, the integral of the pressure
+        and the fluid's force on the wall particles (3-vectors; N/m in 2D)."""
+        out = {}
+        for w in self.wet:
+            fr = self.structure.interface_force(w.side)
+            out[w.side] = {
+                "nodal": fr["nodal"],
+                "integral": fr["integral"],
+                "fluid": self.fluid.wall_force(w.ids),
+            }
+        return out
+
+    def save_state(self) -> dict:
+        return {
+            "fluid": self.fluid.save_state(),
+            "structure": self.structure.save_state(),
+            "p_last": {k: v.copy() for k, v in self._p_last.items()},
+            "steps": self.steps,
+            "iterations": list(self.iterations),
+        }
+
+    def restore_state(self, state: dict) -> None:
+        self.fluid.restore_state(state["fluid"])
+        self.structure.restore_state(state["structure"])
+        self._p_last = {k: v.copy() for k, v in state["p_last"].items()}
+        self.steps = state["steps"]
+        self.iterations = list(state["iterations"])

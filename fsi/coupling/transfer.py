@@ -1,0 +1,81 @@
+"""The wet surface and the two transfers across it (paper, section 4).
+
+Wet surface. The boundary particles of a deformable tank side are bound once, at the start, to
+material points of the wall (`Structure.bind`): each keeps its material point ξ on the
+mid-surface and its signed distance d along the reference normal n0 (the first layer sits half
+a spacing behind the wet face, which is the tank's inner face; the mid-surface is a further t/2
+out). Eq. (25): every coupling step the particle is put where that fibre point is,
+
+    x_p = ξ + u(ξ) + d (n0 + θ(ξ) × n0),   v_p = u̇(ξ) + d θ̇(ξ) × n0,
+
+(the beam of a 2D scene: x_p = ξ + U + d n0 + d β t0), so the wall's rotation moves the outer
+layers too. Particles beyond an edge of the wall follow the edge (a clamped edge: they stay),
+so the corner with a rigid side does not open.
+
+Pressure (eqs. 26–28). The wall's pressure space is Lagrange of the displacement degree; at its
+dof points, moved to the current wet face (offset +t/2 towards the liquid), the fluid pressure
+is sampled from the fluid particles within 2h — the MLS-corrected interpolation by default, or
+the kernel-weighted (Shepard) average of eq. (27) — and handed to the structure, which
+assembles the nodal forces f = −Q·P, Q = ∫ Nᵀ n N dA (`fsi.structure.loads.pressure_form`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .interface import Fluid, Structure
+
+#: scene coupling.pressure -> order of `Fluid.sample_pressure` (1 MLS-corrected, 0 Shepard)
+PRESSURE_ORDER = {"mls": 1, "shepard": 0}
+
+
+@dataclass
+class WetSide:
+    """One deformable side: its particle ids and bindings, and its pressure points."""
+
+    side: str
+    ids: np.ndarray
+    particles: object  # Binding of the boundary particles
+    pressure_points: object  # Binding of the pressure dofs (wet face)
+
+    @classmethod
+    def build(cls, fluid: Fluid, structure: Structure, side: str) -> WetSide:
+        ids = fluid.wall_particles(side)
+        if len(ids) == 0:
+            raise ValueError(f"the fluid has no boundary particles on side {side!r}")
+        pos, _ = fluid.wall_positions(ids)
+        return cls(side, ids, structure.bind(pos, side), structure.pressure_binding(side))
+
+
+@dataclass
+class SurfaceMotion:
+    """Positions and velocities of a side's particles and pressure points at one instant."""
+
+    x: np.ndarray
+    v: np.ndarray
+    xp: np.ndarray
+
+    @classmethod
+    def of(cls, structure: Structure, wet: WetSide, state) -> SurfaceMotion:
+        x, v = structure.surface_state(wet.particles, state)
+        xp, _ = structure.surface_state(wet.pressure_points, state)
+        return cls(x, v, xp)
+
+    def blend(self, other: SurfaceMotion, a: float) -> SurfaceMotion:
+        """Linear interpolation (1 − a)·self + a·other (the wall inside a structure step)."""
+        b = 1.0 - a
+        return SurfaceMotion(
+            b * self.x + a * other.x, b * self.v + a * other.v, b * self.xp + a * other.xp
+        )
+
+
+def displacement_to_fluid(fluid: Fluid, wet: WetSide, motion: SurfaceMotion) -> None:
+    """Put the side's boundary particles on the wall (eq. 25)."""
+    fluid.set_wall_motion(wet.ids, motion.x, motion.v)
+
+
+def pressure_from_fluid(fluid: Fluid, motion: SurfaceMotion, order: int = 1) -> np.ndarray:
+    """Fluid pressure [Pa] at the side's wet-face points (particles within 2h; eq. 27)."""
+    return fluid.sample_pressure(motion.xp, order=order)

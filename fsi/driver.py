@@ -1,0 +1,356 @@
+"""One time loop for every scene kind: the fluid alone, the structure alone, or both coupled.
+
+A *model* adapts a solver to the loop: it advances by its natural step (`step`), knows its time,
+gives its probe values, writes its snapshots and, at the end, its summary and plots:
+
+    FluidModel       FluidSolver; one SPH step (Δt of eq. 12)
+    StructureModel   ShellSolver in dynamics; one Newmark step (structure.numerics.time_step)
+    CoupledModel     FluidSolver + ShellSolver through fsi.coupling; one structure step, the
+                     fluid sub-cycling inside it
+
+`drive` runs the loop: probe rows every ``output.probe_interval`` of simulated time (0: every
+step), snapshots every ``output.interval``, a progress bar, and Ctrl-C stops it cleanly with
+whatever was computed written whole.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+
+from fsi import scene as scenes
+from fsi.io.plots import particle_side_view, probe_plots
+
+log = logging.getLogger("fsi")
+
+
+class FluidModel:
+    """The SPH fluid of a rigid tank."""
+
+    kind = "fluid"
+
+    def __init__(self, scene, fluid=None):
+        from fsi.fluid.solver import FluidSolver
+
+        self.scene = scene
+        self.fluid = fluid if fluid is not None else FluidSolver(scene)
+        log.info(
+            "fluid: %d fluid + %d boundary particles", self.fluid.n_fluid, self.fluid.n_boundary
+        )
+
+    @property
+    def time(self) -> float:
+        return self.fluid.time
+
+    @property
+    def steps(self) -> int:
+        return self.fluid.n_steps
+
+    def step(self) -> None:
+        self.fluid.step()
+
+    def probe_values(self) -> dict[str, float]:
+        return self.fluid.probe_values()
+
+    def snapshot(self, out, t: float) -> None:
+        out.particles(t, *self.fluid.snapshot())
+
+    def close(self) -> None:
+        pass
+
+    def plots(self, out) -> list:
+        points, fields = self.fluid.snapshot()
+        path = out.plots_dir / "final_state.png"
+        return [particle_side_view(points, fields, self.fluid.time, path)]
+
+    def summary(self) -> dict:
+        f = self.fluid
+        return {
+            "model": "fluid",
+            "dimension": self.scene.dimension,
+            "particles": f.n_fluid + f.n_boundary,
+            "dofs": 0,
+            **f.summary(),
+        }
+
+    def save_state(self) -> dict:
+        return self.fluid.save_state()
+
+    def restore_state(self, state: dict) -> None:
+        self.fluid.restore_state(state)
+
+
+class StructureModel:
+    """The shells and walls of a scene in Newmark dynamics."""
+
+    kind = "structure"
+
+    def __init__(self, scene, structure=None):
+        from fsi.structure.solver import ShellSolver
+
+        self.scene = scene
+        self.structure = structure if structure is not None else ShellSolver(scene)
+        self.structure.setup_dynamics()
+        self.n = 0
+        self._series = None
+        self._e0 = {p.name: p.integrator.energies() for p in self.structure.parts}
+
+    @property
+    def time(self) -> float:
+        return self.structure.time
+
+    @property
+    def steps(self) -> int:
+        return self.n
+
+    def step(self) -> None:
+        self.structure.advance(self.structure.time_step)
+        self.n += 1
+
+    def probe_values(self) -> dict[str, float]:
+        return self.structure.probe_values()
+
+    def snapshot(self, out, t: float) -> None:
+        from fsi.io.shell import ShellSeries
+
+        if self._series is None:
+            self._series = {
+                p.name: ShellSeries(p.model, out.shell_dir, f"{p.name}.xdmf")
+                for p in self.structure.parts
+            }
+        for p in self.structure.parts:
+            extra = [p.pressure] if p.pressure is not None else []
+            self._series[p.name].write(t, p.integrator.function("d"), extra)
+
+    def close(self) -> None:
+        for s in (self._series or {}).values():
+            s.close()
+
+    def plots(self, out) -> list:
+        return []
+
+    def summary(self) -> dict:
+        parts = {}
+        for p in self.structure.parts:
+            parts[p.name] = {
+                "dofs": p.model.num_dofs(),
+                "energy_initial": self._e0[p.name],
+                "energy_final": p.integrator.energies(),
+                "newton_iterations": p.integrator.newton_its,
+            }
+        return {
+            "model": "structure",
+            "analysis": "dynamic",
+            "particles": 0,
+            "dofs": self.structure.num_dofs(),
+            "time_step_s": self.structure.time_step,
+            "parts": parts,
+        }
+
+    def save_state(self) -> dict:
+        return {"structure": self.structure.save_state(), "n": self.n}
+
+    def restore_state(self, state: dict) -> None:
+        self.structure.restore_state(state["structure"])
+        self.n = state["n"]
+
+
+class CoupledModel:
+    """The fluid and the deformable walls of a tank, coupled (`fsi.coupling.scheme`)."""
+
+    kind = "coupled"
+
+    def __init__(self, scene):
+        from fsi.coupling.scheme import CoupledScheme
+        from fsi.fluid.solver import FluidSolver
+        from fsi.structure.solver import ShellSolver
+
+        self.scene = scene
+        self.fluid = FluidModel(scene, FluidSolver(scene))
+        self.structure = StructureModel.__new__(StructureModel)
+        self.structure.scene = scene
+        self.structure.structure = ShellSolver(scene)
+        self.structure.n, self.structure._series = 0, None
+        sides = [w.side for w in scene.walls]
+        self.scheme = CoupledScheme(
+            self.fluid.fluid, self.structure.structure, sides, scene.coupling
+        )
+        self.scheme.initialise()
+        parts = self.structure.structure.parts
+        self.structure._e0 = {p.name: p.integrator.energies() for p in parts}
+        self.static = {p.name: self.structure.structure._describe(p, p._w0) for p in parts}
+        self.conservation: list[dict] = []
+        self._forces = {}
+
+    @property
+    def time(self) -> float:
+        return self.scheme.time
+
+    @property
+    def steps(self) -> int:
+        return self.scheme.steps
+
+    def step(self) -> None:
+        self.scheme.step()
+        self.structure.n += 1
+        self._forces = {}
+
+    def _force_values(self) -> dict:
+        if not self._forces:
+            self._forces = self.scheme.forces()
+        return self._forces
+
+    def probe_values(self) -> dict[str, float]:
+        vals = {**self.fluid.probe_values(), **self.structure.probe_values()}
+        forces = [p for p in self.scene.probes if p.kind == "force"]
+        if forces:
+            fr = self._force_values()
+            for p in forces:
+                side = p.shell or self.scene.walls[0].side
+                vec = fr[side]["integral"]
+                comp = {"x": 0, "y": 1, "z": 2}.get(p.component)
+                vals[p.name] = float(np.linalg.norm(vec) if comp is None else vec[comp])
+        return vals
+
+    def snapshot(self, out, t: float) -> None:
+        self.fluid.snapshot(out, t)
+        self.structure.snapshot(out, t)
+        fr = self._force_values()
+        self.conservation.append(
+            {"t": t, **{s: {k: v.tolist() for k, v in f.items()} for s, f in fr.items()}}
+        )
+
+    def close(self) -> None:
+        self.structure.close()
+
+    def plots(self, out) -> list:
+        return self.fluid.plots(out)
+
+    def summary(self) -> dict:
+        sch = self.scheme
+        timers = dict(sch.timers)
+        total = sum(timers.values())
+        split = {k: v / total for k, v in timers.items()} if total > 0 else {}
+        fl = self.fluid.summary()
+        st = self.structure.summary()
+        return {
+            **fl,
+            "model": "coupled",
+            "dofs": st["dofs"],
+            "scheme": self.scene.coupling.scheme,
+            "structure_time_step_s": sch.dt,
+            "structure_steps": sch.steps,
+            "implicit_iterations": _stats(sch.iterations),
+            "cost_s": timers,
+            "cost_fraction": split,
+            "static_initial_state": self.static,
+            "structure_parts": st["parts"],
+            "force_balance": _force_balance(self.conservation),
+        }
+
+    def save_state(self) -> dict:
+        return {"scheme": self.scheme.save_state(), "n": self.structure.n}
+
+    def restore_state(self, state: dict) -> None:
+        self.scheme.restore_state(state["scheme"])
+        self.structure.n = state["n"]
+        self._forces = {}
+
+
+def _stats(values: list[int]) -> dict:
+    if not values:
+        return {}
+    a = np.asarray(values)
+    return {"mean": float(a.mean()), "max": int(a.max()), "total": int(a.sum())}
+
+
+def _force_balance(records: list[dict]) -> dict:
+    """Worst relative gaps over the snapshots: nodal vs integral (round-off) and structure vs
+    fluid (the discretisation error of the wall pressure), per side."""
+    out = {}
+    for rec in records:
+        for side, f in rec.items():
+            if side == "t":
+                continue
+            nodal, integ, fluid = (np.asarray(f[k]) for k in ("nodal", "integral", "fluid"))
+            scale = max(np.linalg.norm(integ), 1e-300)
+            o = out.setdefault(side, {"nodal_vs_integral": 0.0, "structure_vs_fluid": 0.0})
+            o["nodal_vs_integral"] = max(
+                o["nodal_vs_integral"], np.linalg.norm(nodal - integ) / scale
+            )
+            o["structure_vs_fluid"] = max(
+                o["structure_vs_fluid"], np.linalg.norm(integ - fluid) / scale
+            )
+            o["last"] = {"t": rec["t"], "structure": integ.tolist(), "fluid": fluid.tolist()}
+    return out
+
+
+def model_for(scene):
+    """The cheapest model that represents the scene (design.md's table)."""
+    if scene.is_coupled:
+        return CoupledModel(scene)
+    if scene.has_fluid:
+        return FluidModel(scene)
+    return StructureModel(scene)
+
+
+def drive(model, scene, out, progress=None) -> str:
+    """The time loop (module docstring); returns the status "complete" or "interrupted"."""
+    every, snap_every = scene.output.probe_interval, scene.output.interval
+    next_probe, next_snap = 0.0, 0.0
+    eps = 1e-9 * scene.duration
+    status = "complete"
+    try:
+        while True:
+            t = model.time
+            if t >= next_probe - eps:
+                out.probe_row(t, model.probe_values())
+                next_probe = t + every if every > 0 else t
+            if t >= next_snap - eps:
+                model.snapshot(out, t)
+                while next_snap <= t + eps:
+                    next_snap += snap_every
+            if t >= scene.duration - eps:
+                break
+            model.step()
+            if progress is not None:
+                progress(model.time, model.steps)
+    except KeyboardInterrupt:
+        status = "interrupted"
+        log.warning("interrupted at t = %.4f s: writing what was computed", model.time)
+    finally:
+        model.close()
+    return status
+
+
+def with_amplitudes(stats: dict, scene: scenes.Scene) -> dict:
+    """A_max: the highest level at each elevation gauge above the still-water level."""
+    for p in scene.probes:
+        if p.kind == "elevation" and p.name in stats:
+            stats[p.name]["A_max"] = stats[p.name]["max"] - scene.tank.fill_depth
+    return stats
+
+
+def run_model(model, scene, out, progress=None, setup_s: float = 0.0) -> dict:
+    """Drive a model and write its summary and plots; returns the summary."""
+    t_loop = time.perf_counter()
+    status = drive(model, scene, out, progress)
+    loop_s = time.perf_counter() - t_loop
+    level = scene.tank.fill_depth if scene.has_fluid else None
+    plots = probe_plots(out.rows, scene.probes, out.plots_dir, level)
+    plots += model.plots(out)
+    extra = {
+        "status": status,
+        "time": model.time,
+        "steps": model.steps,
+        "setup_time_s": setup_s,
+        "loop_time_s": loop_s,
+        **model.summary(),
+        "plots": [str(p.relative_to(out.directory)) for p in plots],
+    }
+    if scene.has_fluid:
+        extra["derived"] = scenes.derived_dict(scene)
+    extra["probes"] = with_amplitudes(out.probe_stats(), scene)
+    return out.finish(extra)
