@@ -67,8 +67,8 @@ def test_hydrostatic_transfer(dim):
         scene = _tank2d(0.02, SIDE_WALL)
         width = 1.0
     else:
-        wall = {**SIDE_WALL, "elements": 16, "supports": {"bottom": "clamped", "left": "clamped",
-                                                         "right": "clamped", "top": "free"}}  # fmt: skip
+        edges = {"bottom": "clamped", "left": "clamped", "right": "clamped", "top": "free"}
+        wall = {**SIDE_WALL, "elements": 16, "supports": edges}
         scene = scenes.from_dict(
             {
                 "scene": {"name": "coupled3d", "dimension": 3, "duration": 0.1},
