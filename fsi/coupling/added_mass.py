@@ -250,7 +250,7 @@ class SeriesFluid:
         self.walls = walls
         self.L, self.B, self.H, self.rho = length, width, depth, rho
         self.m_terms, self.n_terms = m_terms, n_terms
-        self.samples = []
+        self.samples, self._default = [], None
         for w in walls:
             x = w.model.mesh.geometry.x
             ys = np.unique(np.round(x[:, 1], 9))
@@ -263,15 +263,19 @@ class SeriesFluid:
 
     def coefficients(self, lam=None) -> tuple[np.ndarray, np.ndarray]:
         """(a, b): the coefficients of every mode of every wall on x = 0 and on x = L,
-        shape (Σk, m_terms, n_terms) each; a_mn = ∫∫ s Y_m Z_n dy dz / N_mn."""
-        lam = vertical_wavenumbers(self.H, self.n_terms) if lam is None else lam
+        shape (Σk, m_terms, n_terms) each; a_mn = ∫∫ s Y_m Z_n dy dz / N_mn (those of the
+        default λ_n are kept: they do not depend on κ)."""
+        if lam is None:
+            if self._default is None:
+                self._default = self.coefficients(vertical_wavenumbers(self.H, self.n_terms))
+            return self._default
         m = np.arange(self.m_terms)
         norms = _norms(self.B, self.H, self.m_terms, lam)
         a, b = [], []
         for w, (gy, wy, gz, wz, s) in zip(self.walls, self.samples, strict=True):
             Ym = np.cos(np.outer(gy, m * np.pi / self.B)) * wy[:, None]
             Zn = np.cos(np.outer(gz, lam)) * wz[:, None]
-            c = np.einsum("ym,zn,yzk->kmn", Ym, Zn, s) / norms[None]
+            c = np.einsum("ym,zn,yzk->kmn", Ym, Zn, s, optimize=True) / norms[None]
             a.append(c if w.side == "x-" else np.zeros_like(c))
             b.append(c if w.side == "x+" else np.zeros_like(c))
         return np.concatenate(a), np.concatenate(b)
@@ -332,8 +336,12 @@ def series_added_mass(
     csch = 2 * np.exp(-kl) / (1 - e) / k
     w1 = _norms(width, depth, mt, lam) * coth
     w2 = _norms(width, depth, mt, lam) * csch
-    Ma = np.einsum("imn,jmn,mn->ij", a, a, w1) + np.einsum("imn,jmn,mn->ij", b, b, w1)
-    Ma += np.einsum("imn,jmn,mn->ij", a, b, w2) + np.einsum("imn,jmn,mn->ij", b, a, w2)
+    Ma = np.einsum("imn,jmn,mn->ij", a, a, w1, optimize=True) + np.einsum(
+        "imn,jmn,mn->ij", b, b, w1, optimize=True
+    )
+    Ma += np.einsum("imn,jmn,mn->ij", a, b, w2, optimize=True) + np.einsum(
+        "imn,jmn,mn->ij", b, a, w2, optimize=True
+    )
     return rho * Ma
 
 

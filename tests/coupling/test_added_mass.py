@@ -130,3 +130,24 @@ def test_bad_side_and_resonance():
         am.dry_wall_modes("y+", L, B, 8.0, supports=SUPPORTS, k=1, **WALL)
     with pytest.raises(ValueError, match="first acoustic mode"):
         am.rigid_wall_added_mass(L, B, H, RHO, kappa=np.pi / (2 * H))
+
+
+def test_wet_wall_study_quick(tmp_path):
+    # the study end to end on coarse settings: its table agrees with the checks above
+    import json
+
+    from fsi.studies import wet_wall
+
+    assert wet_wall.main(["--out", str(tmp_path), "--quick"]) == 0
+    data = json.loads((tmp_path / "wet_wall.json").read_text())
+    assert (tmp_path / "wet_wall.png").stat().st_size > 0
+    assert (tmp_path / "wet_wall.csv").read_text().startswith("mode,kind")
+    m1, m2 = data["modes"][:2]
+    assert (m1["kind"], m2["kind"]) == ("breathing", "same direction")
+    assert m1["wet_hz_incompressible"] < m2["wet_hz_incompressible"] < m1["dry_f1_hz"]
+    # the 5 x 6 x 4 box against the series: +0.11 % measured (incompressible and c0)
+    assert m1["wet_hz_fem"] == pytest.approx(m1["wet_hz_incompressible"], rel=2e-3)
+    assert m1["wet_hz_c0"] < m1["wet_hz_incompressible"]
+    assert data["compressible"]["fem_wet_hz"][0] == pytest.approx(m1["wet_hz_c0"], rel=2e-3)
+    # a shift of 1 % needs a sound speed above the scene's (where it is larger)
+    assert data["c0_for_1pct"]["mode_1"] > data["c0"]
