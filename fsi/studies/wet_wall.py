@@ -45,10 +45,10 @@ class Tank:
         self.L, self.B = s.tank.length, s.tank.width
         self.height, self.H = s.tank.height, s.tank.fill_depth
         self.rho, self.g, self.c0 = s.fluid.density, s.fluid.gravity, s.derived.c0
-        self.walls = sorted(s.walls, key=lambda w: w.side)
-        bad = [w.side for w in self.walls if w.side not in WALL_X]
-        if bad or not self.walls:
+        bad = [w.side for w in s.walls if w.side not in WALL_X]
+        if bad or not s.walls:
             raise ValueError(f"{path}: the study needs flexible walls x- and/or x+, got {bad}")
+        self.walls = sorted(s.walls, key=lambda w: WALL_X[w.side])  # x- first
 
     def dry(self, k: int, refine: int = 1):
         """Dry modes of every flexible wall, the scene's mesh refined ``refine`` times."""
@@ -307,9 +307,7 @@ def _print(res, tank):
         f"{'wet c0':>8} {'shift':>7} {'top u_x (x-, x+)':>18}"
     )
     for r in res["modes"]:
-        top = ", ".join(
-            f"{v:+.3f}" for k, v in r.items() if k.startswith("top_ux_x") and "c0" not in k
-        )
+        top = ", ".join(f"{r[f'top_ux_{w.side}']:+.3f}" for w in tank.walls)
         print(
             f"{r['mode']:4d} {r['kind']:>15} {str(r['y_symmetric']):>5} {r['dry_f1_hz']:7.4f} "
             f"{r['wet_hz_incompressible']:8.4f} {r['wet_hz_fem']:8.4f} {r['wet_hz_c0']:8.4f} "
@@ -358,13 +356,13 @@ def _plot(modes, sd, tank, f_inc, f_c0, f_dry, path):
     fig, axes = pyplot().subplots(1, 5, figsize=(16, 5))
     for p, ax in enumerate(axes[:2]):
         si = modes[p][0]
-        g = np.concatenate([si["grid"][0][::-1], si["grid"][1]], axis=0)  # x- then x+
+        g = np.concatenate([si["grid"][0][::-1], si["grid"][-1]], axis=0)  # x- then x+
         y = np.concatenate([si["y"] - tank.B, si["y"]])
         cs = ax.contourf(y, si["z"], g.T, levels=np.linspace(-1, 1, 21), cmap="RdBu_r")
         ax.axhline(tank.H, color="k", ls="--", lw=0.8)
         ax.axvline(0.0, color="k", lw=1.0)
-        ax.set_title(f"wet mode {p + 1} ({si['kind']}), {f_inc[p]:.3f} Hz")
-        ax.set_xlabel("x- wall (y mirrored) | x+ wall  y [m]")
+        ax.set_title(f"wet mode {p + 1} ({si['kind']}), {f_inc[p]:.3f} Hz", fontsize=9)
+        ax.set_xlabel(" | ".join(f"{w.side} wall" for w in tank.walls) + " (left: y mirrored) [m]")
         ax.set_ylabel("z [m]")
     fig.colorbar(cs, ax=axes[1], label="u_x / max|u_x|")
     ax = axes[2]
@@ -372,21 +370,22 @@ def _plot(modes, sd, tank, f_inc, f_c0, f_dry, path):
     ax.plot(sd["grid"][0][ic], sd["z"], "k--", label=f"dry mode 1, {f_dry:.3f} Hz")
     for p in range(2):
         si, sc = modes[p]
-        side = 1
-        ax.plot(si["grid"][side][ic], si["z"], label=f"wet {p + 1}, incompressible")
-        ax.plot(sc["grid"][side][ic], sc["z"], ":", label=f"wet {p + 1}, c0 ({f_c0[p]:.3f} Hz)")
+        for shape, ls, lab in ((si, "-", "incompressible"), (sc, ":", f"c0, {f_c0[p]:.3f} Hz")):
+            line = shape["grid"][-1][ic]
+            line = line * np.sign(line[np.argmax(np.abs(line))])
+            ax.plot(line, shape["z"], ls, label=f"wet {p + 1}, {lab}")
     ax.axhline(tank.H, color="0.6", ls="--", lw=0.8)
-    ax.set_xlabel("u_x on the x+ wall centre line (max |u_x| = 1)")
+    ax.set_xlabel(f"u_x on the {tank.walls[-1].side} wall centre line (max |u_x| = 1)")
     ax.set_ylabel("z [m]")
     ax.legend(fontsize=7)
     for p, ax in zip((2, 3), axes[3:], strict=True):
         si = modes[p][0]
-        g = np.concatenate([si["grid"][0][::-1], si["grid"][1]], axis=0)
+        g = np.concatenate([si["grid"][0][::-1], si["grid"][-1]], axis=0)
         y = np.concatenate([si["y"] - tank.B, si["y"]])
         ax.contourf(y, si["z"], g.T, levels=np.linspace(-1, 1, 21), cmap="RdBu_r")
         ax.axhline(tank.H, color="k", ls="--", lw=0.8)
         ax.axvline(0.0, color="k", lw=1.0)
-        ax.set_title(f"wet mode {p + 1} ({si['kind']}), {f_inc[p]:.3f} Hz")
+        ax.set_title(f"wet mode {p + 1} ({si['kind']}), {f_inc[p]:.3f} Hz", fontsize=9)
         ax.set_xlabel("y [m]")
     fig.tight_layout()
     save_figure(fig, path)
