@@ -1,8 +1,9 @@
-"""Particle series for ParaView: one ``.vtu`` file a snapshot and a ``.pvd`` index.
+"""VTK series for ParaView, meshio and pyvista: one ``.vtu`` file a snapshot and a ``.pvd`` index.
 
-Each ``.vtu`` holds the particles as VTK_VERTEX cells with point data (scalars and 3-vectors),
-written by meshio to a temporary name and renamed; the ``.pvd`` collection is rewritten the same
-way after every snapshot, so it always lists whole files only.
+Each ``.vtu`` holds the particles as VTK_VERTEX cells (or a mesh: the shells' triangles, quads
+or lines) with point data (scalars and 3-vectors), written by meshio to a temporary name and
+renamed; the ``.pvd`` collection is rewritten the same way after every snapshot, so it always
+lists whole files only.
 """
 
 from __future__ import annotations
@@ -16,12 +17,21 @@ import numpy as np
 from fsi.io.atomic import atomic_path, write_text
 
 
-def write_vtu(path: Path, points: np.ndarray, fields: dict[str, np.ndarray]) -> None:
+def write_vtu(
+    path: Path,
+    points: np.ndarray,
+    fields: dict[str, np.ndarray],
+    cells: list[tuple[str, np.ndarray]] | None = None,
+    cell_data: dict[str, np.ndarray] | None = None,
+) -> None:
+    """Points with point data ``fields``; ``cells`` ((meshio type, connectivity) blocks, one
+    block when ``cell_data`` is given) default to one vertex cell a point (particles)."""
     points = np.ascontiguousarray(points, dtype=np.float64)
     if points.ndim != 2 or points.shape[1] != 3:
         raise ValueError(f"points must be an (N, 3) array, got shape {points.shape}")
     n = len(points)
-    cells = [("vertex", np.arange(n, dtype=np.int64).reshape(-1, 1))]
+    if cells is None:
+        cells = [("vertex", np.arange(n, dtype=np.int64).reshape(-1, 1))]
     data = {}
     for name, values in fields.items():
         values = np.asarray(values)
@@ -29,7 +39,13 @@ def write_vtu(path: Path, points: np.ndarray, fields: dict[str, np.ndarray]) -> 
             raise ValueError(f"field {name!r} has {values.shape[0]} rows for {n} points")
         data[name] = values.astype(np.float64) if values.dtype.kind == "f" else values
     with atomic_path(path) as tmp:
-        meshio.write(tmp, meshio.Mesh(points, cells, point_data=data), file_format="vtu")
+        mesh = meshio.Mesh(
+            points,
+            cells,
+            point_data=data,
+            cell_data={k: [np.asarray(v, dtype=np.float64)] for k, v in (cell_data or {}).items()},
+        )
+        meshio.write(tmp, mesh, file_format="vtu")
 
 
 class PvdSeries:
@@ -41,9 +57,10 @@ class PvdSeries:
         self.entries: list[tuple[float, str]] = []
         self.folder.mkdir(parents=True, exist_ok=True)
 
-    def add(self, t: float, points: np.ndarray, fields: dict[str, np.ndarray]) -> Path:
+    def add(self, t: float, points: np.ndarray, fields: dict[str, np.ndarray], **mesh) -> Path:
+        """One snapshot; ``mesh``: ``cells`` and ``cell_data`` as for :func:`write_vtu`."""
         name = f"{self.stem}_{len(self.entries):05d}.vtu"
-        write_vtu(self.folder / name, points, fields)
+        write_vtu(self.folder / name, points, fields, **mesh)
         self.entries.append((float(t), name))
         self._write_index()
         return self.folder / name

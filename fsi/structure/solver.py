@@ -37,6 +37,8 @@ from dolfinx import fem, io
 from mpi4py import MPI
 from petsc4py import PETSc
 
+from fsi.io.vtk import PvdSeries
+
 from . import loads as loads_mod
 from . import meshing
 from .beam import BeamModel
@@ -491,7 +493,11 @@ class ShellSolver:
 class ShellSeries:
     """An XDMF + HDF5 time series written in a temporary folder of ``shell_dir`` and renamed
     into place by :meth:`close` (both files keep their names, so the .xdmf still finds its .h5;
-    a crashed run leaves only the hidden temporary folder, never a half-written .xdmf)."""
+    a crashed run leaves only the hidden temporary folder, never a half-written .xdmf).
+
+    Beside it, the same snapshots as a VTU series ``<stem>.pvd`` + ``<stem>_NNNNN.vtu`` (each
+    file whole when it appears), which meshio and pyvista read without h5py: the P1 fields
+    (displacement, rotation, ...) as point data, the DG0 fields as cell data."""
 
     def __init__(self, model, shell_dir, filename: str):
         self.model = model
@@ -499,10 +505,14 @@ class ShellSeries:
         self.tmpdir = Path(tempfile.mkdtemp(prefix=".tmp-", dir=shell_dir))
         self.file = io.XDMFFile(MPI.COMM_WORLD, str(self.tmpdir / filename), "w")
         self.file.write_mesh(model.mesh)
+        self.vtu = PvdSeries(Path(shell_dir), self.target.stem)
 
     def write(self, t: float, w) -> None:
-        for g in self.model.output_functions(w):
+        functions = self.model.output_functions(w)
+        for g in functions:
             self.file.write_function(g, t)
+        points, point_data, mesh = _vtu_arrays(functions)
+        self.vtu.add(t, points, point_data, **mesh)
 
     def close(self) -> None:
         if self.file is None:
@@ -514,6 +524,41 @@ class ShellSeries:
                 src.replace(self.target.parent / src.name)
         finally:
             shutil.rmtree(self.tmpdir, ignore_errors=True)
+
+
+#: DOLFINx cell vertex order -> VTK's (the quadrilateral's vertices are in tensor order)
+_VTK_CELLS = {"interval": ("line", [0, 1]), "triangle": ("triangle", [0, 1, 2])}
+_VTK_CELLS["quadrilateral"] = ("quad", [0, 1, 3, 2])
+
+
+def _vtu_arrays(functions) -> tuple:
+    """(points, point data, cells=..., cell_data=...) of the P1 and DG0 Functions of one mesh
+    (serial): the points are the P1 dofs (one a vertex), the cells their P1 dofmap."""
+    p1 = [f for f in functions if _degree(f) == 1]
+    V1 = p1[0].function_space
+    cell_name = V1.mesh.topology.cell_type.name
+    vtk_type, order = _VTK_CELLS[cell_name]
+    points = V1.tabulate_dof_coordinates()
+    n = len(points)
+    connectivity = np.asarray(V1.dofmap.list.array, dtype=np.int64).reshape(-1, len(order))
+    point_data, cell_data = {}, {}
+    for f in functions:
+        degree, values = _degree(f), f.x.array
+        rows = n if degree == 1 else len(connectivity)
+        if degree not in (0, 1) or values.size % rows:
+            continue  # not a vertex or cell field of this mesh
+        values = values.reshape(rows, -1)
+        values = values[:, 0] if values.shape[1] == 1 else values
+        (point_data if degree == 1 else cell_data)[f.name] = values
+    return (
+        points,
+        point_data,
+        {"cells": [(vtk_type, connectivity[:, order])], "cell_data": cell_data},
+    )
+
+
+def _degree(f) -> int:
+    return f.function_space.ufl_element().degree()
 
 
 def hydrostatic_load(density: float, gravity: float, level: float, axis: str = "z") -> _Hydro:
