@@ -17,6 +17,7 @@ from pathlib import Path
 from fsi import scene as scenes
 from fsi.io import RunOutput
 from fsi.io.plots import particle_side_view, probe_plots
+from fsi.io.report import make_pictures
 
 log = logging.getLogger("fsi")
 
@@ -154,7 +155,7 @@ def _run_fluid(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
         "plots": [str(p.relative_to(out.directory)) for p in plots],
         "probes": _with_amplitudes(out.probe_stats(), scene),
     }
-    return out.finish(extra)
+    return {**out.finish(extra), "pictures": make_pictures(out.directory, quiet=True)}
 
 
 def _with_amplitudes(stats: dict, scene: scenes.Scene) -> dict:
@@ -191,4 +192,4 @@ def _run_structure(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
         **results,
         "plots": [str(p.relative_to(out.directory)) for p in plots],
     }
-    return out.finish(extra)
+    return {**out.finish(extra), "pictures": make_pictures(out.directory, quiet=True)}

@@ -59,12 +59,18 @@ def probe_plots(rows: list[list[float]], probes, folder: Path, reference_level=N
 
 
 def particle_side_view(points, fields, t: float, path: Path, colour: str = "pressure") -> Path:
-    """Fluid particles seen along y (the x-z plane), coloured by a field."""
+    """Fluid particles seen along y (the x-z plane), coloured by a field, with the walls in that
+    plane: the boundary particles outside the fluid's y range (the back and front walls of a
+    3D tank, which would cover the water) are left out."""
     plt = pyplot()
     kind = np.asarray(fields.get("kind", np.zeros(len(points))))
     fluid = kind == 0
+    y = points[:, 1]
+    walls = ~fluid
+    if fluid.any():
+        walls &= (y >= y[fluid].min()) & (y <= y[fluid].max())
     fig, ax = plt.subplots(figsize=(8, 4))
-    ax.scatter(points[~fluid, 0], points[~fluid, 2], s=2, c="0.6", label="boundary")
+    ax.scatter(points[walls, 0], points[walls, 2], s=2, c="0.6", label="boundary")
     values = np.asarray(fields[colour])[fluid] if colour in fields else None
     sc = ax.scatter(points[fluid, 0], points[fluid, 2], s=3, c=values, cmap="viridis")
     if values is not None:
