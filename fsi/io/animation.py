@@ -57,10 +57,15 @@ def ffmpeg() -> str | None:
 
 
 def write_gif(path: Path, frames: list[np.ndarray], fps: float) -> Path:
-    """RGB frames (H, W, 3) as a looping GIF (Pillow), each quantised to ``GIF_COLOURS``."""
+    """RGB frames (H, W, 3) as a looping GIF (Pillow) with one palette of ``GIF_COLOURS``
+    (octree, from the first, middle and last frames; no dithering: smaller files, no flicker)."""
     from PIL import Image
 
-    images = [Image.fromarray(f).quantize(colors=GIF_COLOURS) for f in frames]
+    sample = np.concatenate([frames[0], frames[len(frames) // 2], frames[-1]])
+    palette = Image.fromarray(sample).quantize(GIF_COLOURS, method=Image.Quantize.FASTOCTREE)
+    images = [
+        Image.fromarray(f).quantize(palette=palette, dither=Image.Dither.NONE) for f in frames
+    ]
     with atomic_path(path) as tmp:
         images[0].save(
             tmp,

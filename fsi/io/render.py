@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -215,7 +216,8 @@ class Snapshots:
 
 class View:
     """Draws the snapshots of a run, one after the other, with one colour range and warp scale
-    (those of ``data``); ``frames``: the ones it draws (default: all of ``data``).
+    (those of ``data``); ``frames``: the ones it draws (default: all of ``data``);
+    ``antialias`` False halves the time of a 3D frame (software OpenGL; for animations).
 
     ``image(k, label)`` returns snapshot ``k`` as an RGB array (H, W, 3); ``save(k, path)``
     writes it as PNG (atomically). Use as a context manager, or call :meth:`close`.
@@ -228,8 +230,10 @@ class View:
         camera: str = "iso",
         size: tuple[int, int] = (800, 600),
         frames: list[int] | None = None,
+        antialias: bool = True,
     ):
         self.data, self.run, self.colour = data, data.run, data.colour
+        self.antialias = antialias
         self.fluid, self.shells = data.fluid, data.shells
         self.frames = data.frames if frames is None else list(frames)
         if missing := set(self.frames) - set(data.frames):
@@ -319,12 +323,20 @@ def _camera_angles(camera: str) -> tuple[float, float]:
 
 class _View3D:
     def __init__(self, view: View):
+        if "dolfinx.cpp" in sys.modules:
+            raise RuntimeError(
+                "VTK cannot render in a process that has imported DOLFINx 0.5 (it loads its C++"
+                " libraries with RTLD_GLOBAL and VTK then aborts): draw in a child process, as"
+                " fsi.io.report.make_pictures and `fsi view` do"
+            )
         import pyvista as pv
 
         _quiet_vtk()
         self.v, self.pv = view, pv
         run = view.run
         p = self.plotter = pv.Plotter(off_screen=True, window_size=list(view.size))
+        if not view.antialias:
+            p.ren_win.SetMultiSamples(0)
         p.set_background("white")
         bounds = self._bounds()
         self.walls = {w["side"] for w in run.scene.get("wall", [])}

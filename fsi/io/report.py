@@ -202,7 +202,7 @@ def _animation(data, out: Path, size: tuple[int, int], camera: str) -> dict:
     if w > ANIMATION_WIDTH:
         w, h = ANIMATION_WIDTH, int(round(h * ANIMATION_WIDTH / w))
     keep = frame_indices(len(data.run.times), MAX_FRAMES)
-    with View(data, camera=camera, size=(w, h), frames=keep) as view:
+    with View(data, camera=camera, size=(w, h), frames=keep, antialias=False) as view:
         made = animate(view, out / "animation.gif")
     return {
         "animation": "animation.gif",
