@@ -217,3 +217,25 @@ def test_view_refuses_3d_in_a_process_with_dolfinx(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "dolfinx.cpp", types.ModuleType("dolfinx.cpp"))
     with pytest.raises(RuntimeError, match="child process"):
         View(Snapshots(run, "pressure", [0]), size=(64, 48))
+
+
+def test_side_view_leaves_out_the_walls_behind_and_in_front_of_the_water(tmp_path, monkeypatch):
+    from fsi.io import plots
+
+    x, z = np.meshgrid(np.linspace(0.05, 0.95, 10), np.linspace(0.05, 0.45, 5))
+    fluid = np.c_[x.ravel(), np.full(x.size, 0.25), z.ravel()]
+    bx, bz = np.meshgrid(np.linspace(0, 1, 20), np.linspace(0, 1, 20))
+    back = np.c_[bx.ravel(), np.full(bx.size, -0.05), bz.ravel()]  # y < 0: behind the water
+    front = back + [0, 0.6, 0]  # y > the water's
+    bottom = np.c_[bx.ravel(), np.full(bx.size, 0.25), np.full(bx.size, -0.05)]  # in its plane
+    points = np.r_[fluid, back, front, bottom]
+    kinds = np.r_[np.zeros(len(fluid)), np.ones(3 * len(back))]
+    drawn = {}
+
+    def keep(fig, path, dpi=120):  # the figure's boundary scatter, before it is saved
+        drawn["walls"] = fig.axes[0].collections[0].get_offsets()
+        return plots.pyplot().close(fig)
+
+    monkeypatch.setattr(plots, "save_figure", keep)
+    plots.particle_side_view(points, {"pressure": points[:, 2], "kind": kinds}, 0.0, tmp_path)
+    assert np.allclose(drawn["walls"], bottom[:, [0, 2]])  # the bottom only
