@@ -20,7 +20,7 @@ from PIL import Image
 
 from fsi import scene as scenes
 from fsi.io import RunOutput
-from fsi.io.animation import frame_indices, frame_rate
+from fsi.io.animation import ffmpeg, frame_indices, frame_rate, write_mp4
 from fsi.io.render import (
     Snapshots,
     View,
@@ -239,3 +239,12 @@ def test_side_view_leaves_out_the_walls_behind_and_in_front_of_the_water(tmp_pat
     monkeypatch.setattr(plots, "save_figure", keep)
     plots.particle_side_view(points, {"pressure": points[:, 2], "kind": kinds}, 0.0, tmp_path)
     assert np.allclose(drawn["walls"], bottom[:, [0, 2]])  # the bottom only
+
+
+@pytest.mark.skipif(ffmpeg() is None, reason="no MP4 encoder (ffmpeg, or the video extra)")
+def test_mp4_holds_every_frame_at_the_frame_rate(tmp_path):
+    frames = [np.full((48, 63, 3), 40 * k, dtype=np.uint8) for k in range(5)]  # odd width
+    path = write_mp4(tmp_path / "a.mp4", frames, 5.0, ffmpeg())
+    probe = subprocess.run([ffmpeg(), "-i", str(path)], capture_output=True, text=True).stderr
+    assert "h264" in probe and "64x48" in probe and "5 fps" in probe  # padded to even
+    assert "Duration: 00:00:01.00" in probe  # 5 frames at 5 fps

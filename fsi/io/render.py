@@ -300,7 +300,7 @@ def _bar(title: str, x: float) -> dict:
         "color": "black",
         "position_x": x,
         "position_y": 0.02,
-        "width": 0.4,
+        "width": 0.38,
         "height": 0.07,
         "fmt": "%.3g",
         "title_font_size": 12,
@@ -355,7 +355,7 @@ class _View3D:
                 clim=view.clim,
                 render_points_as_spheres=True,
                 point_size=self._point_size(spacing, bounds),
-                scalar_bar_args=_bar(view.colour_label(), 0.55),
+                scalar_bar_args=_bar(view.colour_label(), 0.5),
             )
         self.shell_meshes = {}
         for name, frames in view.shells.items():
