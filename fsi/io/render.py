@@ -204,10 +204,12 @@ class Snapshots:
         self.fluid = {}
         if run.particles:
             self.fluid = {k: fluid_frame(run.particles[k][1], colour) for k in self.frames}
-        self.shells = {
-            name: {k: shell_frame(series[min(k, len(series) - 1)][1]) for k in self.frames}
-            for name, series in run.shells.items()
-        }
+        times = run.times
+        self.shells = {}  # each shell's snapshot nearest in time to each of ``frames``
+        for name, series in run.shells.items():
+            t_shell = np.array([t for t, _ in series])
+            nearest = {k: int(np.argmin(np.abs(t_shell - times[k]))) for k in self.frames}
+            self.shells[name] = {k: shell_frame(series[j][1]) for k, j in nearest.items()}
         self.clim = _clim([v for _, v in self.fluid.values()])
         all_shells = [f for frames_ in self.shells.values() for f in frames_.values()]
         self.scale, self.umax = warp_scale(all_shells)
