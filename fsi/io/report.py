@@ -41,6 +41,8 @@ log = logging.getLogger(__name__)
 
 #: the largest number of animation frames (snapshots evenly spaced)
 MAX_FRAMES = 120
+#: the drawing process is stopped after this long (a hung OpenGL driver must not hang a run)
+DRAW_TIMEOUT_S = 900
 #: animation frames are this wide at most (pixels): a 10 s run stays a few MB
 ANIMATION_WIDTH = 480
 #: the versions in the report, by distribution name
@@ -104,16 +106,20 @@ def _draw_in_child(out: Path, size: tuple[int, int], colour: str, camera: str) -
     cmd = [sys.executable, "-m", "fsi.io.report", str(out), "--size", f"{size[0]}x{size[1]}"]
     cmd += ["--colour", colour, "--camera", camera]
     t0 = time.perf_counter()
-    done = subprocess.run(cmd, stdout=subprocess.PIPE, text=True, env=env, check=False)
     try:
+        done = subprocess.run(
+            cmd, stdout=subprocess.PIPE, text=True, env=env, check=False, timeout=DRAW_TIMEOUT_S
+        )
         return json.loads(done.stdout.strip().splitlines()[-1])
+    except subprocess.TimeoutExpired:
+        why = f"the drawing process did not finish in {DRAW_TIMEOUT_S} s"
     except (IndexError, json.JSONDecodeError):
-        result = _empty()
         why = f"the drawing process exited with code {done.returncode} and no result"
-        log.warning("pictures: %s", why)
-        result["errors"].append(why)
-        result["time_s"] = {"renders": time.perf_counter() - t0, "animation": 0.0}
-        return result
+    result = _empty()
+    log.warning("pictures: %s", why)
+    result["errors"].append(why)
+    result["time_s"] = {"renders": time.perf_counter() - t0, "animation": 0.0}
+    return result
 
 
 def _empty() -> dict:
