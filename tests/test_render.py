@@ -19,7 +19,7 @@ import pytest
 from PIL import Image
 
 from fsi import scene as scenes
-from fsi.io import RunOutput
+from fsi.io import PvdSeries, RunOutput
 from fsi.io.animation import ffmpeg, frame_indices, frame_rate, write_mp4
 from fsi.io.render import (
     Snapshots,
@@ -156,6 +156,34 @@ def test_3d_renders_show_the_pressure_map_at_the_requested_size(run3d):
         # hydrostatic pressure spans the map: its dark (surface) and bright (bottom) ends show
         assert map_fraction(img, "viridis", 0.0, 0.25) > 0.002, name
         assert map_fraction(img, "viridis", 0.75, 1.0) > 0.002, name
+
+
+def test_a_deformable_wall_is_drawn_warped_in_the_displacement_colours(tmp_path):
+    """A [[wall]] on x-: its shell series (as ShellSeries writes it) replaces the rigid face; it
+    bulges out by t * 1 mm * sin(pi y / W) sin(pi z / H), so it is all |u| = 0 at first."""
+    out = write_run(tmp_path / "out", 3)
+    with open(out / "scene.resolved.toml", "a") as f:
+        f.write('\n[[wall]]\nside = "x-"\nthickness = 0.01\n')
+    ys, zs = np.meshgrid(np.linspace(0, W, 9), np.linspace(0, H, 7), indexing="ij")
+    points = np.c_[np.zeros(ys.size), ys.ravel(), zs.ravel()]
+    i = np.arange(ys.size).reshape(ys.shape)
+    quads = np.c_[i[:-1, :-1].ravel(), i[1:, :-1].ravel(), i[1:, 1:].ravel(), i[:-1, 1:].ravel()]
+    series = PvdSeries(out / "shell", "x-")
+    for t in TIMES:
+        bulge = 1e-3 * t * np.sin(np.pi * points[:, 1] / W) * np.sin(np.pi * points[:, 2] / H)
+        u = np.c_[-bulge, np.zeros_like(bulge), np.zeros_like(bulge)]
+        series.add(t, points, {"displacement": u}, cells=[("quad", quads)])
+    pictures = make_pictures(out, size=(240, 180), quiet=True)
+    assert pictures["errors"] == []
+
+    def reddish(name):  # plasma's upper half (magenta to yellow), seen through: red leads
+        img = np.asarray(Image.open(out / name).convert("RGB")).astype(int)
+        img = img[: int(0.88 * img.shape[0])]  # above the colour bars
+        return float(np.mean(img[..., 0] - np.maximum(img[..., 1], img[..., 2]) > 30))
+
+    # viridis, the tank's faces and the text have no such colour: only the bulging wall does
+    assert reddish(pictures["renders"][0]) == 0.0  # t = 0: |u| = 0 everywhere, dark blue
+    assert reddish(pictures["renders"][-1]) > 0.002
 
 
 def test_animation_has_a_frame_a_snapshot_with_the_time_on_it(run3d):

@@ -374,10 +374,9 @@ class _View3D:
                 clim=view.ulim,
                 show_edges=True,
                 edge_color="#4d4d4d",
+                opacity=0.7 if view.fluid else 1.0,  # a tank wall: the water shows through
                 scalar_bar_args=_bar(_U, 0.05),
             )
-        if view.shells:
-            p.add_text(view.warp_text(), position="upper_right", font_size=9, color="black")
         self.title = p.add_text("", position="upper_left", font_size=10, color="black")
         self._place_camera(bounds)
 
@@ -450,7 +449,8 @@ class _View3D:
             u = v.shells[name][k].displacement
             mesh.points = x0 + v.scale * u
             mesh.point_data[_U] = np.linalg.norm(u, axis=1)
-        self.title.SetText(2, v.title(k, label))  # 2: the upper-left corner
+        text = v.title(k, label) + (f"\n{v.warp_text()}" if v.shells else "")
+        self.title.SetText(2, text)  # 2: the upper-left corner
         self.plotter.render()
         return np.asarray(self.plotter.screenshot(return_img=True))[..., :3]
 
