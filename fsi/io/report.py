@@ -4,7 +4,8 @@
 ``fsi view OUT`` calls it again on a finished run)::
 
     OUT/renders/NN_<label>.png   the initial state, each elevation probe's maximum with the
-                                 snapshot before and after it, the final state (fsi.io.render)
+                                 snapshot before and after it, each displacement probe's peak,
+                                 the final state (fsi.io.render.key_instants)
     OUT/animation.gif (+ .mp4)   every snapshot, at most MAX_FRAMES (fsi.io.animation)
     OUT/report.html              one self-contained page (images embedded as base64): the
                                  summary of the run, the derived figures, every probe, every
