@@ -17,6 +17,7 @@ from pathlib import Path
 from fsi import driver
 from fsi import scene as scenes
 from fsi.io import RunOutput
+from fsi.io.report import make_pictures
 
 log = logging.getLogger("fsi")
 
@@ -99,9 +100,10 @@ def run(
     setup_s = time.perf_counter() - t0
     bar = Progress(scene.duration, progress)
     try:
-        return driver.run_model(model, scene, out, bar, setup_s)
+        summary = driver.run_model(model, scene, out, bar, setup_s)
     finally:
         bar.close()
+    return {**summary, "pictures": make_pictures(out.directory, quiet=True)}
 
 
 def _run_structure_analysis(scene: scenes.Scene, out: RunOutput) -> dict:
@@ -126,4 +128,4 @@ def _run_structure_analysis(scene: scenes.Scene, out: RunOutput) -> dict:
         **results,
         "plots": [],
     }
-    return out.finish(extra)
+    return {**out.finish(extra), "pictures": make_pictures(out.directory, quiet=True)}
