@@ -180,7 +180,9 @@ class CoupledModel:
         self.scheme.initialise()
         parts = self.structure.structure.parts
         self.structure._e0 = {p.name: p.integrator.energies() for p in parts}
-        self.static = {p.name: self.structure.structure._describe(p, p._w0) for p in parts}
+        self.static = {
+            p.name: self.structure.structure._describe(p, p._w0) for p in parts if p._w0 is not None
+        }
         self.conservation: list[dict] = []
         self._forces = {}
 

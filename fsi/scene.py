@@ -263,6 +263,10 @@ class Coupling:
     # wall pressure from the fluid: "mls" first-order corrected, "shepard" the kernel-weighted
     # average of eq. (27)
     pressure: str = _choice("mls", ("mls", "shepard"))
+    # "hydrostatic": the walls start in their static deflection under the liquid at rest;
+    # "undeformed": from rest undeformed, the liquid's weight applied suddenly (free vibration
+    # about the static state: the wet frequency)
+    initial_state: str = _choice("hydrostatic", ("hydrostatic", "undeformed"))
 
 
 @dataclass(frozen=True, kw_only=True)

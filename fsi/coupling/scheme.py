@@ -4,9 +4,13 @@ Both sides live in one frame, the tank's: the tank moves with the ground, the fl
 body force −a_g(t) (`fsi.fluid.solver`), the structure the load −M r a_g(t) of eq. (15)
 (`fsi.structure.dynamics`), so a tank whose walls are stiff responds as the rigid tank.
 
-Initial state (hydrostatic): the fluid starts at rest in hydrostatic equilibrium; the pressure
-it exerts on each wall is sampled, the walls take their static deflection under it (and their
-self-weight), and the wall particles are put on the deflected walls, so nothing rings at t = 0.
+Initial state (``coupling.initial_state``): the fluid starts at rest in hydrostatic equilibrium;
+the pressure it exerts on each wall is sampled and, "hydrostatic" (the default), the walls take
+their static deflection under it (and their self-weight) and the particle tank is that deflected
+tank: the wall particles follow the displacement from the static state on
+(`fsi.coupling.transfer`), so nothing rings at t = 0. "undeformed": the walls start undeformed
+at rest under the same load, suddenly applied — a free vibration about the static state, from
+which the wet frequency is measured.
 
 One structure step t_n → t_{n+1} = t_n + Δt_s (the structure's own step, scene
 ``structure.numerics.time_step``), the fluid sub-cycling with its variable Δt (eq. 12):
@@ -50,7 +54,7 @@ from .transfer import (
     SurfaceMotion,
     WetSide,
     displacement_to_fluid,
-    pressure_from_fluid,
+    pressures_from_fluid,
 )
 
 log = logging.getLogger(__name__)
@@ -77,7 +81,7 @@ class CoupledScheme:
         self.iterations: list[int] = []
         t0 = time.perf_counter()
         self.wet = [WetSide.build(fluid, structure, s) for s in sides]
-        self._p_last = {}
+        self._p_last, self._ref = {}, {}
         self.timers["transfer"] += time.perf_counter() - t0
         self.steps = 0
 
@@ -86,8 +90,12 @@ class CoupledScheme:
         return self.structure.time
 
     # ------------------------------------------------------------------ helpers
-    def _motions(self, states) -> dict:
-        return {w.side: SurfaceMotion.of(self.structure, w, states[w.side]) for w in self.wet}
+    def _motions(self, states, reference: bool = True) -> dict:
+        ref = self._ref if reference else {w.side: None for w in self.wet}
+        return {
+            w.side: SurfaceMotion.of(self.structure, w, states[w.side], ref[w.side])
+            for w in self.wet
+        }
 
     def _set_pressures(self, pressures: dict) -> None:
         for side, p in pressures.items():
@@ -97,16 +105,13 @@ class CoupledScheme:
         """The hydrostatic initial state (module docstring)."""
         t0 = time.perf_counter()
         s = self.structure
-        s.setup_dynamics()  # self-weight alone: where the wet faces are before the water
-        m = self._motions(s.state_arrays())
-        self._p_last = {w.side: pressure_from_fluid(self.fluid, m[w.side], self.order)
-                        for w in self.wet}  # fmt: skip
+        ref = {w.side: SurfaceMotion(w.particles.x0, 0.0, w.pressure_points.x0) for w in self.wet}
+        self._p_last = pressures_from_fluid(self.fluid, ref, self.order)
         self._set_pressures(self._p_last)
         t1 = time.perf_counter()
-        s.setup_dynamics()  # static under self-weight and the fluid's pressure
+        s.setup_dynamics(static=self.config.initial_state == "hydrostatic")
         t2 = time.perf_counter()
-        for w, mo in zip(self.wet, self._motions(s.state_arrays()).values(), strict=True):
-            displacement_to_fluid(self.fluid, w, SurfaceMotion(mo.x, 0 * mo.v, mo.xp))
+        self._ref = self._motions(s.state_arrays(), reference=False)
         self.timers["transfer"] += (t1 - t0) + (time.perf_counter() - t2)
         self.timers["structure"] += t2 - t1
 
@@ -131,10 +136,10 @@ class CoupledScheme:
             c = time.perf_counter()
             a = (fl.time - t0) / dt
             h = fl.time - prev_t[0]
-            for w in self.wet:
-                p = pressure_from_fluid(fl, m0[w.side].blend(m1[w.side], a), self.order)
-                acc[w.side] += 0.5 * h * (last[w.side] + p)
-                last[w.side] = p
+            now = {w.side: m0[w.side].blend(m1[w.side], a) for w in self.wet}
+            for side, p in pressures_from_fluid(fl, now, self.order).items():
+                acc[side] += 0.5 * h * (last[side] + p)
+                last[side] = p
             prev_t[0] = fl.time
             spent[0] += time.perf_counter() - c
 
@@ -230,6 +235,7 @@ class CoupledScheme:
             "fluid": self.fluid.save_state(),
             "structure": self.structure.save_state(),
             "p_last": {k: v.copy() for k, v in self._p_last.items()},
+            "reference": self._ref,
             "steps": self.steps,
             "iterations": list(self.iterations),
         }
@@ -238,5 +244,6 @@ class CoupledScheme:
         self.fluid.restore_state(state["fluid"])
         self.structure.restore_state(state["structure"])
         self._p_last = {k: v.copy() for k, v in state["p_last"].items()}
+        self._ref = state["reference"]
         self.steps = state["steps"]
         self.iterations = list(state["iterations"])

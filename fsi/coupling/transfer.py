@@ -12,6 +12,14 @@ out). Eq. (25): every coupling step the particle is put where that fibre point i
 layers too. Particles beyond an edge of the wall follow the edge (a clamped edge: they stay),
 so the corner with a rigid side does not open.
 
+Initial state. The particle tank is generated on the scene's lattice and taken as the tank whose
+walls carry their static (hydrostatic) deflection — that deflection is a fraction of a spacing
+(27 mm, 0.14 dx, on the paper's wall) — so the particles and pressure points follow the wall's
+displacement *from its static state*: x_p = x0 + (x(t) − x_static). The fluid then starts in
+equilibrium with the deflected walls and nothing rings at t = 0 (moving the wall particles out by
+the static deflection instead opens a gap that the liquid falls into: −8 mm at the paper's wall
+gauge within 0.1 s).
+
 Pressure (eqs. 26–28). The wall's pressure space is Lagrange of the displacement degree; at its
 dof points, moved to the current wet face (offset +t/2 towards the liquid), the fluid pressure
 is sampled from the fluid particles within 2h — the MLS-corrected interpolation by default, or
@@ -58,9 +66,14 @@ class SurfaceMotion:
     xp: np.ndarray
 
     @classmethod
-    def of(cls, structure: Structure, wet: WetSide, state) -> SurfaceMotion:
+    def of(cls, structure: Structure, wet: WetSide, state, reference=None) -> SurfaceMotion:
+        """The motion of a part state; with ``reference`` (the static state's motion) the
+        positions are taken relative to it, x0 + (x − x_ref) (module docstring)."""
         x, v = structure.surface_state(wet.particles, state)
         xp, _ = structure.surface_state(wet.pressure_points, state)
+        if reference is not None:
+            x = x - reference.x + wet.particles.x0
+            xp = xp - reference.xp + wet.pressure_points.x0
         return cls(x, v, xp)
 
     def blend(self, other: SurfaceMotion, a: float) -> SurfaceMotion:
@@ -76,6 +89,18 @@ def displacement_to_fluid(fluid: Fluid, wet: WetSide, motion: SurfaceMotion) -> 
     fluid.set_wall_motion(wet.ids, motion.x, motion.v)
 
 
+def pressures_from_fluid(fluid: Fluid, motions: dict, order: int = 1) -> dict:
+    """`pressure_from_fluid` of several sides in one sampling pass: {side: pressures}."""
+    sides = list(motions)
+    pts = np.concatenate([motions[k].xp for k in sides])
+    p = pressure_from_fluid(fluid, SurfaceMotion(pts, 0.0, pts), order)
+    cuts = np.cumsum([len(motions[k].xp) for k in sides])[:-1]
+    return dict(zip(sides, np.split(p, cuts), strict=True))
+
+
 def pressure_from_fluid(fluid: Fluid, motion: SurfaceMotion, order: int = 1) -> np.ndarray:
-    """Fluid pressure [Pa] at the side's wet-face points (particles within 2h; eq. 27)."""
-    return fluid.sample_pressure(motion.xp, order=order)
+    """Fluid pressure [Pa] at the side's wet-face points (particles within 2h; eq. 27), never
+    below zero: the liquid pushes the wall but does not pull it (as the wall particles' own
+    pressure, `fsi.fluid.eos.pressures`); near the free surface the corrected interpolation
+    extrapolates the linear profile to negative values within 2h above it."""
+    return np.maximum(fluid.sample_pressure(motion.xp, order=order), 0.0)

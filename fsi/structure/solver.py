@@ -365,9 +365,10 @@ class ShellSolver:
             s.newton_max_it,
         )
 
-    def setup_dynamics(self) -> None:
+    def setup_dynamics(self, static: bool = True) -> None:
         """Integrators at the static state of the constant loads and of the pressure set by the
-        coupling (`set_pressure`; the hydrostatic initial state), step loads on at t = 0+."""
+        coupling (`set_pressure`; the hydrostatic initial state), step loads on at t = 0+;
+        ``static=False``: from rest undeformed, every load applied suddenly at t = 0."""
         exc = self.scene.excitation
         self._ground = exc is not None and exc.kind != "none"
         for part in self.parts:
@@ -375,7 +376,7 @@ class ShellSolver:
             m = part.model
             const = [ld for ld in part.loads if getattr(ld, "time", "constant") == "constant"]
             d0 = None
-            if const or part.pressure is not None:
+            if static and (const or part.pressure is not None):
                 L, pts = loads_mod.load_terms(m, const)
                 if part.pressure is not None:
                     L = L + loads_mod.pressure_form(m, part.pressure)
@@ -522,18 +523,57 @@ class ShellSolver:
         return binding.x0 + u_d + d * np.cross(r_d, n0), u_v + d * np.cross(r_v, n0)
 
     def _eval_fields(self, p: Part, array: np.ndarray, b: Binding):
-        """(u, rotation) at the bound points from a mixed-space array."""
-        if p._u_probe is None:
-            self._probe_setup(p)
-        if p._rot is None:
-            Vr, rmap = p.model.V.sub(1).collapse()
-            p._rot = (fem.Function(Vr), np.asarray(rmap))
-        (u, umap), (r, rmap) = p._u_probe, p._rot
-        u.x.array[:] = array[umap]
-        r.x.array[:] = array[rmap]
-        uv = np.atleast_2d(u.eval(b.xi, b.cells))
-        rv = np.atleast_2d(r.eval(b.xi, b.cells)).reshape(len(b.xi), -1)
-        return uv.reshape(len(b.xi), -1), rv
+        """(u, rotation) at the bound points from a mixed-space array: one sparse product with
+        the binding's interpolation matrix (`_interpolation`)."""
+        if b.matrix is None:
+            b.matrix = self._interpolation(p, b)
+        vals = (b.matrix @ array).reshape(-1, len(b.xi)).T  # (M, n_u + n_rot)
+        nu = len(p.model.components)
+        return vals[:, :nu], vals[:, nu:]
+
+    def _interpolation(self, p: Part, b: Binding):
+        """The sparse matrix I ((n_u + n_rot)·M × N) with I @ w = every displacement and
+        rotation component at the M bound points, for a mixed-space array w of N dofs.
+
+        Built once per binding by evaluating each basis function of each collapsed scalar
+        subspace at the points of the cells in its support (DOLFINx 0.5 has no point
+        interpolation matrix), so a coupling step costs one sparse product, not 2(n_u + n_rot)
+        `Function.eval` calls."""
+        import scipy.sparse as sp
+
+        m = p.model
+        npts = len(b.xi)
+        by_cell: dict[int, list[int]] = {}
+        for i, c in enumerate(b.cells):
+            by_cell.setdefault(int(c), []).append(i)
+        by_cell = {c: np.asarray(ix) for c, ix in by_cell.items()}
+        subs = [(0, c) for c in range(len(m.components))]
+        rot = m.V.sub(1)
+        nrot = rot.num_sub_spaces
+        subs += [(1, c) for c in range(nrot)] if nrot else [(1, None)]
+        rows, cols, vals = [], [], []
+        for k, (a, c) in enumerate(subs):
+            Vs, smap = (m.V.sub(a) if c is None else m.V.sub(a).sub(c)).collapse()
+            smap = np.asarray(smap)
+            f = fem.Function(Vs)
+            support: dict[int, list[int]] = {}
+            for cell in by_cell:
+                for j in Vs.dofmap.cell_dofs(cell):
+                    support.setdefault(int(j), []).append(cell)
+            for j, cells in support.items():
+                ix = np.concatenate([by_cell[c_] for c_ in cells])
+                f.x.array[j] = 1.0
+                v = np.asarray(f.eval(b.xi[ix], b.cells[ix])).reshape(-1)
+                f.x.array[j] = 0.0
+                keep = v != 0.0
+                rows.append(k * npts + ix[keep])
+                cols.append(np.full(int(keep.sum()), smap[j]))
+                vals.append(v[keep])
+        n = m.V.dofmap.index_map.size_local * m.V.dofmap.index_map_bs
+        return sp.csr_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+            shape=(len(subs) * npts, n),
+        )
 
     def _pressure_space(self, p: Part) -> Part:
         """Create the part's pressure Function (Lagrange of the displacement degree) once."""
@@ -640,6 +680,7 @@ class Binding:
     offset: np.ndarray
     normal: np.ndarray
     tangent: np.ndarray
+    matrix: object = None  # the sparse interpolation matrix, built on first use
 
 
 def hydrostatic_load(density: float, gravity: float, level: float, axis: str = "z") -> _Hydro:

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import fsi.scene as scenes
+from fsi.coupling.cases import fourey_reference, fourey_scene
 from fsi.coupling.interface import Fluid, Structure
 from fsi.driver import CoupledModel, FluidModel, drive
 
@@ -120,41 +121,12 @@ def test_fluid_force_on_the_wall_converges_to_the_transferred_force():
     assert gaps[1] < 0.03 and rate > 0.9
 
 
-def _fourey(dx, duration):
-    """Fourey et al. (2017): a clamped–clamped aluminium strip as the bottom of a 2 m column."""
-    return scenes.from_dict(
-        {
-            "scene": {"name": "fourey", "dimension": 2, "duration": duration},
-            "tank": {"length": 1.0, "height": 2.3, "fill_depth": 2.0},
-            "fluid": {"numerics": {"spacing": dx, "kernel": "wendland"}},
-            "wall": [{"side": "bottom", "thickness": 0.05, "elements": 20,
-                      "material": {"E": 67.5e9, "nu": 0.34, "density": 2700.0},
-                      "supports": {"left": "clamped", "right": "clamped"}}],
-            "structure": {"numerics": {"analysis": "dynamic", "time_step": 5e-4}},
-            "probe": [{"name": "w", "kind": "displacement", "shell": "bottom",
-                       "position": [0.5, 0.0, -0.025], "component": "z"}],
-            "output": {"interval": 10.0},
-        }
-    )  # fmt: skip
-
-
-def fourey_reference() -> tuple[float, float]:
-    """Mid-span deflection of a clamped–clamped strip under q = ρ g H + ρs g t, plane strain:
-    Euler–Bernoulli q L⁴/(384 D) (6.86e-5 m, the value usually quoted) and the Timoshenko
-    value adding the shear term q L²/(8 k G t), k = 5/6 (the beam of 2D scenes is Timoshenko)."""
-    L, t, E, nu, rhos = 1.0, 0.05, 67.5e9, 0.34, 2700.0
-    q = RHO * G * 2.0 + rhos * G * t
-    D = E * t**3 / (12 * (1 - nu**2))
-    w_eb = q * L**4 / (384 * D)
-    return w_eb, w_eb + q * L**2 / (8 * 5 / 6 * E / (2 * (1 + nu)) * t)
-
-
 @pytest.mark.parametrize("dx", [0.05, 0.025])
 def test_hydrostatic_column_on_elastic_plate(dx, tmp_path):
     """Item 2: the mid-span deflection, averaged over the last 0.15 s (the column's acoustic
     period 4H/c0 = 0.18 s), within 3 % of the Timoshenko value; stable (no growth)."""
     w_eb, w_timo = fourey_reference()
-    scene = _fourey(dx, 0.3)
+    scene = fourey_scene(dx, 0.3)
     m = CoupledModel(scene)
     out = _Out(tmp_path)
     drive(m, scene, out)

@@ -1,0 +1,55 @@
+"""Coupled validation cases built as scenes (the tests and the studies share them).
+
+Hydrostatic water column on an elastic plate (Fourey, Hermange, Le Touzé & Oger 2017, Comput.
+Phys. Commun.; also a SPHinXsys case; ``shared/reference/added_mass.md``): an aluminium strip,
+span L = 1 m, t = 0.05 m, E = 67.5 GPa, ν = 0.34, ρs = 2700 kg/m³, clamped at both ends, as the
+deformable bottom of a 2D tank holding H = 2 m of water.
+"""
+
+from __future__ import annotations
+
+import fsi.scene as scenes
+
+RHO_W, G = 1000.0, 9.81
+PLATE = {"L": 1.0, "t": 0.05, "E": 67.5e9, "nu": 0.34, "rho": 2700.0, "H": 2.0}
+
+
+def fourey_scene(
+    spacing: float = 0.05,
+    duration: float = 0.3,
+    *,
+    plate_density: float = PLATE["rho"],
+    time_step: float = 5e-4,
+    scheme: str = "staggered",
+) -> scenes.Scene:
+    """The plate as the bottom wall (mid-line t/2 below the tank floor), a mid-span probe."""
+    p = PLATE
+    return scenes.from_dict(
+        {
+            "scene": {"name": "fourey", "dimension": 2, "duration": duration},
+            "tank": {"length": p["L"], "height": p["H"] + 0.3, "fill_depth": p["H"]},
+            "fluid": {"density": RHO_W, "gravity": G,
+                      "numerics": {"spacing": spacing, "kernel": "wendland"}},
+            "wall": [{"side": "bottom", "thickness": p["t"], "elements": 20,
+                      "material": {"E": p["E"], "nu": p["nu"], "density": plate_density},
+                      "supports": {"left": "clamped", "right": "clamped"}}],
+            "structure": {"numerics": {"analysis": "dynamic", "time_step": time_step}},
+            "coupling": {"scheme": scheme},
+            "probe": [{"name": "w", "kind": "displacement", "shell": "bottom",
+                       "position": [p["L"] / 2, 0.0, -p["t"] / 2], "component": "z"}],
+            "output": {"interval": 10.0},
+        }
+    )  # fmt: skip
+
+
+def fourey_reference(plate_density: float = PLATE["rho"]) -> tuple[float, float]:
+    """Mid-span deflection [m] of the clamped–clamped strip under q = ρ g H + ρs g t, plane
+    strain D = E t³/(12(1 − ν²)): Euler–Bernoulli q L⁴/(384 D) (6.86e-5 m, the value usually
+    quoted) and Timoshenko, adding the shear term q L²/(8 k G t), k = 5/6 — the beam of 2D
+    scenes is a Timoshenko beam, so the second is the model's exact answer."""
+    p = PLATE
+    q = RHO_W * G * p["H"] + plate_density * G * p["t"]
+    D = p["E"] * p["t"] ** 3 / (12 * (1 - p["nu"] ** 2))
+    w_eb = q * p["L"] ** 4 / (384 * D)
+    shear = q * p["L"] ** 2 / (8 * 5 / 6 * p["E"] / (2 * (1 + p["nu"])) * p["t"])
+    return w_eb, w_eb + shear

@@ -1,0 +1,113 @@
+"""Added-mass study of the partitioned scheme (issue 7, item 5): where staggering fails.
+
+The hydrostatic water column on the elastic plate (`fsi.coupling.cases`, Fourey et al. 2017)
+with the plate made lighter — ρs·t divided by 1, 10, 100 (ρs lowered, t and so the stiffness
+kept) — at fixed c0 (10 √(gH) = 44.3 m/s) and fixed fluid spacing. For each mass, three runs of
+``--duration`` s: staggered at Δt_s, staggered at Δt_s/2, implicit (Aitken) at Δt_s. A run is
+*stable* when it completes with the mid-span deflection's mean over the second half within 10 %
+of the static value (the Timoshenko strip, `fourey_reference`) and its peak-to-peak below 20 %;
+*diverged* when |w| exceeds 20 times the static value or turns non-finite (the run is stopped
+there). The group of van Brummelen (2009) for a compressible fluid, ρf c0 Δt_s / (ρs t), is
+printed beside each row (``shared/reference/added_mass.md``).
+
+    fsi study coupling_stability --out runs/coupling-stability [--quick] [--spacing 0.05]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fsi.io.atomic import write_csv, write_json
+
+
+def run_one(spacing, duration, factor, time_step, scheme) -> dict:
+    from fsi.coupling.cases import PLATE, RHO_W, fourey_reference, fourey_scene
+    from fsi.driver import CoupledModel
+
+    rho = PLATE["rho"] / factor
+    scene = fourey_scene(spacing, duration, plate_density=rho, time_step=time_step,
+                         scheme=scheme)  # fmt: skip
+    w_ref = fourey_reference(rho)[1]
+    t0 = time.perf_counter()
+    m = CoupledModel(scene)
+    ts, ws, status = [], [], "stable"
+    while m.time < duration - 1e-12:
+        try:
+            m.step()
+        except Exception as err:  # a failed Newton / coupling iteration is a divergence here
+            status = f"diverged ({type(err).__name__})"
+            break
+        w = -m.structure.probe_values()["w"]
+        ts.append(m.time)
+        ws.append(w)
+        if not math.isfinite(w) or abs(w) > 20 * w_ref:
+            status = "diverged"
+            break
+    wall = time.perf_counter() - t0
+    ts, ws = np.array(ts), np.array(ws)
+    late = ts >= duration / 2
+    if status == "stable":
+        mean, ptp = ws[late].mean(), np.ptp(ws[late])
+        if abs(mean / w_ref - 1) > 0.1 or ptp > 0.2 * w_ref:
+            status = "unstable"
+    else:
+        mean, ptp = math.nan, math.nan
+    c0 = scene.derived.c0
+    its = m.scheme.iterations
+    return {
+        "mass_factor": 1 / factor,
+        "rho_s_t": rho * PLATE["t"],
+        "scheme": scheme,
+        "time_step_s": time_step,
+        "group": RHO_W * c0 * time_step / (rho * PLATE["t"]),
+        "status": status,
+        "t_end": float(ts[-1]) if len(ts) else 0.0,
+        "w_mean_over_static": mean / w_ref if status == "stable" else math.nan,
+        "ptp_over_static": ptp / w_ref if status == "stable" else math.nan,
+        "iterations_mean": float(np.mean(its)) if its else math.nan,
+        "iterations_max": int(max(its)) if its else 0,
+        "wall_time_s": wall,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="fsi study coupling_stability",
+                                 description=__doc__.split("\n")[0])  # fmt: skip
+    ap.add_argument("--out", type=Path, default=Path("runs/coupling-stability"))
+    ap.add_argument("--quick", action="store_true", help="factors 1 and 10, 0.1 s")
+    ap.add_argument("--spacing", type=float, default=0.05)
+    ap.add_argument("--duration", type=float, default=None)
+    ap.add_argument("--time-step", type=float, default=5e-4)
+    args = ap.parse_args(argv)
+    duration = args.duration or (0.1 if args.quick else 0.3)
+    factors = (1, 10) if args.quick else (1, 10, 100)
+    print(f"Fourey plate, dx = {args.spacing} m, {duration} s; lighter plates at fixed c0")
+    head = (f"{'ρs·t':>7} {'scheme':>9} {'Δt_s':>8} {'ρf c0 Δt/ρs t':>13} {'status':>22} "
+            f"{'t_end':>6} {'w/w_st':>7} {'ptp':>6} {'its':>9} {'wall':>6}")  # fmt: skip
+    print(head)
+    rows = []
+    for f in factors:
+        for scheme, dt in (("staggered", args.time_step), ("staggered", args.time_step / 2),
+                           ("implicit", args.time_step)):  # fmt: skip
+            r = run_one(args.spacing, duration, f, dt, scheme)
+            rows.append(r)
+            its = (
+                f"{r['iterations_mean']:.1f}/{r['iterations_max']}" if r["iterations_max"] else "-"
+            )
+            print(f"{r['rho_s_t']:7.2f} {scheme:>9} {dt:8.1e} {r['group']:13.3f} "
+                  f"{r['status']:>22} {r['t_end']:6.3f} {r['w_mean_over_static']:7.3f} "
+                  f"{r['ptp_over_static']:6.3f} {its:>9} {r['wall_time_s']:6.1f}",
+                  flush=True)  # fmt: skip
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_json(args.out / "coupling_stability.json", {"rows": rows})
+    write_csv(args.out / "coupling_stability.csv", rows)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
