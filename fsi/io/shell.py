@@ -90,5 +90,3 @@ def _vtu_arrays(functions) -> tuple:
 
 def _degree(f) -> int:
     return f.function_space.ufl_element().degree()
-
-
