@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
@@ -34,13 +35,25 @@ def test_set_overrides_and_bad_set(root, capsys):
     assert cli.main(["check", scene, "--set", "nonsense"]) == 2
 
 
-def test_coupled_run_is_refused_clearly(root, tmp_path, capsys):
-    code = cli.main(
-        ["-q", "run", str(root / "scenes/deformable_tank.toml"), "--out", str(tmp_path / "o")]
+def test_coupled_run_writes_fluid_and_shell(tmp_path, capsys):
+    """A scene with a [[wall]] runs coupled: particles, the wall's shell series, the cost split."""
+    scene = tmp_path / "coupled.toml"
+    scene.write_text(
+        "[scene]\nname = 'coupled'\ndimension = 2\nduration = 0.02\n"
+        "[tank]\nlength = 0.8\nheight = 0.6\nfill_depth = 0.3\n"
+        "[fluid.numerics]\nspacing = 0.05\nkernel = 'wendland'\n"
+        "[[wall]]\nside = 'x+'\nthickness = 0.02\nelements = 8\n"
+        "material = { E = 2.1e11, nu = 0.3, density = 7850.0 }\n"
+        "supports = { bottom = 'clamped', top = 'free' }\n"
+        "[structure.numerics]\nanalysis = 'dynamic'\ntime_step = 0.002\n"
+        "[output]\ninterval = 0.01\n"
     )
-    assert code == 3
-    assert "coupling" in capsys.readouterr().err
-    assert not (tmp_path / "o").exists(), "a refused run must not leave an output directory"
+    out = tmp_path / "o"
+    assert cli.main(["-q", "run", str(scene), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["model"] == "coupled" and summary["structure_steps"] == 10
+    assert set(summary["cost_s"]) == {"fluid", "structure", "transfer"}
+    assert (out / "shell" / "x+.xdmf").exists() and (out / "particles" / "particles.pvd").exists()
 
 
 def test_unknown_study_exits_2(capsys):

@@ -1,4 +1,5 @@
-"""Resonance sweep of the rigid tank (issue 3, item 6; the paper's Fig. 10).
+"""Resonance sweep of the rigid tank (issue 3, item 6; the paper's Fig. 10) and of the paper's
+deformable tank beside its rigid twin (issue 7, item 3; the paper's Fig. 15).
 
 Harmonic base acceleration a_g = a0 sin(ω_f t) along x (body force in the tank frame) at
 ω_f/ω1 = 0.8 … 1.2; for each run A_max, the highest level at the right-wall gauge above the
@@ -8,6 +9,13 @@ w = a0/ω_f². 2D by default (minutes); --dim 3 runs the 3D tank (width --width)
 coarser --spacing.
 
     fsi study resonance --out runs/resonance [--quick] [--dim 3] [--spacing 0.02]
+
+``--tank paper`` sweeps scenes/deformable_tank.toml (5.0 × 5.5 × 8.0 m, 4 m of water, the two
+Table 1 walls, f1 = 0.393 Hz) and the same tank with rigid walls (its [[wall]]s removed) at
+each ratio: A_max at the right-wall gauge over w, both curves on one plot. Long: about
+2 × 5 min a ratio for 10 s on an idle 2-core machine.
+
+    fsi study resonance --tank paper --out runs/resonance-paper [--duration 10] [--ratios ...]
 """
 
 from __future__ import annotations
@@ -52,6 +60,75 @@ def run_ratio(ratio, a0, spacing, duration, dim, width, kernel) -> dict:
     }
 
 
+def run_paper_ratio(ratio: float, duration: float, deformable: bool, spacing=None) -> dict:
+    """One run of the paper's tank at ω_f/ω1 = ratio (deformable, or its [[wall]]s removed)."""
+    import dataclasses
+
+    from fsi import scene as scenes
+    from fsi.driver import CoupledModel, FluidModel
+
+    base = scenes.load(Path(__file__).resolve().parents[2] / "scenes" / "deformable_tank.toml")
+    over = {"scene.duration": duration, "excitation.frequency": ratio * base.derived.f1}
+    if spacing:
+        over["fluid.numerics.spacing"] = spacing
+    scene = base.with_overrides(over)
+    gauge = [p for p in scene.probes if p.name == "gauge_right"]
+    if not deformable:
+        scene = dataclasses.replace(scene, walls=(), probes=tuple(gauge))
+    t0 = time.perf_counter()
+    model = CoupledModel(scene) if deformable else FluidModel(scene)
+    fluid = model.fluid if deformable else model
+    eta0 = fluid.probe_values()["gauge_right"]
+    amax, t_max = -np.inf, 0.0
+    while model.time < duration - 1e-9:
+        model.step()
+        if model.steps % 5 == 0:
+            eta = fluid.probe_values()["gauge_right"] - eta0
+            if eta > amax:
+                amax, t_max = eta, model.time
+    a0 = scene.excitation.amplitude
+    f = scene.excitation.frequency
+    w = a0 / (2 * math.pi * f) ** 2
+    return {
+        "ratio": ratio,
+        "deformable": deformable,
+        "frequency_hz": f,
+        "A_max_m": amax,
+        "t_at_max_s": t_max,
+        "w_m": w,
+        "A_max_over_w": amax / w,
+        "wall_time_s": time.perf_counter() - t0,
+    }
+
+
+def main_paper(args) -> int:
+    ratios = [float(r) for r in args.ratios.split(",")] if args.ratios else [0.9, 1.0, 1.1]
+    duration = args.duration or 10.0
+    print(f"paper's tank, rigid and deformable, {duration} s, ratios {ratios}")
+    print(f"{'w_f/w1':>7} {'walls':>10} {'A_max [m]':>9} {'t_max':>6} {'A_max/w':>8} {'wall':>6}")
+    rows = []
+    for r in ratios:
+        for deformable in (False, True):
+            row = run_paper_ratio(r, duration, deformable, args.spacing)
+            rows.append(row)
+            kind = "deformable" if deformable else "rigid"
+            print(f"{r:7.3f} {kind:>10} {row['A_max_m']:9.4f} {row['t_at_max_s']:6.2f} "
+                  f"{row['A_max_over_w']:8.3f} {row['wall_time_s']:6.0f}", flush=True)  # fmt: skip
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_json(args.out / "resonance_paper.json", {"rows": rows, "duration": duration})
+    write_csv(args.out / "resonance_paper.csv", rows)
+    fig, ax = pyplot().subplots(figsize=(5, 3.5))
+    for deformable, style in ((False, "o-"), (True, "s--")):
+        sel = [r for r in rows if r["deformable"] == deformable]
+        label = "deformable" if deformable else "rigid"
+        ax.plot([r["ratio"] for r in sel], [r["A_max_over_w"] for r in sel], style, label=label)
+    ax.set(xlabel="ω_f / ω1", ylabel="A_max / w", title="paper's tank (Fig. 15)")
+    ax.legend()
+    fig.tight_layout()
+    save_figure(fig, args.out / "resonance_paper.png")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="fsi study resonance", description=__doc__.split("\n")[0])
     ap.add_argument("--out", type=Path, default=Path("runs/resonance"))
@@ -68,7 +145,12 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--kernel", default="wendland", choices=["cubic", "wendland"])
     ap.add_argument("--ratios", default=None, help="comma list of ω_f/ω1 (default 0.8 … 1.2)")
+    ap.add_argument("--tank", default="small", choices=["small", "paper"],
+                    help="small: the 0.8 m rigid tank; paper: the deformable tank and its "
+                    "rigid twin")  # fmt: skip
     args = ap.parse_args(argv)
+    if args.tank == "paper":
+        return main_paper(args)
     ratios = [0.8, 1.0, 1.2] if args.quick else [0.8, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2]
     if args.ratios:
         ratios = [float(r) for r in args.ratios.split(",")]
