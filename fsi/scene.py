@@ -171,8 +171,42 @@ class Material:
     E: float = _num(gt=0.0, unit="Pa")
     nu: float = _num(0.3, ge=0.0, lt=0.5)
     density: float = _num(gt=0.0, unit="kg/m3")
-    yield_stress: float | None = _num(None, gt=0.0, unit="Pa")
-    hardening: float = _num(0.0, ge=0.0, unit="Pa")
+    yield_stress: float | None = _num(None, gt=0.0, unit="Pa")  # σ_y; given: elasto-plastic
+    hardening: float = _num(0.0, ge=0.0, unit="Pa")  # A, linear isotropic (paper eq. 22)
+    # Hill coefficients of the generalised Huber–Mises yield function (paper eq. 19, see
+    # fsi.structure.plasticity): yield stress σ_y/√α1 along e1, σ_y/√α2 along e2,
+    # σ_y/√(3 α3) in in-plane shear; α12 couples σ11 σ22; α4, α5 transverse shear 13, 23
+    alpha1: float = _num(1.0, gt=0.0)
+    alpha2: float = _num(1.0, gt=0.0)
+    alpha12: float = _num(1.0)
+    alpha3: float = _num(1.0, gt=0.0)
+    alpha4: float = _num(1.0, gt=0.0)
+    alpha5: float = _num(1.0, gt=0.0)
+
+
+def _check_material(ctx, m: Material, path: str) -> None:
+    """Plastic fields only with a yield stress; a convex Hill surface; α4 = α5 = 1 (the
+    transverse shear stays elastic in the shell model, so they could not act)."""
+    plastic = ("hardening", "alpha1", "alpha2", "alpha12", "alpha3", "alpha4", "alpha5")
+    defaults = {f.name: f.default for f in dataclasses.fields(Material)}
+    if m.yield_stress is None:
+        for name in plastic:
+            if getattr(m, name) != defaults[name]:
+                raise ctx.fail(
+                    f"{path}.{name}", getattr(m, name), "needs a yield_stress (plastic material)"
+                )
+        return
+    if m.alpha12**2 >= 4 * m.alpha1 * m.alpha2:
+        raise ctx.fail(
+            f"{path}.alpha12", m.alpha12, "must satisfy α12² < 4 α1 α2 (a convex yield surface)"
+        )
+    for name in ("alpha4", "alpha5"):
+        if getattr(m, name) != 1.0:
+            raise ctx.fail(
+                f"{path}.{name}",
+                getattr(m, name),
+                "must be 1: the transverse shear stays elastic in the shell model",
+            )
 
 
 _WALL_SUPPORTS = {"bottom": "clamped", "left": "clamped", "right": "clamped", "top": "free"}
@@ -772,7 +806,9 @@ def _convert(ctx: _Ctx, meta, value: Any, path: str):
             raise ctx.fail(path, value, "must be 'auto' (c0 = 10 sqrt(g H)) or a number > 0 m/s")
         return number
     if kind == "material":
-        return _build(ctx, Material, value, path)
+        mat = _build(ctx, Material, value, path)
+        _check_material(ctx, mat, path)
+        return mat
     if kind == "supports":
         table = _table(ctx, value, path)
         edges = meta["edges"]
