@@ -74,7 +74,7 @@ def plane_stress_elasticity(E: float, nu: float) -> np.ndarray:
 
 
 @njit(cache=True)
-def _inv3(a, out):
+def inv3(a, out):
     """Inverse of a 3x3 matrix (cofactors)."""
     c00 = a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1]
     c01 = a[1, 2] * a[2, 0] - a[1, 0] * a[2, 2]
@@ -129,7 +129,7 @@ def return_point(eps, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D):
         for i in range(3):
             for j in range(3):
                 M[i, j] = Cinv[i, j] + dg * P[i, j]
-        _inv3(M, Xi)
+        inv3(M, Xi)
         for i in range(3):
             s = 0.0
             for j in range(3):
@@ -168,7 +168,7 @@ def return_map(eps, ep_n, eb_n, C, P, sy, A, sig, ep, eb, D):
     (n, 3, 3). Committed history (``ep_n``, ``eb_n``) is read only. Returns the number of
     plastic points."""
     Cinv = np.empty((3, 3))
-    _inv3(C, Cinv)
+    inv3(C, Cinv)
     count = 0
     for k in range(eps.shape[0]):
         eb[k], dg = return_point(eps[k], ep_n[k], eb_n[k], C, Cinv, P, sy, A, sig[k], ep[k], D[k])
