@@ -268,8 +268,12 @@ class NewtonSolver:
         self.load_derivative(qk_full)
         q_k = qk_full.array[dof]
         R_k = self.b.array[dof]
-        self.A.zeroRowsColumns([dof], diag=1.0)
-        self.b.array[dof] = self._wk(dof) - c  # J̃ a = R̃: Δw = -a - Δλ b, Δw_k = c - w_k
+        # J̃ a = R̃ with a_k = w_k - c (Δw = -a - Δλ b, Δw_k = c - w_k): zeroing column k moves
+        # J_ik a_k to the right-hand side (R̃_i -= J_ik a_k), so the other dofs follow a_k
+        a.set(0.0)
+        a.setValue(dof, self._wk(dof) - c)
+        a.assemble()
+        self.A.zeroRowsColumns([dof], 1.0, a, self.b)
         checked_solve(self.ksp, self.b, a)
         q.array[dof] = 0.0
         checked_solve(self.ksp, q, b)  # J̃ b = ∂R/∂λ (k-th entry 0)
