@@ -1,0 +1,211 @@
+"""Elasto-plastic shell (and 2D beam) on the linear kinematics, in DOLFINx quadrature spaces.
+
+The membrane and bending resultants of :class:`~fsi.structure.shell.ShellModel` (or
+:class:`~fsi.structure.beam.BeamModel`) come from the layered plastic section
+(:mod:`fsi.structure.layered`) at the quadrature points of the membrane/bending rule; the
+transverse shear (reduced, MITC or full, as the element chooses) and the drilling term stay
+elastic. With the generalised strains g = (e11, e22, 2e12, k11, k22, 2k12) of the shell
+(g = (ε, κ) of the beam) and their resultants S = (N, M), the residual and its consistent
+tangent are
+
+    R(w; v) = ∫ S_q · g(v) dx_q + a_el(w, v) − λ f(v),
+    J(dw, v) = ∫ g(dw) · D_q g(v) dx_q + a_el(dw, v),
+
+S_q and D_q being Functions of a ``Quadrature`` element (the ffcx "default" scheme of the same
+degree as the measure dx_q, so each dof is one integration point). :meth:`PlasticShell.update`
+evaluates g(w) at every point (one ``fem.Expression`` over all cells), runs the compiled
+section kernel from the committed history and fills S_q and D_q: the hook ``update(w)`` of
+:class:`fsi.structure.newton.NewtonSolver`, with ``commit()`` and ``rollback()`` after a
+converged or a cut increment. Static Newton with load stepping: :func:`solve_static`.
+"""
+
+from __future__ import annotations
+
+import basix
+import dolfinx.fem.petsc
+import numpy as np
+import ufl
+from dolfinx import fem
+from petsc4py import PETSc
+
+from .beam import BeamModel
+from .layered import DEFAULT_POINTS, LayeredSection
+from .newton import NewtonSolver
+from .plasticity import HillPlasticity
+
+
+class PlasticShell:
+    """The plastic part of a shell or beam model (see the module docstring).
+
+    ``model``: a ShellModel or BeamModel (its E, ν, t); ``yield_stress`` σ_y [Pa],
+    ``hardening`` A [Pa], ``alpha`` (α1, α2, α12, α3); ``n_z`` thickness points of ``rule``;
+    ``mode``: "plane_stress" (shells; the beam as a wide strip in cylindrical bending, ε22 = 0)
+    or "uniaxial" (beam only: a narrow beam, σ22 = 0).
+    """
+
+    def __init__(
+        self,
+        model,
+        yield_stress: float,
+        hardening: float = 0.0,
+        alpha=(1.0, 1.0, 1.0, 1.0),
+        n_z: int = DEFAULT_POINTS,
+        rule: str = "lobatto",
+        mode: str = "plane_stress",
+    ):
+        self.model = m = model
+        self.beam = isinstance(model, BeamModel)
+        if mode == "uniaxial" and not self.beam:
+            raise ValueError("mode 'uniaxial' (a narrow beam) is for the beam model only")
+        E, nu, t = (float(c.value) for c in (m.mat.E, m.mat.nu, m.mat.t))
+        self.material = HillPlasticity(E, nu, yield_stress, hardening, tuple(alpha))
+        msh = m.mesh
+        self.degree = q = m.element.degrees(m.degree, m.cell)["bending"]
+        cell = msh.ufl_cell()
+        self.nc = nc = 2 if self.beam else 6
+        Se = ufl.VectorElement("Quadrature", cell, q, dim=nc, quad_scheme="default")
+        De = ufl.TensorElement("Quadrature", cell, q, shape=(nc, nc), quad_scheme="default")
+        Ee = ufl.FiniteElement("Quadrature", cell, q, quad_scheme="default")
+        self.VS, self.VD = fem.FunctionSpace(msh, Se), fem.FunctionSpace(msh, De)
+        self.VE = fem.FunctionSpace(msh, Ee)
+        self.S = fem.Function(self.VS, name="resultants")
+        self.D = fem.Function(self.VD, name="section_tangent")
+        self.dx = ufl.dx(
+            domain=msh, metadata={"quadrature_degree": q, "quadrature_scheme": "default"}
+        )
+        self.cells = np.arange(msh.topology.index_map(msh.topology.dim).size_local, dtype=np.int32)
+        # the points of the Quadrature element: the rule ffcx builds for scheme "default"
+        pts, _ = basix.make_quadrature(
+            basix.quadrature.string_to_type("default"), basix.cell.string_to_type(m.cell), q
+        )
+        self.n_qp = len(pts)
+        self._dofs = self.VS.dofmap.list.array.reshape(len(self.cells), self.n_qp)
+        self._edofs = self.VE.dofmap.list.array.reshape(len(self.cells), self.n_qp)
+        self.w = None  # the Function the strain expression was compiled for
+        self._expr = None
+        self._pts = pts
+        nq = len(self.cells) * self.n_qp
+        self.section = LayeredSection(
+            self.material, t, nq, n_z=n_z, rule=rule, mode=mode if self.beam else "plane_stress"
+        )
+        self._e, self._k = np.zeros((nq, 3)), np.zeros((nq, 3))
+
+    # ---- generalised strains and forms --------------------------------------------------
+    def gen_strain(self, w):
+        """g(w): (e11, e22, 2 e12, k11, k22, 2 k12) of the shell, (ε, κ) of the beam."""
+        s = self.model.strains(w)
+        if self.beam:
+            return ufl.as_vector([s[0], s[1]])
+        e, k = s[0], s[1]
+        return ufl.as_vector([e[0, 0], e[1, 1], 2 * e[0, 1], k[0, 0], k[1, 1], 2 * k[0, 1]])
+
+    def elastic_rest(self, w, v):
+        """a_el(w, v): the elastic transverse shear (and drilling) energy of the element."""
+        m = self.model
+        if self.beam:
+            Q = m.stresses(w)[2]
+            return Q * m.strains(v)[2] * m.dx["shear"]
+        _, _, Q, md = m.stresses(w)
+        _, _, g, d = m.strains(v)
+        a = md * d * m.dx["membrane"]
+        if m.element.shear == "mitc":
+            return a + m._mitc_shear(w, v)
+        return a + ufl.inner(Q, g) * m.dx["shear"]
+
+    def residual_form(self, w):
+        """Internal virtual work ∫ S_q·g(v) dx_q + a_el(w, v) of the Function ``w``."""
+        v = ufl.TestFunction(self.model.V)
+        return ufl.inner(self.S, self.gen_strain(v)) * self.dx + self.elastic_rest(w, v)
+
+    def tangent_form(self):
+        du, v = ufl.TrialFunction(self.model.V), ufl.TestFunction(self.model.V)
+        gd, gv = self.gen_strain(du), self.gen_strain(v)
+        return ufl.inner(ufl.dot(self.D, gd), gv) * self.dx + self.elastic_rest(du, v)
+
+    # ---- hooks (NewtonSolver) ---------------------------------------------------------
+    def update(self, w) -> None:
+        """Return mapping at every quadrature and thickness point for the current ``w``."""
+        if self._expr is None or w is not self.w:
+            self.w = w
+            self._expr = fem.Expression(self.gen_strain(w), self._pts)
+        g = self._expr.eval(self.cells).reshape(len(self.cells), self.n_qp, self.nc)
+        g = g.reshape(-1, self.nc)  # rows in (cell, point) order
+        if self.beam:
+            self._e[:, 0], self._k[:, 0] = g[:, 0], g[:, 1]
+        else:
+            self._e[:], self._k[:] = g[:, :3], g[:, 3:]
+        N, M, Dg = self.section.update(self._e, self._k)
+        order = self._dofs.reshape(-1)
+        S = self.S.x.array.reshape(-1, self.nc)
+        D = self.D.x.array.reshape(-1, self.nc, self.nc)
+        if self.beam:
+            S[order, 0], S[order, 1] = N[:, 0], M[:, 0]
+            D[order] = Dg[:, [0, 3]][:, :, [0, 3]]
+        else:
+            S[order] = np.concatenate([N, M], axis=1)
+            D[order] = Dg
+
+    def commit(self) -> None:
+        self.section.commit()
+
+    def rollback(self) -> None:
+        self.section.rollback()
+
+    def state(self) -> dict:
+        return self.section.state()
+
+    def restore(self, s: dict) -> None:
+        self.section.restore(s)
+
+    # ---- post-processing -------------------------------------------------------------
+    def dissipated_energy(self) -> float:
+        """Plastic work of the committed state over the whole mid-surface [J] (per unit width
+        for the beam): ∫ ∫ σ_Y dε̄p dζ dA."""
+        f = fem.Function(self.VE)
+        f.x.array[self._edofs.reshape(-1)] = self.section.dissipation_density()
+        return float(fem.assemble_scalar(fem.form(f * self.dx)))
+
+    def plastic_fraction(self) -> float:
+        """Share of the layers (all points, all thickness points) with ε̄p > 0."""
+        return float(np.mean(self.section.eb_n > 0))
+
+    def max_equivalent_plastic_strain(self) -> float:
+        return float(self.section.eb_n.max())
+
+
+def solve_static(
+    model,
+    plastic: PlasticShell,
+    load_form,
+    lams,
+    point_loads=(),
+    increment=None,
+    control_dof: int | None = None,
+    callback=None,
+    **newton,
+):
+    """Static Newton with load stepping (:class:`~fsi.structure.newton.NewtonSolver`) of the
+    plastic model under λ (``load_form`` + ``point_loads``). ``lams``: the load factors to
+    reach, or with ``control_dof`` the values of that displacement dof to reach (displacement
+    control, λ found). Returns (w, records, solver)."""
+    w = model.function("w")
+    lam = fem.Constant(model.mesh, PETSc.ScalarType(0.0))
+    F = plastic.residual_form(w)
+    if load_form is not None:
+        F = F - lam * load_form
+    f_pt = None
+    if point_loads:
+        f_pt = w.vector.duplicate()
+        f_pt.set(0.0)
+        for dof, value in point_loads:
+            f_pt.setValue(dof, value, addv=PETSc.InsertMode.ADD_VALUES)
+        f_pt.assemble()
+        dolfinx.fem.petsc.set_bc(f_pt, model.bcs, scale=0.0)
+    solver = NewtonSolver(
+        F, w, model.bcs, lam, J=plastic.tangent_form(), point_loads=f_pt, hooks=plastic, **newton
+    )
+    if control_dof is None:
+        records = solver.solve(lams, increment=increment, callback=callback)
+    else:
+        records = solver.solve_displacement(control_dof, lams, increment, callback=callback)
+    return w, records, solver

@@ -1,0 +1,95 @@
+"""The plastic shell and beam models (fsi.structure.plastic_shell) solved by the static Newton
+solver (fsi.structure.newton): issue 8 item 5 at small size."""
+
+import numpy as np
+import pytest
+
+from fsi.structure import loads, meshing
+from fsi.structure.beam import BeamModel
+from fsi.structure.plastic_shell import PlasticShell, solve_static
+from fsi.structure.shell import ShellModel
+
+E, SY, T = 200e9, 250e6, 0.01
+KY = 2 * SY / (E * T)  # first-yield curvature of the rectangular section
+MY = SY * T**2 / 6  # first-yield moment per unit width
+
+
+def _cantilever(L=1.0, n=4):
+    """Narrow beam (uniaxial stress: σ22 = σ12 = 0 in every layer), ν = 0, clamped at x = 0;
+    the end rotation is driven (displacement control), the end moment λ follows."""
+    sm = meshing.line((0, 0, 0), (L, 0, 0), n, ("x0", "x1"), normal=(0, 0, 1))
+    m = BeamModel(sm, E, 0.0, 7800.0, T, degree=2, element="reduced", supports={"x0": "clamped"})
+    pl = PlasticShell(m, SY, 0.0, mode="uniaxial")
+    return m, pl, m.nearest_dof((L, 0, 0), 0, sub=1)
+
+
+def test_pure_bending_moment_curvature_and_residual_curvature():
+    """Elastic–perfectly-plastic strip in pure bending (uniform M along a cantilever under an
+    end moment): M/M_y = 3/2 − ½ (κ_y/κ)² for κ ≥ κ_y, M/M_y = κ/κ_y below (rectangular
+    section, uniaxial stress; e.g. Lubliner, *Plasticity Theory*, §4.5), within 1 %. Unloading
+    from κ₁ = 4 κ_y is elastic (EI), leaving κ_r = κ₁ − M(κ₁)/(EI) = κ_y (κ₁/κ_y − 3/2 +
+    ½ (κ_y/κ₁)²) = 2.53125 κ_y, within 1 %."""
+    L = 1.0
+    m, pl, dof = _cantilever(L)
+    ratios = [0.5, 1.0, 1.5, 2.0, 3.0, 4.0]
+    seen = []
+    w, recs, solver = solve_static(
+        m,
+        pl,
+        None,
+        np.array(ratios) * KY * L,
+        point_loads=[(dof, 1.0)],
+        increment=0.25 * KY * L,
+        control_dof=dof,
+        callback=lambda lam, w, rec: seen.append((w.x.array[dof] / L / KY, lam / MY)),
+        atol=1e-9 * MY,
+    )
+    for (r, M), r_target in zip(seen, ratios, strict=True):
+        assert r == pytest.approx(r_target, rel=1e-12)
+        exact = r if r <= 1 else 1.5 - 0.5 / r**2
+        assert M == pytest.approx(exact, rel=0.01), f"M/M_y at κ/κ_y = {r}"
+    assert max(rec.iterations for rec in recs) <= 3, "Newton should need few iterations"
+    # unload to M = 0 under load control
+    rec = solver.solve([0.0])
+    assert rec[-1].iterations == 1, "elastic unloading: one exact correction"
+    k_res = w.x.array[dof] / L / KY
+    assert k_res == pytest.approx(4.0 - 1.5 + 0.5 / 16, rel=0.01), "residual curvature"
+    assert pl.section.yielded == 0
+    solver.destroy()
+
+
+def test_simply_supported_plate_collapse_load_coarse():
+    """Simply supported (hard) square plate a = 1 m, t = 10 mm, σ_y = 250 MPa, perfectly
+    plastic, uniform pressure: the load–deflection curve flattens at the collapse load, compared
+    with the yield-line value p_u = 24 m_p/a², m_p = σ_y t²/4 (Johansen's square yield
+    criterion; under von Mises the measured collapse load lies a few per cent above it:
+    ``fsi study plastic_plate``), within 6 % (the issue's tolerance).
+    Coarse 4 x 4 Q2 mesh, centre deflection driven to 10 x the elastic deflection at p_u."""
+    a = 1.0
+    mp = SY * T**2 / 4
+    pu = 24 * mp / a**2
+    sm = meshing.rectangle(a, a, 4, 4, "quadrilateral")
+    ss = {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
+    m = ShellModel(sm, E, 0.3, 7800.0, T, degree=2, element="reduced", supports=ss)
+    pl = PlasticShell(m, SY, 0.0)
+    dof = m.nearest_dof((a / 2, a / 2, 0), 2)
+    load = loads.pressure_form(m, 1.0)
+    w_el = m.solve_static(load).x.array[dof] * pu  # linear deflection at p_u (signed)
+    curve = []
+    w, recs, solver = solve_static(
+        m,
+        pl,
+        load,
+        w_el * np.array([0.5, 1.0, 2.0, 4.0, 10.0]),
+        increment=0.5 * abs(w_el),
+        control_dof=dof,
+        callback=lambda lam, w, rec: curve.append((w.x.array[dof] / w_el, lam / pu)),
+        atol=1e-9 * pu * a**2,
+    )
+    p = np.array([c[1] for c in curve])
+    assert p[0] == pytest.approx(0.5, rel=0.01), "elastic at half the collapse load"
+    assert np.all(np.diff(p) > 0), f"load–deflection must rise monotonically: {p}"
+    assert (p[-1] - p[-2]) / p[-1] < 0.02, "the curve must have flattened (collapse)"
+    assert p[-1] == pytest.approx(1.0, rel=0.06), f"collapse load {p[-1]:.3f} p_u"
+    assert max(r.iterations for r in recs) <= 8
+    solver.destroy()
