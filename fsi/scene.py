@@ -16,7 +16,8 @@ TOML layout (each section optional unless the scene needs it)::
     [[wall]]              a deformable tank side: side, thickness, material, elements, supports
     [[shell]]             a plate or shell alone: kind, lx, ly, thickness, material, edges
     [[load]]              a load on a shell (shell = its name when there are several)
-    [structure.numerics]  degree, geometry, analysis, Newmark β γ, damping, Newton tolerances
+    [structure.numerics]  degree, geometry, analysis, Newmark β γ, damping, Newton tolerances,
+                          load_steps and thickness_points (plastic statics)
     [[probe]]             name, kind (elevation|pressure|displacement|force), position
     [output]              directory, interval, probe_interval, fields
 
@@ -274,6 +275,8 @@ class StructureNumerics:
     newton_rtol: float = _num(1.0e-8, gt=0.0, lt=1.0)
     newton_atol: float = _num(1.0e-10, gt=0.0)
     newton_max_it: int = _num(25, ge=1, integer=True)
+    load_steps: int = _num(10, ge=1, le=100000, integer=True)  # static plastic: λ increments
+    thickness_points: int = _num(15, ge=3, le=101, integer=True)  # plastic layers (Lobatto)
     shear_integration: str = _choice("reduced", ("reduced", "full", "mitc"))
 
 
@@ -645,6 +648,13 @@ def _check_scene(ctx: _Ctx, s: Scene) -> None:
             if w.side in seen:
                 raise ctx.fail(f"wall[{i}].side", w.side, "each side can be deformable once")
             seen.add(w.side)
+    plastic = [o for o in (*s.shells, *s.walls) if o.material.yield_stress is not None]
+    if plastic and s.structure.analysis != "static":
+        raise ctx.fail(
+            "structure.numerics.analysis",
+            s.structure.analysis,
+            "a plastic material (yield_stress) is computed in 'static' analysis only for now",
+        )
     for i, p in enumerate(s.probes):
         _check_probe(ctx, s, i, p)
     names = [p.name for p in s.probes]

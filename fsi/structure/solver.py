@@ -80,6 +80,7 @@ class Part:
     _ground: PETSc.Vec | None = None  # M r of the base excitation
     _w0: fem.Function | None = None  # static initial state (kept alive for its vector)
     _pressure_form: fem.FormMetaClass | None = None
+    plastic: object | None = None  # PlasticShell when the material has a yield_stress
 
 
 def _element(scene) -> str:
@@ -178,6 +179,20 @@ class ShellSolver:
             self.parts += [_wall_part(w, scene, element) for w in scene.walls]
         if not self.parts:
             raise ValueError("the scene has no [[shell]] or [[wall]]")
+        objs = [*scene.shells, *scene.walls]
+        for part, obj in zip(self.parts, objs, strict=True):
+            mat = obj.material
+            if mat.yield_stress is not None:  # the layered plastic section (static only)
+                from .plastic_shell import PlasticShell
+
+                alpha = (mat.alpha1, mat.alpha2, mat.alpha12, mat.alpha3)
+                part.plastic = PlasticShell(
+                    part.model,
+                    mat.yield_stress,
+                    mat.hardening,
+                    alpha,
+                    n_z=scene.structure.thickness_points,
+                )
         for p in scene.probes:
             if p.kind != "displacement":
                 continue
@@ -278,10 +293,42 @@ class ShellSolver:
         m = part.model
         t0 = time.perf_counter()
         L, pts = loads_mod.load_terms(m, part.loads)
+        if part.plastic is not None:
+            return self._static_plastic(part, out, L, pts, t0)
         w = m.solve_static(L, pts)
         part.result["w"] = w
         info = self._describe(part, w)
         info["solve_time_s"] = time.perf_counter() - t0
+        self._write(part, out, [(0.0, w)], f"{part.name}.xdmf")
+        return info
+
+    def _static_plastic(self, part: Part, out, L, pts, t0) -> dict:
+        """The scene loads × λ, λ = 1/load_steps … 1, by Newton with cut-back
+        (:func:`fsi.structure.plastic_shell.solve_static`)."""
+        from .plastic_shell import solve_static
+
+        s = self.scene.structure
+        lams = np.linspace(0.0, 1.0, s.load_steps + 1)[1:]
+        w, recs, solver = solve_static(
+            part.model,
+            part.plastic,
+            L,
+            lams,
+            point_loads=pts,
+            rtol=s.newton_rtol,
+            atol=s.newton_atol,
+            max_it=s.newton_max_it,
+            prefix=f"plastic_{part.name}_",
+        )
+        solver.destroy()
+        w.name = "static"
+        part.result["w"] = w
+        info = self._describe(part, w)
+        info["solve_time_s"] = time.perf_counter() - t0
+        info["newton_iterations"] = [r.iterations for r in recs]
+        info["max_equivalent_plastic_strain"] = part.plastic.max_equivalent_plastic_strain()
+        info["yielded_layers"] = part.plastic.plastic_fraction()
+        info["dissipated_energy_J"] = part.plastic.dissipated_energy()
         self._write(part, out, [(0.0, w)], f"{part.name}.xdmf")
         return info
 

@@ -140,3 +140,22 @@ def test_history_save_restore_exact():
     np.testing.assert_array_equal(N1, N2)
     for key, v in S.state().items():
         np.testing.assert_array_equal(v, saved[key], err_msg=key)
+
+
+def test_plastic_section_study_quick(tmp_path):
+    """`fsi study plastic_section --quick` writes its table; 15 Lobatto points stay within 1 %
+    of the exact M–κ curve and the error falls with n_z."""
+    import json
+
+    from fsi.studies import plastic_section
+
+    assert plastic_section.main(["--out", str(tmp_path), "--quick"]) == 0
+    rows = json.loads((tmp_path / "plastic_section.json").read_text())["rows"]
+    assert (tmp_path / "plastic_section.png").stat().st_size > 0
+    lob = {
+        r["n_z"]: r["max_abs_error"]
+        for r in rows
+        if r["rule"] == "lobatto" and r["mode"] == "uniaxial"
+    }
+    assert lob[15] < 0.01 and lob[5] > 0.05
+    assert lob[21] < lob[15] < lob[9] < lob[5]

@@ -93,3 +93,54 @@ def test_simply_supported_plate_collapse_load_coarse():
     assert p[-1] == pytest.approx(1.0, rel=0.06), f"collapse load {p[-1]:.3f} p_u"
     assert max(r.iterations for r in recs) <= 8
     solver.destroy()
+
+
+def _plastic_plate_scene(pressure, **numerics):
+    import fsi.scene as scenes
+
+    material = {"E": E, "nu": 0.3, "density": 7800.0, "yield_stress": SY}
+    return scenes.from_dict(
+        {
+            "scene": {"name": "plate"},
+            "shell": [{"thickness": T, "nx": 4, "ny": 4, "material": material}],
+            "load": [{"kind": "uniform", "pressure": pressure}],
+            "structure": {"numerics": numerics},
+        }
+    )
+
+
+def test_scene_with_yield_stress_runs_the_plastic_model(tmp_path):
+    """A [[shell]] with a yield_stress is solved by the plastic model (no longer silently
+    elastic): below first yield (0.3 p_u; first yield near 0.5 p_u on the curve above) it
+    equals the linear solution to round-off with nothing dissipated; at 0.9 p_u the plate has
+    yielded, dissipates energy and deflects more than the linear plate (whose deflection is
+    linear in p)."""
+    from fsi.io import RunOutput
+    from fsi.structure.solver import ShellSolver
+
+    pu = 24 * SY * T**2 / 4
+    w = {}
+    for name, p, plastic in (("el", 0.3, False), ("pl", 0.3, True), ("pl9", 0.9, True)):
+        scene = _plastic_plate_scene(p * pu, load_steps=4)
+        if not plastic:
+            from dataclasses import replace
+
+            sh = scene.shells[0]
+            mat = replace(sh.material, yield_stress=None)
+            scene = replace(scene, shells=(replace(sh, material=mat),))
+        out = RunOutput(tmp_path / name, scene)
+        summary = ShellSolver(scene).run(out)
+        w[name] = summary["parts"]["plate"]
+    w_el = w["el"]["centre_deflection"][2]
+    assert w["pl"]["centre_deflection"][2] == pytest.approx(w_el, rel=1e-9)
+    assert w["pl"]["dissipated_energy_J"] == 0.0 and w["pl"]["yielded_layers"] == 0.0
+    assert w["pl"]["newton_iterations"] == [1, 1, 1, 1]
+    assert w["pl9"]["centre_deflection"][2] / (3 * w_el) > 1.2
+    assert w["pl9"]["dissipated_energy_J"] > 0 and w["pl9"]["yielded_layers"] > 0.05
+
+
+def test_scene_refuses_plastic_dynamics():
+    import fsi.scene as scenes
+
+    with pytest.raises(scenes.SceneError, match="'static' analysis only"):
+        _plastic_plate_scene(1e3, analysis="modal")
