@@ -29,6 +29,7 @@ from dolfinx import fem
 from petsc4py import PETSc
 
 from .beam import BeamModel
+from .dynamics import Newmark
 from .layered import DEFAULT_POINTS, LayeredSection
 from .newton import NewtonSolver
 from .plasticity import HillPlasticity
@@ -165,6 +166,21 @@ class PlasticShell:
         f.x.array[self._edofs.reshape(-1)] = self.section.dissipation_density()
         return float(fem.assemble_scalar(fem.form(f * self.dx)))
 
+    def elastic_energy(self, w) -> float:
+        """Stored elastic energy of the state of the last :meth:`update` (``w``) [J]:
+        ∫∫ ½ (ε − εp)ᵀ C (ε − εp) dζ dA of the layers plus ½ a_el(w, w) (shear, drilling)."""
+        sec = self.section
+        eps = self._e[:, None, :] + sec.z[None, :, None] * self._k[:, None, :]
+        if self.beam and sec.mode == 1:  # narrow beam: the condensed lateral strains
+            eps[:, :, 1:] = sec.lat
+        ee = eps - sec.ep
+        dens = 0.5 * np.einsum("qsi,ij,qsj,s->q", ee, self.material.C, ee, sec.w)
+        f = fem.Function(self.VE)
+        f.x.array[self._edofs.reshape(-1)] = dens
+        layers = fem.assemble_scalar(fem.form(f * self.dx))
+        rest = fem.assemble_scalar(fem.form(0.5 * self.elastic_rest(w, w)))
+        return float(layers + rest)
+
     def plastic_fraction(self) -> float:
         """Share of the layers (all points, all thickness points) with ε̄p > 0."""
         return float(np.mean(self.section.eb_n > 0))
@@ -209,3 +225,65 @@ def solve_static(
     else:
         records = solver.solve_displacement(control_dof, lams, increment, callback=callback)
     return w, records, solver
+
+
+class PlasticNewmark(Newmark):
+    """Newmark (:class:`fsi.structure.dynamics.Newmark`, average acceleration by default) with
+    the plastic internal force f_int(d) = R_int(d) of :class:`PlasticShell`: the return mapping
+    runs at every Newton iterate of the base class's step, and with it the iteration matrix
+    J = K_t + (1/(β Δt²) + γ α/(β Δt)) M + γ β_R/(β Δt) K is reassembled from the consistent
+    tangent K_t (full Newton; the Rayleigh term keeps the elastic K); the history is committed
+    after the step. dynamics.py is used unchanged.
+
+    Energy balance (:meth:`energies`): kinetic ½ vᵀMv + stored elastic energy + plastic work
+    (:meth:`PlasticShell.dissipated_energy`) against the work of the external forces
+    (trapezoidal, base class); for γ = ½, β = ¼ the discrete balance holds up to the
+    difference between the trapezoidal internal work and the exact stored + dissipated energy,
+    O(Δt²).
+    """
+
+    def __init__(self, model, plastic: PlasticShell, dt: float, **kw):
+        super().__init__(model, dt, **kw)
+        self.linear = False
+        self.plastic = plastic
+        self._w = model.function("d")
+        self._F = fem.form(plastic.residual_form(self._w))
+        self._Kt = fem.form(plastic.tangent_form())
+
+    def internal_force(self, d: PETSc.Vec, out: PETSc.Vec) -> None:
+        """f_int(d) from the return mapping at d; the iteration matrix follows (see above)."""
+        d.copy(self._w.vector)
+        self._w.x.scatter_forward()
+        self.plastic.update(self._w)
+        with out.localForm() as o:
+            o.set(0.0)
+        dolfinx.fem.petsc.assemble_vector(out, self._F)
+        out.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        b, g, dt = self.beta, self.gamma, self.dt
+        same = PETSc.Mat.Structure.SAME_NONZERO_PATTERN
+        self.J.zeroEntries()
+        dolfinx.fem.petsc.assemble_matrix(self.J, self._Kt, bcs=self.model.bcs, diagonal=1.0)
+        self.J.assemble()
+        self.J.axpy(1.0 / (b * dt**2) + g * self.ra / (b * dt), self.M, same)
+        if self.rb:
+            self.J.axpy(g * self.rb / (b * dt), self.K, same)
+
+    def step(self, f_ext: PETSc.Vec) -> float:
+        t = super().step(f_ext)
+        self.plastic.commit()
+        return t
+
+    def energies(self) -> dict:
+        self.M.mult(self.v, self._tmp2)
+        kin = 0.5 * self.v.dot(self._tmp2)
+        self.internal_force(self.d, self._tmp2)  # the return mapping at the current d
+        elastic = self.plastic.elastic_energy(self._w)
+        diss = self.plastic.dissipated_energy()
+        return {
+            "kinetic": kin,
+            "strain": elastic,
+            "dissipated": diss,
+            "external_work": self.work_ext,
+            "damping": self.work_damp,
+            "balance": kin + elastic + diss + self.work_damp - self.work_ext,
+        }

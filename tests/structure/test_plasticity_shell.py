@@ -144,3 +144,50 @@ def test_scene_refuses_plastic_dynamics():
 
     with pytest.raises(scenes.SceneError, match="'static' analysis only"):
         _plastic_plate_scene(1e3, analysis="modal")
+
+
+def _plastic_vibration(steps_per_period: int, periods: float = 2.0):
+    """Cantilever (narrow beam, ν = 0, 8 P2 cells) under a tip force applied suddenly at
+    t = 0 whose static root moment is 0.9 M_y: the dynamic overshoot (about 2×) yields the root
+    (M_p = 1.5 M_y), after which it vibrates elastically about a bent state. Newmark average
+    acceleration, Δt = T1 / steps_per_period. Returns the energies at every step."""
+    from fsi.structure.plastic_shell import PlasticNewmark
+
+    L, rho = 1.0, 7800.0
+    sm = meshing.line((0, 0, 0), (L, 0, 0), 8, ("x0", "x1"), normal=(0, 0, 1))
+    m = BeamModel(sm, E, 0.0, rho, T, degree=2, element="reduced", supports={"x0": "clamped"})
+    pl = PlasticShell(m, SY, 0.0, mode="uniaxial")
+    EI = E * T**3 / 12
+    T1 = 2 * np.pi / 1.875104**2 * np.sqrt(rho * T * L**4 / EI)  # first cantilever period
+    nm = PlasticNewmark(m, pl, T1 / steps_per_period)
+    f = nm.d.duplicate()
+    f.set(0.0)
+    f.setValue(m.nearest_dof((L, 0, 0), 1), 0.9 * MY / L)
+    f.assemble()
+    nm.initialise()
+    out = []
+    for _ in range(int(periods * steps_per_period)):
+        nm.step(f)
+        out.append(nm.energies())
+    return out, nm
+
+
+def test_plastic_vibration_energy_balance():
+    """Kinetic + stored elastic + dissipated (plastic work) = work of the external force
+    (conservation of energy; Newmark γ = ½, β = ¼ conserves it exactly while elastic, and
+    during plastic steps the trapezoidal internal work differs from the exact stored +
+    dissipated energy by a time-discretisation error that falls with Δt). Measured: imbalance
+    9.4e-4 W_ext at T1/50, 3.1e-4 at T1/100."""
+    res = {}
+    for n in (50, 100):
+        e, nm = _plastic_vibration(n)
+        W = max(x["external_work"] for x in e)
+        bal = np.array([x["balance"] for x in e]) / W
+        diss = np.array([x["dissipated"] for x in e])
+        assert diss[-1] > 0.3 * W, "the root must yield and dissipate"
+        elastic = np.flatnonzero(np.diff(diss) == 0) + 1  # steps without new plastic flow
+        assert np.abs(np.diff(bal)[elastic - 1]).max() < 1e-9, "elastic steps conserve energy"
+        res[n] = np.abs(bal).max()
+        assert nm.newton_its / len(e) < 3, "Newton iterations a step"
+    assert res[50] < 2e-3, f"energy imbalance {res[50]:.2e} of the external work"
+    assert res[100] < res[50] / 2.5, f"imbalance must fall with Δt: {res}"
