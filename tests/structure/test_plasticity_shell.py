@@ -191,3 +191,67 @@ def test_plastic_vibration_energy_balance():
         assert nm.newton_its / len(e) < 3, "Newton iterations a step"
     assert res[50] < 2e-3, f"energy imbalance {res[50]:.2e} of the external work"
     assert res[100] < res[50] / 2.5, f"imbalance must fall with Δt: {res}"
+
+
+@pytest.mark.parametrize("axis", [0, 1])
+def test_anisotropic_shell_strip_yields_at_hill_stress(axis):
+    """Membrane tension of a flat shell strip (2 x 1 m, 4 x 2 Q2 cells, t = 10 mm, ν = 0.3)
+    along x (the local e1 of the generated rectangle) or y (e2), lateral edges free so the
+    stress is uniaxial and uniform: with perfect plasticity the end force levels off at
+    σ_y/√α1 · t · width along e1 and σ_y/√α2 · t · width along e2 (eq. 19; the α reach the
+    shell through the layered section). The end displacement is driven."""
+    import ufl
+    from dolfinx import fem
+    from dolfinx.mesh import meshtags
+    from petsc4py import PETSc
+
+    alpha = (1.3, 0.8, 0.9, 1.2)
+    lx, ly = (2.0, 1.0) if axis == 0 else (1.0, 2.0)
+    sm = meshing.rectangle(lx, ly, 4 if axis == 0 else 2, 2 if axis == 0 else 4)
+    m = ShellModel(sm, E, 0.3, 7800.0, T, degree=2, element="reduced", supports={})
+    pl = PlasticShell(m, SY, 0.0, alpha)
+    msh, V = m.mesh, m.V
+    fdim = msh.topology.dim - 1
+    msh.topology.create_connectivity(fdim, 0)
+    start, end = ("x0", "x1") if axis == 0 else ("y0", "y1")
+
+    def fix(sub, comp, dofs):
+        return fem.dirichletbc(PETSc.ScalarType(0), dofs, V.sub(sub).sub(comp))
+
+    bcs = [fix(0, axis, fem.locate_dofs_topological(V.sub(0).sub(axis), fdim, sm.facets(start)))]
+    for c in range(3):  # membrane test: no bending, no drilling
+        Vc, _ = V.sub(1).sub(c).collapse()
+        everywhere = fem.locate_dofs_geometrical((V.sub(1).sub(c), Vc), lambda x: x[0] > -1)
+        bcs.append(fem.dirichletbc(PETSc.ScalarType(0), everywhere[0], V.sub(1).sub(c)))
+    Vz, _ = V.sub(0).sub(2).collapse()
+    allz = fem.locate_dofs_geometrical((V.sub(0).sub(2), Vz), lambda x: x[0] > -1)[0]
+    bcs.append(fem.dirichletbc(PETSc.ScalarType(0), allz, V.sub(0).sub(2)))
+    other = 1 - axis
+    Vo, _ = V.sub(0).sub(other).collapse()
+    corner = fem.locate_dofs_geometrical(
+        (V.sub(0).sub(other), Vo), lambda x: np.isclose(x[0], 0) & np.isclose(x[1], 0)
+    )[0]
+    bcs.append(fem.dirichletbc(PETSc.ScalarType(0), corner, V.sub(0).sub(other)))
+    m.bcs = bcs
+    # unit end traction along the axis on the far edge: ∫ δu_axis ds over that edge
+
+    facets = np.sort(sm.facets(end))
+    mt = meshtags(msh, fdim, facets, np.ones(len(facets), dtype=np.int32))
+    du, _ = ufl.split(ufl.TestFunction(V))
+    load = du[axis] * ufl.ds(domain=msh, subdomain_data=mt, subdomain_id=1)
+    length = lx if axis == 0 else ly
+    far = (lx, ly / 2, 0.0) if axis == 0 else (lx / 2, ly, 0.0)
+    dof = m.nearest_dof(far, axis)
+    ey = SY / E
+    w, recs, solver = solve_static(
+        m,
+        pl,
+        load,
+        np.array([0.5, 2.0, 6.0]) * ey * length,
+        increment=0.5 * ey * length,
+        control_dof=dof,
+        atol=1e-9 * SY * T,
+    )
+    expected = SY / np.sqrt(alpha[axis]) * T  # N/m of edge
+    assert float(solver.lam.value) == pytest.approx(expected, rel=1e-6)
+    solver.destroy()
