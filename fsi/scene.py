@@ -649,11 +649,12 @@ def _check_scene(ctx: _Ctx, s: Scene) -> None:
                 raise ctx.fail(f"wall[{i}].side", w.side, "each side can be deformable once")
             seen.add(w.side)
     plastic = [o for o in (*s.shells, *s.walls) if o.material.yield_stress is not None]
-    if plastic and s.structure.analysis != "static":
+    if plastic and s.structure.analysis == "modal":
         raise ctx.fail(
             "structure.numerics.analysis",
             s.structure.analysis,
-            "a plastic material (yield_stress) is computed in 'static' analysis only for now",
+            "natural modes are elastic: a plastic material (yield_stress) needs 'static' or "
+            "'dynamic'",
         )
     for i, p in enumerate(s.probes):
         _check_probe(ctx, s, i, p)

@@ -21,6 +21,8 @@ converged or a cut increment. Static Newton with load stepping: :func:`solve_sta
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import basix
 import dolfinx.fem.petsc
 import numpy as np
@@ -29,7 +31,7 @@ from dolfinx import fem
 from petsc4py import PETSc
 
 from .beam import BeamModel
-from .dynamics import Newmark
+from .dynamics import Newmark, State
 from .layered import DEFAULT_POINTS, LayeredSection
 from .newton import NewtonSolver
 from .plasticity import HillPlasticity
@@ -227,6 +229,13 @@ def solve_static(
     return w, records, solver
 
 
+@dataclass
+class PlasticState(State):
+    """A Newmark :class:`~fsi.structure.dynamics.State` with the plastic history."""
+
+    history: dict = field(default_factory=dict)
+
+
 class PlasticNewmark(Newmark):
     """Newmark (:class:`fsi.structure.dynamics.Newmark`, average acceleration by default) with
     the plastic internal force f_int(d) = R_int(d) of :class:`PlasticShell`: the return mapping
@@ -242,8 +251,8 @@ class PlasticNewmark(Newmark):
     O(Δt²).
     """
 
-    def __init__(self, model, plastic: PlasticShell, dt: float, **kw):
-        super().__init__(model, dt, **kw)
+    def __init__(self, model, plastic: PlasticShell, dt: float, *args, **kw):
+        super().__init__(model, dt, *args, **kw)
         self.linear = False
         self.plastic = plastic
         self._w = model.function("d")
@@ -272,6 +281,14 @@ class PlasticNewmark(Newmark):
         t = super().step(f_ext)
         self.plastic.commit()
         return t
+
+    def state(self) -> PlasticState:
+        """The Newmark state and the committed plastic history (copies)."""
+        return PlasticState(**vars(super().state()), history=self.plastic.state())
+
+    def restore(self, s: PlasticState) -> None:
+        super().restore(s)
+        self.plastic.restore(s.history)
 
     def energies(self) -> dict:
         self.M.mult(self.v, self._tmp2)

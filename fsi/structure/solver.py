@@ -369,17 +369,13 @@ class ShellSolver:
 
     def _integrator(self, part: Part) -> Newmark:
         s = self.scene.structure
-        return Newmark(
-            part.model,
-            s.time_step,
-            s.newmark_beta,
-            s.newmark_gamma,
-            s.rayleigh_alpha,
-            s.rayleigh_beta,
-            s.newton_rtol,
-            s.newton_atol,
-            s.newton_max_it,
-        )
+        args = (s.time_step, s.newmark_beta, s.newmark_gamma, s.rayleigh_alpha, s.rayleigh_beta)
+        args += (s.newton_rtol, s.newton_atol, s.newton_max_it)
+        if part.plastic is not None:  # the return mapping inside Newmark's Newton loop
+            from .plastic_shell import PlasticNewmark
+
+            return PlasticNewmark(part.model, part.plastic, *args)
+        return Newmark(part.model, *args)
 
     def setup_dynamics(self) -> None:
         """Integrators at the static state of the constant loads, step loads on at t = 0+."""
@@ -393,7 +389,14 @@ class ShellSolver:
                 L, pts = loads_mod.load_terms(
                     m, [ld for ld in part.loads if getattr(ld, "time", "constant") == "constant"]
                 )
-                part._w0 = m.solve_static(L, pts)  # keep it: .vector wraps its memory
+                if part.plastic is not None:  # the plastic static state, history committed
+                    from .plastic_shell import solve_static
+
+                    lams = np.linspace(0.0, 1.0, self.scene.structure.load_steps + 1)[1:]
+                    part._w0, _, solver = solve_static(m, part.plastic, L, lams, pts)
+                    solver.destroy()
+                else:
+                    part._w0 = m.solve_static(L, pts)  # keep it: .vector wraps its memory
                 d0 = part._w0.vector
             part._f_loads = self._load(part)
             part._ground = nm.ground_load(exc.direction) if self._ground else None

@@ -139,11 +139,48 @@ def test_scene_with_yield_stress_runs_the_plastic_model(tmp_path):
     assert w["pl9"]["dissipated_energy_J"] > 0 and w["pl9"]["yielded_layers"] > 0.05
 
 
-def test_scene_refuses_plastic_dynamics():
+def test_scene_refuses_plastic_modes():
     import fsi.scene as scenes
 
-    with pytest.raises(scenes.SceneError, match="'static' analysis only"):
+    with pytest.raises(scenes.SceneError, match="natural modes are elastic"):
         _plastic_plate_scene(1e3, analysis="modal")
+
+
+def test_plastic_dynamics_through_the_scene_save_restore_exact():
+    """A plastic plate under a sudden pressure of 0.7 p_u (dynamic overshoot: it yields) run
+    by ShellSolver.advance: restoring a saved state (Newmark vectors and the plastic history)
+    and advancing again reproduces the same displacement bit for bit; the energy balance
+    (kinetic + elastic + dissipated = external work) holds to 1 % of the work."""
+    import fsi.scene as scenes
+    from fsi.structure.solver import ShellSolver
+
+    pu = 24 * SY * T**2 / 4
+    dt = 5e-4  # about T1/40 of this plate
+    scene = _plastic_plate_scene(0.7 * pu, analysis="dynamic", time_step=dt)
+    scene = scenes.from_dict(
+        {
+            **scenes.to_dict(scene),
+            "load": [{"kind": "uniform", "pressure": 0.7 * pu, "time": "step"}],
+        }
+    )
+    sol = ShellSolver(scene)
+    sol.setup_dynamics()
+    for _ in range(12):
+        sol.advance(dt)
+    nm = sol.parts[0].integrator
+    assert sol.parts[0].plastic.plastic_fraction() > 0, "the overshoot must yield the plate"
+    saved = sol.save_state()
+    for _ in range(4):
+        sol.advance(dt)
+    d1, e1 = nm.d.array.copy(), nm.energies()
+    sol.restore_state(saved)
+    for _ in range(4):
+        sol.advance(dt)
+    np.testing.assert_array_equal(nm.d.array, d1)
+    e2 = nm.energies()
+    assert e2 == e1
+    assert e1["dissipated"] > 0
+    assert abs(e1["balance"]) < 0.01 * e1["external_work"], e1
 
 
 def _plastic_vibration(steps_per_period: int, periods: float = 2.0):
