@@ -45,7 +45,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .plasticity import HillPlasticity, inv3, return_point
+from .plasticity import HillPlasticity, inv3, return_point, workspace
 
 MODES = {"plane_stress": 0, "uniaxial": 1}
 DEFAULT_POINTS = 15
@@ -78,17 +78,16 @@ RULES = {"lobatto": lobatto, "simpson": simpson}
 
 
 @njit(cache=True)
-def _uniaxial_point(eps, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D, lat):
+def _uniaxial_point(eps, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D, lat, wv, wm):
     """Layer with σ22 = σ12 = 0: Newton on the lateral strains (lat: initial guess, updated);
     D is returned condensed in D[0, 0] (the other entries 0). Returns (ε̄p, Δγ)."""
-    e = np.empty(3)
+    e = wv[4]
     e[0] = eps[0]
     e[1], e[2] = lat[0], lat[1]
-    Dff = np.empty((3, 3))
-    Dffi = np.empty((3, 3))
+    Dff, Dffi = wm[2], wm[3]
     eb, dg = eb_n, 0.0
     for _ in range(50):
-        eb, dg = return_point(e, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D)
+        eb, dg = return_point(e, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D, wv, wm)
         if abs(sig[1]) + abs(sig[2]) <= 1e-12 * sy:
             break
         # solve the 2x2 system D_ff Δ = −σ_f (embedded in a 3x3 with a unit (0, 0) entry)
@@ -131,6 +130,7 @@ def integrate(e, k, zs, wz, ep_n, eb_n, lat, C, P, sy, A, mode, N, M, Dg, ep, eb
     eps = np.empty(3)
     sig = np.empty(3)
     D = np.empty((3, 3))
+    wv, wm = workspace()
     count = 0
     for q in range(nq):
         for i in range(3):
@@ -145,11 +145,24 @@ def integrate(e, k, zs, wz, ep_n, eb_n, lat, C, P, sy, A, mode, N, M, Dg, ep, eb
                 eps[i] = e[q, i] + z * k[q, i]
             if mode == 1:
                 eb[q, s], dg = _uniaxial_point(
-                    eps, ep_n[q, s], eb_n[q, s], C, Cinv, P, sy, A, sig, ep[q, s], D, lat[q, s]
+                    eps,
+                    ep_n[q, s],
+                    eb_n[q, s],
+                    C,
+                    Cinv,
+                    P,
+                    sy,
+                    A,
+                    sig,
+                    ep[q, s],
+                    D,
+                    lat[q, s],
+                    wv,
+                    wm,
                 )
             else:
                 eb[q, s], dg = return_point(
-                    eps, ep_n[q, s], eb_n[q, s], C, Cinv, P, sy, A, sig, ep[q, s], D
+                    eps, ep_n[q, s], eb_n[q, s], C, Cinv, P, sy, A, sig, ep[q, s], D, wv, wm
                 )
             if dg > 0.0:
                 count += 1

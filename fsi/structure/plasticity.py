@@ -41,7 +41,9 @@ the algorithmic form of eq. (24), follows from linearising the two equations abo
 
     D = dσ/dε = Ξ − (Ξ n)(Ξ n)ᵀ / (nᵀ Ξ n + A / (1 − A Δγ))
 
-(Δγ = 0: D = C). The kernel :func:`return_map` loops over all points of flat arrays.
+(Δγ = 0: D = C). The kernel :func:`return_map` loops over all points of flat arrays. A point
+whose scalar equation does not converge in ``MAX_IT`` iterations gets a NaN stress, so that the
+global Newton (:mod:`fsi.structure.newton`) sees a non-finite residual and cuts the step.
 """
 
 from __future__ import annotations
@@ -101,9 +103,17 @@ def _phi(P, s):
 
 
 @njit(cache=True)
-def return_point(eps, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D):
-    """Return mapping of one point (module docstring). Writes σ, εp, D; returns (ε̄p, Δγ)."""
-    str_ = np.empty(3)
+def workspace():
+    """Scratch arrays of :func:`return_point` (and the uniaxial layer): vectors (6, 3) and
+    matrices (4, 3, 3), allocated once per kernel call, not once per point."""
+    return np.empty((6, 3)), np.empty((4, 3, 3))
+
+
+@njit(cache=True)
+def return_point(eps, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D, wv, wm):
+    """Return mapping of one point (module docstring). Writes σ, εp, D; returns (ε̄p, Δγ).
+    ``wv``, ``wm``: scratch from :func:`workspace` (rows/slices 0–3 and 0–1 used)."""
+    str_ = wv[0]
     for i in range(3):
         s = 0.0
         for j in range(3):
@@ -117,14 +127,13 @@ def return_point(eps, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D):
             for j in range(3):
                 D[i, j] = C[i, j]
         return eb_n, 0.0
-    ce = np.empty(3)  # C⁻¹ σ_tr = ε − εp_n
+    ce = wv[1]  # C⁻¹ σ_tr = ε − εp_n
     for i in range(3):
         ce[i] = eps[i] - ep_n[i]
-    M = np.empty((3, 3))
-    Xi = np.empty((3, 3))
-    n = np.empty(3)
-    Xn = np.empty(3)
+    M, Xi = wm[0], wm[1]
+    n, Xn = wv[2], wv[3]
     dg = 0.0
+    converged = False
     for _ in range(MAX_IT):
         for i in range(3):
             for j in range(3):
@@ -150,9 +159,13 @@ def return_point(eps, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D):
             Xn[i] = s
             nXn += n[i] * s
         if abs(r) <= RTOL * sy:
+            converged = True
             break
         dr = -(1.0 - A * dg) * nXn * phi - A * phi
         dg -= r / dr
+    if not converged:  # NaN stress: the global Newton sees a non-finite residual and cuts back
+        for i in range(3):
+            sig[i] = np.nan
     for i in range(3):
         ep[i] = ep_n[i] + dg * phi * n[i]
     c = nXn + A / (1.0 - A * dg)
@@ -169,9 +182,12 @@ def return_map(eps, ep_n, eb_n, C, P, sy, A, sig, ep, eb, D):
     plastic points."""
     Cinv = np.empty((3, 3))
     inv3(C, Cinv)
+    wv, wm = workspace()
     count = 0
     for k in range(eps.shape[0]):
-        eb[k], dg = return_point(eps[k], ep_n[k], eb_n[k], C, Cinv, P, sy, A, sig[k], ep[k], D[k])
+        eb[k], dg = return_point(
+            eps[k], ep_n[k], eb_n[k], C, Cinv, P, sy, A, sig[k], ep[k], D[k], wv, wm
+        )
         if dg > 0.0:
             count += 1
     return count
