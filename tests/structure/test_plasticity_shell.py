@@ -292,3 +292,33 @@ def test_anisotropic_shell_strip_yields_at_hill_stress(axis):
     expected = SY / np.sqrt(alpha[axis]) * T  # N/m of edge
     assert float(solver.lam.value) == pytest.approx(expected, rel=1e-6)
     solver.destroy()
+
+
+def test_wide_strip_cylindrical_bending_limit_moment():
+    """The 2D beam of a wall is a wide strip in cylindrical bending (ε22 = 0, mode
+    "plane_stress"): elastic it is the beam's E/(1 − ν²) model exactly; fully plastic the flow
+    has ε̇p22 = 0, so ∂φ/∂σ22 = 0 → σ22 = σ11/2 (von Mises) and φ = (√3/2) σ11 = σ_y: the
+    limit moment is M_p = (2/√3) σ_y t²/4 (plane-strain bending, e.g. Hill, *The Mathematical
+    Theory of Plasticity*, 1950, ch. VI), approached within 1 % at κ = 30 κ_y."""
+    L, nu = 1.0, 0.3
+    sm = meshing.line((0, 0, 0), (L, 0, 0), 4, ("x0", "x1"), normal=(0, 0, 1))
+    m = BeamModel(sm, E, nu, 7800.0, T, degree=2, element="reduced", supports={"x0": "clamped"})
+    pl = PlasticShell(m, SY, 0.0)
+    dof = m.nearest_dof((L, 0, 0), 0, sub=1)
+    seen = []
+    ky = 2 * SY * (1 - nu**2) / (E * T)  # a curvature scale near first yield
+    w, recs, solver = solve_static(
+        m,
+        pl,
+        None,
+        np.array([0.2, 30.0]) * ky * L,
+        point_loads=[(dof, 1.0)],
+        increment=0.5 * ky * L,
+        control_dof=dof,
+        callback=lambda lam, w, rec: seen.append(lam),
+        atol=1e-9 * MY,
+    )
+    D = E * T**3 / (12 * (1 - nu**2))
+    assert seen[0] == pytest.approx(D * 0.2 * ky, rel=1e-9), "elastic: the E/(1 − ν²) beam"
+    assert seen[1] == pytest.approx(2 / np.sqrt(3) * SY * T**2 / 4, rel=0.01), "limit moment"
+    solver.destroy()
