@@ -21,6 +21,7 @@ converged or a cut increment. Static Newton with load stepping: :func:`solve_sta
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field
 
 import basix
@@ -33,8 +34,13 @@ from petsc4py import PETSc
 from .beam import BeamModel
 from .dynamics import Newmark, State
 from .layered import DEFAULT_POINTS, LayeredSection
-from .newton import NewtonSolver
+from .newton import NewtonDivergence, NewtonSolver
 from .plasticity import HillPlasticity
+
+log = logging.getLogger(__name__)
+
+#: converged when ‖R‖ ≤ LOAD_ATOL × ‖f(λ = 1)‖ at the latest (see :func:`solve_static`)
+LOAD_ATOL = 1e-8
 
 
 class PlasticShell:
@@ -205,7 +211,14 @@ def solve_static(
     """Static Newton with load stepping (:class:`~fsi.structure.newton.NewtonSolver`) of the
     plastic model under λ (``load_form`` + ``point_loads``). ``lams``: the load factors to
     reach, or with ``control_dof`` the values of that displacement dof to reach (displacement
-    control, λ found). Returns (w, records, solver)."""
+    control, λ found). Returns (w, records, solver).
+
+    Convergence: the solver's ``atol`` is raised to ``LOAD_ATOL`` × ‖f(λ = 1)‖ (the unit load
+    vector, supports zeroed) when that is larger: ‖R‖ has a round-off floor of about
+    1e-16 × the internal forces × the conditioning, which a small load increment's
+    ``rtol`` × ‖R₀‖ or a fixed ``atol`` in newtons can lie below (seen: a floor of 3e-6 N
+    under a 1e-8 × 3.3 N target). Under displacement control give the load scale yourself:
+    λ then multiplies a unit load whose size says nothing of the reactions."""
     w = model.function("w")
     lam = fem.Constant(model.mesh, PETSc.ScalarType(0.0))
     F = plastic.residual_form(w)
@@ -219,13 +232,32 @@ def solve_static(
             f_pt.setValue(dof, value, addv=PETSc.InsertMode.ADD_VALUES)
         f_pt.assemble()
         dolfinx.fem.petsc.set_bc(f_pt, model.bcs, scale=0.0)
+    if load_form is not None or f_pt is not None:
+        unit = f_pt.copy() if f_pt is not None else w.vector.duplicate()
+        if f_pt is None:
+            unit.set(0.0)
+        if load_form is not None:
+            unit.axpy(1.0, model.assemble_vector(load_form))
+        dolfinx.fem.petsc.set_bc(unit, model.bcs, scale=0.0)
+        newton["atol"] = max(newton.get("atol", 1e-10), LOAD_ATOL * unit.norm())
+        log.debug("plastic statics: |f(λ=1)| = %.3e, atol %.3e", unit.norm(), newton["atol"])
+        unit.destroy()
     solver = NewtonSolver(
         F, w, model.bcs, lam, J=plastic.tangent_form(), point_loads=f_pt, hooks=plastic, **newton
     )
-    if control_dof is None:
-        records = solver.solve(lams, increment=increment, callback=callback)
-    else:
-        records = solver.solve_displacement(control_dof, lams, increment, callback=callback)
+    try:
+        if control_dof is None:
+            records = solver.solve(lams, increment=increment, callback=callback)
+        else:
+            records = solver.solve_displacement(control_dof, lams, increment, callback=callback)
+    except NewtonDivergence as err:
+        if control_dof is not None:
+            raise
+        raise NewtonDivergence(
+            f"the plastic structure carries at most about λ = {float(lam.value):.4g} × its "
+            "loads (Newton fails just above it: a collapse load, or too large a step). "
+            f"{err}"
+        ) from None
     return w, records, solver
 
 
@@ -258,6 +290,7 @@ class PlasticNewmark(Newmark):
         self._w = model.function("d")
         self._F = fem.form(plastic.residual_form(self._w))
         self._Kt = fem.form(plastic.tangent_form())
+        self._atol0, self._fint_norm = self.atol, 0.0
 
     def internal_force(self, d: PETSc.Vec, out: PETSc.Vec) -> None:
         """f_int(d) from the return mapping at d; the iteration matrix follows (see above)."""
@@ -268,6 +301,7 @@ class PlasticNewmark(Newmark):
             o.set(0.0)
         dolfinx.fem.petsc.assemble_vector(out, self._F)
         out.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        self._fint_norm = out.norm()
         b, g, dt = self.beta, self.gamma, self.dt
         same = PETSc.Mat.Structure.SAME_NONZERO_PATTERN
         self.J.zeroEntries()
@@ -278,6 +312,10 @@ class PlasticNewmark(Newmark):
             self.J.axpy(g * self.rb / (b * dt), self.K, same)
 
     def step(self, f_ext: PETSc.Vec) -> float:
+        """One step; the Newton ``atol`` of the step is raised to ``LOAD_ATOL`` × the size of the
+        forces (‖f_ext‖, ‖f_int(d_n)‖) when that is larger, as in :func:`solve_static` (the
+        round-off floor of ‖R‖)."""
+        self.atol = max(self._atol0, LOAD_ATOL * max(f_ext.norm(), self._fint_norm))
         t = super().step(f_ext)
         self.plastic.commit()
         return t
