@@ -322,3 +322,20 @@ def test_wide_strip_cylindrical_bending_limit_moment():
     assert seen[0] == pytest.approx(D * 0.2 * ky, rel=1e-9), "elastic: the E/(1 − ν²) beam"
     assert seen[1] == pytest.approx(2 / np.sqrt(3) * SY * T**2 / 4, rel=0.01), "limit moment"
     solver.destroy()
+
+
+def test_load_above_collapse_is_reported(tmp_path):
+    """A static scene loaded past its collapse load (1.2 p_u; the 4 x 4 plate above collapses
+    at 1.037 p_u) stops with a message naming the load factor it carried, λ ≈ 1.037/1.2."""
+    from fsi.io import RunOutput
+    from fsi.structure.newton import NewtonDivergence
+    from fsi.structure.solver import ShellSolver
+
+    pu = 24 * SY * T**2 / 4
+    scene = _plastic_plate_scene(1.2 * pu, load_steps=4, newton_max_it=12)
+    with pytest.raises(NewtonDivergence) as err:
+        ShellSolver(scene).run(RunOutput(tmp_path / "run", scene))
+    msg = str(err.value)
+    assert "carries at most about" in msg
+    lam = float(msg.split("λ = ")[1].split(" ")[0])
+    assert lam == pytest.approx(1.037 / 1.2, rel=0.02)
