@@ -339,3 +339,36 @@ def test_load_above_collapse_is_reported(tmp_path):
     assert "carries at most about" in msg
     lam = float(msg.split("λ = ")[1].split(" ")[0])
     assert lam == pytest.approx(1.037 / 1.2, rel=0.02)
+
+
+@pytest.mark.parametrize(
+    "cell, element",
+    [("quadrilateral", "reduced"), ("quadrilateral", "mitc"), ("triangle", "reduced")],
+)
+def test_elastic_range_equals_the_linear_shell(cell, element):
+    """Below yield the plastic model's residual and tangent are the linear ShellModel's K w and
+    K (to round-off) for each element choice: the quadrature-space layout (points, dof order,
+    Voigt factors) is right on quadrilaterals and triangles and the elastic shear/drilling
+    terms are those of the element."""
+    import dolfinx.fem.petsc
+    from dolfinx import fem
+
+    sm = meshing.rectangle(1.0, 1.0, 2, 2, cell)
+    ss = {"x0": "clamped"}
+    m = ShellModel(sm, E, 0.3, 7800.0, T, degree=2, element=element, supports=ss)
+    pl = PlasticShell(m, SY, 0.0)
+    w = m.function()
+    w.x.array[:] = np.random.default_rng(7).normal(size=len(w.x.array)) * 1e-6
+    pl.update(w)
+    assert pl.section.yielded == 0
+    K = m.assemble_matrix(m.stiffness_form())
+    J = m.assemble_matrix(pl.tangent_form())
+    Kd = K.convert("dense").getDenseArray()
+    Jd = J.convert("dense").getDenseArray()
+    np.testing.assert_allclose(Jd, Kd, rtol=0, atol=1e-12 * np.abs(Kd).max())
+    r = dolfinx.fem.petsc.assemble_vector(fem.form(pl.residual_form(w)))
+    K0 = dolfinx.fem.petsc.assemble_matrix(fem.form(m.stiffness_form()))
+    K0.assemble()
+    Kw = K0.createVecLeft()
+    K0.mult(w.vector, Kw)
+    np.testing.assert_allclose(r.array, Kw.array, rtol=0, atol=1e-11 * np.abs(Kw.array).max())
