@@ -16,7 +16,8 @@ TOML layout (each section optional unless the scene needs it)::
     [[wall]]              a deformable tank side: side, thickness, material, elements, supports
     [[shell]]             a plate or shell alone: kind, lx, ly, thickness, material, edges
     [[load]]              a load on a shell (shell = its name when there are several)
-    [structure.numerics]  degree, geometry, analysis, Newmark β γ, damping, Newton tolerances
+    [structure.numerics]  degree, geometry, analysis, Newmark β γ, damping, Newton tolerances,
+                          load_steps and thickness_points (plastic statics)
     [[probe]]             name, kind (elevation|pressure|displacement|force), position
     [output]              directory, interval, probe_interval, fields
 
@@ -171,8 +172,42 @@ class Material:
     E: float = _num(gt=0.0, unit="Pa")
     nu: float = _num(0.3, ge=0.0, lt=0.5)
     density: float = _num(gt=0.0, unit="kg/m3")
-    yield_stress: float | None = _num(None, gt=0.0, unit="Pa")
-    hardening: float = _num(0.0, ge=0.0, unit="Pa")
+    yield_stress: float | None = _num(None, gt=0.0, unit="Pa")  # σ_y; given: elasto-plastic
+    hardening: float = _num(0.0, ge=0.0, unit="Pa")  # A, linear isotropic (paper eq. 22)
+    # Hill coefficients of the generalised Huber–Mises yield function (paper eq. 19, see
+    # fsi.structure.plasticity): yield stress σ_y/√α1 along e1, σ_y/√α2 along e2,
+    # σ_y/√(3 α3) in in-plane shear; α12 couples σ11 σ22; α4, α5 transverse shear 13, 23
+    alpha1: float = _num(1.0, gt=0.0)
+    alpha2: float = _num(1.0, gt=0.0)
+    alpha12: float = _num(1.0)
+    alpha3: float = _num(1.0, gt=0.0)
+    alpha4: float = _num(1.0, gt=0.0)
+    alpha5: float = _num(1.0, gt=0.0)
+
+
+def _check_material(ctx, m: Material, path: str) -> None:
+    """Plastic fields only with a yield stress; a convex Hill surface; α4 = α5 = 1 (the
+    transverse shear stays elastic in the shell model, so they could not act)."""
+    plastic = ("hardening", "alpha1", "alpha2", "alpha12", "alpha3", "alpha4", "alpha5")
+    defaults = {f.name: f.default for f in dataclasses.fields(Material)}
+    if m.yield_stress is None:
+        for name in plastic:
+            if getattr(m, name) != defaults[name]:
+                raise ctx.fail(
+                    f"{path}.{name}", getattr(m, name), "needs a yield_stress (plastic material)"
+                )
+        return
+    if m.alpha12**2 >= 4 * m.alpha1 * m.alpha2:
+        raise ctx.fail(
+            f"{path}.alpha12", m.alpha12, "must satisfy α12² < 4 α1 α2 (a convex yield surface)"
+        )
+    for name in ("alpha4", "alpha5"):
+        if getattr(m, name) != 1.0:
+            raise ctx.fail(
+                f"{path}.{name}",
+                getattr(m, name),
+                "must be 1: the transverse shear stays elastic in the shell model",
+            )
 
 
 _WALL_SUPPORTS = {"bottom": "clamped", "left": "clamped", "right": "clamped", "top": "free"}
@@ -247,6 +282,8 @@ class StructureNumerics:
     newton_rtol: float = _num(1.0e-8, gt=0.0, lt=1.0)
     newton_atol: float = _num(1.0e-10, gt=0.0)
     newton_max_it: int = _num(25, ge=1, integer=True)
+    load_steps: int = _num(10, ge=1, le=100000, integer=True)  # static plastic: λ increments
+    thickness_points: int = _num(15, ge=3, le=101, integer=True)  # plastic layers (Lobatto)
     shear_integration: str = _choice("reduced", ("reduced", "full", "mitc"))
 
 
@@ -644,6 +681,14 @@ def _check_scene(ctx: _Ctx, s: Scene) -> None:
             if w.side in seen:
                 raise ctx.fail(f"wall[{i}].side", w.side, "each side can be deformable once")
             seen.add(w.side)
+    plastic = [o for o in (*s.shells, *s.walls) if o.material.yield_stress is not None]
+    if plastic and s.structure.analysis == "modal":
+        raise ctx.fail(
+            "structure.numerics.analysis",
+            s.structure.analysis,
+            "natural modes are elastic: a plastic material (yield_stress) needs 'static' or "
+            "'dynamic'",
+        )
     for i, p in enumerate(s.probes):
         _check_probe(ctx, s, i, p)
     names = [p.name for p in s.probes]
@@ -805,7 +850,9 @@ def _convert(ctx: _Ctx, meta, value: Any, path: str):
             raise ctx.fail(path, value, "must be 'auto' (c0 = 10 sqrt(g H)) or a number > 0 m/s")
         return number
     if kind == "material":
-        return _build(ctx, Material, value, path)
+        mat = _build(ctx, Material, value, path)
+        _check_material(ctx, mat, path)
+        return mat
     if kind == "supports":
         table = _table(ctx, value, path)
         edges = meta["edges"]

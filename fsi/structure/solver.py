@@ -95,6 +95,7 @@ class Part:
     _pressure_form: fem.FormMetaClass | None = None
     _resultant_forms: list | None = None
     _rot: tuple | None = None  # (collapsed rotation Function, dof map)
+    plastic: object | None = None  # PlasticShell when the material has a yield_stress
 
 
 def _element(scene) -> str:
@@ -210,6 +211,20 @@ class ShellSolver:
             self.parts += [_wall_part(w, scene, element, fake_fluid) for w in scene.walls]
         if not self.parts:
             raise ValueError("the scene has no [[shell]] or [[wall]]")
+        objs = [*scene.shells, *scene.walls]
+        for part, obj in zip(self.parts, objs, strict=True):
+            mat = obj.material
+            if mat.yield_stress is not None:  # the layered plastic section
+                from .plastic_shell import PlasticShell
+
+                alpha = (mat.alpha1, mat.alpha2, mat.alpha12, mat.alpha3)
+                part.plastic = PlasticShell(
+                    part.model,
+                    mat.yield_stress,
+                    mat.hardening,
+                    alpha,
+                    n_z=scene.structure.thickness_points,
+                )
         for p in scene.probes:
             if p.kind != "displacement":
                 continue
@@ -309,10 +324,42 @@ class ShellSolver:
         m = part.model
         t0 = time.perf_counter()
         L, pts = loads_mod.load_terms(m, part.loads)
+        if part.plastic is not None:
+            return self._static_plastic(part, out, L, pts, t0)
         w = m.solve_static(L, pts)
         part.result["w"] = w
         info = self._describe(part, w)
         info["solve_time_s"] = time.perf_counter() - t0
+        self._write(part, out, [(0.0, w)], f"{part.name}.xdmf")
+        return info
+
+    def _static_plastic(self, part: Part, out, L, pts, t0) -> dict:
+        """The scene loads × λ, λ = 1/load_steps … 1, by Newton with cut-back
+        (:func:`fsi.structure.plastic_shell.solve_static`)."""
+        from .plastic_shell import solve_static
+
+        s = self.scene.structure
+        lams = np.linspace(0.0, 1.0, s.load_steps + 1)[1:]
+        w, recs, solver = solve_static(
+            part.model,
+            part.plastic,
+            L,
+            lams,
+            point_loads=pts,
+            rtol=s.newton_rtol,
+            atol=s.newton_atol,
+            max_it=s.newton_max_it,
+            prefix=f"plastic_{part.name}_",
+        )
+        solver.destroy()
+        w.name = "static"
+        part.result["w"] = w
+        info = self._describe(part, w)
+        info["solve_time_s"] = time.perf_counter() - t0
+        info["newton_iterations"] = [r.iterations for r in recs]
+        info["max_equivalent_plastic_strain"] = part.plastic.max_equivalent_plastic_strain()
+        info["yielded_layers"] = part.plastic.plastic_fraction()
+        info["dissipated_energy_J"] = part.plastic.dissipated_energy()
         self._write(part, out, [(0.0, w)], f"{part.name}.xdmf")
         return info
 
@@ -353,17 +400,13 @@ class ShellSolver:
 
     def _integrator(self, part: Part) -> Newmark:
         s = self.scene.structure
-        return Newmark(
-            part.model,
-            s.time_step,
-            s.newmark_beta,
-            s.newmark_gamma,
-            s.rayleigh_alpha,
-            s.rayleigh_beta,
-            s.newton_rtol,
-            s.newton_atol,
-            s.newton_max_it,
-        )
+        args = (s.time_step, s.newmark_beta, s.newmark_gamma, s.rayleigh_alpha, s.rayleigh_beta)
+        args += (s.newton_rtol, s.newton_atol, s.newton_max_it)
+        if part.plastic is not None:  # the return mapping inside Newmark's Newton loop
+            from .plastic_shell import PlasticNewmark
+
+            return PlasticNewmark(part.model, part.plastic, *args)
+        return Newmark(part.model, *args)
 
     def setup_dynamics(self, static: bool = True) -> None:
         """Integrators at the static state of the constant loads and of the pressure set by the
@@ -380,7 +423,14 @@ class ShellSolver:
                 L, pts = loads_mod.load_terms(m, const)
                 if part.pressure is not None:
                     L = L + loads_mod.pressure_form(m, part.pressure)
-                part._w0 = m.solve_static(L, pts)  # keep it: .vector wraps its memory
+                if part.plastic is not None:  # the plastic static state, history committed
+                    from .plastic_shell import solve_static
+
+                    lams = np.linspace(0.0, 1.0, self.scene.structure.load_steps + 1)[1:]
+                    part._w0, _, solver = solve_static(m, part.plastic, L, lams, pts)
+                    solver.destroy()
+                else:
+                    part._w0 = m.solve_static(L, pts)  # keep it: .vector wraps its memory
                 d0 = part._w0.vector
             part._f_loads = self._load(part)
             part._ground = nm.ground_load(exc.direction) if self._ground else None
