@@ -247,6 +247,7 @@ class CoupledModel:
             "implicit_iterations": _stats(sch.iterations),
             "cost_s": timers,
             "cost_fraction": split,
+            "coupling_setup_s": sch.setup_s,
             "static_initial_state": self.static,
             "structure_parts": st["parts"],
             "force_balance": _force_balance(self.conservation),

@@ -78,6 +78,7 @@ class CoupledScheme:
         self.order = PRESSURE_ORDER[config.pressure]
         self.dt = structure.time_step
         self.timers = {"fluid": 0.0, "structure": 0.0, "transfer": 0.0}
+        self.setup_s: dict = {}
         self.iterations: list[int] = []
         t0 = time.perf_counter()
         self.wet = [WetSide.build(fluid, structure, s) for s in sides]
@@ -112,8 +113,11 @@ class CoupledScheme:
         s.setup_dynamics(static=self.config.initial_state == "hydrostatic")
         t2 = time.perf_counter()
         self._ref = self._motions(s.state_arrays(), reference=False)
-        self.timers["transfer"] += (t1 - t0) + (time.perf_counter() - t2)
-        self.timers["structure"] += t2 - t1
+        self.setup_s = {
+            "transfer": self.timers["transfer"] + (t1 - t0) + (time.perf_counter() - t2),
+            "structure": t2 - t1,
+        }
+        self.timers = {k: 0.0 for k in self.timers}  # from here on: the cost of the steps
 
     def _fluid_pass(self, m0: dict, m1: dict) -> dict:
         """Sub-cycle the fluid to t_n + Δt_s with the walls moving from m0 to m1; returns the

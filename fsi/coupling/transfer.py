@@ -20,7 +20,7 @@ equilibrium with the deflected walls and nothing rings at t = 0 (moving the wall
 the static deflection instead opens a gap that the liquid falls into: −8 mm at the paper's wall
 gauge within 0.1 s).
 
-Pressure (eqs. 26–28). The wall's pressure space is Lagrange of the displacement degree; at its
+Pressure (eqs. 26–28). The wall's pressure space is Lagrange P1/Q1 on the wall mesh; at its
 dof points, moved to the current wet face (offset +t/2 towards the liquid), the fluid pressure
 is sampled from the fluid particles within 2h — the MLS-corrected interpolation by default, or
 the kernel-weighted (Shepard) average of eq. (27) — and handed to the structure, which

@@ -576,9 +576,11 @@ class ShellSolver:
         )
 
     def _pressure_space(self, p: Part) -> Part:
-        """Create the part's pressure Function (Lagrange of the displacement degree) once."""
+        """Create the part's pressure Function once: Lagrange P1/Q1 on the part's mesh. The SPH
+        pressure is resolved over 2h = 3 dx, about a cell of the paper's walls, so a higher
+        degree only multiplies the sampling points (each sampled at every fluid sub-step)."""
         if p.pressure is None:
-            Vp = fem.FunctionSpace(p.model.mesh, ("Lagrange", p.model.degree))
+            Vp = fem.FunctionSpace(p.model.mesh, ("Lagrange", 1))
             p.pressure = fem.Function(Vp, name="pressure")
             p._pressure_form = fem.form(loads_mod.pressure_form(p.model, p.pressure))
         return p
