@@ -1,36 +1,87 @@
 """The ``fsi`` command.
 
-    fsi check SCENE                      validate; print the resolved scene and derived values
+    fsi check SCENE                      validate; print the resolved scene, derived values, costs
     fsi run SCENE [--out DIR] [--force] [--quick] [--set KEY=VALUE ...]
     fsi study NAME [ARGS ...]            a refinement or validation study (fsi/studies/NAME.py)
     fsi bench sph [ARGS ...]             throughput figures as JSON
 
-Exit codes: 0 success, 2 bad scene or arguments, 3 a part that is not available yet,
-130 interrupted (the output written so far is whole).
+Only the standard library is imported before :func:`main` has installed its signal handlers
+and error mapping, so that a Ctrl-C or SIGTERM during start-up (the NumPy, Numba and DOLFINx
+imports take seconds) ends with a message and its exit code, not a traceback.
 """
 
 from __future__ import annotations
 
 import argparse
+import errno
 import importlib
 import logging
 import pkgutil
 import sys
-import tomllib
 from pathlib import Path
-
-from fsi import __version__, studies
-from fsi import scene as scenes
-from fsi.io import OutputExistsError, resolved_toml
 
 log = logging.getLogger("fsi")
 
 BENCHES = {"sph": "sph_bench"}
 
+# exit codes: the one table that the help text, the runner and the tests use
+EXIT = {
+    "complete": 0,
+    "error": 1,  # an internal error (a bug): the traceback is printed, please report it
+    "refused": 2,  # bad scene, bad arguments, output folder refused or not writable, no memory
+    "not_available": 3,
+    "nonfinite": 4,  # diverged: NaN or infinity in the state
+    "left_domain": 5,  # diverged: more fluid particles left the tank than tolerated
+    "dt_collapse": 6,  # diverged: the time step fell below its floor
+    "newton": 7,  # diverged: a Newton solve of the structure failed
+    "SIGINT": 130,
+    "SIGTERM": 143,
+}
+
+EXIT_HELP = """exit codes:
+  0    the run completed (check: the scene is valid)
+  1    internal error (a bug: the traceback is printed; please report it)
+  2    refused: bad scene or arguments, an output folder that is refused or not
+       writable, a full disk, not enough memory for the scene
+  3    a part of the model that is not available yet
+  4-7  the run diverged and was stopped (4: NaN/infinity in the state, 5: fluid
+       particles left the tank, 6: the time step collapsed, 7: a Newton solve failed);
+       OUT/summary.json says what, where and when, and the last good snapshot is kept
+  130  stopped by Ctrl-C (SIGINT), 143 stopped by SIGTERM: the files written are whole
+       and OUT/summary.json says where the run stopped"""
+
+SET_HELP = (
+    "override a field for this run, KEY=VALUE with KEY the dotted path of the field and "
+    "VALUE in TOML syntax: --set fluid.numerics.spacing=0.01, --set scene.name='\"a\"' "
+    "(a bare word is taken as a string), --set 'probe.0.position=[0.5, 0, 0.1]'; "
+    "[[probe]], [[shell]], [[load]], [[wall]] are lists, addressed by index from 0 "
+    "(probe.0.name). An excitation written with amplitude_g or frequency_ratio keeps that "
+    "form; setting amplitude replaces amplitude_g and the other way round. Repeatable."
+)
+
+FORCE_HELP = (
+    "replace an earlier fsi run in the output folder. Only a folder with the manifest.json "
+    "of an fsi run and nothing but the entries that manifest lists is replaced; any other "
+    "non-empty folder is refused, --force or not. The old run is removed only once the new "
+    "one has been set up (it is written beside it and swapped in)."
+)
+
+
+def _study_names() -> list[str]:
+    from fsi import studies
+
+    return sorted(m.name for m in pkgutil.iter_modules(studies.__path__))
+
 
 def _parser() -> argparse.ArgumentParser:
+    from fsi import __version__
+
+    raw = argparse.RawDescriptionHelpFormatter
     p = argparse.ArgumentParser(
-        prog="fsi", description="Fluid-structure interaction of liquid-filled structures."
+        prog="fsi",
+        description="Fluid-structure interaction of liquid-filled structures.",
+        epilog=EXIT_HELP,
+        formatter_class=raw,
     )
     p.add_argument("--version", action="version", version=f"fsi {__version__}")
     p.add_argument(
@@ -41,25 +92,49 @@ def _parser() -> argparse.ArgumentParser:
     )
     sub = p.add_subparsers(dest="command", required=True)
 
-    c = sub.add_parser("check", help="validate a scene and print its derived values")
-    c.add_argument("scene", type=Path)
-    c.add_argument(
-        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a field"
+    c = sub.add_parser(
+        "check",
+        help="validate a scene; print its derived values and what a run will cost",
+        description="Validate a scene (every refusal a run would make, the structure's "
+        "supports included) and print the resolved scene, the derived values and the "
+        "estimated particles, dofs, steps, memory and wall time.",
+        epilog=EXIT_HELP,
+        formatter_class=raw,
     )
+    c.add_argument("scene", type=Path, help="the scene file (TOML)")
+    c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=SET_HELP)
 
-    r = sub.add_parser("run", help="run a scene")
-    r.add_argument("scene", type=Path)
-    r.add_argument(
-        "--out", type=Path, help="output directory (default: [output] directory or runs/NAME)"
+    r = sub.add_parser(
+        "run",
+        help="run a scene",
+        description="Run a scene and write OUT/summary.json, probes.csv, particles/, "
+        "shell/, plots/ and scene.resolved.toml (see README).",
+        epilog=EXIT_HELP,
+        formatter_class=raw,
     )
-    r.add_argument("--force", action="store_true", help="overwrite an existing output directory")
+    r.add_argument("scene", type=Path, help="the scene file (TOML)")
+    r.add_argument(
+        "--out",
+        type=Path,
+        help="output folder (default: [output] directory, else runs/NAME); a new or "
+        "empty folder, or an earlier fsi run with --force",
+    )
+    r.add_argument("--force", action="store_true", help=FORCE_HELP)
     r.add_argument("--quick", action="store_true", help="a short, coarse smoke run")
+    r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=SET_HELP)
     r.add_argument(
-        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a field"
+        "--ignore-memory",
+        action="store_true",
+        help="run even when the memory estimate (fsi check) exceeds the memory available",
     )
 
-    names = sorted(m.name for m in pkgutil.iter_modules(studies.__path__))
-    s = sub.add_parser("study", help="a refinement or validation study", add_help=False)
+    names = _study_names()
+    s = sub.add_parser(
+        "study",
+        help=f"a refinement or validation study: {', '.join(names)}",
+        description=f"Run a study: fsi study NAME --out DIR. Studies: {', '.join(names)}. "
+        "fsi study NAME --help for its options.",
+    )
     s.add_argument("name", help=f"one of: {', '.join(names) or '(none installed)'}")
     s.add_argument("args", nargs=argparse.REMAINDER)
 
@@ -71,10 +146,14 @@ def _parser() -> argparse.ArgumentParser:
 
 def _overrides(pairs: list[str]) -> dict:
     """--set fluid.numerics.spacing=0.01 -> {"fluid.numerics.spacing": 0.01} (TOML value syntax)."""
+    import tomllib
+
+    from fsi import scene as scenes
+
     result = {}
     for pair in pairs:
         key, sep, text = pair.partition("=")
-        if not sep or not key:
+        if not sep or not key.strip():
             raise scenes.SceneError(f"--set {pair!r}: expected KEY=VALUE, e.g. scene.duration=2.0")
         try:
             result[key.strip()] = tomllib.loads(f"v = {text}")["v"]
@@ -83,13 +162,36 @@ def _overrides(pairs: list[str]) -> dict:
     return result
 
 
-def _load(args) -> scenes.Scene:
+def _load(args):
+    from fsi import scene as scenes
+
     scene = scenes.load(args.scene)
     return scene.with_overrides(_overrides(args.set)) if args.set else scene
 
 
+def _preflight(scene) -> dict:
+    """Build the structure as a run would (refusals, singular stiffness) and estimate costs."""
+    from fsi import resources
+
+    dofs = 0
+    if scene.has_structure:
+        from fsi.structure.preflight import preflight
+
+        dofs = preflight(scene)["dofs"]
+    threads = scene.fluid.numerics.threads if scene.has_fluid else 1
+    if scene.has_fluid and threads == 0:
+        from fsi.threads import default_threads
+
+        threads = default_threads()
+    return resources.estimate(scene, dofs=dofs, threads=threads)
+
+
 def _check(args) -> int:
+    from fsi import resources
+    from fsi.io import resolved_toml
+
     scene = _load(args)
+    est = _preflight(scene)
     print(resolved_toml(scene), end="")
     d = scene.derived
     parts = ["fluid (SPH)"] if scene.has_fluid else []
@@ -116,25 +218,45 @@ def _check(args) -> int:
             f"#   shell {sh.name!r}: {sh.kind} {sh.lx} x {sh.ly} m, t = {sh.thickness} m,"
             f" {len(sh.loads)} load(s)"
         )
+    avail, total = resources.available_memory()
+    print("# cost estimate (fsi/resources.py):")
+    print(f"#   particles                = {est['particles']:,}")
+    print(f"#   structural dofs          = {est['dofs']:,}")
+    if est["steps"]:
+        print(f"#   time steps               ≈ {est['steps']:,} (at least: Δt shrinks in motion)")
+    mem = f"#   memory                   ≈ {resources.human_bytes(est['memory_bytes'])}"
+    flag = (
+        "  EXCEEDS the memory available: fsi run refuses it" if est["memory_bytes"] > avail else ""
+    )
+    print(f"{mem} ({resources.human_bytes(avail)} available){flag}")
+    if est["wall_time_s"] is not None:
+        print(f"#   wall time                ≈ {resources.human_time(est['wall_time_s'])}")
     return 0
 
 
 def _run(args) -> int:
+    from fsi import resources
     from fsi.run import NotAvailableError, default_output, quick_variant, run
 
     scene = _load(args)
     if args.quick:
         scene = quick_variant(scene)
+    est = _preflight(scene)
+    if not args.ignore_memory:
+        resources.check_memory(est)
     out = args.out or default_output(scene)
     log.info("running %s -> %s", scene.name, out)
     try:
         summary = run(scene, out, force=args.force, progress=not args.quiet)
     except NotAvailableError as err:
         print(f"fsi: not available yet: {err}", file=sys.stderr)
-        return 3
+        return EXIT["not_available"]
+    out = Path(summary.get("directory", out))
     print(f"\n{scene.name}: {summary['status']} in {summary['wall_time_s']:.1f} s wall time")
+    if summary.get("diverged"):
+        print(f"fsi: diverged: {summary['diverged']['message']}", file=sys.stderr)
     for name, st in summary.get("probes", {}).items():
-        extra = f", A_max = {st['A_max']:.4g}" if "A_max" in st else ""
+        extra = f", A_max = {st['A_max']:.4g}" if st.get("A_max") is not None else ""
         print(
             f"  {name}: min {st['min']:.5g}, max {st['max']:.5g}"
             f" at t = {st['t_at_max']:.3g} s{extra}"
@@ -145,7 +267,16 @@ def _run(args) -> int:
         if scene.has_fluid
         else f"results: {out}/summary.json; ParaView: {out}/shell/"
     )
-    return 130 if summary["status"] == "interrupted" else 0
+    return exit_code(summary)
+
+
+def exit_code(summary: dict) -> int:
+    """The exit code of a run from its summary (EXIT)."""
+    if summary.get("status") == "diverged":
+        return EXIT[summary["diverged"]["reason"]]
+    if summary.get("status") == "interrupted":
+        return EXIT.get(summary.get("signal", "SIGINT"), 130)
+    return 0
 
 
 def _module_main(module: str, argv: list[str]) -> int:
@@ -154,16 +285,38 @@ def _module_main(module: str, argv: list[str]) -> int:
     except ModuleNotFoundError as err:
         if err.name != f"fsi.studies.{module}":
             raise
-        names = sorted(m.name for m in pkgutil.iter_modules(studies.__path__))
-        print(f"fsi: no study {module!r}; available: {', '.join(names)}", file=sys.stderr)
-        return 2
+        print(f"fsi: no study {module!r}; available: {', '.join(_study_names())}", file=sys.stderr)
+        return EXIT["refused"]
     return int(mod.main(argv) or 0)
 
 
+_DISK = {errno.ENOSPC: "no space left on the disk", errno.EDQUOT: "disk quota exceeded"}
+_DISK.update({errno.EROFS: "read-only file system", errno.EACCES: "permission denied"})
+_DISK.update({errno.EPERM: "operation not permitted"})
+
+
 def main(argv: list[str] | None = None) -> int:
+    from fsi import signals
+
+    signals.install()
+    try:
+        return _main(argv)
+    except signals.Stop as err:
+        print(f"fsi: stopped by {err} during start-up: nothing was written", file=sys.stderr)
+        return err.exit_code
+    except KeyboardInterrupt:
+        print("fsi: interrupted", file=sys.stderr)
+        return EXIT["SIGINT"]
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     level = logging.WARNING if args.quiet else (logging.DEBUG if args.verbose > 1 else logging.INFO)
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    from fsi import resources
+    from fsi import scene as scenes
+    from fsi.io.output import OutputError
+
     try:
         if args.command == "check":
             return _check(args)
@@ -172,15 +325,15 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "study":
             return _module_main(args.name, args.args)
         return _module_main(BENCHES[args.name], args.args)
-    except scenes.SceneError as err:
+    except (scenes.SceneError, OutputError, resources.NotEnoughMemoryError) as err:
         print(f"fsi: error: {err}", file=sys.stderr)
-        return 2
-    except OutputExistsError as err:
-        print(f"fsi: error: {err}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("fsi: interrupted", file=sys.stderr)
-        return 130
+        return EXIT["refused"]
+    except OSError as err:
+        if err.errno not in _DISK:
+            raise
+        where = f" ({err.filename})" if err.filename else ""
+        print(f"fsi: error: cannot write the output{where}: {_DISK[err.errno]}", file=sys.stderr)
+        return EXIT["refused"]
 
 
 if __name__ == "__main__":

@@ -97,10 +97,10 @@ def run(
             "which is not available yet; make the walls rigid (remove [[wall]]) to run the "
             "fluid alone"
         )
-    out = RunOutput(out_dir or default_output(scene), scene, force=force)
-    if scene.has_fluid:
-        return _run_fluid(scene, out, progress)
-    return _run_structure(scene, out, progress)
+    with RunOutput(out_dir or default_output(scene), scene, force=force) as out:
+        if scene.has_fluid:
+            return _run_fluid(scene, out, progress)
+        return _run_structure(scene, out, progress)
 
 
 def _run_fluid(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
@@ -109,6 +109,7 @@ def _run_fluid(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
     t0 = time.perf_counter()
     solver = FluidSolver(scene)
     setup_s = time.perf_counter() - t0
+    out.start()
     log.info("fluid: %d fluid + %d boundary particles", solver.n_fluid, solver.n_boundary)
     bar = Progress(scene.duration, progress)
     every, snap_every = scene.output.probe_interval, scene.output.interval
@@ -171,6 +172,7 @@ def _run_structure(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
     t0 = time.perf_counter()
     model = ShellSolver(scene)
     setup_s = time.perf_counter() - t0
+    out.start()
     dynamic = scene.structure.analysis == "dynamic"
     bar = Progress(scene.duration, progress and dynamic)
     status = "complete"

@@ -30,6 +30,7 @@ import dataclasses
 import difflib
 import functools
 import math
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -41,6 +42,9 @@ GAMMA_TAIT = 7.0  # exponent of the Tait equation of state (paper, eq. 6)
 SUPPORTS = ("clamped", "simply_supported", "soft_simply_supported", "free")
 SIDES_3D = ("x-", "x+", "y-", "y+")
 SIDES_2D = ("x-", "x+")
+
+
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
 
 
 class SceneError(ValueError):
@@ -80,7 +84,7 @@ def _meta(kind, default=dataclasses.MISSING, **extra):
 
 @dataclass(frozen=True, kw_only=True)
 class SceneInfo:
-    name: str = _meta("str", "scene")
+    name: str = _meta("name", "scene")  # a plain word: runs/NAME is its default output
     dimension: int = _choice(3, (2, 3))
     duration: float = _num(1.0, gt=0.0, unit="s")  # simulated time
 
@@ -117,7 +121,7 @@ class FluidNumerics:
     boundary_layers: int = _num(2, ge=1, le=6, integer=True)
     cfl: float = _num(0.3, gt=0.0, le=1.0)  # Δt = cfl·min(Δt_f, Δt_cv), paper eq. (12)
     energy: bool = _meta("bool", False)  # integrate the energy equation (11)
-    threads: int = _num(0, ge=0, integer=True)  # Numba threads; 0 = all cores
+    threads: int = _num(0, ge=0, integer=True)  # Numba threads; 0 = the cores free of other work
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -161,6 +165,12 @@ def _read_record(path: str) -> tuple[np.ndarray, np.ndarray]:
     if data.shape[1] < 2 or data.shape[0] < 2:
         raise SceneError(f"{path}: an accelerogram needs two columns (t, a) and two rows at least")
     ts, acc = data[:, 0].copy(), data[:, 1].copy()
+    bad = np.flatnonzero(~(np.isfinite(ts) & np.isfinite(acc)))
+    if bad.size:
+        raise SceneError(
+            f"{path}: row {bad[0] + 1} of the accelerogram is not a finite number "
+            f"(t = {ts[bad[0]]}, a = {acc[bad[0]]}); {bad.size} such row(s)"
+        )
     if np.any(np.diff(ts) <= 0):
         raise SceneError(f"{path}: the times of an accelerogram must increase strictly")
     return ts, acc
@@ -299,6 +309,8 @@ class Scene:
     output: Output = field(default_factory=Output)
     source: Path | None = field(default=None, compare=False)
     derived: Derived = field(default_factory=Derived, compare=False)
+    # [excitation] as written (amplitude_g, frequency_ratio kept), so that --set re-resolves it
+    written_excitation: dict = field(default_factory=dict, compare=False)
 
     @property
     def name(self) -> str:
@@ -327,19 +339,53 @@ class Scene:
     def with_overrides(self, overrides: dict[str, Any]) -> Scene:
         """A new, re-validated scene with dotted keys replaced: {"fluid.numerics.spacing": 0.01}.
 
-        List sections are addressed by index: ``"probe.0.position"``.
+        List sections are addressed by index: ``"probe.0.position"``. The excitation keeps the
+        form it was written in (``amplitude_g``, ``frequency_ratio`` are resolved again against
+        the new scene); setting one form of a pair replaces the other.
         """
         data = to_dict(self)
+        if self.written_excitation:
+            data["excitation"] = dict(self.written_excitation)
         for key, value in overrides.items():
-            node: Any = data
-            parts = key.split(".")
-            for part in parts[:-1]:
-                node = node[int(part)] if isinstance(node, list) else node.setdefault(part, {})
-            if isinstance(node, list):
-                node[int(parts[-1])] = value
-            else:
-                node[parts[-1]] = value
+            _set_dotted(data, key, value, self.source)
         return from_dict(data, source=self.source)
+
+
+_PAIRS = {"amplitude": "amplitude_g", "frequency": "frequency_ratio"}
+_PAIRS.update({v: k for k, v in _PAIRS.items()})
+
+
+def _set_dotted(data: dict, key: str, value: Any, source: Path | None) -> None:
+    """data[a][b][0][c] = value for key "a.b.0.c", or a SceneError naming the key."""
+    where = f"{source}: " if source else ""
+    parts = key.split(".")
+    if not all(parts):
+        raise SceneError(f"{where}--set {key!r}: empty part in the key")
+    node: Any = data
+    for depth, part in enumerate(parts):
+        here = ".".join(parts[:depth]) or "the scene"
+        last = depth == len(parts) - 1
+        if isinstance(node, list):
+            if not part.isdigit() or int(part) >= len(node):
+                raise SceneError(
+                    f"{where}--set {key!r}: {here!r} is a list of {len(node)} table(s): "
+                    f"the index {part!r} must be 0 to {len(node) - 1}"
+                )
+            if last:
+                node[int(part)] = value
+            else:
+                node = node[int(part)]
+        elif isinstance(node, dict):
+            if last:
+                if parts[0] == "excitation" and depth == 1 and part in _PAIRS:
+                    node.pop(_PAIRS[part], None)
+                node[part] = value
+            else:
+                node = node.setdefault(part, {})
+        else:
+            raise SceneError(
+                f"{where}--set {key!r}: {here!r} is a value ({node!r}), not a table or a list"
+            )
 
 
 # --------------------------------------------------------------------------------------------
@@ -404,12 +450,21 @@ class _Ctx:
 def load(path: str | Path) -> Scene:
     """Read, validate and resolve a TOML scene file."""
     path = Path(path)
+    if path.is_dir():
+        raise SceneError(f"{path}: is a folder, not a scene file (give the .toml file in it)")
     if not path.is_file():
         raise SceneError(f"{path}: scene file not found")
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError as err:
+        raise SceneError(
+            f"{path}: not a UTF-8 text file (byte {err.start}: {err.reason}); a scene is TOML "
+            "text in UTF-8"
+        ) from None
     except tomllib.TOMLDecodeError as err:
         raise SceneError(f"{path}: not valid TOML: {err}") from None
+    except OSError as err:
+        raise SceneError(f"{path}: cannot read it ({err.strerror})") from None
     return from_dict(data, source=path.resolve())
 
 
@@ -471,8 +526,11 @@ def from_dict(data: dict, source: Path | None = None) -> Scene:
     )
     _check_scene(ctx, scene)
     derived = _derive(scene)
-    excitation = _build_excitation(ctx, data.get("excitation", {}), derived, scene)
-    return dataclasses.replace(scene, excitation=excitation, derived=derived)
+    written = data.get("excitation", {})
+    excitation = _build_excitation(ctx, written, derived, scene)
+    return dataclasses.replace(
+        scene, excitation=excitation, derived=derived, written_excitation=dict(written)
+    )
 
 
 def _attach_loads(ctx: _Ctx, shells: list[Shell], loads: list[dict]) -> list[Shell]:
@@ -505,7 +563,14 @@ def _build_excitation(ctx: _Ctx, table: Any, derived: Derived, scene: Scene) -> 
                 "give amplitude or amplitude_g, not both",
             )
         g = scene.fluid.gravity if scene.fluid else 9.81
-        table["amplitude"] = _as_float(ctx, table.pop("amplitude_g"), "excitation.amplitude_g") * g
+        a_g = _as_float(ctx, table.pop("amplitude_g"), "excitation.amplitude_g")
+        if a_g < 0 or (a_g == 0 and table.get("kind") == "harmonic"):
+            raise ctx.fail("excitation.amplitude_g", a_g, "must be > 0 (in units of g)")
+        if g <= 0:
+            raise ctx.fail(
+                "excitation.amplitude_g", a_g, "needs fluid.gravity > 0: give amplitude in m/s2"
+            )
+        table["amplitude"] = a_g * g
     if "frequency_ratio" in table:
         ratio = _as_float(ctx, table.pop("frequency_ratio"), "excitation.frequency_ratio")
         if "frequency" in table:
@@ -522,7 +587,17 @@ def _build_excitation(ctx: _Ctx, table: Any, derived: Derived, scene: Scene) -> 
             raise ctx.fail(
                 "excitation.frequency_ratio", ratio, "needs a [tank] and [fluid] to define f1"
             )
-        table["frequency"] = ratio * derived.f1
+        f = ratio * derived.f1
+        if not (math.isfinite(f) and f > 0):
+            t = scene.tank
+            raise ctx.fail(
+                "excitation.frequency_ratio",
+                ratio,
+                f"the first sloshing frequency f1 = {derived.f1:g} Hz of this tank (fluid.gravity"
+                f" = {scene.fluid.gravity:g} m/s2, tank.length = {t.length:g} m, tank.fill_depth"
+                f" = {t.fill_depth:g} m) gives no frequency: give excitation.frequency in Hz",
+            )
+        table["frequency"] = f
     exc = _build(ctx, Excitation, table, "excitation")
     if exc.kind == "harmonic":
         if exc.frequency <= 0:
@@ -568,6 +643,13 @@ def _check_scene(ctx: _Ctx, s: Scene) -> None:
     if s.walls and not s.has_fluid:
         raise ctx.fail(
             "wall", [w.side for w in s.walls], "a deformable [[wall]] needs a [tank] and [fluid]"
+        )
+    if s.fluid is not None and s.fluid.gravity <= 0 and s.fluid.numerics.sound_speed == "auto":
+        raise ctx.fail(
+            "fluid.gravity",
+            s.fluid.gravity,
+            "must be > 0 m/s2 with fluid.numerics.sound_speed = 'auto' (c0 = 10 sqrt(g H)); "
+            "for a liquid without gravity give the sound speed in m/s",
         )
     if s.tank is not None:
         t, dim = s.tank, s.dimension
@@ -749,6 +831,15 @@ def _convert(ctx: _Ctx, meta, value: Any, path: str):
     if kind == "str":
         if not isinstance(value, str) or not value:
             raise ctx.fail(path, value, "must be a non-empty string")
+        return value
+    if kind == "name":
+        if not isinstance(value, str) or not _NAME.fullmatch(value):
+            raise ctx.fail(
+                path,
+                value,
+                "must be a plain word of letters, digits, '_', '-' and '.', starting with a "
+                "letter or digit, at most 64 characters (it names the folder runs/NAME)",
+            )
         return value
     if kind == "bool":
         if not isinstance(value, bool):

@@ -10,6 +10,7 @@ import pytest
 
 from fsi import scene as scenes
 from fsi.io import OutputExistsError, PvdSeries, RunOutput, atomic_path, read_pvd
+from fsi.io.output import OutputError
 
 
 def test_vtu_series_reads_back_with_meshio(tmp_path):
@@ -74,8 +75,13 @@ def test_existing_output_needs_force(tmp_path, rigid_2d):
     scene = scenes.from_dict(rigid_2d)
     (tmp_path / "run").mkdir()
     (tmp_path / "run" / "keep.txt").write_text("results")
+    for force in (False, True):  # not written by fsi: refused, --force or not (issue 9)
+        with pytest.raises(OutputError, match="not written by fsi"):
+            RunOutput(tmp_path / "run", scene, force=force)
+    assert (tmp_path / "run" / "keep.txt").exists()
+    (tmp_path / "run" / "keep.txt").unlink()
+    RunOutput(tmp_path / "run", scene).finish({})
     with pytest.raises(OutputExistsError, match="--force"):
         RunOutput(tmp_path / "run", scene)
-    assert (tmp_path / "run" / "keep.txt").exists()
-    RunOutput(tmp_path / "run", scene, force=True)
+    RunOutput(tmp_path / "run", scene, force=True).finish({})
     assert not (tmp_path / "run" / "keep.txt").exists()

@@ -24,6 +24,8 @@ import time
 import numba
 import numpy as np
 
+from fsi.threads import default_threads
+
 from . import eos
 from .boundaries import SIDES, tank_boundary
 from .equations import BOUNDARY, FLUID, VISCOSITY, compute_rates_sym, make_par
@@ -67,7 +69,8 @@ class FluidSolver:
         self.dim = dim = int(scene.dimension)
         nthreads = num.threads if threads is None else threads
         most = numba.config.NUMBA_NUM_THREADS
-        numba.set_num_threads(min(int(nthreads), most) if nthreads and nthreads > 0 else most)
+        free = min(default_threads(), most)  # 0: the cores free of other work (fsi/threads.py)
+        numba.set_num_threads(min(int(nthreads), most) if nthreads and nthreads > 0 else free)
         self.threads = numba.get_num_threads()
 
         dx = num.spacing

@@ -1,5 +1,6 @@
 """The output directory of one run (the contract in design.md, "What a run writes")::
 
+    OUT/manifest.json         who wrote the folder (fsi, version, scene) and its entries
     OUT/scene.resolved.toml   the scene with every default filled in (re-runnable as it is)
     OUT/summary.json          scene, version, wall time, steps, sizes, probe statistics, ...
     OUT/probes.csv            t, then one column per probe
@@ -9,13 +10,29 @@
 
 Every file is written atomically. ``probes.csv`` is rewritten whole at each snapshot, so an
 interrupted run keeps every row up to its last snapshot.
+
+Safety of the user's files (:func:`check_target`):
+
+- the target is resolved first (``..`` and symbolic links in its parents); a target that is
+  itself a symbolic link, a file, ``/``, the home folder, the current folder, the scene's own
+  folder or a folder above any of these is refused;
+- a non-empty target is replaced only when its ``manifest.json`` says an fsi run wrote it and it
+  holds nothing but the entries listed there (and the temporary files of a killed run), and only
+  with ``force``; anything else is refused, ``force`` or not;
+- the new run is written in a hidden sibling folder ``.NAME.fsi-new-XXXX`` and moved into place
+  by :meth:`RunOutput.start` (the runner calls it once the solvers are built), so a run that
+  fails during set-up leaves the old run as it was and no new folder.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fnmatch
 import json
 import math
+import os
 import shutil
+import tempfile
 import time
 from pathlib import Path
 
@@ -24,31 +41,174 @@ import numpy as np
 import fsi
 from fsi import scene as scenes
 from fsi.io import toml_writer
-from fsi.io.atomic import atomic_path, write_json, write_text
+from fsi.io.atomic import PART_GLOB, atomic_path, dir_mode, finite_json, write_json, write_text
 from fsi.io.vtk import PvdSeries
 
+MANIFEST = "manifest.json"
 
-class OutputExistsError(FileExistsError):
+
+class OutputError(Exception):
+    """An output folder that cannot or must not be written; the message says why."""
+
+
+class OutputExistsError(OutputError, FileExistsError):
     pass
 
 
-class RunOutput:
-    def __init__(self, directory: str | Path, scene: scenes.Scene, force: bool = False):
-        self.directory = Path(directory)
-        if self.directory.exists() and any(self.directory.iterdir()):
+def read_manifest(directory: Path) -> dict | None:
+    """The manifest of an fsi run folder, or None when there is none (or it is not ours)."""
+    try:
+        data = json.loads((directory / MANIFEST).read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or data.get("written_by") != "fsi":
+        return None
+    return data
+
+
+def _protected(scene: scenes.Scene) -> list[tuple[Path, str]]:
+    places = [(Path("/"), "the root folder"), (Path.cwd().resolve(), "the current folder")]
+    with contextlib.suppress(RuntimeError):
+        places.append((Path.home().resolve(), "the home folder"))
+    if scene.source is not None:
+        places.append((Path(scene.source).resolve().parent, "the scene's own folder"))
+    return places
+
+
+def check_target(directory: str | Path, scene: scenes.Scene, force: bool = False) -> Path:
+    """The resolved output folder, or an :class:`OutputError` saying why it is refused."""
+    given = Path(directory)
+    if given.is_symlink():
+        raise OutputError(
+            f"output directory {given} is a symbolic link (to {os.readlink(given)}): "
+            "give the folder it points to, or another one"
+        )
+    target = Path(os.path.realpath(given))
+    for place, what in _protected(scene):
+        if target == place or target in place.parents:
+            where = "is" if target == place else "contains"
+            raise OutputError(
+                f"output directory {given} (= {target}) {where} {what}: "
+                "fsi writes a run into a folder of its own, e.g. runs/NAME"
+            )
+    if target.exists() and not target.is_dir():
+        raise OutputError(f"output directory {given} exists and is not a folder")
+    if target.is_dir():
+        try:
+            entries = sorted(p.name for p in target.iterdir())
+        except OSError as err:
+            raise OutputError(
+                f"output directory {given}: cannot read it ({err.strerror})"
+            ) from None
+        if entries:
+            manifest = read_manifest(target)
+            if manifest is None:
+                raise OutputError(
+                    f"output directory {given} is not empty and was not written by fsi "
+                    f"(no {MANIFEST}); fsi removes only its own runs: choose another folder"
+                )
+            ours = set(manifest.get("entries", [])) | {MANIFEST}
+            foreign = [e for e in entries if e not in ours and not fnmatch.fnmatch(e, PART_GLOB)]
+            if foreign:
+                raise OutputError(
+                    f"output directory {given} holds an fsi run and files fsi did not write "
+                    f"({', '.join(foreign[:5])}{', ...' if len(foreign) > 5 else ''}): "
+                    "move them away or choose another folder"
+                )
             if not force:
                 raise OutputExistsError(
-                    f"output directory {self.directory} exists and is not empty: "
-                    "pass --force to overwrite it"
+                    f"output directory {given} holds an earlier fsi run: pass --force to "
+                    "replace it (only the files that run wrote are removed)"
                 )
-            shutil.rmtree(self.directory)
-        self.directory.mkdir(parents=True, exist_ok=True)
+    return target
+
+
+def _remove_stale_siblings(target: Path) -> None:
+    """Staging folders of earlier runs into ``target`` whose process is gone (a kill -9)."""
+    for p in target.parent.glob(f".{target.name}.fsi-*"):
+        manifest = read_manifest(p)
+        if manifest is None or not p.is_dir():
+            continue
+        try:
+            os.kill(int(manifest.get("pid", -1)), 0)
+        except ProcessLookupError:
+            shutil.rmtree(p, ignore_errors=True)
+        except (OSError, ValueError, OverflowError):
+            pass
+
+
+class RunOutput:
+    """The output folder of one run, written beside the target until :meth:`start`."""
+
+    def __init__(self, directory: str | Path, scene: scenes.Scene, force: bool = False):
+        self.target = check_target(directory, scene, force)
         self.scene = scene
+        self.force = force
+        self.started_output = False
+        try:
+            self.target.parent.mkdir(parents=True, exist_ok=True)
+            _remove_stale_siblings(self.target)
+            staging = tempfile.mkdtemp(
+                prefix=f".{self.target.name}.fsi-new-", dir=self.target.parent
+            )
+            os.chmod(staging, dir_mode())
+        except OSError as err:
+            raise OutputError(
+                f"output directory {directory}: cannot create it ({err.strerror or err})"
+            ) from None
+        self.directory = Path(staging)
         self.started = time.perf_counter()
         self.probe_names = [p.name for p in scene.probes]
         self.rows: list[list[float]] = []
         self._particles: PvdSeries | None = None
+        self.entries: list[str] = []
+        self._own("scene.resolved.toml")
         write_text(self.directory / "scene.resolved.toml", resolved_toml(scene))
+
+    # -- the folder --------------------------------------------------------------------------
+    def _own(self, name: str) -> None:
+        """Record a top-level entry in the manifest before it is written."""
+        if name in self.entries:
+            return
+        self.entries.append(name)
+        manifest = {
+            "written_by": "fsi",
+            "version": fsi.__version__,
+            "scene": self.scene.name,
+            "pid": os.getpid(),
+            "entries": self.entries,
+        }
+        write_json(self.directory / MANIFEST, manifest)
+
+    def start(self) -> None:
+        """Move the new run into place, replacing the earlier run there (checked again)."""
+        if self.started_output:
+            return
+        old = None
+        if self.target.exists():
+            check_target(self.target, self.scene, self.force)
+            if any(self.target.iterdir()):
+                old = Path(
+                    tempfile.mkdtemp(prefix=f".{self.target.name}.fsi-old-", dir=self.target.parent)
+                )
+                os.replace(self.target, old / "run")
+        os.replace(self.directory, self.target)
+        self.directory = self.target
+        self.started_output = True
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+
+    def abort(self) -> None:
+        """A run that failed before :meth:`start`: remove the staging folder, keep the old run."""
+        if not self.started_output:
+            shutil.rmtree(self.directory, ignore_errors=True)
+
+    def __enter__(self) -> RunOutput:
+        return self
+
+    def __exit__(self, kind, err, tb) -> None:
+        if kind is not None:
+            self.abort()
 
     # -- time series ---------------------------------------------------------------------
     def probe_row(self, t: float, values: dict[str, float]) -> None:
@@ -56,6 +216,8 @@ class RunOutput:
         self.rows.append([float(t)] + [float(values.get(n, math.nan)) for n in self.probe_names])
 
     def flush_probes(self) -> None:
+        self.start()
+        self._own("probes.csv")
         with atomic_path(self.directory / "probes.csv") as tmp:
             with open(tmp, "w") as f:
                 f.write(",".join(["t"] + self.probe_names) + "\n")
@@ -63,24 +225,29 @@ class RunOutput:
                     f.write(",".join(f"{v:.9g}" for v in row) + "\n")
 
     def particles(self, t: float, points: np.ndarray, fields: dict[str, np.ndarray]) -> Path:
+        self.start()
         if self._particles is None:
+            self._own("particles")
             self._particles = PvdSeries(self.directory / "particles", "particles")
         path = self._particles.add(t, points, fields)
         self.flush_probes()
         return path
 
     # -- folders for the solvers -----------------------------------------------------------
-    @property
-    def shell_dir(self) -> Path:
-        path = self.directory / "shell"
-        path.mkdir(exist_ok=True)
+    def _subdir(self, name: str) -> Path:
+        self.start()
+        self._own(name)
+        path = self.directory / name
+        path.mkdir(mode=dir_mode(), exist_ok=True)
         return path
 
     @property
+    def shell_dir(self) -> Path:
+        return self._subdir("shell")
+
+    @property
     def plots_dir(self) -> Path:
-        path = self.directory / "plots"
-        path.mkdir(exist_ok=True)
-        return path
+        return self._subdir("plots")
 
     def atomic_path(self, path: str | Path):
         return atomic_path(path)
@@ -106,7 +273,7 @@ class RunOutput:
         return stats
 
     def finish(self, extra: dict) -> dict:
-        """Write probes.csv and summary.json; returns the summary."""
+        """Write probes.csv and summary.json; returns the summary (as written: JSON-plain)."""
         self.flush_probes()
         summary = {
             "scene": self.scene.name,
@@ -115,13 +282,14 @@ class RunOutput:
             "probes": self.probe_stats(),
             **extra,
         }
+        self._own("summary.json")
         write_json(self.directory / "summary.json", summary)
-        return summary
+        return finite_json(summary)
 
 
 def resolved_toml(scene: scenes.Scene) -> str:
     head = (
         f"# Resolved scene written by fsi {fsi.__version__}: every default filled in.\n"
-        f"# Derived: {json.dumps(scenes.derived_dict(scene))}\n"
+        f"# Derived: {json.dumps(finite_json(scenes.derived_dict(scene)))}\n"
     )
     return head + toml_writer.dumps(scenes.to_dict(scene))
