@@ -112,7 +112,14 @@ def _parser() -> argparse.ArgumentParser:
         epilog=EXIT_HELP,
         formatter_class=raw,
     )
-    r.add_argument("scene", type=Path, help="the scene file (TOML)")
+    r.add_argument("scene", type=Path, nargs="?", help="the scene file (TOML)")
+    r.add_argument(
+        "--resume",
+        type=Path,
+        metavar="OUT",
+        help="continue the stopped run in OUT from its checkpoint (OUT/checkpoint/state.npz, "
+        "written at a stop and every output.checkpoint_interval minutes); no SCENE then",
+    )
     r.add_argument(
         "--out",
         type=Path,
@@ -236,8 +243,17 @@ def _check(args) -> int:
 
 def _run(args) -> int:
     from fsi import resources
-    from fsi.run import NotAvailableError, default_output, quick_variant, run
+    from fsi import scene as scenes
+    from fsi.run import NotAvailableError, default_output, quick_variant, resume, run
 
+    if args.resume is not None:
+        if args.scene is not None or args.set or args.quick or args.out or args.force:
+            raise scenes.SceneError("--resume OUT takes no SCENE, --set, --quick, --out, --force")
+        summary = resume(args.resume, progress=not args.quiet)
+        print(f"\n{summary['scene']}: {summary['status']} (resumed) at t = {summary['time']:.6g} s")
+        return exit_code(summary)
+    if args.scene is None:
+        raise scenes.SceneError("fsi run: give a SCENE file (or --resume OUT)")
     scene = _load(args)
     if args.quick:
         scene = quick_variant(scene)
@@ -302,7 +318,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return _main(argv)
     except signals.Stop as err:
-        print(f"fsi: stopped by {err} during start-up: nothing was written", file=sys.stderr)
+        print(f"fsi: stopped by {err}; the files written are whole", file=sys.stderr)
         return err.exit_code
     except KeyboardInterrupt:
         print("fsi: interrupted", file=sys.stderr)

@@ -103,59 +103,137 @@ def run(
         return _run_structure(scene, out, progress)
 
 
-def _run_fluid(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
+def resume(out_dir: str | Path, progress: bool = False) -> dict:
+    """Continue a stopped fluid run from OUT/checkpoint (see fsi.io.checkpoint)."""
+    from fsi.io import checkpoint
+
+    out_dir = Path(out_dir)
+    if not checkpoint.path_of(out_dir).is_file():
+        raise scenes.SceneError(
+            f"{out_dir}: no {checkpoint.FOLDER}/{checkpoint.FILE} to resume from (only a fluid "
+            "run that was stopped, or ran past output.checkpoint_interval, has one)"
+        )
+    scene = scenes.load(out_dir / "scene.resolved.toml")
+    state = checkpoint.load(out_dir)
+    out = RunOutput.resume(out_dir, scene, state["rows"], state["meta"]["loop"]["pvd"])
+    return _run_fluid(scene, out, progress, state=state)
+
+
+_FLUSH_S = 1.0  # probe rows reach probes.csv at least this often (wall time)
+
+
+def _run_fluid(scene: scenes.Scene, out: RunOutput, progress: bool, state=None) -> dict:
+    """The fluid time loop: probes, snapshots, the divergence guard, signals, checkpoints.
+
+    Order within one pass: probe row and snapshot at t; stop at the end; keep the state as the
+    last good one, step, check it (fsi.guard); then a stop signal or a due checkpoint writes
+    the checkpoint of the state just reached, before its probe row, which is where the loop of
+    a resumed run starts.
+    """
+    from fsi import guard as guards
+    from fsi import signals
     from fsi.fluid.solver import FluidSolver
+    from fsi.io import checkpoint
 
     t0 = time.perf_counter()
     solver = FluidSolver(scene)
+    every, snap_every = scene.output.probe_interval, scene.output.interval
+    next_probe, next_snap = 0.0, 0.0
+    if state is not None:
+        loop = checkpoint.restore(solver, state)
+        next_probe, next_snap = loop["next_probe"], loop["next_snap"]
+        log.info("resumed at t = %.6g s (step %d)", solver.time, solver.n_steps)
     setup_s = time.perf_counter() - t0
     out.start()
     log.info("fluid: %d fluid + %d boundary particles", solver.n_fluid, solver.n_boundary)
     bar = Progress(scene.duration, progress)
-    every, snap_every = scene.output.probe_interval, scene.output.interval
-    next_probe, next_snap = 0.0, 0.0
-    status = "complete"
+    guard = guards.FluidGuard(solver, scene)
+    status, diverged, stop = "complete", None, None
     eps = 1e-9 * scene.duration
-    t_loop = time.perf_counter()
+    t_loop = last_flush = last_ckpt = time.perf_counter()
+    ckpt_every = 60.0 * scene.output.checkpoint_interval
+
+    def save_checkpoint():
+        loop = {"next_probe": next_probe, "next_snap": next_snap, "pvd": out.pvd_entries()}
+        out.own(checkpoint.FOLDER)
+        checkpoint.save(out.directory, solver, loop, out.rows)
+
     try:
-        while True:
-            t = solver.time
-            if t >= next_probe - eps:
-                out.probe_row(t, solver.probe_values())
-                next_probe = t + every if every > 0 else t
-            if t >= next_snap - eps:
-                out.particles(t, *solver.snapshot())
-                while next_snap <= t + eps:
-                    next_snap += snap_every
-            if t >= scene.duration - eps:
-                break
-            solver.step()
-            bar(solver.time, solver.n_steps)
-    except KeyboardInterrupt:
+        with signals.polling():
+            while True:
+                t = solver.time
+                if t >= next_probe - eps:
+                    out.probe_row(t, solver.probe_values())
+                    next_probe = t + every if every > 0 else t
+                if t >= next_snap - eps:
+                    out.particles(t, *solver.snapshot())
+                    while next_snap <= t + eps:
+                        next_snap += snap_every
+                now = time.perf_counter()
+                if now - last_flush >= _FLUSH_S:
+                    out.flush_probes()
+                    last_flush = now
+                if t >= scene.duration - eps:
+                    break
+                guard.keep(solver)
+                solver.step()
+                guard.check(solver)
+                bar(solver.time, solver.n_steps)
+                stop = signals.requested()
+                if stop is not None or (ckpt_every > 0 and now - last_ckpt >= ckpt_every):
+                    with signals.deferred():
+                        save_checkpoint()
+                    last_ckpt = now
+                if stop is not None:
+                    status = "interrupted"
+                    log.warning("stopped at t = %.4f s: checkpoint written", solver.time)
+                    break
+    except guards.Diverged as err:
+        status, diverged = "diverged", err
+        log.error("diverged: %s", err.message)
+        guard.restore_good(solver)
+    except KeyboardInterrupt:  # a library caller without fsi.signals.install()
         status = "interrupted"
         log.warning("interrupted at t = %.4f s: writing what was computed", solver.time)
     finally:
         bar.close()
     loop_s = time.perf_counter() - t_loop
-    points, fields = solver.snapshot()
-    plots = probe_plots(out.rows, scene.probes, out.plots_dir, scene.tank.fill_depth)
-    plots.append(particle_side_view(points, fields, solver.time, out.plots_dir / "final_state.png"))
-    extra = {
-        "status": status,
-        "model": "fluid",
-        "dimension": scene.dimension,
-        "time": solver.time,
-        "steps": solver.n_steps,
-        "particles": solver.n_fluid + solver.n_boundary,
-        "dofs": 0,
-        "setup_time_s": setup_s,
-        "loop_time_s": loop_s,
-        "derived": scenes.derived_dict(scene),
-        **solver.summary(),
-        "plots": [str(p.relative_to(out.directory)) for p in plots],
-        "probes": _with_amplitudes(out.probe_stats(), scene),
-    }
-    return out.finish(extra)
+    with signals.deferred():
+        points, fields = solver.snapshot()
+        if diverged is not None:  # the last good state as the final snapshot
+            out.particles(solver.time, points, fields)
+        plots = probe_plots(out.rows, scene.probes, out.plots_dir, scene.tank.fill_depth)
+        final = out.plots_dir / "final_state.png"
+        plots.append(particle_side_view(points, fields, solver.time, final))
+        extra = {
+            "status": status,
+            "model": "fluid",
+            "dimension": scene.dimension,
+            "time": solver.time,
+            "steps": solver.n_steps,
+            "particles": solver.n_fluid + solver.n_boundary,
+            "dofs": 0,
+            "setup_time_s": setup_s,
+            "loop_time_s": loop_s,
+            "derived": scenes.derived_dict(scene),
+            **solver.summary(),
+            "guard": guard.summary(),
+            "plots": [str(p.relative_to(out.directory)) for p in plots],
+            "probes": _with_amplitudes(out.probe_stats(), scene),
+            "directory": str(out.directory),
+        }
+        if diverged is not None:
+            extra["diverged"] = diverged.as_dict()
+        if stop is not None:
+            extra["signal"] = _signal_name(stop)
+            extra["resume"] = f"fsi run --resume {out.directory}"
+        return out.finish(extra)
+
+
+def _signal_name(signum: int) -> str:
+    import signal
+
+    return signal.Signals(signum).name
 
 
 def _with_amplitudes(stats: dict, scene: scenes.Scene) -> dict:
@@ -175,12 +253,22 @@ def _run_structure(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
     out.start()
     dynamic = scene.structure.analysis == "dynamic"
     bar = Progress(scene.duration, progress and dynamic)
-    status = "complete"
+    status, diverged = "complete", None
     try:
         results = model.run(out, progress=bar)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as err:
         status, results = "interrupted", {}
+        if getattr(err, "signum", None) is not None:
+            results["signal"] = _signal_name(err.signum)
         log.warning("interrupted: writing what was computed")
+    except RuntimeError as err:
+        from fsi.guard import newton_failure
+
+        diverged = newton_failure(err, getattr(model, "t", None))
+        if diverged is None:
+            raise
+        status, results = "diverged", {"diverged": diverged.as_dict()}
+        log.error("diverged: %s", diverged.message)
     finally:
         bar.close()
     plots = probe_plots(out.rows, scene.probes, out.plots_dir) if dynamic else []

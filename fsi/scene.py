@@ -121,6 +121,10 @@ class FluidNumerics:
     boundary_layers: int = _num(2, ge=1, le=6, integer=True)
     cfl: float = _num(0.3, gt=0.0, le=1.0)  # Δt = cfl·min(Δt_f, Δt_cv), paper eq. (12)
     energy: bool = _meta("bool", False)  # integrate the energy equation (11)
+    # divergence guard (fsi/guard.py): fluid particles tolerated beyond the tank's walls, and
+    # the floor of Δt as a fraction of the estimate at rest
+    lost_particles: int = _num(0, ge=0, integer=True)
+    dt_floor: float = _num(1.0e-3, gt=0.0, lt=1.0)
     threads: int = _num(0, ge=0, integer=True)  # Numba threads; 0 = the cores free of other work
 
 
@@ -267,6 +271,8 @@ class Output:
     directory: Path | None = _meta("path", None)
     interval: float = _num(0.05, gt=0.0, unit="s")  # snapshot interval
     probe_interval: float = _num(0.0, ge=0.0, unit="s")  # 0: every step
+    # full state to OUT/checkpoint every so many minutes of wall time (0: only at a stop)
+    checkpoint_interval: float = _num(10.0, ge=0.0, unit="min")
     fields: tuple = _meta(
         "strings",
         ("position", "velocity", "density", "pressure"),

@@ -28,6 +28,13 @@ class FakeFluid:
     def __init__(self, scene):
         self.scene, self.time, self.n_steps = scene, 0.0, 0
         self.n_fluid, self.n_boundary = 10, 5
+        # the state the divergence guard (fsi.guard) reads: 15 particles at rest in the tank
+        self.pos = self.snapshot()[0] + [0.0, 0.0, 0.1]
+        self.vel, self.rho = np.zeros((15, 3)), np.full(15, 1000.0)
+        self.ene, self.mass = np.zeros(15), np.ones(15)
+        self.kind = np.r_[np.zeros(10), np.ones(5)].astype(np.int8)
+        self.side, self.pid = np.zeros(15, np.int8), np.arange(15)
+        self.last_dt = 0.01
 
     def step(self):
         if self.n_steps == self.stop_at:

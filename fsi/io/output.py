@@ -8,8 +8,10 @@
     OUT/shell/                written by the structure solver
     OUT/plots/*.png
 
-Every file is written atomically. ``probes.csv`` is rewritten whole at each snapshot, so an
-interrupted run keeps every row up to its last snapshot.
+Every file is written atomically, except ``probes.csv``: it is created atomically and then
+grows by whole rows, each flush one ``write(2)`` of complete lines (a process is stopped, even
+by ``kill -9``, only between system calls, so the file never ends in half a row). The runner
+flushes it at least every second of wall time.
 
 Safety of the user's files (:func:`check_target`):
 
@@ -161,12 +163,13 @@ class RunOutput:
         self.probe_names = [p.name for p in scene.probes]
         self.rows: list[list[float]] = []
         self._particles: PvdSeries | None = None
+        self._flushed = -1  # rows already in probes.csv (-1: the file is to be written whole)
         self.entries: list[str] = []
-        self._own("scene.resolved.toml")
+        self.own("scene.resolved.toml")
         write_text(self.directory / "scene.resolved.toml", resolved_toml(scene))
 
     # -- the folder --------------------------------------------------------------------------
-    def _own(self, name: str) -> None:
+    def own(self, name: str) -> None:
         """Record a top-level entry in the manifest before it is written."""
         if name in self.entries:
             return
@@ -198,6 +201,32 @@ class RunOutput:
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
 
+    @classmethod
+    def resume(cls, directory: str | Path, scene: scenes.Scene, rows: list, pvd: list):
+        """Reopen the folder of a stopped run (its manifest checked) to continue writing it."""
+        self = cls.__new__(cls)
+        self.target = self.directory = Path(os.path.realpath(directory))
+        manifest = read_manifest(self.target)
+        if manifest is None:
+            raise OutputError(f"{directory}: not the folder of an fsi run (no {MANIFEST})")
+        for p in self.target.rglob(PART_GLOB):  # temporary files of a killed run
+            p.unlink()
+        self.scene, self.force, self.started_output = scene, False, True
+        self.started = time.perf_counter()
+        self.probe_names = [p.name for p in scene.probes]
+        self.rows = [list(r) for r in rows]
+        self._flushed = -1
+        self.entries = list(manifest.get("entries", []))
+        self._particles = None
+        if pvd:
+            self._particles = PvdSeries(self.directory / "particles", "particles")
+            self._particles.entries = [(float(t), str(f)) for t, f in pvd]
+        self.flush_probes()  # the rows of the checkpoint, whole: later rows are dropped
+        return self
+
+    def pvd_entries(self) -> list:
+        return [] if self._particles is None else [list(e) for e in self._particles.entries]
+
     def abort(self) -> None:
         """A run that failed before :meth:`start`: remove the staging folder, keep the old run."""
         if not self.started_output:
@@ -215,19 +244,32 @@ class RunOutput:
         """One row of probes.csv: t and the value of every probe of the scene (NaN if absent)."""
         self.rows.append([float(t)] + [float(values.get(n, math.nan)) for n in self.probe_names])
 
+    @staticmethod
+    def _lines(rows) -> str:
+        return "".join(",".join(f"{v:.9g}" for v in row) + "\n" for row in rows)
+
     def flush_probes(self) -> None:
+        """Bring probes.csv up to date: written whole the first time, then appended to."""
         self.start()
-        self._own("probes.csv")
-        with atomic_path(self.directory / "probes.csv") as tmp:
-            with open(tmp, "w") as f:
-                f.write(",".join(["t"] + self.probe_names) + "\n")
-                for row in self.rows:
-                    f.write(",".join(f"{v:.9g}" for v in row) + "\n")
+        self.own("probes.csv")
+        path = self.directory / "probes.csv"
+        if self._flushed < 0 or not path.exists():
+            with atomic_path(path) as tmp:
+                tmp.write_text(",".join(["t"] + self.probe_names) + "\n" + self._lines(self.rows))
+        elif self._flushed < len(self.rows):
+            data = self._lines(self.rows[self._flushed :]).encode()
+            fd = os.open(path, os.O_WRONLY | os.O_APPEND)
+            try:
+                while data:  # one write(2) of whole lines (a regular file takes it all at once)
+                    data = data[os.write(fd, data) :]
+            finally:
+                os.close(fd)
+        self._flushed = len(self.rows)
 
     def particles(self, t: float, points: np.ndarray, fields: dict[str, np.ndarray]) -> Path:
         self.start()
         if self._particles is None:
-            self._own("particles")
+            self.own("particles")
             self._particles = PvdSeries(self.directory / "particles", "particles")
         path = self._particles.add(t, points, fields)
         self.flush_probes()
@@ -236,7 +278,7 @@ class RunOutput:
     # -- folders for the solvers -----------------------------------------------------------
     def _subdir(self, name: str) -> Path:
         self.start()
-        self._own(name)
+        self.own(name)
         path = self.directory / name
         path.mkdir(mode=dir_mode(), exist_ok=True)
         return path
@@ -282,7 +324,7 @@ class RunOutput:
             "probes": self.probe_stats(),
             **extra,
         }
-        self._own("summary.json")
+        self.own("summary.json")
         write_json(self.directory / "summary.json", summary)
         return finite_json(summary)
 
