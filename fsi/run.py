@@ -14,9 +14,9 @@ import logging
 import time
 from pathlib import Path
 
+from fsi import driver
 from fsi import scene as scenes
 from fsi.io import RunOutput
-from fsi.io.plots import particle_side_view, probe_plots
 
 log = logging.getLogger("fsi")
 
@@ -90,188 +90,66 @@ def run(
     force: bool = False,
     progress: bool = False,
 ) -> dict:
-    """Run a scene; returns the summary that is also written to OUT/summary.json."""
-    if scene.is_coupled:
-        raise NotAvailableError(
-            "a tank with deformable walls needs the fluid-structure coupling (fsi/coupling), "
-            "which is not available yet; make the walls rigid (remove [[wall]]) to run the "
-            "fluid alone"
-        )
+    """Run a scene; returns the summary that is also written to OUT/summary.json.
+
+    The output is written beside OUT until the model is built (``RunOutput.start``), so a run
+    that fails during set-up leaves an earlier run in OUT as it was.
+    """
     with RunOutput(out_dir or default_output(scene), scene, force=force) as out:
-        if scene.has_fluid:
-            return _run_fluid(scene, out, progress)
-        return _run_structure(scene, out, progress)
+        if not scene.has_fluid and scene.structure.analysis != "dynamic":
+            return _run_structure_analysis(scene, out)
+        t0 = time.perf_counter()
+        model = driver.model_for(scene)
+        setup_s = time.perf_counter() - t0
+        out.start()
+        bar = Progress(scene.duration, progress)
+        try:
+            return driver.run_model(model, scene, out, bar, setup_s)
+        finally:
+            bar.close()
 
 
 def resume(out_dir: str | Path, progress: bool = False) -> dict:
-    """Continue a stopped fluid run from OUT/checkpoint (see fsi.io.checkpoint)."""
+    """Continue a stopped run from OUT/checkpoint (fsi.io.checkpoint) to the scene's end."""
     from fsi.io import checkpoint
 
     out_dir = Path(out_dir)
     if not checkpoint.path_of(out_dir).is_file():
         raise scenes.SceneError(
-            f"{out_dir}: no {checkpoint.FOLDER}/{checkpoint.FILE} to resume from (only a fluid "
-            "run that was stopped, or ran past output.checkpoint_interval, has one)"
+            f"{out_dir}: no {checkpoint.FOLDER}/{checkpoint.FILE} to resume from (a run writes "
+            "it when stopped by a signal and every output.checkpoint_interval minutes)"
         )
     scene = scenes.load(out_dir / "scene.resolved.toml")
     state = checkpoint.load(out_dir)
-    out = RunOutput.resume(out_dir, scene, state["rows"], state["meta"]["loop"]["pvd"])
-    return _run_fluid(scene, out, progress, state=state)
-
-
-_FLUSH_S = 1.0  # probe rows reach probes.csv at least this often (wall time)
-
-
-def _run_fluid(scene: scenes.Scene, out: RunOutput, progress: bool, state=None) -> dict:
-    """The fluid time loop: probes, snapshots, the divergence guard, signals, checkpoints.
-
-    Order within one pass: probe row and snapshot at t; stop at the end; keep the state as the
-    last good one, step, check it (fsi.guard); then a stop signal or a due checkpoint writes
-    the checkpoint of the state just reached, before its probe row, which is where the loop of
-    a resumed run starts.
-    """
-    from fsi import guard as guards
-    from fsi import signals
-    from fsi.fluid.solver import FluidSolver
-    from fsi.io import checkpoint
-
+    out = RunOutput.resume(out_dir, scene, state["rows"], state["pvd"])
     t0 = time.perf_counter()
-    solver = FluidSolver(scene)
-    every, snap_every = scene.output.probe_interval, scene.output.interval
-    next_probe, next_snap = 0.0, 0.0
-    if state is not None:
-        loop = checkpoint.restore(solver, state)
-        next_probe, next_snap = loop["next_probe"], loop["next_snap"]
-        log.info("resumed at t = %.6g s (step %d)", solver.time, solver.n_steps)
+    model = driver.model_for(scene)
+    model.restore_state(state["model"])
     setup_s = time.perf_counter() - t0
-    out.start()
-    log.info("fluid: %d fluid + %d boundary particles", solver.n_fluid, solver.n_boundary)
+    log.info("resumed %s at t = %.6g s (step %d)", scene.name, model.time, model.steps)
     bar = Progress(scene.duration, progress)
-    guard = guards.FluidGuard(solver, scene)
-    status, diverged, stop = "complete", None, None
-    eps = 1e-9 * scene.duration
-    t_loop = last_flush = last_ckpt = time.perf_counter()
-    ckpt_every = 60.0 * scene.output.checkpoint_interval
-
-    def save_checkpoint():
-        loop = {"next_probe": next_probe, "next_snap": next_snap, "pvd": out.pvd_entries()}
-        out.own(checkpoint.FOLDER)
-        checkpoint.save(out.directory, solver, loop, out.rows)
-
     try:
-        with signals.polling():
-            while True:
-                t = solver.time
-                if t >= next_probe - eps:
-                    out.probe_row(t, solver.probe_values())
-                    next_probe = t + every if every > 0 else t
-                if t >= next_snap - eps:
-                    out.particles(t, *solver.snapshot())
-                    while next_snap <= t + eps:
-                        next_snap += snap_every
-                now = time.perf_counter()
-                if now - last_flush >= _FLUSH_S:
-                    out.flush_probes()
-                    last_flush = now
-                if t >= scene.duration - eps:
-                    break
-                guard.keep(solver)
-                solver.step()
-                guard.check(solver)
-                bar(solver.time, solver.n_steps)
-                stop = signals.requested()
-                if stop is not None or (ckpt_every > 0 and now - last_ckpt >= ckpt_every):
-                    with signals.deferred():
-                        save_checkpoint()
-                    last_ckpt = now
-                if stop is not None:
-                    status = "interrupted"
-                    log.warning("stopped at t = %.4f s: checkpoint written", solver.time)
-                    break
-    except guards.Diverged as err:
-        status, diverged = "diverged", err
-        log.error("diverged: %s", err.message)
-        guard.restore_good(solver)
-    except KeyboardInterrupt:  # a library caller without fsi.signals.install()
-        status = "interrupted"
-        log.warning("interrupted at t = %.4f s: writing what was computed", solver.time)
+        return driver.run_model(model, scene, out, bar, setup_s, loop=state["loop"])
     finally:
         bar.close()
-    loop_s = time.perf_counter() - t_loop
-    with signals.deferred():
-        points, fields = solver.snapshot()
-        if diverged is not None:  # the last good state as the final snapshot
-            out.particles(solver.time, points, fields)
-        plots = probe_plots(out.rows, scene.probes, out.plots_dir, scene.tank.fill_depth)
-        final = out.plots_dir / "final_state.png"
-        plots.append(particle_side_view(points, fields, solver.time, final))
-        extra = {
-            "status": status,
-            "model": "fluid",
-            "dimension": scene.dimension,
-            "time": solver.time,
-            "steps": solver.n_steps,
-            "particles": solver.n_fluid + solver.n_boundary,
-            "dofs": 0,
-            "setup_time_s": setup_s,
-            "loop_time_s": loop_s,
-            "derived": scenes.derived_dict(scene),
-            **solver.summary(),
-            "guard": guard.summary(),
-            "plots": [str(p.relative_to(out.directory)) for p in plots],
-            "probes": _with_amplitudes(out.probe_stats(), scene),
-            "directory": str(out.directory),
-        }
-        if diverged is not None:
-            extra["diverged"] = diverged.as_dict()
-        if stop is not None:
-            extra["signal"] = _signal_name(stop)
-            extra["resume"] = f"fsi run --resume {out.directory}"
-        return out.finish(extra)
 
 
-def _signal_name(signum: int) -> str:
-    import signal
-
-    return signal.Signals(signum).name
-
-
-def _with_amplitudes(stats: dict, scene: scenes.Scene) -> dict:
-    """A_max: the highest level at each elevation gauge above the still-water level."""
-    for p in scene.probes:
-        if p.kind == "elevation" and p.name in stats:
-            stats[p.name]["A_max"] = stats[p.name]["max"] - scene.tank.fill_depth
-    return stats
-
-
-def _run_structure(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
+def _run_structure_analysis(scene: scenes.Scene, out: RunOutput) -> dict:
+    """Statics or natural modes of the shells alone (no time loop)."""
     from fsi.structure.solver import ShellSolver
 
     t0 = time.perf_counter()
     model = ShellSolver(scene)
     setup_s = time.perf_counter() - t0
     out.start()
-    dynamic = scene.structure.analysis == "dynamic"
-    bar = Progress(scene.duration, progress and dynamic)
-    status, diverged = "complete", None
+    status = "complete"
     try:
-        results = model.run(out, progress=bar)
+        results = model.run(out)
     except KeyboardInterrupt as err:
         status, results = "interrupted", {}
-        if getattr(err, "signum", None) is not None:
-            results["signal"] = _signal_name(err.signum)
+        if getattr(err, "signum", None) is not None:  # fsi.signals.Stop
+            results["signal"] = err.args[0]
         log.warning("interrupted: writing what was computed")
-    except RuntimeError as err:
-        from fsi.guard import newton_failure
-
-        diverged = newton_failure(err, getattr(model, "t", None))
-        if diverged is None:
-            raise
-        status, results = "diverged", {"diverged": diverged.as_dict()}
-        log.error("diverged: %s", diverged.message)
-    finally:
-        bar.close()
-    plots = probe_plots(out.rows, scene.probes, out.plots_dir) if dynamic else []
     extra = {
         "status": status,
         "model": "structure",
@@ -279,6 +157,6 @@ def _run_structure(scene: scenes.Scene, out: RunOutput, progress: bool) -> dict:
         "setup_time_s": setup_s,
         "particles": 0,
         **results,
-        "plots": [str(p.relative_to(out.directory)) for p in plots],
+        "plots": [],
     }
     return out.finish(extra)

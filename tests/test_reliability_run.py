@@ -119,11 +119,13 @@ def test_newton_failure_is_a_divergence(tmp_path, plate, monkeypatch, capsys):
     """A structure whose Newton loop fails (RuntimeError of fsi.structure.dynamics) exits 7."""
     from fsi.structure import solver as ss
 
-    def failing(self, out, progress=None):
+    def failing(self, dt):
         raise RuntimeError("Newmark Newton loop: no convergence in 25 iterations")
 
-    monkeypatch.setattr(ss.ShellSolver, "run", failing)
+    monkeypatch.setattr(ss.ShellSolver, "advance", failing)
     plate["shell"][0].update(nx=2, ny=2)
+    plate["scene"]["duration"] = 0.01
+    plate["structure"] = {"numerics": {"analysis": "dynamic", "time_step": 1e-3}}
     path = _file(tmp_path, plate)
     assert cli.main(["-q", "run", str(path), "--out", str(tmp_path / "o")]) == 7
     s = _strict_json(tmp_path / "o" / "summary.json")
@@ -146,13 +148,14 @@ def test_checkpoint_round_trip_is_bitwise(small_solver, tmp_path):
     try:
         for _ in range(25):  # crosses a density re-initialisation (every 30 steps)
             a.step()
-        checkpoint.save(tmp_path, a, {"next_probe": 0.0, "next_snap": 0.0, "pvd": []}, [[1.0]])
+        checkpoint.save(tmp_path, {"model": a.save_state(), "rows": [[1.0, 2.0]], "pvd": []})
         for _ in range(20):
             a.step()
         want = a.snapshot()[0], a.probe_values(), a.time
         b = FluidSolver(scene)
         loaded = checkpoint.load(tmp_path)
-        assert checkpoint.restore(b, loaded)["pvd"] == [] and loaded["rows"] == [[1.0]]
+        assert loaded["rows"] == [[1.0, 2.0]] and loaded["pvd"] == []
+        b.restore_state(loaded["model"])
         for _ in range(20):
             b.step()
         np.testing.assert_array_equal(b.snapshot()[0], want[0])

@@ -16,6 +16,8 @@ tolerance 1e-8). This costs one interpolation per mode, no assembly.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from dolfinx import fem
 
@@ -85,7 +87,8 @@ def preflight(scene) -> dict:
         build = ss._beam_shell_part if scene.dimension == 2 else ss._shell_part
         builders.append((f"shell[{i}]", sh, build, "edges"))
     for i, w in enumerate(scene.walls):
-        build = ss._beam_wall_part if scene.dimension == 2 else ss._wall_part
+        wall = ss._beam_wall_part if scene.dimension == 2 else ss._wall_part
+        build = functools.partial(wall, fake_fluid=False)
         builders.append((f"wall[{i}]", w, build, "supports"))
     dofs = 0
     for path, obj, build, support_field in builders:
