@@ -1,4 +1,5 @@
-"""Numba threads on a busy machine (issue 9): ms per step of a small 2D scene, 1 and 2 threads,
+"""Numba threads on a busy machine (issue 9): ms per step of a small 2D scene, 1, 2 and 0 (fsi's
+default: the cores free of other work, fsi/threads.py) threads,
 with OMP_WAIT_POLICY ACTIVE / PASSIVE and the workqueue layer, while a busy process holds one
 core. Run: python benchmarks/threads_busy.py [--steps 200] (prints a table and the load).
 
@@ -66,7 +67,7 @@ def main() -> None:
         try:
             time.sleep(1.0 if busy else 0.0)
             for name, env in configs:
-                for threads in (1, 2):
+                for threads in (1, 2, 0):  # 0: fsi's default (the free cores)
                     r = one(threads, args.steps, env)
                     r.update(config=name, busy=busy, load=os.getloadavg()[0])
                     rows.append(r)

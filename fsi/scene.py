@@ -728,6 +728,15 @@ def _check_scene(ctx: _Ctx, s: Scene) -> None:
             if w.side in seen:
                 raise ctx.fail(f"wall[{i}].side", w.side, "each side can be deformable once")
             seen.add(w.side)
+    for path, obj in [(f"shell[{i}]", sh) for i, sh in enumerate(s.shells)] + [
+        (f"wall[{i}]", w) for i, w in enumerate(s.walls)
+    ]:
+        if getattr(obj, "kind", None) == "mesh" and obj.mesh_file is None:
+            raise ctx.fail(
+                f"{path}.mesh_file", None, "a gmsh .msh file is required for kind 'mesh'"
+            )
+        if obj.mesh_file is not None and not obj.mesh_file.is_file():
+            raise ctx.fail(f"{path}.mesh_file", str(obj.mesh_file), "file not found")
     for i, p in enumerate(s.probes):
         _check_probe(ctx, s, i, p)
     names = [p.name for p in s.probes]

@@ -355,3 +355,16 @@ def test_manifest_is_plain_json(tmp_path):
     _old_run(tmp_path / "run", path)
     m = json.loads((tmp_path / "run" / MANIFEST).read_text())
     assert m["written_by"] == "fsi" and "summary.json" in m["entries"]
+
+
+def test_mesh_file_refusals(tmp_path, capsys):
+    """A mesh file that is missing or not a gmsh mesh: refused by check, naming the field."""
+    (tmp_path / "bad.msh").write_text("garbage\n")
+    for name, text in (("bad.msh", "cannot be read"), ("missing.msh", "file not found")):
+        data = copy.deepcopy(PLATE)
+        data["shell"][0].update(kind="mesh", mesh_file=name, edges={"x0": "clamped"})
+        data["probe"] = []
+        path = _write(tmp_path / "scene.toml", data)
+        assert cli.main(["check", str(path)]) == 2
+        err = capsys.readouterr().err
+        assert "shell[0]" in err and text in err and "Traceback" not in err, err

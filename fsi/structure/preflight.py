@@ -94,8 +94,12 @@ def preflight(scene) -> dict:
     for path, obj, build, support_field in builders:
         try:
             part = build(obj, scene, element)
-        except (NotImplementedError, ValueError, RuntimeError, OSError) as err:
-            raise SceneError(f"{_where(scene)}field '{path}': cannot be built: {err}") from None
+        except Exception as err:  # noqa: BLE001 (any failure to build is the scene's refusal)
+            what = f"{type(err).__name__}: {err}" if not str(err) else str(err)
+            mesh = getattr(obj, "mesh_file", None)
+            if mesh is not None and type(err).__name__ in ("Exception", "IndexError", "KeyError"):
+                what = f"the mesh file {mesh} cannot be read as a gmsh surface mesh ({what})"
+            raise SceneError(f"{_where(scene)}field '{path}': cannot be built: {what}") from None
         free = free_rigid_modes(part.model)
         if free:
             supports = dict(getattr(obj, support_field))
