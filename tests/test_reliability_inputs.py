@@ -363,7 +363,7 @@ def test_mesh_file_refusals(tmp_path, capsys):
     for name, text in (("bad.msh", "cannot be read"), ("missing.msh", "file not found")):
         data = copy.deepcopy(PLATE)
         data["shell"][0].update(kind="mesh", mesh_file=name, edges={"x0": "clamped"})
-        data["probe"] = []
+        del data["probe"]
         path = _write(tmp_path / "scene.toml", data)
         assert cli.main(["check", str(path)]) == 2
         err = capsys.readouterr().err
