@@ -66,6 +66,7 @@ class FluidGuard:
         self.good_time = 0.0
         self.good_step = 0
         self.max_outside = 0
+        self.max_in_walls = 0  # fluid particles inside the wall layers (through the walls)
 
     def keep(self, solver) -> None:
         """Copy the current (checked) state as the last good one."""
@@ -110,9 +111,10 @@ class FluidGuard:
                     **when,
                     **where,
                 )
-        beyond, _ = outside_tank(solver.pos[fluid], self.scene)
+        beyond, in_walls = outside_tank(solver.pos[fluid], self.scene)
         n_out = int(beyond.sum())
         self.max_outside = max(self.max_outside, n_out)
+        self.max_in_walls = max(self.max_in_walls, int(in_walls.sum()))
         if n_out > self.tolerated:
             ids = np.flatnonzero(fluid)[np.flatnonzero(beyond)]
             where = self._where(solver, ids)
@@ -139,7 +141,11 @@ class FluidGuard:
             )
 
     def summary(self) -> dict:
-        return {"max_particles_outside": self.max_outside, "dt_floor_s": self.dt_floor}
+        return {
+            "max_particles_outside": self.max_outside,
+            "max_particles_in_walls": self.max_in_walls,
+            "dt_floor_s": self.dt_floor,
+        }
 
 
 def newton_failure(err: Exception, t: float | None = None) -> Diverged | None:
