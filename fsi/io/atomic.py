@@ -2,9 +2,9 @@
 
 A rename within one file system is atomic (POSIX ``rename(2)``), so a reader or an interrupted
 run only ever sees the old file or the whole new one, never a partial file. The temporary name is
-``.NAME.XXXX.part``; every one still open is removed by :func:`remove_partial_files` (called on a
-clean stop, also from a signal handler), and a run directory's leftovers after a ``kill -9`` are
-recognised by that pattern (:data:`PART_GLOB`) and removed by the next ``--force`` or ``--resume``.
+``.NAME.XXXX.part``; it is removed when the write fails or is interrupted (a stop signal is an
+exception, fsi.signals), and a run directory's leftovers after a ``kill -9`` are recognised by
+that pattern (:data:`PART_GLOB`) and removed by the next ``--force`` or ``--resume``.
 
 Files get the mode ``0o666 & ~umask``, as ``open()`` would give them (``mkstemp`` alone gives
 ``0o600``, which keeps collaborators from reading the results).
@@ -20,7 +20,6 @@ from collections.abc import Iterator
 from pathlib import Path
 
 PART_GLOB = ".*.part"
-_open: set[Path] = set()  # temporary files being written now
 _lock = threading.Lock()
 
 
@@ -48,27 +47,14 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
     tmp_path = Path(tmp)
-    with _lock:
-        _open.add(tmp_path)
     try:
         os.fchmod(fd, file_mode())
         os.close(fd)
         yield tmp_path
         os.replace(tmp_path, path)
     finally:
-        with _lock:
-            _open.discard(tmp_path)
         with contextlib.suppress(FileNotFoundError):
             tmp_path.unlink()
-
-
-def remove_partial_files() -> None:
-    """Remove the temporary files of writes in progress (a stop in the middle of a write)."""
-    with _lock:
-        pending = list(_open)
-    for p in pending:
-        with contextlib.suppress(OSError):
-            p.unlink()
 
 
 def write_text(path: str | Path, text: str) -> None:

@@ -317,8 +317,14 @@ def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
     in-plane normal axes (so hard simple supports work); otherwise they are -1 and only
     clamped, soft simply supported and free supports apply to it.
     """
+    global _GMSH_READY
     gmsh = _gmsh()
-    gmsh.open(str(path))
+    try:
+        gmsh.open(str(path))
+    except Exception:  # gmsh keeps a half-read model that breaks later meshes: start afresh
+        gmsh.finalize()
+        _GMSH_READY = False
+        raise
     groups = {}
     for dim, tag in gmsh.model.getPhysicalGroups(1):
         groups[gmsh.model.getPhysicalName(dim, tag) or f"edge{tag}"] = tag
