@@ -315,7 +315,7 @@ def test_signal_during_start_up(tmp_path, sig, code, root):
     """Ctrl-C (or SIGTERM) while fsi is still importing NumPy/Numba: a message, no traceback."""
     import signal
 
-    path = _scene_file(tmp_path)
+    path = _scene_file(tmp_path, **{"scene.duration": 5.0})  # cannot finish before the signal
     env = {**os.environ, "PYTHONPATH": str(root)}
     proc = subprocess.Popen(
         [sys.executable, "-m", "fsi.cli", "run", str(path), "--out", str(tmp_path / "o")],
@@ -330,7 +330,8 @@ def test_signal_during_start_up(tmp_path, sig, code, root):
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == code, err
     assert "Traceback" not in err
-    assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
+    out = tmp_path / "o"  # a fast machine may be in the loop already: then a clean stop
+    assert not out.exists() or (out / "summary.json").exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".o.")], "staging left"
 
 
