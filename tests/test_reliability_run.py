@@ -57,8 +57,11 @@ def _file(tmp_path, data, name="scene.toml"):
     [
         ({"excitation.amplitude": 1e300}, 5, "left_domain"),  # issue: never finished
         ({"excitation.amplitude": 50 * 9.81}, 5, "left_domain"),  # issue: "complete", exit 0
+        # Δt of eq. (12) in motion is a few % below its estimate at rest: a floor of 0.99
+        # of the estimate is crossed within the first steps (a real run, exit 6)
+        ({"fluid.numerics.dt_floor": 0.99}, 6, "dt_collapse"),
     ],
-    ids=["amplitude_1e300", "50g"],
+    ids=["amplitude_1e300", "50g", "dt_floor"],
 )
 def test_diverging_run_stops_with_its_code(tmp_path, changes, code, reason, capsys):
     path = _file(tmp_path, _tank(**{"scene.duration": 0.5, **changes}))

@@ -7,6 +7,7 @@
     OUT/particles/*.vtu + particles.pvd
     OUT/shell/                written by the structure solver
     OUT/plots/*.png
+    OUT/checkpoint/state.npz  the full state, at a stop and every output.checkpoint_interval
 
 Every file is written atomically, except ``probes.csv``: it is created atomically and then
 grows by whole rows, each flush one ``write(2)`` of complete lines (a process is stopped, even
