@@ -10,7 +10,9 @@ gives its probe values, writes its snapshots and, at the end, its summary and pl
 
 `drive` runs the loop: probe rows every ``output.probe_interval`` of simulated time (0: every
 step), snapshots every ``output.interval``, a progress bar, and Ctrl-C stops it cleanly with
-whatever was computed written whole.
+whatever was computed written whole. With a :class:`fsi.control.LoopControl` (``run_model``
+gives one) it also guards against divergence, stops on SIGINT/SIGTERM between two steps,
+flushes the probe rows every second and writes checkpoints (``fsi run --resume``).
 """
 
 from __future__ import annotations
@@ -299,27 +301,54 @@ def model_for(scene):
     return StructureModel(scene)
 
 
-def drive(model, scene, out, progress=None) -> str:
-    """The time loop (module docstring); returns the status "complete" or "interrupted"."""
+def drive(model, scene, out, progress=None, control=None, loop=None) -> str:
+    """The time loop (module docstring); returns "complete", "interrupted" or "diverged".
+
+    ``loop``: the next probe and snapshot times of a resumed run (from its checkpoint).
+    """
+    from contextlib import nullcontext
+
+    from fsi import guard, signals
+
     every, snap_every = scene.output.probe_interval, scene.output.interval
-    next_probe, next_snap = 0.0, 0.0
+    next_probe, next_snap = (loop["next_probe"], loop["next_snap"]) if loop else (0.0, 0.0)
     eps = 1e-9 * scene.duration
     status = "complete"
     try:
-        while True:
-            t = model.time
-            if t >= next_probe - eps:
-                out.probe_row(t, model.probe_values())
-                next_probe = t + every if every > 0 else t
-            if t >= next_snap - eps:
-                model.snapshot(out, t)
-                while next_snap <= t + eps:
-                    next_snap += snap_every
-            if t >= scene.duration - eps:
-                break
-            model.step()
-            if progress is not None:
-                progress(model.time, model.steps)
+        with signals.polling() if control is not None else nullcontext():
+            while True:
+                t = model.time
+                if t >= next_probe - eps:
+                    out.probe_row(t, model.probe_values())
+                    next_probe = t + every if every > 0 else t
+                snapped = None
+                if t >= next_snap - eps:
+                    model.snapshot(out, t)
+                    snapped = t
+                    while next_snap <= t + eps:
+                        next_snap += snap_every
+                if control is not None:
+                    control.tick(snapped)
+                if t >= scene.duration - eps:
+                    break
+                if control is not None:
+                    control.before_step(model)
+                try:
+                    model.step()
+                except RuntimeError as err:
+                    failure = guard.newton_failure(err, model.time)
+                    if failure is None or control is None:
+                        raise
+                    raise failure from None
+                if progress is not None:
+                    progress(model.time, model.steps)
+                state = {"next_probe": next_probe, "next_snap": next_snap}
+                if control is not None and control.after_step(model, state):
+                    status = "interrupted"
+                    break
+    except guard.Diverged as err:
+        status = "diverged"
+        control.diverged(model, err)
     except KeyboardInterrupt:
         status = "interrupted"
         log.warning("interrupted at t = %.4f s: writing what was computed", model.time)
@@ -336,11 +365,20 @@ def with_amplitudes(stats: dict, scene: scenes.Scene) -> dict:
     return stats
 
 
-def run_model(model, scene, out, progress=None, setup_s: float = 0.0) -> dict:
-    """Drive a model and write its summary and plots; returns the summary."""
+def run_model(model, scene, out, progress=None, setup_s: float = 0.0, loop=None) -> dict:
+    """Drive a model (guarded, see fsi.control) and write its summary and plots."""
+    from fsi import signals
+    from fsi.control import LoopControl
+
+    control = LoopControl(model, scene, out)
     t_loop = time.perf_counter()
-    status = drive(model, scene, out, progress)
+    status = drive(model, scene, out, progress, control, loop)
     loop_s = time.perf_counter() - t_loop
+    with signals.deferred():  # a further signal now: noted, the summary is still written
+        return _finish(model, scene, out, status, control, setup_s, loop_s)
+
+
+def _finish(model, scene, out, status, control, setup_s, loop_s) -> dict:
     level = scene.tank.fill_depth if scene.has_fluid else None
     plots = probe_plots(out.rows, scene.probes, out.plots_dir, level)
     plots += model.plots(out)
@@ -355,5 +393,6 @@ def run_model(model, scene, out, progress=None, setup_s: float = 0.0) -> dict:
     }
     if scene.has_fluid:
         extra["derived"] = scenes.derived_dict(scene)
+    extra.update(control.summary(), directory=str(out.directory))
     extra["probes"] = with_amplitudes(out.probe_stats(), scene)
     return out.finish(extra)

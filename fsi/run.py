@@ -17,7 +17,7 @@ from pathlib import Path
 from fsi import driver
 from fsi import scene as scenes
 from fsi.io import RunOutput
-from fsi.io.report import make_pictures
+from fsi.io.report import PICTURE_ENTRIES, make_pictures
 
 log = logging.getLogger("fsi")
 
@@ -91,19 +91,58 @@ def run(
     force: bool = False,
     progress: bool = False,
 ) -> dict:
-    """Run a scene; returns the summary that is also written to OUT/summary.json."""
-    out = RunOutput(out_dir or default_output(scene), scene, force=force)
-    if not scene.has_fluid and scene.structure.analysis != "dynamic":
-        return _run_structure_analysis(scene, out)
+    """Run a scene; returns the summary that is also written to OUT/summary.json.
+
+    The output is written beside OUT until the model is built (``RunOutput.start``), so a run
+    that fails during set-up leaves an earlier run in OUT as it was.
+    """
+    with RunOutput(out_dir or default_output(scene), scene, force=force) as out:
+        if not scene.has_fluid and scene.structure.analysis != "dynamic":
+            return _pictures(_run_structure_analysis(scene, out), out)
+        t0 = time.perf_counter()
+        model = driver.model_for(scene)
+        setup_s = time.perf_counter() - t0
+        out.start()
+        bar = Progress(scene.duration, progress)
+        try:
+            summary = driver.run_model(model, scene, out, bar, setup_s)
+        finally:
+            bar.close()
+        return _pictures(summary, out)
+
+
+def _pictures(summary: dict, out: RunOutput) -> dict:
+    """The renders, the animation and report.html of the finished run (fsi.io.report), made
+    from its files; recorded in the manifest first, so that --force may replace them."""
+    for name in PICTURE_ENTRIES:
+        out.own(name)
+    return {**summary, "pictures": make_pictures(out.directory, quiet=True)}
+
+
+def resume(out_dir: str | Path, progress: bool = False) -> dict:
+    """Continue a stopped run from OUT/checkpoint (fsi.io.checkpoint) to the scene's end."""
+    from fsi.io import checkpoint
+
+    out_dir = Path(out_dir)
+    if not checkpoint.path_of(out_dir).is_file():
+        raise scenes.SceneError(
+            f"{out_dir}: no {checkpoint.FOLDER}/{checkpoint.FILE} to resume from (a run writes "
+            "it when stopped by a signal and every output.checkpoint_interval minutes)"
+        )
+    scene = scenes.load(out_dir / "scene.resolved.toml")
+    state = checkpoint.load(out_dir)
+    out = RunOutput.resume(out_dir, scene, state["rows"], state["pvd"])
     t0 = time.perf_counter()
     model = driver.model_for(scene)
+    model.restore_state(state["model"])
     setup_s = time.perf_counter() - t0
+    log.info("resumed %s at t = %.6g s (step %d)", scene.name, model.time, model.steps)
     bar = Progress(scene.duration, progress)
     try:
-        summary = driver.run_model(model, scene, out, bar, setup_s)
+        summary = driver.run_model(model, scene, out, bar, setup_s, loop=state["loop"])
     finally:
         bar.close()
-    return {**summary, "pictures": make_pictures(out.directory, quiet=True)}
+    return _pictures(summary, out)
 
 
 def _run_structure_analysis(scene: scenes.Scene, out: RunOutput) -> dict:
@@ -113,11 +152,14 @@ def _run_structure_analysis(scene: scenes.Scene, out: RunOutput) -> dict:
     t0 = time.perf_counter()
     model = ShellSolver(scene)
     setup_s = time.perf_counter() - t0
+    out.start()
     status = "complete"
     try:
         results = model.run(out)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as err:
         status, results = "interrupted", {}
+        if getattr(err, "signum", None) is not None:  # fsi.signals.Stop
+            results["signal"] = err.args[0]
         log.warning("interrupted: writing what was computed")
     extra = {
         "status": status,
@@ -128,4 +170,4 @@ def _run_structure_analysis(scene: scenes.Scene, out: RunOutput) -> dict:
         **results,
         "plots": [],
     }
-    return {**out.finish(extra), "pictures": make_pictures(out.directory, quiet=True)}
+    return out.finish(extra)

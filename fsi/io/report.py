@@ -53,6 +53,10 @@ PACKAGES = (
 )  # fmt: skip
 
 
+#: the top-level entries of a run folder that `make_pictures` writes
+PICTURE_ENTRIES = ("renders", "animation.gif", "animation.mp4", "report.html")
+
+
 def make_pictures(
     out_dir: str | Path,
     *,
