@@ -174,8 +174,11 @@ def test_stiff_walls_give_the_rigid_tank(tmp_path):
 
 
 def test_restart_is_bitwise(tmp_path):
-    """Item 7: a coupled run stopped and restarted from its saved state continues exactly as
-    the uninterrupted run (probe values bitwise equal)."""
+    """Item 7: a coupled run stopped and restarted from its checkpoint file (fsi.io.checkpoint,
+    both sides and the coupling) in a fresh model continues exactly as the uninterrupted run
+    (probe values bitwise equal)."""
+    from fsi.io import checkpoint
+
     exc = {"kind": "harmonic", "amplitude": 0.5, "frequency_ratio": 1.0}
     probes = [
         {"name": "gauge", "kind": "elevation", "position": [0.78, 0.0, 0.0]},
@@ -187,15 +190,16 @@ def test_restart_is_bitwise(tmp_path):
     m = CoupledModel(scene)
     for _ in range(20):
         m.step()
-    state = m.save_state()
+    checkpoint.save(tmp_path, {"model": m.save_state()})
     first = []
     for _ in range(20):
         m.step()
         first.append(m.probe_values())
-    m.restore_state(state)
+    fresh = CoupledModel(scene)
+    fresh.restore_state(checkpoint.load(tmp_path)["model"])
     second = []
     for _ in range(20):
-        m.step()
-        second.append(m.probe_values())
+        fresh.step()
+        second.append(fresh.probe_values())
     assert abs(first[-1]["top"]) > 0, "the wall did not move"
     assert first == second
