@@ -8,6 +8,9 @@ deformable tank with stiff walls must give it); a bitwise restart.
 
 from __future__ import annotations
 
+import tempfile
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -199,3 +202,27 @@ def test_restart_is_bitwise(tmp_path):
         second.append(m.probe_values())
     assert abs(first[-1]["top"]) > 0, "the wall did not move"
     assert first == second
+
+
+def test_paper_tank_static_state_matches_the_structure_alone():
+    """Item 3, the initial state: the coupled paper tank's static wall deflection under the SPH
+    pressure at t = 0 (sampled at the wet face, P1 on the wall) against the structure alone
+    under the analytical hydrostatic load ρ g (4 − z), within 3 % (the maximum outward
+    deflection and where it is; fluid at dx = 0.4 m to stay small). Whether the dynamic run
+    then oscillates about it is measured by `fsi run scenes/deformable_tank.toml`."""
+    from fsi.structure.solver import ShellSolver
+
+    path = Path(__file__).resolve().parents[2] / "scenes" / "deformable_tank.toml"
+    scene = scenes.load(path).with_overrides({"fluid.numerics.spacing": 0.4})
+    m = CoupledModel(scene)
+    alone = ShellSolver(scene, fake_fluid=True)
+    for side in ("x-", "x+"):
+        part = alone._part(side)
+        ref = alone._static(part, _Out(Path(tempfile.mkdtemp())))
+        got = m.static[side]
+        err = got["max_deflection"] / ref["max_deflection"] - 1
+        print(f"{side}: coupled {1e3 * got['max_deflection']:.3f} mm at z = "
+              f"{got['max_deflection_at'][2]:.2f} m, alone {1e3 * ref['max_deflection']:.3f} mm "
+              f"at z = {ref['max_deflection_at'][2]:.2f} m: {err:+.2%}")  # fmt: skip
+        assert abs(err) < 0.03
+        assert abs(got["max_deflection_at"][2] - ref["max_deflection_at"][2]) < 0.6

@@ -1,0 +1,98 @@
+"""Hydrostatic water column on an elastic plate (issue 7, item 2; Fourey et al. 2017).
+
+The clamped–clamped aluminium strip of `fsi.coupling.cases` as the deformable bottom of a 2D
+tank with 2 m of water, coupled from the hydrostatic initial state, at two particle spacings
+(H/dx = 40 and 80 by default). Prints the mid-span deflection averaged over the second half of
+the run against the Timoshenko strip (the model's exact answer) and the Euler–Bernoulli value
+6.86e-5 m usually quoted, its oscillation, and the cost; writes plate_on_water.json/.csv and
+the time history plate_on_water.png.
+
+    fsi study plate_on_water --out runs/plate-on-water [--quick] [--duration 0.5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fsi.io.atomic import write_csv, write_json
+from fsi.io.plots import pyplot, save_figure
+
+
+def run_one(spacing: float, duration: float) -> dict:
+    from fsi.coupling.cases import fourey_reference, fourey_scene
+    from fsi.driver import CoupledModel
+
+    w_eb, w_timo = fourey_reference()
+    t0 = time.perf_counter()
+    m = CoupledModel(fourey_scene(spacing, duration))
+    ts, ws = [0.0], [-m.structure.probe_values()["w"]]
+    while m.time < duration - 1e-12:
+        m.step()
+        ts.append(m.time)
+        ws.append(-m.structure.probe_values()["w"])
+    ts, ws = np.array(ts), np.array(ws)
+    late = ts >= duration / 2
+    mean = float(ws[late].mean())
+    return {
+        "spacing": spacing,
+        "H_over_dx": 2.0 / spacing,
+        "particles": m.fluid.fluid.n_fluid + m.fluid.fluid.n_boundary,
+        "w_mean_m": mean,
+        "error_vs_timoshenko": mean / w_timo - 1,
+        "error_vs_euler_bernoulli": mean / w_eb - 1,
+        "half_ptp_over_mean": float(np.ptp(ws[late]) / 2 / mean),
+        "wall_time_s": time.perf_counter() - t0,
+        "sph_steps": m.fluid.fluid.n_steps,
+        "t": ts.tolist(),
+        "w": ws.tolist(),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="fsi study plate_on_water",
+                                 description=__doc__.split("\n")[0])  # fmt: skip
+    ap.add_argument("--out", type=Path, default=Path("runs/plate-on-water"))
+    ap.add_argument("--quick", action="store_true", help="dx = 0.1, 0.05 over 0.2 s")
+    ap.add_argument("--spacing", type=float, default=None, help="coarser spacing [m]")
+    ap.add_argument("--duration", type=float, default=None)
+    args = ap.parse_args(argv)
+    from fsi.coupling.cases import fourey_reference
+
+    dx0 = args.spacing or (0.1 if args.quick else 0.05)
+    duration = args.duration or (0.2 if args.quick else 0.5)
+    w_eb, w_timo = fourey_reference()
+    print(f"plate on a 2 m water column: Timoshenko {w_timo:.4e} m, Euler-Bernoulli {w_eb:.4e} m")
+    print(f"{'dx':>6} {'H/dx':>5} {'particles':>9} {'w_mid [m]':>10} {'vs Timo':>8} {'vs EB':>7} "
+          f"{'±osc':>6} {'wall [s]':>8}")  # fmt: skip
+    rows = []
+    for k in range(2):
+        r = run_one(dx0 / 2**k, duration)
+        rows.append(r)
+        print(f"{r['spacing']:6.4f} {r['H_over_dx']:5.0f} {r['particles']:9d} "
+              f"{r['w_mean_m']:10.4e} {r['error_vs_timoshenko']:+8.2%} "
+              f"{r['error_vs_euler_bernoulli']:+7.2%} {r['half_ptp_over_mean']:6.2%} "
+              f"{r['wall_time_s']:8.1f}", flush=True)  # fmt: skip
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_json(args.out / "plate_on_water.json", {"rows": rows, "timoshenko_m": w_timo})
+    write_csv(args.out / "plate_on_water.csv",
+              [{k: v for k, v in r.items() if k not in ("t", "w")} for r in rows])  # fmt: skip
+    fig, ax = pyplot().subplots(figsize=(6, 3.6))
+    for r in rows:
+        ax.plot(
+            r["t"], np.array(r["w"]) * 1e6, lw=1, label=f"SPH–shell, H/dx = {r['H_over_dx']:.0f}"
+        )
+    ax.axhline(w_timo * 1e6, color="k", ls="--", lw=0.8, label="Timoshenko strip")
+    ax.axhline(w_eb * 1e6, color="grey", ls=":", lw=0.8, label="Euler–Bernoulli (6.86e-5 m)")
+    ax.set(xlabel="t [s]", ylabel="mid-span deflection [µm]", title="plate under a 2 m column")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, args.out / "plate_on_water.png")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
