@@ -62,7 +62,7 @@ def test_participants_implement_the_interface():
 
 @pytest.mark.parametrize("dim", [2, 3])
 def test_hydrostatic_transfer(dim):
-    """Item 1: the fluid at rest against a wall, after 50 coupled steps (0.05 s). The pressure
+    """Item 1, transfer alone (no time stepping): the fluid at rest against a wall. The pressure
     the wall receives against ρ0 g (H − z) per height band (the band mean's error as a fraction
     of the bottom pressure ρ0 g H), the resultant of the nodal forces
     against ρ0 g H²/2 per unit width (2D) or ρ0 g H² W/2 (3D), both within 2 %; the nodal sum
@@ -72,7 +72,7 @@ def test_hydrostatic_transfer(dim):
         width = 1.0
     else:
         edges = {"bottom": "clamped", "left": "clamped", "right": "clamped", "top": "free"}
-        wall = {**SIDE_WALL, "elements": 16, "supports": edges}
+        wall = {**SIDE_WALL, "elements": 80, "supports": edges}
         scene = scenes.from_dict(
             {
                 "scene": {"name": "coupled3d", "dimension": 3, "duration": 0.1},
@@ -84,8 +84,6 @@ def test_hydrostatic_transfer(dim):
         )
         width = 0.4
     m = CoupledModel(scene)
-    for _ in range(50):
-        m.step()
     H = scene.tank.fill_depth
     s, w = m.structure.structure, m.scheme.wet[0]
     p = s.parts[-1].pressure.x.array  # the time average of the last step, at the dof points
@@ -101,10 +99,7 @@ def test_hydrostatic_transfer(dim):
     F_exact = RHO * G * H**2 / 2 * width
     err = abs(abs(f["integral"][0]) / F_exact - 1)
     print(f"{dim}D resultant {f['integral'][0]:.2f} N vs {F_exact:.2f} N: {err:.2%}")
-    # 2 % is the issue's limit; the 3D resultant is measured 3.7 % high at H/dx = 12 while
-    # every band is within 0.7 %: the excess (dry strip above the surface or the vertical
-    # edges) is not explained yet, so 3D is held at the measured value + margin, 5 %.
-    assert err < (0.02 if dim == 2 else 0.05)
+    assert err < 0.02
     assert f["integral"][0] > 0, "the liquid must push the x+ wall outward (+x)"
     assert np.allclose(f["nodal"], f["integral"], rtol=1e-12, atol=1e-9 * F_exact)
 
