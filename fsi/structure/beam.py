@@ -12,6 +12,16 @@ direction, ' = d/ds):
 Element: P2 for U and β with the shear at the 2-point Gauss rule (reduced, locking-free; full:
 3 points; 'mitc' is the reduced rule on a beam). Supports at the two ends: clamped (U = 0,
 β = 0), simply supported, hard or soft (U = 0), free.
+Large displacements (``geometry = "nonlinear"``): the geometrically exact plane beam of
+Reissner (1972, ZAMP 23) / Simo & Vu-Quoc (1986, J. Appl. Mech. 53), total Lagrangian: the
+section turns by β, its tangent and normal become t_β = cos β t − sin β n, n_β = cos β n + sin β t,
+and with φ' = t + U' the stretch of the axis
+
+    ε = φ'·t_β − 1,   γ = φ'·n_β,   κ = β',                                             (B1)
+
+exact for any rotation (linearised: the strains above); energy ½ (N ε + M κ + Q γ) with the
+same resultants and quadrature rules (the axial term at the reduced rule too, against membrane
+locking of a P2 element bent into an arc).
 Same interface as :class:`~fsi.structure.shell.ShellModel`, so loads, modes and Newmark are
 shared. Loads: pressure along -n (``loads.pressure_form``), self-weight along -z.
 """
@@ -75,9 +85,25 @@ class BeamModel(ShellModel):
         return ufl.as_vector([ufl.dot(ufl.grad(f[i]), self.t3) for i in range(2)])
 
     def strains(self, w):
+        if self.nonlinear and isinstance(w, fem.Function):
+            return self.strains_nl(w)
         U, beta = ufl.split(w) if not isinstance(w, tuple) else w
         dU = self.d_ds(U)
         return ufl.dot(self.t2, dU), self.d_ds(beta), ufl.dot(self.e3, dU) + beta
+
+    def strains_nl(self, w):
+        """Reissner's strains (B1) of a Function w."""
+        U, beta = ufl.split(w)
+        dphi = self.t2 + self.d_ds(U)
+        t_b = ufl.cos(beta) * self.t2 - ufl.sin(beta) * self.e3
+        n_b = ufl.cos(beta) * self.e3 + ufl.sin(beta) * self.t2
+        return ufl.dot(dphi, t_b) - 1.0, self.d_ds(beta), ufl.dot(dphi, n_b)
+
+    def energy(self, w):
+        N, M, Q = self.stresses(w)
+        e, k, g = self.strains_nl(w)
+        dx = self.dx
+        return 0.5 * (N * e * dx["membrane"] + M * k * dx["bending"] + Q * g * dx["shear"])
 
     def stresses(self, w):
         eps, kap, gam = self.strains(w)

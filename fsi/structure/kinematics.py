@@ -1,24 +1,44 @@
-"""Local frame and linear Reissner–Mindlin shell strain measures on a manifold mesh.
+"""Local frame and Reissner–Mindlin / Naghdi shell strain measures on a manifold mesh.
 
-Each cell of a surface mesh in 3D gets an orthonormal frame (e1, e2, e3), e3 the normal, stored
-in DG0 vector Functions. The frame is computed from the cell vertices with NumPy, not from
-``ufl.Jacobian``: differentiating a Jacobian-built frame inside a form crashes ffcx 0.5
-(``IndexError ... get_ffcx_table_values``, shared notes), and a numeric frame also lets the
-normal be oriented by the mesh's reference direction (pressure side). Flat cells only (plates,
-folded plates, tank walls); a curved shell would need a CG1 frame.
+Frames. Flat cells (a mesh of geometric degree 1: plates, folded plates, tank walls): each cell
+gets an orthonormal frame (e1, e2, e3), e3 the normal, stored in DG0 vector Functions, computed
+from the cell vertices with NumPy. Curved cells (a mesh of geometric degree k ≥ 2, e.g. the
+quadratic gmsh cylinders of :mod:`fsi.structure.meshing`): the director e3 is the exact normal
+of the mesh geometry J₀ × J₁/|J₀ × J₁| (J = ∂x/∂X) interpolated at the nodes of a CG_k vector
+space, so its gradient (the curvature of the mid-surface) is available to the forms, and
+e1 = (r - (r·e3) e3)/|…|, e2 = e3 × e1 are UFL expressions of e3 and a CG1 reference direction
+r (``ShellMesh.e1_ref``) at the quadrature points. A Jacobian-built frame is never
+differentiated inside a form: that crashes ffcx 0.5 (``IndexError ... get_ffcx_table_values``,
+shared notes); the Jacobian is only interpolated. Either way the normal is oriented by the
+mesh's reference direction (the pressure side).
 
 Unknowns: mid-surface displacement u (3 global components) and rotation vector θ (3 global
 components). A fibre at distance ζ from the mid-surface moves by u + ζ θ × e3, so with the
 tangent projector P = [e1 e2] (3x2):
 
-    ε = sym(Pᵀ ∇u P)                         membrane strain
-    β = Pᵀ (θ × e3)                          fibre rotation (local, 2 components)
-    κ = sym(Pᵀ ∇(θ × e3) P)                  bending strain (curvature)
-    γ = Pᵀ (∇u)ᵀ e3 + β                      transverse shear strain (∇w + β)
-    ε_d = θ·e3 − ½ (e2·∇u e1 − e1·∇u e2)     drilling strain (in-plane rotation mismatch)
+    ε = sym(Pᵀ ∇u P)                                  membrane strain
+    β = Pᵀ (θ × e3)                                   fibre rotation (local, 2 components)
+    κ = sym(Pᵀ ∇(θ × e3) P) + sym(Pᵀ (∇u)ᵀ ∇e3 P)     bending strain (change of curvature)
+    γ = Pᵀ (∇u)ᵀ e3 + β                               transverse shear strain (∇w + β)
+    ε_d = θ·e3 − ½ (e2·∇u e1 − e1·∇u e2)              drilling strain (in-plane rotation)
 
-∇ is the tangential gradient UFL gives on a manifold. (Linear kinematics; a nonlinear issue
-replaces this module's functions by Green–Lagrange ones with the same signatures.)
+∇ is the tangential gradient UFL gives on a manifold; the second bending term vanishes on flat
+cells (∇e3 = 0) and is the curved-shell coupling of the linearised Naghdi model.
+
+Large displacements (:class:`NonlinearKinematics`, total Lagrangian, Naghdi / degenerated shell
+with a finite rotation of the director; Simo & Fox 1989, Comput. Methods Appl. Mech. Eng. 72,
+eqs. 4.4–4.6; Hale et al. 2018, "Simple and extensible plate and shell finite element models",
+§4). The mid-surface moves to φ = X + u, its tangent map on the frame is F P = P + ∇u P, the
+director turns to d = Λ(θ) e3 with Λ(θ) the rotation of the rotation vector θ (Rodrigues,
+:func:`rotate`), and
+
+    ε = ½ ((FP)ᵀ FP − I)                              Green–Lagrange membrane strain
+    κ = sym((FP)ᵀ ∇d P) − sym(Pᵀ ∇e3 P)               bending strain
+    γ = (FP)ᵀ d − Pᵀ e3                               transverse shear strain
+    ε_d = ½ ((Λ e1)·(FP) e₂ − (Λ e2)·(FP) e₁)          drilling strain
+
+(e₁, e₂ the columns of the 2x2 identity). Each is zero at u = θ = 0 and its derivative there
+is the linear measure above, so the linear model is the tangent of this one at rest.
 """
 
 from __future__ import annotations
@@ -68,8 +88,57 @@ def frame_functions(shell_mesh):
     return tuple(cell_vectors(shell_mesh.mesh, v, f"e{k + 1}") for k, v in enumerate(e))
 
 
+def geometry_degree(msh) -> int:
+    """Polynomial degree of the mesh geometry (1: flat cells; 2: quadratic, curved cells)."""
+    return msh.ufl_domain().ufl_coordinate_element().degree()
+
+
+def curved_frame_functions(shell_mesh):
+    """(e1, e2, e3) of curved cells (module docstring): e3 the geometry normal in CG_k
+    (k = geometric degree), oriented along ``normal_ref``; e1, e2 UFL expressions."""
+    msh = shell_mesh.mesh
+    k = geometry_degree(msh)
+    V = fem.VectorFunctionSpace(msh, ("Lagrange", k), dim=3)
+    J = ufl.Jacobian(msh)
+    n = ufl.cross(
+        ufl.as_vector([J[i, 0] for i in range(3)]), ufl.as_vector([J[i, 1] for i in range(3)])
+    )
+    e3 = fem.Function(V, name="e3")
+    e3.interpolate(fem.Expression(n / ufl.sqrt(ufl.dot(n, n)), V.element.interpolation_points()))
+    X = V.tabulate_dof_coordinates()
+    E = e3.x.array.reshape(-1, 3)
+    E *= np.where(np.sum(E * shell_mesh.normal_ref(X), axis=1) < 0, -1.0, 1.0)[:, None]
+    e3.x.scatter_forward()
+    V1 = fem.VectorFunctionSpace(msh, ("Lagrange", 1), dim=3)
+    r = fem.Function(V1, name="e1_ref")
+    r.x.array[:] = shell_mesh.e1_ref(V1.tabulate_dof_coordinates()).reshape(-1)
+    t = r - ufl.dot(r, e3) * e3
+    e1 = t / ufl.sqrt(ufl.dot(t, t))
+    return e1, ufl.cross(e3, e1), e3
+
+
+def rotate(theta, v):
+    """Λ(θ) v, the rotation of v by the rotation vector θ (Rodrigues' formula),
+
+        Λ v = v + (sin a / a) θ × v + ((1 − cos a)/a²) θ × (θ × v),   a = |θ|,
+
+    with the Taylor series of both coefficients (to s⁴, s = a², error < a¹⁰/10⁷) for a < 0.1:
+    the closed forms lose accuracy in their second derivatives as a → 0 (round-off ~1e-16/a⁴,
+    which spoils the quadratic convergence of Newton near θ = 0 with a switch at a = 1e-3)."""
+    s = ufl.dot(theta, theta)
+    a = ufl.sqrt(s)
+    small = ufl.lt(s, 1e-2)
+    c1 = ufl.conditional(
+        small, 1 - s / 6 * (1 - s / 20 * (1 - s / 42 * (1 - s / 72))), ufl.sin(a) / a
+    )
+    c2 = ufl.conditional(
+        small, 0.5 * (1 - s / 12 * (1 - s / 30 * (1 - s / 56 * (1 - s / 90)))), (1 - ufl.cos(a)) / s
+    )
+    return v + c1 * ufl.cross(theta, v) + c2 * ufl.cross(theta, ufl.cross(theta, v))
+
+
 class LinearKinematics:
-    """Linear strain measures (ε, κ, γ, ε_d) of the shell in the cell frame."""
+    """Linear strain measures (ε, κ, γ, ε_d) of the shell in the local frame."""
 
     def __init__(self, e1, e2, e3):
         self.e1, self.e2, self.e3 = e1, e2, e3
@@ -82,7 +151,11 @@ class LinearKinematics:
         return self.P.T * ufl.cross(theta, self.e3)
 
     def bending(self, u, theta):
-        return ufl.sym(self.P.T * ufl.grad(ufl.cross(theta, self.e3)) * self.P)
+        P = self.P
+        k = ufl.sym(P.T * ufl.grad(ufl.cross(theta, self.e3)) * P)
+        if isinstance(self.e3, fem.Function) and self.e3.function_space.ufl_element().degree() > 0:
+            k = k + ufl.sym(P.T * ufl.grad(u).T * ufl.grad(self.e3) * P)  # curved cells
+        return k
 
     def shear(self, u, theta):
         return self.P.T * (ufl.grad(u).T * self.e3) + self.fibre_rotation(theta)
@@ -94,3 +167,37 @@ class LinearKinematics:
 
     def deflection(self, u):
         return ufl.dot(u, self.e3)
+
+
+class NonlinearKinematics(LinearKinematics):
+    """Green–Lagrange strains of the Naghdi shell with a finite director rotation (module
+    docstring); arguments are the (u, θ) parts of a Function, the tangent is their derivative.
+    The linear measures of the base class stay available (the tangent at rest)."""
+
+    def stretch(self, u):
+        """FP = P + ∇u P: the deformed tangent vectors of the local frame (3x2)."""
+        return self.P + ufl.grad(u) * self.P
+
+    def director(self, theta):
+        return rotate(theta, self.e3)
+
+    def ref_curvature(self):
+        if isinstance(self.e3, fem.Function) and self.e3.function_space.ufl_element().degree() > 0:
+            return ufl.sym(self.P.T * ufl.grad(self.e3) * self.P)
+        return ufl.as_matrix([[0.0, 0.0], [0.0, 0.0]])
+
+    def membrane_nl(self, u, theta):
+        FP = self.stretch(u)
+        return 0.5 * (FP.T * FP - ufl.Identity(2))
+
+    def bending_nl(self, u, theta):
+        FP = self.stretch(u)
+        return ufl.sym(FP.T * ufl.grad(self.director(theta)) * self.P) - self.ref_curvature()
+
+    def shear_nl(self, u, theta):
+        return self.stretch(u).T * self.director(theta) - self.P.T * self.e3
+
+    def drilling_nl(self, u, theta):
+        FP = self.stretch(u)
+        a1, a2 = (ufl.as_vector([FP[i, j] for i in range(3)]) for j in (0, 1))
+        return 0.5 * (ufl.dot(rotate(theta, self.e1), a2) - ufl.dot(rotate(theta, self.e2), a1))

@@ -10,17 +10,21 @@ by λ), so that ∂R/∂λ = R(w, 1) - R(w, 0) exactly (used by displacement con
 
 Newton (load control): J Δw = R, w ← w - Δw, with the consistent tangent J = ∂F/∂w
 (``ufl.derivative(F, w)`` unless a tangent form is given, e.g. the algorithmic tangent of a
-material whose stresses live in quadrature Functions). Converged when ‖R‖ ≤ atol or
-‖R‖ ≤ rtol ‖R₀‖ (R₀: the residual at the start of the load increment) after at least one
-correction. Diverged when ‖R‖ is not finite, grows past ``divergence`` × ‖R₀‖, the linear solve
-fails, or ``max_it`` corrections do not converge.
+material whose stresses live in quadrature Functions). Converged, after at least one
+correction, when ‖R‖ ≤ atol, or ‖R‖ ≤ rtol max(‖R₀‖, ‖∂R/∂λ‖) (R₀: the residual at the start
+of the load increment; ∂R/∂λ, the full load, evaluated once, so that small increments do not
+ask for a residual below the round-off floor), or the last correction ‖Δw‖ ≤ stol ‖w‖ (the
+residual after it is O(‖Δw‖²)). Diverged when ‖R‖ is not finite, grows past ``divergence`` ×
+‖R₀‖, the linear solve fails, or ``max_it`` corrections do not converge.
 
 Load stepping and cut-back: :meth:`NewtonSolver.solve` walks λ through the requested values in
 increments of at most the nominal one; a diverged increment is undone (w and the material
 history rolled back) and halved, at most ``max_cuts`` times in a row, then
 :class:`NewtonDivergence` names the last converged λ and the λ that failed. After two
 increments that converge in ≤ ``easy_its`` iterations the increment doubles again (up to the
-nominal one). Every requested λ is hit exactly.
+nominal one). Every requested λ is hit exactly. ``extrapolate=True``: the first iterate of an
+increment is the secant predictor w_n + (Δλ/Δλ_prev)(w_n − w_{n−1}) (smooth elastic paths;
+leave it off for materials with history, whose path may turn at yield).
 
 Displacement control (limit points, :meth:`NewtonSolver.solve_displacement`): one dof ``k`` is
 prescribed, w_k = c, and λ is an unknown (Batoz & Dhatt 1979; Crisfield, *Non-linear Finite
@@ -38,7 +42,8 @@ long as the controlled displacement grows. Serial (``dof`` is a local index).
 API (everything a material or a structural model needs):
 
     solver = NewtonSolver(F, w, bcs, lam, J=None, point_loads=None, hooks=None,
-                          rtol=1e-8, atol=1e-10, max_it=25, max_cuts=8, prefix="newton_")
+                          rtol=1e-8, atol=1e-10, stol=1e-11, max_it=25, max_cuts=8,
+                          extrapolate=False, prefix="newton_")
     records = solver.solve([0.25, 0.5, 1.0], increment=0.05, callback=None)
     records = solver.solve_displacement(dof, [c1, c2, ...], increment=..., callback=None)
 
@@ -156,10 +161,12 @@ class NewtonSolver:
         hooks=None,
         rtol: float = 1e-8,
         atol: float = 1e-10,
+        stol: float = 1e-11,
         max_it: int = 25,
         max_cuts: int = 8,
         divergence: float = 1e8,
-        easy_its: int = 4,
+        easy_its: int = 8,
+        extrapolate: bool = False,
         prefix: str = "newton_",
     ):
         self.w, self.bcs, self.lam = w, list(bcs), lam
@@ -167,8 +174,9 @@ class NewtonSolver:
         self.J = fem.form(J if J is not None else ufl.derivative(F, w))
         self.f_pt = point_loads
         self.hooks = _as_list(hooks)
-        self.rtol, self.atol, self.max_it = rtol, atol, max_it
+        self.rtol, self.atol, self.stol, self.max_it = rtol, atol, stol, max_it
         self.max_cuts, self.divergence, self.easy_its = max_cuts, divergence, easy_its
+        self.extrapolate = extrapolate
         self.A = dolfinx.fem.petsc.create_matrix(self.J)
         self.b = dolfinx.fem.petsc.create_vector(self.F)
         self.dw = self.b.duplicate()
@@ -176,6 +184,7 @@ class NewtonSolver:
         self.prefix = prefix
         self.ksp = direct_solver(self.A, prefix)
         self.total_iterations = 0
+        self._force_scale = None
 
     # ---- hooks -------------------------------------------------------------------------
     def _hook(self, name: str, *args) -> None:
@@ -223,6 +232,10 @@ class NewtonSolver:
         self.lam.value = lam
         res = []
         r0 = None
+        if self._force_scale is None:
+            self._hook("update", self.w)
+            self.load_derivative(self._aux[0])
+            self._force_scale = self._aux[0].norm()
         for it in range(self.max_it + 1):
             self._hook("update", self.w)
             self.residual(self.b)
@@ -233,14 +246,16 @@ class NewtonSolver:
             res.append(rn)
             if r0 is None:
                 r0 = max(rn, self.atol)
+                r_ref = max(rn, self._force_scale)
             log.debug("    it %2d  λ = %.6g  |R| = %.3e", it, float(self.lam.value), rn)
             if not np.isfinite(rn) or rn > self.divergence * r0:
                 return False, res
-            if it > 0 and (rn <= self.atol or rn <= self.rtol * r0):
+            if it > 0 and (rn <= self.atol or rn <= self.rtol * r_ref):
                 return True, res
             if it == self.max_it:
                 return False, res
             self.tangent()
+            w_before = self.w.x.array.copy() if self.stol else None
             try:
                 if control is None:
                     checked_solve(self.ksp, self.b, self.dw)
@@ -254,6 +269,11 @@ class NewtonSolver:
                 return False, res
             self.w.x.scatter_forward()
             self.total_iterations += 1
+            if w_before is not None and it > 0:
+                dn = np.linalg.norm(self.w.x.array - w_before)
+                if dn <= self.stol * np.linalg.norm(self.w.x.array):
+                    log.debug("    it %2d  |Δw| = %.3e: below stol |w|", it + 1, dn)
+                    return True, res
         return False, res  # pragma: no cover (loop returns)
 
     def _wk(self, dof: int) -> float:
@@ -292,6 +312,7 @@ class NewtonSolver:
         nominal = increment
         inc = nominal
         easy = 0
+        prev = None  # (w, step) of the last converged increment, for the secant predictor
         for target in targets:
             target = float(target)
             while True:
@@ -304,6 +325,8 @@ class NewtonSolver:
                 cuts = 0
                 while True:
                     trial = current + step
+                    if self.extrapolate and prev is not None:
+                        self.w.x.array[:] += (step / prev[1]) * (w_old - prev[0])
                     ok, res = run(trial)
                     if ok:
                         break
@@ -327,6 +350,7 @@ class NewtonSolver:
                         )
                     step *= 0.5
                 self._hook("commit")
+                prev = (w_old, step)
                 current = trial
                 set_(current)
                 done = abs(target - current) <= 1e-12 * max(1.0, abs(target))

@@ -19,7 +19,24 @@ Shear locking is treated by the element choice (registry ``ELEMENTS``, chosen by
 - ``full``: every term at the full rule (locks for thin plates; the reference point of the
   study).
 
-Membrane locking cannot occur on flat cells (membrane and bending decouple within a cell).
+Membrane locking cannot occur on flat cells in linear theory (membrane and bending decouple
+within a cell). On curved cells, and under large displacements (a flat cell bent into an arc),
+the inextensible bending modes of a quadratic element are polluted by spurious membrane strains
+(membrane locking: Stolarski & Belytschko 1982; Hughes, §6.4), so the 'reduced' element then
+integrates the membrane (and drilling) energy at the same reduced rule as the shear (Q2: 2x2;
+P3: 6 points), the classical cure of the 9-node / 10-node degenerated shells (Zienkiewicz,
+Taylor & Too 1971; Hughes §6.4). The 'mitc' element keeps its assumed shear and the full
+membrane rule (MITC9 with assumed membrane strains is not implemented).
+
+Geometry: ``geometry = "linear"`` is the linear model (one factorised matrix);
+``geometry = "nonlinear"`` uses the total-Lagrangian Naghdi strains of
+:class:`~fsi.structure.kinematics.NonlinearKinematics` in the stored energy
+
+    Π(w) = ∫ ½ N(ε):ε + ½ M(κ):κ + ½ m_d ε_d dx + ∫_red ½ Q(γ)·γ dx,                       (S1)
+
+internal force f_int(w; δw) = DΠ(w)[δw] (:meth:`ShellModel.internal_force_form`) and the
+consistent tangent D²Π (:meth:`ShellModel.tangent_form`), both by ``ufl.derivative``; static
+loads are stepped with :class:`fsi.structure.newton.NewtonSolver`.
 """
 
 from __future__ import annotations
@@ -34,11 +51,19 @@ import ufl
 from dolfinx import fem
 from petsc4py import PETSc
 
-from .kinematics import LinearKinematics, cell_frames, frame_functions
+from .kinematics import (
+    LinearKinematics,
+    NonlinearKinematics,
+    cell_frames,
+    curved_frame_functions,
+    frame_functions,
+    geometry_degree,
+)
 from .materials import LinearElastic
 from .meshing import cell_nodes
 
 CONDITIONS = ("clamped", "simply_supported", "soft_simply_supported", "free")
+GEOMETRIES = ("linear", "nonlinear")
 
 
 @dataclass(frozen=True)
@@ -48,16 +73,19 @@ class ElementChoice:
     name: str
     shear: str  # "reduced" | "full" | "mitc"
 
-    def degrees(self, p: int, cell: str = "quadrilateral") -> dict[str, int]:
+    def degrees(self, p: int, cell: str = "quadrilateral", curved: bool = False) -> dict[str, int]:
         """Quadrilaterals and intervals: degree 2(p-1) is the p-point Gauss rule (p x p on
         quads); triangles: degree 2p-3 (the 6-point rule for P3). The 'mitc' shear of a quad
         has its own rules (:meth:`ShellModel._mitc_shear`); on an interval (the beam) the
         assumed shear strain tied at the p Gauss points is the reduced rule itself (Bathe,
-        *Finite Element Procedures*, 1996, §5.4.1)."""
+        *Finite Element Procedures*, 1996, §5.4.1). ``curved`` (curved cells or large
+        displacements): the 'reduced' element also takes the reduced membrane rule (membrane
+        locking, module docstring)."""
         full = 2 * p
         red = 2 * (p - 1) if cell != "triangle" else 2 * p - 3
         reduced = self.shear == "reduced" or (self.shear == "mitc" and cell == "interval")
-        return {"membrane": full, "bending": full, "shear": red if reduced else full}
+        membrane = red if (curved and self.shear == "reduced") else full
+        return {"membrane": membrane, "bending": full, "shear": red if reduced else full}
 
     def min_degree(self, cell: str) -> int:
         """P2 triangles lock with any stable reduced rule (measured): reduced triangles are P3."""
@@ -134,7 +162,7 @@ class ShellModel:
 
     Parameters: ``E`` [Pa], ``nu``, ``rho`` [kg/m3], ``t`` [m]; ``degree`` of the Lagrange
     spaces; ``element`` name in ``ELEMENTS``; ``supports`` edge name -> condition in
-    ``CONDITIONS`` (edges not named are free).
+    ``CONDITIONS`` (edges not named are free); ``geometry`` in ``GEOMETRIES``.
     """
 
     def __init__(
@@ -148,10 +176,17 @@ class ShellModel:
         element: str = "reduced",
         supports: dict[str, str] | None = None,
         material_cls=LinearElastic,
-        kinematics_cls=LinearKinematics,
+        kinematics_cls=None,
+        geometry: str = "linear",
     ):
         if element not in ELEMENTS:
             raise ValueError(f"element must be one of {sorted(ELEMENTS)}, got {element!r}")
+        if geometry not in GEOMETRIES:
+            raise ValueError(f"geometry must be one of {GEOMETRIES}, got {geometry!r}")
+        self.geometry = geometry
+        self.nonlinear = geometry == "nonlinear"
+        if kinematics_cls is None:
+            kinematics_cls = NonlinearKinematics if self.nonlinear else LinearKinematics
         self.sm = shell_mesh
         self.mesh = msh = shell_mesh.mesh
         self.element = ELEMENTS[element]
@@ -162,7 +197,8 @@ class ShellModel:
         self.V = self.function_space()
         self.h = self.make_frame(kinematics_cls)
         self.mat = material_cls.create(msh, E, nu, rho, t, self.h)
-        q = self.element.degrees(self.degree, self.cell)
+        self.curved = self.cell != "interval" and geometry_degree(msh) > 1
+        q = self.element.degrees(self.degree, self.cell, self.curved or self.nonlinear)
         self.dx = {k: ufl.dx(domain=msh, metadata={"quadrature_degree": v}) for k, v in q.items()}
         self.dx_load = ufl.dx(domain=msh, metadata={"quadrature_degree": 2 * self.degree})
         self.supports = dict(supports or {})
@@ -183,8 +219,12 @@ class ShellModel:
         return fem.FunctionSpace(self.mesh, ufl.MixedElement([ve, ve]))
 
     def make_frame(self, kinematics_cls) -> float:
-        """Set the cell frame (e1, e2, e3) and the kinematics; return the mean cell size."""
-        self.e1, self.e2, self.e3 = frame_functions(self.sm)
+        """Set the frame (e1, e2, e3) (per cell on flat cells, from the geometry on curved
+        ones, :mod:`~fsi.structure.kinematics`) and the kinematics; return the mean cell size."""
+        if geometry_degree(self.mesh) > 1:
+            self.e1, self.e2, self.e3 = curved_frame_functions(self.sm)
+        else:
+            self.e1, self.e2, self.e3 = frame_functions(self.sm)
         self.kin = kinematics_cls(self.e1, self.e2, self.e3)
         return cell_size(self.mesh)
 
@@ -193,7 +233,10 @@ class ShellModel:
 
     # ---- forms -------------------------------------------------------------------------
     def strains(self, w):
-        """Generalised strains (ε, κ, γ, ε_d) of a mixed (trial, test or Function) argument."""
+        """Generalised strains (ε, κ, γ, ε_d) of a mixed (trial, test or Function) argument;
+        of a Function under nonlinear geometry, the Green–Lagrange ones."""
+        if self.nonlinear and isinstance(w, fem.Function):
+            return self.strains_nl(w)
         u, th = ufl.split(w) if not isinstance(w, tuple) else w
         k = self.kin
         return (k.membrane(u, th), k.bending(u, th), k.shear(u, th), k.drilling(u, th))
@@ -210,7 +253,7 @@ class ShellModel:
         e, kap, g, d = self.strains(v)
         dx = self.dx
         a = ufl.inner(N, e) * dx["membrane"] + ufl.inner(M, kap) * dx["bending"]
-        a = a + md * d * dx["membrane"]
+        a = a + md * d * dx["bending"]  # drilling at the full rule: no spurious modes
         if self.element.shear == "mitc":
             return a + self._mitc_shear(w, v)
         return a + ufl.inner(Q, g) * dx["shear"]
@@ -250,6 +293,63 @@ class ShellModel:
         return (
             m.rho * m.t * ufl.dot(u, du) + m.rho * m.t**3 / 12 * ufl.dot(th, dth)
         ) * self.dx_load
+
+    # ---- large displacements (geometry = "nonlinear") ------------------------------------
+    def strains_nl(self, w):
+        """Green–Lagrange generalised strains (ε, κ, γ, ε_d) of a Function w."""
+        u, th = ufl.split(w)
+        k = self.kin
+        return (
+            k.membrane_nl(u, th),
+            k.bending_nl(u, th),
+            k.shear_nl(u, th),
+            k.drilling_nl(u, th),
+        )
+
+    def energy(self, w):
+        """Stored energy (S1) of the Function w (UFL form)."""
+        e, kap, g, d = self.strains_nl(w)
+        m, dx = self.mat, self.dx
+        return (
+            0.5 * ufl.inner(m.membrane(e), e) * dx["membrane"]
+            + 0.5 * m.drilling(d) * d * dx["bending"]  # full rule (reduced: spurious modes)
+            + 0.5 * ufl.inner(m.bending(kap), kap) * dx["bending"]
+            + 0.5 * ufl.inner(m.shear(g), g) * dx["shear"]
+        )
+
+    def internal_force_form(self, w):
+        """f_int(w; δw) = DΠ(w)[δw] (a linear form in the test function)."""
+        if self.element.shear == "mitc" and self.nonlinear:
+            raise NotImplementedError("geometry = 'nonlinear' needs element 'reduced' or 'full'")
+        return ufl.derivative(self.energy(w), w, ufl.TestFunction(self.V))
+
+    def tangent_form(self, w):
+        """Consistent tangent D²Π(w) (bilinear form)."""
+        return ufl.derivative(self.internal_force_form(w), w, ufl.TrialFunction(self.V))
+
+    def point_load_vector(self, point_loads) -> PETSc.Vec | None:
+        """The (dof, value) point loads as a vector with the supports zeroed (None if none)."""
+        if not point_loads:
+            return None
+        return self.assemble_vector(self.zero_form(), point_loads)
+
+    def zero_form(self):
+        v = ufl.TestFunction(self.V)
+        return fem.Constant(self.mesh, PETSc.ScalarType(0.0)) * v[0] * self.dx_load
+
+    def newton(self, L, point_loads=(), w=None, prefix="shell_static_", **kw):
+        """A :class:`~fsi.structure.newton.NewtonSolver` for f_int(w) = λ (L + point loads),
+        its load factor a Constant starting at 0. Returns (solver, w)."""
+        from .newton import NewtonSolver
+
+        w = w if w is not None else self.function("static")
+        lam = fem.Constant(self.mesh, PETSc.ScalarType(0.0))
+        F = self.internal_force_form(w) - lam * L
+        f_pt = self.point_load_vector(point_loads)
+        s = NewtonSolver(
+            F, w, self.bcs, lam, J=self.tangent_form(w), point_loads=f_pt, prefix=prefix, **kw
+        )
+        return s, w
 
     def traction_form(self, f):
         """∫ f·δu dx for a (3-vector) UFL traction f [N/m²]."""
@@ -320,8 +420,15 @@ class ShellModel:
     def function(self, name: str = "w") -> fem.Function:
         return fem.Function(self.V, name=name)
 
-    def solve_static(self, L, point_loads=()) -> fem.Function:
-        """Linear static solve K w = f; returns the mixed Function (u, θ)."""
+    def solve_static(self, L, point_loads=(), steps: int = 10) -> fem.Function:
+        """Static solve; returns the mixed Function (u, θ). Linear: K w = f. Nonlinear: Newton
+        on f_int(w) = λ f with λ = 1/steps, 2/steps, ..., 1 (cut back on divergence); the
+        records of the increments are kept in ``self.newton_records``."""
+        if self.nonlinear:
+            s, w = self.newton(L, point_loads)
+            self.newton_records = s.solve(np.linspace(0, 1, steps + 1)[1:], 1.0 / steps)
+            s.destroy()
+            return w
         K = self.assemble_matrix(self.stiffness_form())
         b = self.assemble_vector(L, point_loads)
         w = self.function("static")
@@ -419,7 +526,12 @@ class ShellModel:
         u1.interpolate(w.sub(0))
         th1.interpolate(w.sub(1))
         means = [vertex_mean(f, V1) for f in self.resultants(w).values()]
-        return [u1, th1, *means, self.e1, self.e2, self.e3]
+        if not self.curved:
+            return [u1, th1, *means, self.e1, self.e2, self.e3]
+        frame = [self.interpolate(e, V1) for e in (self.e1, self.e2, self.e3)]
+        for k, f in enumerate(frame):
+            f.name = f"e{k + 1}"
+        return [u1, th1, *means, *frame]
 
     def deflection(self, w: fem.Function, points) -> np.ndarray:
         """Displacement vectors u at points (M,3)."""
