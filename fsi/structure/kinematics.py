@@ -99,15 +99,25 @@ def curved_frame_functions(shell_mesh):
     msh = shell_mesh.mesh
     k = geometry_degree(msh)
     V = fem.VectorFunctionSpace(msh, ("Lagrange", k), dim=3)
+    Vd = fem.VectorFunctionSpace(msh, ("DG", k), dim=3)
     J = ufl.Jacobian(msh)
-    n = ufl.cross(
-        ufl.as_vector([J[i, 0] for i in range(3)]), ufl.as_vector([J[i, 1] for i in range(3)])
-    )
-    e3 = fem.Function(V, name="e3")
-    e3.interpolate(fem.Expression(n / ufl.sqrt(ufl.dot(n, n)), V.element.interpolation_points()))
+    a0, a1 = (ufl.as_vector([J[i, j] for i in range(3)]) for j in (0, 1))
+    n = ufl.cross(a0, a1)
+    nd = fem.Function(Vd)
+    nd.interpolate(fem.Expression(n / ufl.sqrt(ufl.dot(n, n)), Vd.element.interpolation_points()))
+    # the cell normals meet at the shared nodes with a jump of O(h^k): take their mean there
+    # (a CG interpolation would keep one cell's value: a director field biased cell by cell,
+    # measured to give a spurious 20 % lateral sway of a pressurised cylinder)
+    nc = msh.topology.index_map(2).size_local
+    cg = V.dofmap.list.array.reshape(nc, -1)
+    dg = Vd.dofmap.list.array.reshape(nc, -1)
+    acc = np.zeros((V.dofmap.index_map.size_local + V.dofmap.index_map.num_ghosts, 3))
+    np.add.at(acc, cg.ravel(), nd.x.array.reshape(-1, 3)[dg.ravel()])
     X = V.tabulate_dof_coordinates()
-    E = e3.x.array.reshape(-1, 3)
-    E *= np.where(np.sum(E * shell_mesh.normal_ref(X), axis=1) < 0, -1.0, 1.0)[:, None]
+    acc *= np.where(np.sum(acc * shell_mesh.normal_ref(X), axis=1) < 0, -1.0, 1.0)[:, None]
+    acc /= np.linalg.norm(acc, axis=1)[:, None]
+    e3 = fem.Function(V, name="e3")
+    e3.x.array[:] = acc.reshape(-1)
     e3.x.scatter_forward()
     V1 = fem.VectorFunctionSpace(msh, ("Lagrange", 1), dim=3)
     r = fem.Function(V1, name="e1_ref")

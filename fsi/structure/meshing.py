@@ -1,4 +1,12 @@
-"""Shell meshes with gmsh: rectangular plates, folded (L) panels and tank walls.
+"""Shell meshes with gmsh: rectangular plates, folded (L) panels, tank walls and curved shells.
+
+Curved shells (:func:`cylinder`, :func:`cylindrical_panel`, :func:`hemisphere`) are meshed with
+quadratic cells (gmsh ``setOrder(2)``: 9-node quadrilaterals / 6-node triangles whose nodes lie
+on the exact surface), so the shell frame of :mod:`fsi.structure.kinematics` follows the
+curvature (the director is the geometry normal, of the order the mesh carries). Their edges are
+curved: only clamped, soft simply supported and free supports apply (tangent axes -1).
+``write_msh`` keeps the gmsh model of the last mesh built and writes it to a ``.msh`` file (the
+scripts of the top-level ``meshes/`` folder use it).
 
 Every mesh is a surface (2D cells) embedded in 3D (``gdim = 3``), built with the gmsh Python API
 as a transfinite (structured) mesh so that the element counts of the scene are met exactly,
@@ -101,11 +109,28 @@ def _constrain(gmsh, cell: str, surfaces: list[int]) -> None:
     geo.synchronize()
 
 
-def _finish(gmsh, cell: str, surfaces: list[int]) -> tuple:
+_WRITE_TO: list = []  # a path set by write_msh: the next mesh built is also written there
+
+
+def _finish(gmsh, cell: str, surfaces: list[int], order: int = 1) -> tuple:
     gmsh.model.mesh.generate(2)
+    if order > 1:
+        gmsh.model.mesh.setOrder(order)
+    if _WRITE_TO:
+        gmsh.write(str(_WRITE_TO.pop()))
     msh, ct, ft = dolfinx.io.gmshio.model_to_mesh(gmsh.model, MPI.COMM_WORLD, 0, gdim=3)
     gmsh.clear()
     return msh, ct, ft
+
+
+def write_msh(path, builder, *args, **kw) -> ShellMesh:
+    """Build a mesh with ``builder(*args, **kw)`` (a function of this module) and also write
+    its gmsh model, physical groups included, to ``path`` (a ``.msh`` file)."""
+    _WRITE_TO[:] = [path]
+    try:
+        return builder(*args, **kw)
+    finally:
+        _WRITE_TO.clear()
 
 
 def _check_cell(cell: str) -> None:
@@ -364,4 +389,250 @@ def line(p0, p1, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> 
         constant_direction(p1 - p0),
         "interval",
         {"elements": n},
+    )
+
+
+def _radial(sign: float) -> Callable[[np.ndarray], np.ndarray]:
+    """Unit radial direction about the z axis (sign -1: towards the axis)."""
+
+    def f(x):
+        r = np.array(x, dtype=float)
+        r[:, 2] = 0.0
+        n = np.linalg.norm(r, axis=1)
+        out = np.zeros_like(r)
+        ok = n > 1e-12
+        out[ok] = sign * r[ok] / n[ok, None]
+        out[~ok, 2] = 1.0
+        return out
+
+    return f
+
+
+def _groups(gmsh, named: dict[str, list[int]], surfaces: list[int]) -> dict[str, EdgeInfo]:
+    edges = {}
+    for k, (name, lines) in enumerate(named.items(), start=1):
+        gmsh.model.addPhysicalGroup(1, lines, k)
+        gmsh.model.setPhysicalName(1, k, name)
+        edges[name] = EdgeInfo(k, -1, -1)
+    gmsh.model.addPhysicalGroup(2, surfaces, 1)
+    return edges
+
+
+def _arcs(geo, radius: float, phi0: float, phi1: float, z: float, n: int) -> list[int]:
+    """Circle arcs at height z from angle phi0 to phi1 (each at most 90 degrees), with n
+    elements in all; returns the arc tags."""
+    k = max(1, int(np.ceil((phi1 - phi0) / (np.pi / 2) - 1e-9)))
+    if n % k:
+        raise ValueError(f"the circumferential element count {n} must be a multiple of {k}")
+    c = geo.addPoint(0, 0, z)
+    phis = np.linspace(phi0, phi1, k + 1)
+    full = np.isclose(phi1 - phi0, 2 * np.pi)
+    pts = [
+        geo.addPoint(radius * np.cos(a), radius * np.sin(a), z)
+        for a in phis[: k if full else k + 1]
+    ]
+    if full:
+        pts.append(pts[0])
+    arcs = [geo.addCircleArc(pts[i], c, pts[i + 1]) for i in range(k)]
+    for a in arcs:
+        geo.mesh.setTransfiniteCurve(a, n // k + 1)
+    return arcs
+
+
+def cylindrical_panel(
+    radius: float,
+    height: float,
+    angle: float,
+    n_circ: int,
+    n_axial: int,
+    cell: str = "quadrilateral",
+    inward: bool = True,
+    grading: float = 1.0,
+) -> ShellMesh:
+    """A cylindrical panel r = radius, 0 <= z <= height, -angle/2 <= φ <= angle/2 (radians,
+    angle <= 2π; φ from the x axis), ``n_circ`` x ``n_axial`` quadratic cells. Edges "bottom",
+    "top", and for a panel (angle < 2π) "side0" (φ = -angle/2), "side1" (φ = +angle/2).
+    Reference normal: towards the axis (``inward``, the liquid side of a tank) or outward.
+    ``grading``: the ratio of the top cell height to the bottom one (geometric; > 1 refines
+    towards the base, where a clamped tank wall has its bending boundary layer).
+    """
+    _check_cell(cell)
+    if not 0 < angle <= 2 * np.pi + 1e-12:
+        raise ValueError(f"angle must be in (0, 2π], got {angle}")
+    full = np.isclose(angle, 2 * np.pi)
+    gmsh = _gmsh()
+    geo = gmsh.model.geo
+    arcs = _arcs(geo, radius, -angle / 2, angle / 2, 0.0, n_circ)
+    out = geo.extrude([(1, a) for a in arcs], 0, 0, height, *_layers(n_axial, grading))
+    # per extruded arc: [top curve, surface, side curve 0, side curve 1]
+    tops = [out[4 * i][1] for i in range(len(arcs))]
+    surfs = [out[4 * i + 1][1] for i in range(len(arcs))]
+    _constrain(gmsh, cell, surfs)
+    named = {"bottom": arcs, "top": tops}
+    if not full:
+        named["side0"] = [abs(out[2][1])]
+        named["side1"] = [abs(out[4 * (len(arcs) - 1) + 3][1])]
+    edges = _groups(gmsh, named, surfs)
+    msh, ct, ft = _finish(gmsh, cell, surfs, order=2)
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        _radial(-1.0 if inward else 1.0),
+        constant_direction((0, 0, 1)),
+        cell,
+        {
+            "elements": n_circ * n_axial * (1 if cell == "quadrilateral" else 2),
+            "radius": radius,
+            "height": height,
+            "angle": angle,
+            "curved": True,
+        },
+    )
+
+
+def _layers(n: int, grading: float) -> tuple:
+    """Extrusion layers (numElements, heights, recombine) of n cells graded geometrically."""
+    if grading == 1.0:
+        return [n], [], True
+    q = grading ** (1.0 / max(n - 1, 1))
+    z = np.cumsum(q ** np.arange(n))
+    return [1] * n, list(z / z[-1]), True
+
+
+def cylinder(
+    radius: float,
+    height: float,
+    n_circ: int,
+    n_axial: int,
+    cell: str = "quadrilateral",
+    bottom: bool = False,
+    roof: bool = False,
+    grading: float = 1.0,
+) -> ShellMesh:
+    """A full cylindrical tank wall r = radius, 0 <= z <= height (axis z), ``n_circ`` (a
+    multiple of 4) x ``n_axial`` quadratic cells, reference normal towards the axis (the
+    liquid). Edges "bottom" (z = 0) and "top" (z = height). ``bottom`` / ``roof``: a flat plate
+    closes z = 0 / z = height (unstructured cells of the wall's size, recombined into
+    quadrilaterals; their normals point into the tank); the closed edge is then a fold,
+    not a support, and is dropped from the edges. ``grading`` as in :func:`cylindrical_panel`.
+    """
+    if not (bottom or roof):
+        sm = cylindrical_panel(radius, height, 2 * np.pi, n_circ, n_axial, cell, True, grading)
+        sm.info["kind"] = "cylinder"
+        return sm
+    _check_cell(cell)
+    gmsh = _gmsh()
+    geo = gmsh.model.geo
+    arcs = _arcs(geo, radius, 0.0, 2 * np.pi, 0.0, n_circ)
+    out = geo.extrude([(1, a) for a in arcs], 0, 0, height, *_layers(n_axial, grading))
+    tops = [out[4 * i][1] for i in range(len(arcs))]
+    walls = [out[4 * i + 1][1] for i in range(len(arcs))]
+    plates = []
+    if bottom:
+        plates.append(geo.addPlaneSurface([geo.addCurveLoop(arcs)]))
+    if roof:
+        plates.append(geo.addPlaneSurface([geo.addCurveLoop(tops)]))
+    for s_ in walls:
+        geo.mesh.setTransfiniteSurface(s_)
+    geo.synchronize()
+    if cell == "quadrilateral":
+        for s_ in walls + plates:
+            gmsh.model.mesh.setRecombine(2, s_)
+    named = {}
+    if not bottom:
+        named["bottom"] = arcs
+    if not roof:
+        named["top"] = tops
+    edges = _groups(gmsh, named, walls + plates)
+    msh, ct, ft = _finish(gmsh, cell, walls + plates, order=2)
+    tol = 1e-6 * radius
+
+    def normal_ref(x):
+        out_ = _radial(-1.0)(x)
+        on_plate = np.hypot(x[:, 0], x[:, 1]) < radius * (1 - 1e-3)
+        lo = on_plate & (x[:, 2] < tol + 0.5 * height)
+        out_[on_plate] = 0.0
+        out_[lo, 2] = 1.0
+        out_[on_plate & ~lo, 2] = -1.0
+        return out_
+
+    def e1_ref(x):
+        out_ = np.tile([0.0, 0.0, 1.0], (len(x), 1))
+        on_plate = np.hypot(x[:, 0], x[:, 1]) < radius * (1 - 1e-3)
+        out_[on_plate] = (1.0, 0.0, 0.0)
+        return out_
+
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        normal_ref,
+        e1_ref,
+        msh.topology.cell_name(),
+        {"radius": radius, "height": height, "curved": True, "kind": "cylinder"},
+    )
+
+
+def hemisphere(
+    radius: float, n: int, cell: str = "quadrilateral", inward: bool = True
+) -> ShellMesh:
+    """The upper hemisphere |x| = radius, z >= 0, quadratic cells of size about
+    π radius / (2 n) (n cells along a meridian; unstructured, recombined for quads). Edge
+    "equator" (z = 0). Reference normal towards the centre (``inward``) or outward.
+    """
+    _check_cell(cell)
+    gmsh = _gmsh()
+    occ = gmsh.model.occ
+    vol = occ.addSphere(0, 0, 0, radius, angle1=0.0)
+    occ.synchronize()
+    faces = gmsh.model.getBoundary([(3, vol)], oriented=False)
+    occ.remove([(3, vol)])
+    sphere, disk = None, None
+    for dim, tag in faces:
+        com = occ.getCenterOfMass(dim, tag)
+        if abs(com[2]) < 1e-9 * radius:
+            disk = tag
+        else:
+            sphere = tag
+    occ.remove([(2, disk)])
+    occ.synchronize()
+    eq = [abs(t) for d, t in gmsh.model.getBoundary([(2, sphere)], oriented=False) if d == 1]
+    eq = [t for t in eq if abs(occ.getCenterOfMass(1, t)[2]) < 1e-9 * radius]
+    h = np.pi * radius / (2 * n)
+    if cell == "quadrilateral":  # triangles split into quads (gmsh 4.8's full-quad blossom
+        h *= 2  # aborts on a sphere): cells of half the triangle size
+        gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 1)
+    gmsh.option.setNumber("Mesh.CharacteristicLengthMin", h)
+    gmsh.option.setNumber("Mesh.CharacteristicLengthMax", h)
+    edges = _groups(gmsh, {"equator": eq}, [sphere])
+    try:
+        msh, ct, ft = _finish(gmsh, cell, [sphere], order=2)
+    finally:
+        gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 0)
+        gmsh.option.setNumber("Mesh.CharacteristicLengthMin", 0)
+        gmsh.option.setNumber("Mesh.CharacteristicLengthMax", 1e22)
+    sign = -1.0 if inward else 1.0
+
+    def normal_ref(x):
+        return sign * x / np.linalg.norm(x, axis=1)[:, None]
+
+    def e1_ref(x):  # the circumferential direction; +x on the axis (the pole)
+        r = np.hypot(x[:, 0], x[:, 1])
+        out_ = np.tile([1.0, 0.0, 0.0], (len(x), 1))
+        ok = r > 1e-9 * radius
+        out_[ok, 0], out_[ok, 1] = -x[ok, 1] / r[ok], x[ok, 0] / r[ok]
+        return out_
+
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        normal_ref,
+        e1_ref,
+        msh.topology.cell_name(),
+        {"radius": radius, "curved": True, "kind": "hemisphere"},
     )
