@@ -177,6 +177,15 @@ class Material:
 
 _WALL_SUPPORTS = {"bottom": "clamped", "left": "clamped", "right": "clamped", "top": "free"}
 _SHELL_EDGES = {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
+#: the edges each shell kind has (a curved edge takes clamped, soft_simply_supported, free)
+SHELL_KIND_EDGES = {
+    "rectangle": ("x0", "x1", "y0", "y1"),
+    "folded": ("x0", "x1", "y0", "y1"),
+    "cylinder": ("bottom", "top"),
+    "cylindrical_panel": ("bottom", "top", "side0", "side1"),
+    "hemisphere": ("equator",),
+}
+SHELL_EDGES_ALL = ("x0", "x1", "y0", "y1", "bottom", "top", "side0", "side1", "equator")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -213,16 +222,26 @@ class Shell:
     """A plate or shell on its own (FEM only)."""
 
     name: str = _meta("str", "plate")
-    kind: str = _choice("rectangle", ("rectangle", "folded", "mesh"))
+    kind: str = _choice(
+        "rectangle", ("rectangle", "folded", "mesh", "cylinder", "cylindrical_panel", "hemisphere")
+    )
     lx: float = _num(1.0, gt=0.0, unit="m")
     ly: float = _num(1.0, gt=0.0, unit="m")
+    # curved kinds (axis z, base z = 0): nx cells around (cylinder: a multiple of 4) or along
+    # a meridian (hemisphere), ny cells up the height
+    radius: float = _num(1.0, gt=0.0, unit="m")
+    height: float = _num(1.0, gt=0.0, unit="m")
+    angle: float = _num(90.0, gt=0.0, le=360.0, unit="deg")  # cylindrical_panel opening
+    grading: float = _num(1.0, ge=1.0, le=100.0)  # top / bottom cell height (refines the base)
+    bottom: bool = _meta("bool", False)  # cylinder: a flat bottom plate
+    roof: bool = _meta("bool", False)  # cylinder: a flat roof plate
     mesh_file: Path | None = _meta("path", None)
     thickness: float = _num(gt=0.0, unit="m")
     material: Material = _meta("material")
     nx: int = _num(16, ge=1, le=2000, integer=True)
     ny: int = _num(16, ge=1, le=2000, integer=True)
     cell: str = _choice("quadrilateral", ("quadrilateral", "triangle"))
-    edges: dict = _meta("supports", _SHELL_EDGES, edges=("x0", "x1", "y0", "y1"))
+    edges: dict = _meta("supports", _SHELL_EDGES, edges=SHELL_EDGES_ALL)
     loads: tuple = _meta("loads", ())
 
 
@@ -553,8 +572,37 @@ def _build_excitation(ctx: _Ctx, table: Any, derived: Derived, scene: Scene) -> 
     return exc
 
 
+def _check_shell(ctx: _Ctx, i: int, sh: Shell, structure: StructureNumerics) -> None:
+    """Edges named for the shell's kind; curved edges take no hard simple support."""
+    allowed = SHELL_KIND_EDGES.get(sh.kind)
+    if allowed is None:  # a mesh file: its physical groups are checked when it is read
+        return
+    curved = sh.kind in ("cylinder", "cylindrical_panel", "hemisphere")
+    for edge, cond in sh.edges.items():
+        if edge in _SHELL_EDGES and cond == _SHELL_EDGES[edge] and edge not in allowed:
+            continue  # the default of the flat kinds, not given by the user
+        if edge not in allowed:
+            raise ctx.fail(f"shell[{i}].edges.{edge}", cond, f"a {sh.kind} has the edges {allowed}")
+        if curved and cond == "simply_supported":
+            raise ctx.fail(
+                f"shell[{i}].edges.{edge}",
+                cond,
+                "a curved edge takes 'clamped', 'soft_simply_supported' or 'free'",
+            )
+    if sh.kind == "cylinder" and sh.nx % 4:
+        raise ctx.fail(f"shell[{i}].nx", sh.nx, "a cylinder needs a multiple of 4 cells around")
+
+
 def _check_scene(ctx: _Ctx, s: Scene) -> None:
     """Checks that involve several fields."""
+    for i, sh in enumerate(s.shells):
+        _check_shell(ctx, i, sh, s.structure)
+    if s.structure.geometry == "nonlinear" and s.structure.shear_integration == "mitc":
+        raise ctx.fail(
+            "structure.numerics.shear_integration",
+            "mitc",
+            "geometry = 'nonlinear' needs 'reduced' or 'full' (no large-rotation MITC)",
+        )
     if s.fluid is not None and s.tank is None:
         raise ctx.fail("tank", None, "a [tank] is required when [fluid] is given")
     if s.tank is not None and s.fluid is None:

@@ -84,8 +84,6 @@ class Part:
 
 def _element(scene) -> str:
     s = scene.structure
-    if s.geometry != "linear":
-        raise NotImplementedError("structure.geometry = 'nonlinear' comes with a later issue")
     if s.shear_integration not in ELEMENTS:
         raise NotImplementedError(
             f"structure.shear_integration = {s.shear_integration!r} is not implemented; "
@@ -98,6 +96,9 @@ def _shell_part(shell, scene, element) -> Part:
     if shell.kind == "rectangle":
         sm = meshing.rectangle(shell.lx, shell.ly, shell.nx, shell.ny, shell.cell)
         supports = dict(shell.edges)
+    elif shell.kind in ("cylinder", "cylindrical_panel", "hemisphere"):
+        sm = _curved_mesh(shell)
+        supports = {k: v for k, v in shell.edges.items() if k in sm.edges}
     elif shell.kind == "folded":
         sm = meshing.folded(shell.lx, shell.ly, shell.nx, shell.ny, shell.cell)
         # x1 of the scene names the far edge of the second panel (z = lx)
@@ -107,6 +108,21 @@ def _shell_part(shell, scene, element) -> Part:
         supports = {k: v for k, v in shell.edges.items() if k in sm.edges}
     m = _model(sm, shell, supports, scene, element)
     return Part(shell.name, sm, m, list(shell.loads))
+
+
+def _curved_mesh(shell) -> meshing.ShellMesh:
+    """The quadratic gmsh mesh of a curved [[shell]] kind (axis z, base at z = 0)."""
+    if shell.kind == "cylinder":
+        return meshing.cylinder(
+            shell.radius, shell.height, shell.nx, shell.ny, shell.cell,
+            shell.bottom, shell.roof, shell.grading,
+        )  # fmt: skip
+    if shell.kind == "cylindrical_panel":
+        return meshing.cylindrical_panel(
+            shell.radius, shell.height, np.radians(shell.angle), shell.nx, shell.ny,
+            shell.cell, grading=shell.grading,
+        )  # fmt: skip
+    return meshing.hemisphere(shell.radius, shell.nx, shell.cell)
 
 
 def _wall_part(wall, scene, element) -> Part:
@@ -161,6 +177,7 @@ def _model(sm, obj, supports, scene, element, cls=None) -> ShellModel:
         degree=scene.structure.degree,
         element=element,
         supports=supports,
+        geometry=scene.structure.geometry,
     )
 
 
@@ -321,7 +338,11 @@ class ShellSolver:
         return {"dofs": part.model.num_dofs(), "frequencies_hz": freqs.tolist()}
 
     def _integrator(self, part: Part) -> Newmark:
+        """Newmark on the part; a nonlinear part with β = 1/4, γ = 1/2 takes the
+        energy-conserving step average (:mod:`fsi.structure.dynamics`: the plain trapezoidal
+        rule gains energy and blows up in large-amplitude nonlinear vibration)."""
         s = self.scene.structure
+        conserving = part.model.nonlinear and (s.newmark_beta, s.newmark_gamma) == (0.25, 0.5)
         return Newmark(
             part.model,
             s.time_step,
@@ -332,6 +353,7 @@ class ShellSolver:
             s.newton_rtol,
             s.newton_atol,
             s.newton_max_it,
+            conserving=conserving,
         )
 
     def setup_dynamics(self) -> None:
