@@ -830,7 +830,7 @@ def _convert(ctx: _Ctx, meta, value: Any, path: str):
                 hint = difflib.get_close_matches(str(cond), SUPPORTS, n=1)
                 extra = f"; did you mean {hint[0]!r}?" if hint else ""
                 raise ctx.fail(f"{path}.{edge}", cond, f"must be one of {list(SUPPORTS)}{extra}")
-        default = _WALL_SUPPORTS if "bottom" in edges else _SHELL_EDGES
+        default = _WALL_SUPPORTS if "left" in edges else _SHELL_EDGES
         return {**default, **table}
     if kind == "strings":
         if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
