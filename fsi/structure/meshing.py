@@ -307,7 +307,10 @@ def tank_wall(
 def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
     """Read a gmsh ``.msh`` surface mesh; named 1D physical groups become edges.
 
-    ``normal`` is the reference normal (the pressure side). An edge whose facets all run along
+    ``normal`` is the reference normal (the pressure side): a vector, or a callable
+    (N,3) points -> (N,3) directions for a curved mesh (e.g. ``_radial(-1.0)``, towards the z
+    axis: a constant direction would flip half of a cylinder). A mesh of geometric order 2 is
+    curved (the director follows its geometry). An edge whose facets all run along
     one global axis, on a flat region whose normal is a global axis, gets its tangent and
     in-plane normal axes (so hard simple supports work); otherwise they are -1 and only
     clamped, soft simply supported and free supports apply to it.
@@ -319,7 +322,8 @@ def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
         groups[gmsh.model.getPhysicalName(dim, tag) or f"edge{tag}"] = tag
     msh, ct, ft = dolfinx.io.gmshio.model_to_mesh(gmsh.model, MPI.COMM_WORLD, 0, gdim=3)
     gmsh.clear()
-    n = np.asarray(normal, float) / np.linalg.norm(normal)
+    field = normal if callable(normal) else None
+    n = np.array([0.0, 0.0, 1.0]) if field else np.asarray(normal, float) / np.linalg.norm(normal)
     msh.topology.create_connectivity(1, 0)
     f2v = msh.topology.connectivity(1, 0)
     x = msh.geometry.x
@@ -338,7 +342,8 @@ def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
             d /= np.linalg.norm(d, axis=1)[:, None]
             ax = int(np.argmax(np.abs(d[0])))
             nax = int(np.argmax(np.abs(n)))
-            if np.allclose(np.abs(d[:, ax]), 1.0) and np.isclose(abs(n[nax]), 1.0) and ax != nax:
+            axis_aligned = np.allclose(np.abs(d[:, ax]), 1.0) and np.isclose(abs(n[nax]), 1.0)
+            if field is None and axis_aligned and ax != nax:
                 tan, nrm = ax, 3 - ax - nax
         edges[name] = EdgeInfo(tag, tan, nrm)
     return ShellMesh(
@@ -346,7 +351,7 @@ def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
         ft,
         ct,
         edges,
-        constant_direction(n),
+        field or constant_direction(n),
         constant_direction(e1),
         msh.topology.cell_name(),
     )

@@ -126,3 +126,21 @@ def test_hemisphere_and_panel_meshes_are_curved_and_closed():
     area = fem.assemble_scalar(fem.form(1.0 * ufl.dx(domain=pn.mesh)))
     assert abs(area - 2.0 * np.pi / 3) < 1e-4, area
     assert sorted(pn.edges) == ["bottom", "side0", "side1", "top"]
+
+
+def test_a_written_quadratic_mesh_reads_back_curved(tmp_path):
+    # the meshes/ scripts path: write_msh then from_file keeps the quadratic geometry and
+    # the named edges; the same pressurised panel answer from both meshes
+    path = tmp_path / "panel.msh"
+    a = meshing.write_msh(path, meshing.cylindrical_panel, 1.0, 1.0, np.pi / 2, 4, 4)
+    b = meshing.from_file(path, normal=meshing._radial(-1.0), e1=(0.0, 0.0, 1.0))
+    assert sorted(b.edges) == sorted(a.edges)
+    assert np.allclose(np.sort(a.mesh.geometry.x, axis=0), np.sort(b.mesh.geometry.x, axis=0))
+    sup = {"bottom": "clamped", "top": "clamped", "side0": "clamped", "side1": "clamped"}
+    u = []
+    for sm in (a, b):
+        m = ShellModel(sm, E, NU, 7850.0, 0.01, supports=sup)
+        assert m.curved
+        w = m.solve_static(loads.pressure_form(m, 1.0e4))
+        u.append(m.deflection(w, [[np.cos(0.0), 0.0, 0.5]])[0])
+    assert np.allclose(u[0], u[1], rtol=1e-8, atol=1e-14), u
