@@ -10,8 +10,8 @@ by λ), so that ∂R/∂λ = R(w, 1) - R(w, 0) exactly (used by displacement con
 
 Newton (load control): J Δw = R, w ← w - Δw, with the consistent tangent J = ∂F/∂w
 (``ufl.derivative(F, w)`` unless a tangent form is given, e.g. the algorithmic tangent of a
-material whose stresses live in quadrature Functions). Converged, after at least one
-correction, when ‖R‖ ≤ atol, or ‖R‖ ≤ rtol max(‖R₀‖, ‖∂R/∂λ‖) (R₀: the residual at the start
+material whose stresses live in quadrature Functions). Converged when ‖R‖ ≤ atol, or, after
+at least one correction, ‖R‖ ≤ rtol max(‖R₀‖, ‖∂R/∂λ‖) (R₀: the residual at the start
 of the load increment; ∂R/∂λ, the full load, evaluated once, so that small increments do not
 ask for a residual below the round-off floor), or the last correction ‖Δw‖ ≤ stol ‖w‖ (the
 residual after it is O(‖Δw‖²)). Diverged when ‖R‖ is not finite, grows past ``divergence`` ×
@@ -59,9 +59,9 @@ API (everything a material or a structural model needs):
 - ``callback(lam, w, record)``: called at each requested λ (or c) after convergence.
 - Returned: one :class:`StepRecord` per converged increment (λ, iterations, the residual norm
   of every iteration, the number of cuts before it, target or not).
-- The residual history is logged at DEBUG (``fsi -vv``) for every iteration, one INFO line per
-  increment (λ, iterations, final ‖R‖); quadratic convergence shows as the exponent of ‖R‖
-  doubling per iteration.
+- One INFO line per increment (shown by ``fsi run`` / ``-v``): λ, the iterations and the whole
+  residual history ‖R‖ of the increment, where quadratic convergence shows as the exponent
+  doubling per iteration; each iteration also at DEBUG (``-vv``).
 - The linear solver is a direct MUMPS LU KSP with its own options prefix (``prefix``; PETSc
   options ``-<prefix>ksp_type`` etc. apply); a failed solve raises :class:`LinearSolveError`
   with PETSc's converged reason.
@@ -250,7 +250,8 @@ class NewtonSolver:
             log.debug("    it %2d  λ = %.6g  |R| = %.3e", it, float(self.lam.value), rn)
             if not np.isfinite(rn) or rn > self.divergence * r0:
                 return False, res
-            if it > 0 and (rn <= self.atol or rn <= self.rtol * r_ref):
+            # at it = 0 only the absolute test: the state already balances the new load
+            if rn <= self.atol or (it > 0 and rn <= self.rtol * r_ref):
                 return True, res
             if it == self.max_it:
                 return False, res
@@ -364,13 +365,13 @@ class NewtonSolver:
                 )
                 records.append(rec)
                 log.info(
-                    "  %s = %.6g  λ = %.6g: %d iterations, |R| = %.2e%s",
+                    "  %s = %.6g  λ = %.6g: %d iterations%s, |R|: %s",
                     "c" if control else "λ",
                     current,
                     rec.lam,
                     rec.iterations,
-                    res[-1],
                     f" ({cuts} cuts)" if cuts else "",
+                    " ".join(f"{r:.1e}" for r in res),
                 )
                 easy = easy + 1 if (cuts == 0 and rec.iterations <= self.easy_its) else 0
                 inc = abs(step)

@@ -425,7 +425,7 @@ class ShellModel:
         on f_int(w) = λ f with λ = 1/steps, 2/steps, ..., 1 (cut back on divergence); the
         records of the increments are kept in ``self.newton_records``."""
         if self.nonlinear:
-            s, w = self.newton(L, point_loads)
+            s, w = self.newton(L, point_loads, **getattr(self, "newton_options", {}))
             self.newton_records = s.solve(np.linspace(0, 1, steps + 1)[1:], 1.0 / steps)
             s.destroy()
             return w

@@ -13,6 +13,14 @@ One :class:`Part` per ``[[shell]]`` and per ``[[wall]]`` of the scene, each its 
   loads applied at t = 0+, base acceleration ``excitation`` as -M r a_g(t); snapshots every
   ``output.interval``, displacement probes every ``output.probe_interval`` (0: every step).
 
+``structure.numerics.geometry = "nonlinear"``: every part is the total-Lagrangian shell (or the
+geometrically exact beam) of :mod:`fsi.structure.shell` / :mod:`fsi.structure.beam`; statics
+by Newton with 10 load increments (:mod:`fsi.structure.newton`), dynamics by Newton–Newmark
+with the nonlinear internal force (:mod:`fsi.structure.dynamics`, energy-conserving step average
+at β = 1/4, γ = 1/2). ``"linear"`` keeps the one factorised matrix.
+Curved [[shell]] kinds ``cylinder``, ``cylindrical_panel``, ``hemisphere``: quadratic gmsh
+meshes (:mod:`fsi.structure.meshing`), axis z, base z = 0.
+
 2D scenes: every part is a Timoshenko beam in the x–z plane (:mod:`fsi.structure.beam`): a
 wall x-/x+ is vertical (ends "bottom", "top"), a rectangle shell lies along x (ends "x0", "x1").
 
@@ -168,7 +176,8 @@ def _beam_wall_part(wall, scene, element) -> Part:
 
 def _model(sm, obj, supports, scene, element, cls=None) -> ShellModel:
     mat = obj.material
-    return (cls or ShellModel)(
+    s = scene.structure
+    m = (cls or ShellModel)(
         sm,
         mat.E,
         mat.nu,
@@ -177,8 +186,10 @@ def _model(sm, obj, supports, scene, element, cls=None) -> ShellModel:
         degree=scene.structure.degree,
         element=element,
         supports=supports,
-        geometry=scene.structure.geometry,
+        geometry=s.geometry,
     )
+    m.newton_options = {"rtol": s.newton_rtol, "atol": s.newton_atol, "max_it": s.newton_max_it}
+    return m
 
 
 class ShellSolver:

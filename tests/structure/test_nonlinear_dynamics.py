@@ -106,3 +106,23 @@ def test_nonlinear_wall_steps_and_save_restore_are_exact(walls):
     s.advance(0.005)
     b = s.wall_state()
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+
+
+def test_nonlinear_plate_scene_static_run_tends_to_the_linear_one(tmp_path):
+    # small-load limit: at w/t = 0.04 the nonlinear plate is the linear one to O((w/t)²)
+    from fsi.io import RunOutput
+
+    w = {}
+    for g in ("linear", "nonlinear"):
+        sc = scenes.from_dict(
+            {"scene": {"name": g, "dimension": 3},
+             "shell": [{"name": "p", "lx": 1.0, "ly": 1.0, "thickness": 0.01, "nx": 4, "ny": 4,
+                        "material": {"E": 2.1e11, "nu": 0.3, "density": 7850.0}}],
+             "load": [{"kind": "uniform", "pressure": 1.0e3}],
+             "structure": {"numerics": {"geometry": g}}}
+        )  # fmt: skip
+        s = ShellSolver(sc)
+        summary = s.run(RunOutput(tmp_path / g, sc))
+        w[g] = summary["max_deflection"]
+    print(f"nonlinear / linear max deflection {w['nonlinear'] / w['linear']:.6f}")
+    assert abs(w["nonlinear"] / w["linear"] - 1) < 5e-3, w

@@ -132,10 +132,10 @@ class _NullOut:
         self.rows.append([t, *values.values()])
 
 
-@pytest.mark.parametrize("bad", [{"geometry": "nonlinear"}])
-def test_unimplemented_choices_are_refused(bad):
-    with pytest.raises(NotImplementedError):
-        ShellSolver(plate_scene(**bad))
+def test_unimplemented_choices_are_refused():
+    # no large-rotation MITC: refused when the scene is read
+    with pytest.raises(scenes.SceneError, match="shear_integration"):
+        plate_scene(geometry="nonlinear", shear_integration="mitc")
 
 
 def test_mitc_on_triangles_is_refused():
