@@ -36,15 +36,16 @@ def beta() -> float:
 
 
 def classical(z):
-    """(w, M_z) of the clamped-base tank wall along a generator (module docstring)."""
+    """(w, M_z) of the clamped-base tank wall along a generator (module docstring); M_z =
+    D w'' in the sign of the shell's M11 (e1 = +z, e3 towards the axis): M_z(0) = +M₀."""
     b = beta()
     c = RHO_G * R**2 / (E * T)
     e = np.exp(-b * z)
     w = c * (D - z - e * (D * np.cos(b * z) + (D - 1 / b) * np.sin(b * z)))
     Dflex = E * T**3 / (12 * (1 - NU**2))
-    # M = -D w'' (w'' of the exponential part; the linear part has none)
+    # w'' of the exponential part (the linear part has none)
     d2 = -c * 2 * b**2 * e * (D * np.sin(b * z) - (D - 1 / b) * np.cos(b * z))
-    return w, -Dflex * d2
+    return w, Dflex * d2
 
 
 def analyse(nx: int, ny: int, grading: float) -> dict:

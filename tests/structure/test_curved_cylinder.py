@@ -144,3 +144,19 @@ def test_a_written_quadratic_mesh_reads_back_curved(tmp_path):
         w = m.solve_static(loads.pressure_form(m, 1.0e4))
         u.append(m.deflection(w, [[np.cos(0.0), 0.0, 0.5]])[0])
     assert np.allclose(u[0], u[1], rtol=1e-8, atol=1e-14), u
+
+
+def test_cylinder_tank_study_classical_solution_and_coarse_mesh():
+    # the study's closed form satisfies its own boundary conditions (w = w' = 0 at the base,
+    # M(0) = M0, membrane w far up), and the scene-size wall on its coarsest mesh is near it
+    from fsi.studies import cylinder_tank as ct
+
+    z = np.array([0.0, 1e-6, 5.0])
+    w, M = ct.classical(z)
+    b = ct.beta()
+    M0 = (1 - 1 / (b * ct.D)) * ct.RHO_G * ct.D / (2 * b**2)
+    # slope at the base, against the scale β w∞ of the layer
+    assert w[0] == 0 and abs(w[1] / 1e-6) < 1e-4 * b * w[2] and abs(M[0] / M0 - 1) < 1e-12
+    assert abs(w[2] / (ct.RHO_G * (ct.D - 5.0) * ct.R**2 / (ct.E * ct.T)) - 1) < 1e-9
+    r = ct.analyse(16, 15, 40.0)
+    assert r["hoop_stress_error_max"] < 0.01 and abs(r["base_moment_error"]) < 0.03, r
