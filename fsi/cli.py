@@ -112,8 +112,13 @@ def _check(args) -> int:
             f" along {e.direction}"
         )
     for sh in scene.shells:
+        size = {
+            "cylinder": f"R = {sh.radius} m, H = {sh.height} m",
+            "cylindrical_panel": f"R = {sh.radius} m, H = {sh.height} m, {sh.angle} deg",
+            "hemisphere": f"R = {sh.radius} m",
+        }.get(sh.kind, f"{sh.lx} x {sh.ly} m")
         print(
-            f"#   shell {sh.name!r}: {sh.kind} {sh.lx} x {sh.ly} m, t = {sh.thickness} m,"
+            f"#   shell {sh.name!r}: {sh.kind} {size}, t = {sh.thickness} m,"
             f" {len(sh.loads)} load(s)"
         )
     return 0
