@@ -90,7 +90,9 @@ def test_ovalisation_converges_on_curved_cells_and_the_full_membrane_rule_locks(
     errs = [abs(_ovalised(nc, "reduced") - 1.0) for nc in (4, 8, 16)]
     rates = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert errs[-1] < 1e-3 and np.all(rates > 3.0), (errs, rates)
+    print(f"ovalisation errors {errs}, rates {rates}")
     locked = _ovalised(16, "full")
+    print(f"full membrane rule, 16 cells: {locked:.4f} of w0")
     assert locked < 0.2, f"the full rule should lock on curved cells (got {locked:.3f} of w0)"
 
 
@@ -160,3 +162,31 @@ def test_cylinder_tank_study_classical_solution_and_coarse_mesh():
     assert abs(w[2] / (ct.RHO_G * (ct.D - 5.0) * ct.R**2 / (ct.E * ct.T)) - 1) < 1e-9
     r = ct.analyse(16, 15, 40.0)
     assert r["hoop_stress_error_max"] < 0.01 and abs(r["base_moment_error"]) < 0.03, r
+
+
+def test_pressurised_hemisphere_takes_the_membrane_expansion():
+    # doubly curved, unstructured quadratic quads, the frame through the pole: under internal
+    # pressure a sphere expands uniformly by δ = p R² (1 - ν)/(2 E t) (membrane state,
+    # N = p R/2; Timoshenko & Woinowsky-Krieger §105). The equator rests on rollers (u_z = 0)
+    # and symmetry planes fix the rigid motions: the membrane state meets them exactly.
+    R, t, p = 1.0, 0.01, 1.0e5
+    sm = meshing.hemisphere(R, 8)
+    m = ShellModel(sm, E, NU, 7850.0, t)
+
+    def fix(comp, where):
+        Vi = m.V.sub(0).sub(comp)
+        Vc, _ = Vi.collapse()
+        return fem.dirichletbc(fem.Function(Vc), fem.locate_dofs_geometrical((Vi, Vc), where), Vi)
+
+    m.bcs = [
+        fix(2, lambda x: np.abs(x[2]) < 1e-9),
+        fix(0, lambda x: np.abs(x[0]) < 1e-9),
+        fix(1, lambda x: np.abs(x[1]) < 1e-9),
+    ]
+    w = m.solve_static(loads.pressure_form(m, p))
+    delta = p * R**2 * (1 - NU) / (2 * E * t)
+    X = m.mesh.geometry.x[:: max(1, len(m.mesh.geometry.x) // 40)]
+    u = m.deflection(w, X)
+    ur = np.sum(u * X, axis=1) / np.linalg.norm(X, axis=1)
+    print(f"hemisphere u_r / δ in [{ur.min() / delta:.5f}, {ur.max() / delta:.5f}]")
+    assert np.allclose(ur / delta, 1.0, atol=0.01), (ur.min() / delta, ur.max() / delta)
