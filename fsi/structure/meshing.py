@@ -363,15 +363,25 @@ def line(p0, p1, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> 
     The two end vertices are tagged ``end_names`` (1, 2); ``normal`` is the in-plane (x–z)
     reference normal. Built directly with ``dolfinx.mesh.create_mesh`` (no gmsh needed).
     """
+    return polyline([p0, p1], n, end_names, normal)
+
+
+def polyline(points, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> ShellMesh:
+    """A chain of straight segments through ``points`` (``n`` cells each, rigidly joined) for
+    a 2D beam: a frame or an arch of chords. Ends tagged ``end_names``; ``normal`` as in
+    :func:`line`."""
     import ufl
 
-    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
-    s = np.linspace(0.0, 1.0, n + 1)[:, None]
-    x = p0 + s * (p1 - p0)
-    cells = np.stack([np.arange(n), np.arange(1, n + 1)], axis=1).astype(np.int64)
+    pts = [np.asarray(p, float) for p in points]
+    s = np.linspace(0.0, 1.0, n + 1)[:-1, None]
+    x = np.concatenate([a + s * (b - a) for a, b in zip(pts[:-1], pts[1:], strict=True)])
+    x = np.concatenate([x, pts[-1][None]])
+    nc = len(x) - 1
+    cells = np.stack([np.arange(nc), np.arange(1, nc + 1)], axis=1).astype(np.int64)
     cell = ufl.Cell("interval", geometric_dimension=3)
     domain = ufl.Mesh(ufl.VectorElement("Lagrange", cell, 1, dim=3))
     msh = dolfinx.mesh.create_mesh(MPI.COMM_WORLD, cells, x, domain)
+    p0, p1 = pts[0], pts[-1]
     v0 = dolfinx.mesh.locate_entities_boundary(
         msh, 0, lambda y: np.isclose(np.linalg.norm(y.T - p0, axis=1), 0.0)
     )
@@ -382,8 +392,8 @@ def line(p0, p1, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> 
     val = np.concatenate([np.full(len(v0), 1), np.full(len(v1), 2)]).astype(np.int32)
     order = np.argsort(idx)
     ft = dolfinx.mesh.meshtags(msh, 0, idx[order], val[order])
-    nc = msh.topology.index_map(1).size_local
-    ct = dolfinx.mesh.meshtags(msh, 1, np.arange(nc, dtype=np.int32), np.ones(nc, dtype=np.int32))
+    ncl = msh.topology.index_map(1).size_local
+    ct = dolfinx.mesh.meshtags(msh, 1, np.arange(ncl, dtype=np.int32), np.ones(ncl, np.int32))
     edges = {end_names[0]: EdgeInfo(1, -1, -1), end_names[1]: EdgeInfo(2, -1, -1)}
     return ShellMesh(
         msh,
@@ -393,7 +403,7 @@ def line(p0, p1, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> 
         constant_direction(normal),
         constant_direction(p1 - p0),
         "interval",
-        {"elements": n},
+        {"elements": nc},
     )
 
 

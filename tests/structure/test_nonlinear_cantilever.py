@@ -101,3 +101,19 @@ def test_dead_end_shear_follows_the_elastica(kind):
         assert abs(mu - ref[0]) < 0.01 * ref[0] and abs(w - ref[1]) < 0.01 * ref[1], (
             f"{kind} P = {lam * P}: tip (-u, w) = ({mu:.4f}, {w:.4f}), elastica {ref}"
         )
+
+
+@pytest.mark.parametrize("geometry", ["linear", "nonlinear"])
+def test_l_frame_of_a_polyline_under_a_small_tip_load(geometry):
+    # a rigid-jointed L frame (meshing.polyline): leg 1 along x (clamped at the origin), leg 2
+    # up z; horizontal tip load P. Virtual work (Euler-Bernoulli + axial): u_x = P b³/(3EI)
+    # + P a b²/EI + P a/EA; transverse shear adds O((t/b)²) = 1e-4. Small load: both models.
+    a = b = 1.0
+    t, P = 0.01, 1.0e-4  # u/b ~ 1e-3: the second-order terms of the nonlinear model < 1e-3
+    sm = meshing.polyline([(0, 0, 0), (a, 0, 0), (a, 0, b)], 8, ("x0", "tip"), normal=(0, 0, 1))
+    m = BeamModel(sm, E, 0.0, 1.0, t, supports={"x0": "clamped"}, geometry=geometry)
+    dx = m.nearest_dof((a, 0, b), 0)
+    w = m.solve_static(zero_load(m), [(dx, P)])
+    EI_, EA = E * t**3 / 12, E * t
+    exact = P * b**3 / (3 * EI_) + P * a * b**2 / EI_ + P * a / EA
+    assert abs(w.x.array[dx] / exact - 1) < 1e-3, (w.x.array[dx], exact)
