@@ -95,7 +95,9 @@ def geometry_degree(msh) -> int:
 
 def curved_frame_functions(shell_mesh):
     """(e1, e2, e3) of curved cells (module docstring): e3 the geometry normal in CG_k
-    (k = geometric degree), oriented along ``normal_ref``; e1, e2 UFL expressions."""
+    (k = geometric degree, the cell normals averaged at shared nodes), oriented along
+    ``normal_ref`` and normalised at the quadrature points; e1, e2 UFL expressions
+    (an orthonormal frame at every quadrature point)."""
     msh = shell_mesh.mesh
     k = geometry_degree(msh)
     V = fem.VectorFunctionSpace(msh, ("Lagrange", k), dim=3)
@@ -116,9 +118,13 @@ def curved_frame_functions(shell_mesh):
     X = V.tabulate_dof_coordinates()
     acc *= np.where(np.sum(acc * shell_mesh.normal_ref(X), axis=1) < 0, -1.0, 1.0)[:, None]
     acc /= np.linalg.norm(acc, axis=1)[:, None]
-    e3 = fem.Function(V, name="e3")
-    e3.x.array[:] = acc.reshape(-1)
-    e3.x.scatter_forward()
+    n3 = fem.Function(V, name="e3")
+    n3.x.array[:] = acc.reshape(-1)
+    n3.x.scatter_forward()
+    # unit at the quadrature points too: an interpolated unit field is shorter between the
+    # nodes (by O(h^(k+1))), which made PᵀP ≠ I, a spurious membrane prestress ½(PᵀP − I) of
+    # the nonlinear model at rest (measured: 14x the hoop displacement of a cylinder)
+    e3 = n3 / ufl.sqrt(ufl.dot(n3, n3))
     V1 = fem.VectorFunctionSpace(msh, ("Lagrange", 1), dim=3)
     r = fem.Function(V1, name="e1_ref")
     r.x.array[:] = shell_mesh.e1_ref(V1.tabulate_dof_coordinates()).reshape(-1)
@@ -148,10 +154,12 @@ def rotate(theta, v):
 
 
 class LinearKinematics:
-    """Linear strain measures (ε, κ, γ, ε_d) of the shell in the local frame."""
+    """Linear strain measures (ε, κ, γ, ε_d) of the shell in the local frame; ``curved``: the
+    director e3 varies (curved cells), so its gradient enters the bending strain."""
 
-    def __init__(self, e1, e2, e3):
+    def __init__(self, e1, e2, e3, curved: bool = False):
         self.e1, self.e2, self.e3 = e1, e2, e3
+        self.curved = curved
         self.P = ufl.as_matrix([[e1[i], e2[i]] for i in range(3)])
 
     def membrane(self, u, theta):
@@ -163,8 +171,8 @@ class LinearKinematics:
     def bending(self, u, theta):
         P = self.P
         k = ufl.sym(P.T * ufl.grad(ufl.cross(theta, self.e3)) * P)
-        if isinstance(self.e3, fem.Function) and self.e3.function_space.ufl_element().degree() > 0:
-            k = k + ufl.sym(P.T * ufl.grad(u).T * ufl.grad(self.e3) * P)  # curved cells
+        if self.curved:
+            k = k + ufl.sym(P.T * ufl.grad(u).T * ufl.grad(self.e3) * P)
         return k
 
     def shear(self, u, theta):
@@ -192,7 +200,7 @@ class NonlinearKinematics(LinearKinematics):
         return rotate(theta, self.e3)
 
     def ref_curvature(self):
-        if isinstance(self.e3, fem.Function) and self.e3.function_space.ufl_element().degree() > 0:
+        if self.curved:
             return ufl.sym(self.P.T * ufl.grad(self.e3) * self.P)
         return ufl.as_matrix([[0.0, 0.0], [0.0, 0.0]])
 

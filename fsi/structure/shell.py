@@ -221,11 +221,12 @@ class ShellModel:
     def make_frame(self, kinematics_cls) -> float:
         """Set the frame (e1, e2, e3) (per cell on flat cells, from the geometry on curved
         ones, :mod:`~fsi.structure.kinematics`) and the kinematics; return the mean cell size."""
-        if geometry_degree(self.mesh) > 1:
+        curved = geometry_degree(self.mesh) > 1
+        if curved:
             self.e1, self.e2, self.e3 = curved_frame_functions(self.sm)
         else:
             self.e1, self.e2, self.e3 = frame_functions(self.sm)
-        self.kin = kinematics_cls(self.e1, self.e2, self.e3)
+        self.kin = kinematics_cls(self.e1, self.e2, self.e3, curved=curved)
         return cell_size(self.mesh)
 
     #: displacement component index of a global axis name

@@ -190,3 +190,19 @@ def test_pressurised_hemisphere_takes_the_membrane_expansion():
     ur = np.sum(u * X, axis=1) / np.linalg.norm(X, axis=1)
     print(f"hemisphere u_r / δ in [{ur.min() / delta:.5f}, {ur.max() / delta:.5f}]")
     assert np.allclose(ur / delta, 1.0, atol=0.01), (ur.min() / delta, ur.max() / delta)
+
+
+def test_nonlinear_curved_shell_tends_to_the_linear_one_and_is_stress_free_at_rest():
+    # linear limit on curved cells: at u_r/R ~ 5e-5 the total-Lagrangian shell is the linear one
+    # (a reference frame that is not orthonormal at the quadrature points would prestress it)
+    R, t, p = 1.0, 0.01, 1.0e5
+    sm = meshing.cylinder(R, 1.0, 8, 8, grading=2.0)
+    u = {}
+    for g in ("linear", "nonlinear"):
+        m = ShellModel(sm, E, NU, 7850.0, t, supports={"bottom": "clamped"}, geometry=g)
+        if g == "nonlinear":
+            at_rest = fem.assemble_vector(fem.form(m.internal_force_form(m.function())))
+            assert np.abs(at_rest.array).max() < 1e-6 * p * R, "residual stress at rest"
+        w = m.solve_static(loads.pressure_form(m, p), steps=1)
+        u[g] = m.deflection(w, np.array([[R, 0, 0.8], [R, 0, 0.1]]))[:, 0]
+    assert np.allclose(u["nonlinear"] / u["linear"], 1.0, atol=1e-3), u
