@@ -93,11 +93,17 @@ def geometry_degree(msh) -> int:
     return msh.ufl_domain().ufl_coordinate_element().degree()
 
 
+#: cells whose normals meet at a node at more than this angle form a fold (a junction): their
+#: directors stay apart there (a tank wall on its bottom plate), smooth neighbours are averaged
+FOLD_ANGLE_DEG = 20.0
+
+
 def curved_frame_functions(shell_mesh):
-    """(e1, e2, e3) of curved cells (module docstring): e3 the geometry normal in CG_k
-    (k = geometric degree, the cell normals averaged at shared nodes), oriented along
-    ``normal_ref`` and normalised at the quadrature points; e1, e2 UFL expressions
-    (an orthonormal frame at every quadrature point)."""
+    """(e1, e2, e3) of curved cells (module docstring): e3 in DG_k (k = geometric degree) at
+    each node the mean of the oriented geometry normals of the cells around it that meet at
+    less than ``FOLD_ANGLE_DEG`` (so continuous where the shell is smooth, broken at folds),
+    normalised at the quadrature points; e1, e2 UFL expressions (an orthonormal frame at
+    every quadrature point)."""
     msh = shell_mesh.mesh
     k = geometry_degree(msh)
     V = fem.VectorFunctionSpace(msh, ("Lagrange", k), dim=3)
@@ -105,26 +111,40 @@ def curved_frame_functions(shell_mesh):
     J = ufl.Jacobian(msh)
     a0, a1 = (ufl.as_vector([J[i, j] for i in range(3)]) for j in (0, 1))
     n = ufl.cross(a0, a1)
-    nd = fem.Function(Vd)
+    nd = fem.Function(Vd, name="e3")
     nd.interpolate(fem.Expression(n / ufl.sqrt(ufl.dot(n, n)), Vd.element.interpolation_points()))
-    # the cell normals meet at the shared nodes with a jump of O(h^k): take their mean there
-    # (a CG interpolation would keep one cell's value: a director field biased cell by cell,
-    # measured to give a spurious 20 % lateral sway of a pressurised cylinder)
+    N = nd.x.array.reshape(-1, 3)
     nc = msh.topology.index_map(2).size_local
-    cg = V.dofmap.list.array.reshape(nc, -1)
-    dg = Vd.dofmap.list.array.reshape(nc, -1)
-    acc = np.zeros((V.dofmap.index_map.size_local + V.dofmap.index_map.num_ghosts, 3))
-    np.add.at(acc, cg.ravel(), nd.x.array.reshape(-1, 3)[dg.ravel()])
-    X = V.tabulate_dof_coordinates()
-    acc *= np.where(np.sum(acc * shell_mesh.normal_ref(X), axis=1) < 0, -1.0, 1.0)[:, None]
-    acc /= np.linalg.norm(acc, axis=1)[:, None]
-    n3 = fem.Function(V, name="e3")
-    n3.x.array[:] = acc.reshape(-1)
-    n3.x.scatter_forward()
+    dg_cells = Vd.dofmap.list.array.reshape(nc, -1)
+    # orient each cell as a whole by the reference direction at its centre (a node on a fold
+    # can have a reference direction in the cell's plane)
+    Xd = Vd.tabulate_dof_coordinates()
+    centre = Xd[dg_cells].mean(axis=1)
+    sign = np.where(np.sum(N[dg_cells].mean(axis=1) * shell_mesh.normal_ref(centre), 1) < 0, -1, 1)
+    N[dg_cells.ravel()] *= np.repeat(sign, dg_cells.shape[1])[:, None]
+    # the cell normals meet at a shared node with a jump of O(h^k): take the mean of the
+    # smooth neighbours there (keeping one cell's value, as a CG interpolation does, biases the
+    # director cell by cell: measured, a spurious 20 % lateral sway of a pressurised cylinder)
+    g = V.dofmap.list.array.reshape(nc, -1).ravel()  # node of each (cell, local node)
+    i = dg_cells.ravel()  # its DG dof
+    order = np.argsort(g, kind="stable")
+    g, i = g[order], i[order]
+    starts = np.flatnonzero(np.r_[True, g[1:] != g[:-1]])
+    ends = np.r_[starts[1:], len(g)]
+    cos_fold = np.cos(np.radians(FOLD_ANGLE_DEG))
+    out = N.copy()
+    for s0, s1 in zip(starts, ends, strict=True):
+        if s1 - s0 < 2:
+            continue
+        Ns = N[i[s0:s1]]
+        near = (Ns @ Ns.T) > cos_fold  # which neighbours each cell averages with
+        m = near.astype(float) @ Ns
+        out[i[s0:s1]] = m / np.linalg.norm(m, axis=1)[:, None]
+    nd.x.array[:] = out.reshape(-1)
     # unit at the quadrature points too: an interpolated unit field is shorter between the
     # nodes (by O(h^(k+1))), which made PᵀP ≠ I, a spurious membrane prestress ½(PᵀP − I) of
     # the nonlinear model at rest (measured: 14x the hoop displacement of a cylinder)
-    e3 = n3 / ufl.sqrt(ufl.dot(n3, n3))
+    e3 = nd / ufl.sqrt(ufl.dot(nd, nd))
     V1 = fem.VectorFunctionSpace(msh, ("Lagrange", 1), dim=3)
     r = fem.Function(V1, name="e1_ref")
     r.x.array[:] = shell_mesh.e1_ref(V1.tabulate_dof_coordinates()).reshape(-1)

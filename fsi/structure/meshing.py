@@ -564,19 +564,20 @@ def cylinder(
     msh, ct, ft = _finish(gmsh, cell, walls + plates, order=2)
     tol = 1e-6 * radius
 
+    def on_plate(x):  # the flat plates: z = 0 or z = height, inside the rim
+        flat = (np.abs(x[:, 2]) < tol) | (np.abs(x[:, 2] - height) < tol)
+        return flat & (np.hypot(x[:, 0], x[:, 1]) < radius - tol)
+
     def normal_ref(x):
         out_ = _radial(-1.0)(x)
-        on_plate = np.hypot(x[:, 0], x[:, 1]) < radius * (1 - 1e-3)
-        lo = on_plate & (x[:, 2] < tol + 0.5 * height)
-        out_[on_plate] = 0.0
-        out_[lo, 2] = 1.0
-        out_[on_plate & ~lo, 2] = -1.0
+        pl = on_plate(x)
+        out_[pl] = 0.0
+        out_[pl, 2] = np.where(x[pl, 2] < 0.5 * height, 1.0, -1.0)
         return out_
 
     def e1_ref(x):
         out_ = np.tile([0.0, 0.0, 1.0], (len(x), 1))
-        on_plate = np.hypot(x[:, 0], x[:, 1]) < radius * (1 - 1e-3)
-        out_[on_plate] = (1.0, 0.0, 0.0)
+        out_[on_plate(x)] = (1.0, 0.0, 0.0)
         return out_
 
     return ShellMesh(

@@ -206,3 +206,36 @@ def test_nonlinear_curved_shell_tends_to_the_linear_one_and_is_stress_free_at_re
         w = m.solve_static(loads.pressure_form(m, p), steps=1)
         u[g] = m.deflection(w, np.array([[R, 0, 0.8], [R, 0, 0.1]]))[:, 0]
     assert np.allclose(u["nonlinear"] / u["linear"], 1.0, atol=1e-3), u
+
+
+def test_closed_tank_with_bottom_and_roof_under_internal_pressure():
+    # a closed surface with its normals all inward: ∫ e3 dA = 0. Under internal pressure the
+    # closed ends load the wall with N_x = p R/2 and the hoop force is N_θ = p R (equilibrium;
+    # Timoshenko & Woinowsky-Krieger §114): both as circumferential means at mid-height, where
+    # the end load has come through the flat plates and the folds (directors kept apart there,
+    # kinematics.FOLD_ANGLE_DEG). The means, because the unstructured plates are not
+    # axisymmetric and excite low-n wall modes that reach mid-height (u_r varies by ±30 %
+    # around; measured means 0.9994 and 0.9998).
+    R, t, H, p = 1.0, 0.01, 2.0, 1.0e5
+    sm = meshing.cylinder(R, H, 16, 24, bottom=True, roof=True)
+    assert sm.edges == {}
+    m = ShellModel(sm, E, NU, 7850.0, t)
+    net = [fem.assemble_scalar(fem.form(m.e3[i] * m.dx_load)) for i in range(3)]
+    assert np.allclose(net, 0.0, atol=1e-6), net
+
+    def fix(comp, where):
+        Vi = m.V.sub(0).sub(comp)
+        Vc, _ = Vi.collapse()
+        return fem.dirichletbc(fem.Function(Vc), fem.locate_dofs_geometrical((Vi, Vc), where), Vi)
+
+    m.bcs = [  # symmetry planes x = 0, y = 0, z = H/2 (the exact solution needs no reaction)
+        fix(0, lambda x: np.abs(x[0]) < 1e-9),
+        fix(1, lambda x: np.abs(x[1]) < 1e-9),
+        fix(2, lambda x: np.abs(x[2] - H / 2) < 1e-9),
+    ]
+    w = m.solve_static(loads.pressure_form(m, p))
+    ph = np.arange(32) * np.pi / 16
+    X = np.stack([R * np.cos(ph), R * np.sin(ph), H / 2 + 0 * ph], axis=1)
+    N = m.evaluate(m.resultants(w, "DG", 2)["membrane_forces"], X)
+    assert abs(N[:, 0].mean() / (p * R / 2) - 1) < 0.01, N[:, 0].mean() / (p * R / 2)
+    assert abs(N[:, 1].mean() / (p * R) - 1) < 0.01, N[:, 1].mean() / (p * R)
