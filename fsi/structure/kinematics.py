@@ -3,14 +3,16 @@
 Frames. Flat cells (a mesh of geometric degree 1: plates, folded plates, tank walls): each cell
 gets an orthonormal frame (e1, e2, e3), e3 the normal, stored in DG0 vector Functions, computed
 from the cell vertices with NumPy. Curved cells (a mesh of geometric degree k ≥ 2, e.g. the
-quadratic gmsh cylinders of :mod:`fsi.structure.meshing`): the director e3 is the exact normal
-of the mesh geometry J₀ × J₁/|J₀ × J₁| (J = ∂x/∂X) interpolated at the nodes of a CG_k vector
-space, so its gradient (the curvature of the mid-surface) is available to the forms, and
+quadratic gmsh cylinders of :mod:`fsi.structure.meshing`): the director e3 is the normal of
+the mesh geometry J₀ × J₁/|J₀ × J₁| (J = ∂x/∂X) at the nodes of a DG_k vector space, averaged
+at each node over the cells that meet there smoothly (within ``FOLD_ANGLE_DEG``; at a fold,
+e.g. a wall on its bottom plate, each side keeps its own), and normalised at the quadrature
+points; its gradient (the curvature of the mid-surface) is available to the forms, and
 e1 = (r - (r·e3) e3)/|…|, e2 = e3 × e1 are UFL expressions of e3 and a CG1 reference direction
-r (``ShellMesh.e1_ref``) at the quadrature points. A Jacobian-built frame is never
-differentiated inside a form: that crashes ffcx 0.5 (``IndexError ... get_ffcx_table_values``,
-shared notes); the Jacobian is only interpolated. Either way the normal is oriented by the
-mesh's reference direction (the pressure side).
+r (``ShellMesh.e1_ref``), an orthonormal frame at every quadrature point. A Jacobian-built
+frame is never differentiated inside a form: that crashes ffcx 0.5 (``IndexError ...
+get_ffcx_table_values``, shared notes); the Jacobian is only interpolated. Either way the
+normal is oriented by the mesh's reference direction (the pressure side).
 
 Unknowns: mid-surface displacement u (3 global components) and rotation vector θ (3 global
 components). A fibre at distance ζ from the mid-surface moves by u + ζ θ × e3, so with the
