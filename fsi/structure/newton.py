@@ -365,9 +365,8 @@ class NewtonSolver:
                 )
                 records.append(rec)
                 log.info(
-                    "  %s = %.6g  λ = %.6g: %d iterations%s, |R|: %s",
-                    "c" if control else "λ",
-                    current,
+                    "  %sλ = %.6g: %d iterations%s, |R|: %s",
+                    f"c = {current:.6g}, " if control else "",
                     rec.lam,
                     rec.iterations,
                     f" ({cuts} cuts)" if cuts else "",
