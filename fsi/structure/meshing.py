@@ -1,4 +1,12 @@
-"""Shell meshes with gmsh: rectangular plates, folded (L) panels and tank walls.
+"""Shell meshes with gmsh: rectangular plates, folded (L) panels, tank walls and curved shells.
+
+Curved shells (:func:`cylinder`, :func:`cylindrical_panel`, :func:`hemisphere`) are meshed with
+quadratic cells (gmsh ``setOrder(2)``: 9-node quadrilaterals / 6-node triangles whose nodes lie
+on the exact surface), so the shell frame of :mod:`fsi.structure.kinematics` follows the
+curvature (the director is the geometry normal, of the order the mesh carries). Their edges are
+curved: only clamped, soft simply supported and free supports apply (tangent axes -1).
+``write_msh`` keeps the gmsh model of the last mesh built and writes it to a ``.msh`` file (the
+scripts of the top-level ``meshes/`` folder use it).
 
 Every mesh is a surface (2D cells) embedded in 3D (``gdim = 3``), built with the gmsh Python API
 as a transfinite (structured) mesh so that the element counts of the scene are met exactly,
@@ -101,11 +109,28 @@ def _constrain(gmsh, cell: str, surfaces: list[int]) -> None:
     geo.synchronize()
 
 
-def _finish(gmsh, cell: str, surfaces: list[int]) -> tuple:
+_WRITE_TO: list = []  # a path set by write_msh: the next mesh built is also written there
+
+
+def _finish(gmsh, cell: str, surfaces: list[int], order: int = 1) -> tuple:
     gmsh.model.mesh.generate(2)
+    if order > 1:
+        gmsh.model.mesh.setOrder(order)
+    if _WRITE_TO:
+        gmsh.write(str(_WRITE_TO.pop()))
     msh, ct, ft = dolfinx.io.gmshio.model_to_mesh(gmsh.model, MPI.COMM_WORLD, 0, gdim=3)
     gmsh.clear()
     return msh, ct, ft
+
+
+def write_msh(path, builder, *args, **kw) -> ShellMesh:
+    """Build a mesh with ``builder(*args, **kw)`` (a function of this module) and also write
+    its gmsh model, physical groups included, to ``path`` (a ``.msh`` file)."""
+    _WRITE_TO[:] = [path]
+    try:
+        return builder(*args, **kw)
+    finally:
+        _WRITE_TO.clear()
 
 
 def _check_cell(cell: str) -> None:
@@ -312,7 +337,10 @@ def tank_bottom(
 def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
     """Read a gmsh ``.msh`` surface mesh; named 1D physical groups become edges.
 
-    ``normal`` is the reference normal (the pressure side). An edge whose facets all run along
+    ``normal`` is the reference normal (the pressure side): a vector, or a callable
+    (N,3) points -> (N,3) directions for a curved mesh (e.g. ``_radial(-1.0)``, towards the z
+    axis: a constant direction would flip half of a cylinder). A mesh of geometric order 2 is
+    curved (the director follows its geometry). An edge whose facets all run along
     one global axis, on a flat region whose normal is a global axis, gets its tangent and
     in-plane normal axes (so hard simple supports work); otherwise they are -1 and only
     clamped, soft simply supported and free supports apply to it.
@@ -330,7 +358,8 @@ def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
         groups[gmsh.model.getPhysicalName(dim, tag) or f"edge{tag}"] = tag
     msh, ct, ft = dolfinx.io.gmshio.model_to_mesh(gmsh.model, MPI.COMM_WORLD, 0, gdim=3)
     gmsh.clear()
-    n = np.asarray(normal, float) / np.linalg.norm(normal)
+    field = normal if callable(normal) else None
+    n = np.array([0.0, 0.0, 1.0]) if field else np.asarray(normal, float) / np.linalg.norm(normal)
     msh.topology.create_connectivity(1, 0)
     f2v = msh.topology.connectivity(1, 0)
     x = msh.geometry.x
@@ -349,7 +378,8 @@ def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
             d /= np.linalg.norm(d, axis=1)[:, None]
             ax = int(np.argmax(np.abs(d[0])))
             nax = int(np.argmax(np.abs(n)))
-            if np.allclose(np.abs(d[:, ax]), 1.0) and np.isclose(abs(n[nax]), 1.0) and ax != nax:
+            axis_aligned = np.allclose(np.abs(d[:, ax]), 1.0) and np.isclose(abs(n[nax]), 1.0)
+            if field is None and axis_aligned and ax != nax:
                 tan, nrm = ax, 3 - ax - nax
         edges[name] = EdgeInfo(tag, tan, nrm)
     return ShellMesh(
@@ -357,7 +387,7 @@ def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
         ft,
         ct,
         edges,
-        constant_direction(n),
+        field or constant_direction(n),
         constant_direction(e1),
         msh.topology.cell_name(),
     )
@@ -369,15 +399,25 @@ def line(p0, p1, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> 
     The two end vertices are tagged ``end_names`` (1, 2); ``normal`` is the in-plane (x–z)
     reference normal. Built directly with ``dolfinx.mesh.create_mesh`` (no gmsh needed).
     """
+    return polyline([p0, p1], n, end_names, normal)
+
+
+def polyline(points, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> ShellMesh:
+    """A chain of straight segments through ``points`` (``n`` cells each, rigidly joined) for
+    a 2D beam: a frame or an arch of chords. Ends tagged ``end_names``; ``normal`` as in
+    :func:`line`."""
     import ufl
 
-    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
-    s = np.linspace(0.0, 1.0, n + 1)[:, None]
-    x = p0 + s * (p1 - p0)
-    cells = np.stack([np.arange(n), np.arange(1, n + 1)], axis=1).astype(np.int64)
+    pts = [np.asarray(p, float) for p in points]
+    s = np.linspace(0.0, 1.0, n + 1)[:-1, None]
+    x = np.concatenate([a + s * (b - a) for a, b in zip(pts[:-1], pts[1:], strict=True)])
+    x = np.concatenate([x, pts[-1][None]])
+    nc = len(x) - 1
+    cells = np.stack([np.arange(nc), np.arange(1, nc + 1)], axis=1).astype(np.int64)
     cell = ufl.Cell("interval", geometric_dimension=3)
     domain = ufl.Mesh(ufl.VectorElement("Lagrange", cell, 1, dim=3))
     msh = dolfinx.mesh.create_mesh(MPI.COMM_WORLD, cells, x, domain)
+    p0, p1 = pts[0], pts[-1]
     v0 = dolfinx.mesh.locate_entities_boundary(
         msh, 0, lambda y: np.isclose(np.linalg.norm(y.T - p0, axis=1), 0.0)
     )
@@ -388,8 +428,8 @@ def line(p0, p1, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> 
     val = np.concatenate([np.full(len(v0), 1), np.full(len(v1), 2)]).astype(np.int32)
     order = np.argsort(idx)
     ft = dolfinx.mesh.meshtags(msh, 0, idx[order], val[order])
-    nc = msh.topology.index_map(1).size_local
-    ct = dolfinx.mesh.meshtags(msh, 1, np.arange(nc, dtype=np.int32), np.ones(nc, dtype=np.int32))
+    ncl = msh.topology.index_map(1).size_local
+    ct = dolfinx.mesh.meshtags(msh, 1, np.arange(ncl, dtype=np.int32), np.ones(ncl, np.int32))
     edges = {end_names[0]: EdgeInfo(1, -1, -1), end_names[1]: EdgeInfo(2, -1, -1)}
     return ShellMesh(
         msh,
@@ -399,5 +439,252 @@ def line(p0, p1, n: int, end_names=("start", "end"), normal=(1.0, 0.0, 0.0)) -> 
         constant_direction(normal),
         constant_direction(p1 - p0),
         "interval",
-        {"elements": n},
+        {"elements": nc},
+    )
+
+
+def _radial(sign: float) -> Callable[[np.ndarray], np.ndarray]:
+    """Unit radial direction about the z axis (sign -1: towards the axis)."""
+
+    def f(x):
+        r = np.array(x, dtype=float)
+        r[:, 2] = 0.0
+        n = np.linalg.norm(r, axis=1)
+        out = np.zeros_like(r)
+        ok = n > 1e-12
+        out[ok] = sign * r[ok] / n[ok, None]
+        out[~ok, 2] = 1.0
+        return out
+
+    return f
+
+
+def _groups(gmsh, named: dict[str, list[int]], surfaces: list[int]) -> dict[str, EdgeInfo]:
+    edges = {}
+    for k, (name, lines) in enumerate(named.items(), start=1):
+        gmsh.model.addPhysicalGroup(1, lines, k)
+        gmsh.model.setPhysicalName(1, k, name)
+        edges[name] = EdgeInfo(k, -1, -1)
+    gmsh.model.addPhysicalGroup(2, surfaces, 1)
+    return edges
+
+
+def _arcs(geo, radius: float, phi0: float, phi1: float, z: float, n: int) -> list[int]:
+    """Circle arcs at height z from angle phi0 to phi1 (each at most 90 degrees), with n
+    elements in all; returns the arc tags."""
+    k = max(1, int(np.ceil((phi1 - phi0) / (np.pi / 2) - 1e-9)))
+    if n % k:
+        raise ValueError(f"the circumferential element count {n} must be a multiple of {k}")
+    c = geo.addPoint(0, 0, z)
+    phis = np.linspace(phi0, phi1, k + 1)
+    full = np.isclose(phi1 - phi0, 2 * np.pi)
+    pts = [
+        geo.addPoint(radius * np.cos(a), radius * np.sin(a), z)
+        for a in phis[: k if full else k + 1]
+    ]
+    if full:
+        pts.append(pts[0])
+    arcs = [geo.addCircleArc(pts[i], c, pts[i + 1]) for i in range(k)]
+    for a in arcs:
+        geo.mesh.setTransfiniteCurve(a, n // k + 1)
+    return arcs
+
+
+def cylindrical_panel(
+    radius: float,
+    height: float,
+    angle: float,
+    n_circ: int,
+    n_axial: int,
+    cell: str = "quadrilateral",
+    inward: bool = True,
+    grading: float = 1.0,
+) -> ShellMesh:
+    """A cylindrical panel r = radius, 0 <= z <= height, -angle/2 <= φ <= angle/2 (radians,
+    angle <= 2π; φ from the x axis), ``n_circ`` x ``n_axial`` quadratic cells. Edges "bottom",
+    "top", and for a panel (angle < 2π) "side0" (φ = -angle/2), "side1" (φ = +angle/2).
+    Reference normal: towards the axis (``inward``, the liquid side of a tank) or outward.
+    ``grading``: the ratio of the top cell height to the bottom one (geometric; > 1 refines
+    towards the base, where a clamped tank wall has its bending boundary layer).
+    """
+    _check_cell(cell)
+    if not 0 < angle <= 2 * np.pi + 1e-12:
+        raise ValueError(f"angle must be in (0, 2π], got {angle}")
+    full = np.isclose(angle, 2 * np.pi)
+    gmsh = _gmsh()
+    geo = gmsh.model.geo
+    arcs = _arcs(geo, radius, -angle / 2, angle / 2, 0.0, n_circ)
+    out = geo.extrude([(1, a) for a in arcs], 0, 0, height, *_layers(n_axial, grading))
+    # per extruded arc: [top curve, surface, side curve 0, side curve 1]
+    tops = [out[4 * i][1] for i in range(len(arcs))]
+    surfs = [out[4 * i + 1][1] for i in range(len(arcs))]
+    _constrain(gmsh, cell, surfs)
+    named = {"bottom": arcs, "top": tops}
+    if not full:
+        named["side0"] = [abs(out[2][1])]
+        named["side1"] = [abs(out[4 * (len(arcs) - 1) + 3][1])]
+    edges = _groups(gmsh, named, surfs)
+    msh, ct, ft = _finish(gmsh, cell, surfs, order=2)
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        _radial(-1.0 if inward else 1.0),
+        constant_direction((0, 0, 1)),
+        cell,
+        {
+            "elements": n_circ * n_axial * (1 if cell == "quadrilateral" else 2),
+            "radius": radius,
+            "height": height,
+            "angle": angle,
+            "curved": True,
+        },
+    )
+
+
+def _layers(n: int, grading: float) -> tuple:
+    """Extrusion layers (numElements, heights, recombine) of n cells graded geometrically."""
+    if grading == 1.0:
+        return [n], [], True
+    q = grading ** (1.0 / max(n - 1, 1))
+    z = np.cumsum(q ** np.arange(n))
+    return [1] * n, list(z / z[-1]), True
+
+
+def cylinder(
+    radius: float,
+    height: float,
+    n_circ: int,
+    n_axial: int,
+    cell: str = "quadrilateral",
+    bottom: bool = False,
+    roof: bool = False,
+    grading: float = 1.0,
+) -> ShellMesh:
+    """A full cylindrical tank wall r = radius, 0 <= z <= height (axis z), ``n_circ`` (a
+    multiple of 4) x ``n_axial`` quadratic cells, reference normal towards the axis (the
+    liquid). Edges "bottom" (z = 0) and "top" (z = height). ``bottom`` / ``roof``: a flat plate
+    closes z = 0 / z = height (unstructured cells of the wall's size, recombined into
+    quadrilaterals; their normals point into the tank); the closed edge is then a fold,
+    not a support, and is dropped from the edges. ``grading`` as in :func:`cylindrical_panel`.
+    """
+    if not (bottom or roof):
+        sm = cylindrical_panel(radius, height, 2 * np.pi, n_circ, n_axial, cell, True, grading)
+        sm.info["kind"] = "cylinder"
+        return sm
+    _check_cell(cell)
+    gmsh = _gmsh()
+    geo = gmsh.model.geo
+    arcs = _arcs(geo, radius, 0.0, 2 * np.pi, 0.0, n_circ)
+    out = geo.extrude([(1, a) for a in arcs], 0, 0, height, *_layers(n_axial, grading))
+    tops = [out[4 * i][1] for i in range(len(arcs))]
+    walls = [out[4 * i + 1][1] for i in range(len(arcs))]
+    plates = []
+    if bottom:
+        plates.append(geo.addPlaneSurface([geo.addCurveLoop(arcs)]))
+    if roof:
+        plates.append(geo.addPlaneSurface([geo.addCurveLoop(tops)]))
+    for s_ in walls:
+        geo.mesh.setTransfiniteSurface(s_)
+    geo.synchronize()
+    if cell == "quadrilateral":
+        for s_ in walls + plates:
+            gmsh.model.mesh.setRecombine(2, s_)
+    named = {}
+    if not bottom:
+        named["bottom"] = arcs
+    if not roof:
+        named["top"] = tops
+    edges = _groups(gmsh, named, walls + plates)
+    msh, ct, ft = _finish(gmsh, cell, walls + plates, order=2)
+    tol = 1e-6 * radius
+
+    def on_plate(x):  # the flat plates: z = 0 or z = height, inside the rim
+        flat = (np.abs(x[:, 2]) < tol) | (np.abs(x[:, 2] - height) < tol)
+        return flat & (np.hypot(x[:, 0], x[:, 1]) < radius - tol)
+
+    def normal_ref(x):
+        out_ = _radial(-1.0)(x)
+        pl = on_plate(x)
+        out_[pl] = 0.0
+        out_[pl, 2] = np.where(x[pl, 2] < 0.5 * height, 1.0, -1.0)
+        return out_
+
+    def e1_ref(x):
+        out_ = np.tile([0.0, 0.0, 1.0], (len(x), 1))
+        out_[on_plate(x)] = (1.0, 0.0, 0.0)
+        return out_
+
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        normal_ref,
+        e1_ref,
+        msh.topology.cell_name(),
+        {"radius": radius, "height": height, "curved": True, "kind": "cylinder"},
+    )
+
+
+def hemisphere(
+    radius: float, n: int, cell: str = "quadrilateral", inward: bool = True
+) -> ShellMesh:
+    """The upper hemisphere |x| = radius, z >= 0, quadratic cells of size about
+    π radius / (2 n) (n cells along a meridian; unstructured, recombined for quads). Edge
+    "equator" (z = 0). Reference normal towards the centre (``inward``) or outward.
+    """
+    _check_cell(cell)
+    gmsh = _gmsh()
+    occ = gmsh.model.occ
+    vol = occ.addSphere(0, 0, 0, radius, angle1=0.0)
+    occ.synchronize()
+    faces = gmsh.model.getBoundary([(3, vol)], oriented=False)
+    occ.remove([(3, vol)])
+    sphere, disk = None, None
+    for dim, tag in faces:
+        com = occ.getCenterOfMass(dim, tag)
+        if abs(com[2]) < 1e-9 * radius:
+            disk = tag
+        else:
+            sphere = tag
+    occ.remove([(2, disk)])
+    occ.synchronize()
+    eq = [abs(t) for d, t in gmsh.model.getBoundary([(2, sphere)], oriented=False) if d == 1]
+    eq = [t for t in eq if abs(occ.getCenterOfMass(1, t)[2]) < 1e-9 * radius]
+    h = np.pi * radius / (2 * n)
+    if cell == "quadrilateral":  # triangles split into quads (gmsh 4.8's full-quad blossom
+        h *= 2  # aborts on a sphere): cells of half the triangle size
+        gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 1)
+    gmsh.option.setNumber("Mesh.CharacteristicLengthMin", h)
+    gmsh.option.setNumber("Mesh.CharacteristicLengthMax", h)
+    edges = _groups(gmsh, {"equator": eq}, [sphere])
+    try:
+        msh, ct, ft = _finish(gmsh, cell, [sphere], order=2)
+    finally:
+        gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 0)
+        gmsh.option.setNumber("Mesh.CharacteristicLengthMin", 0)
+        gmsh.option.setNumber("Mesh.CharacteristicLengthMax", 1e22)
+    sign = -1.0 if inward else 1.0
+
+    def normal_ref(x):
+        return sign * x / np.linalg.norm(x, axis=1)[:, None]
+
+    def e1_ref(x):  # the circumferential direction; +x on the axis (the pole)
+        r = np.hypot(x[:, 0], x[:, 1])
+        out_ = np.tile([1.0, 0.0, 0.0], (len(x), 1))
+        ok = r > 1e-9 * radius
+        out_[ok, 0], out_[ok, 1] = -x[ok, 1] / r[ok], x[ok, 0] / r[ok]
+        return out_
+
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        normal_ref,
+        e1_ref,
+        msh.topology.cell_name(),
+        {"radius": radius, "curved": True, "kind": "hemisphere"},
     )

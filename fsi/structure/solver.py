@@ -13,6 +13,14 @@ One :class:`Part` per ``[[shell]]`` and per ``[[wall]]`` of the scene, each its 
   from the static state of the ``time = "constant"`` loads, ``"step"`` loads applied at t = 0+,
   base acceleration ``excitation`` as -M r a_g(t).
 
+``structure.numerics.geometry = "nonlinear"``: every part is the total-Lagrangian shell (or the
+geometrically exact beam) of :mod:`fsi.structure.shell` / :mod:`fsi.structure.beam`; statics
+by Newton with 10 load increments (:mod:`fsi.structure.newton`), dynamics by Newton–Newmark
+with the nonlinear internal force (:mod:`fsi.structure.dynamics`, energy-conserving step average
+at β = 1/4, γ = 1/2). ``"linear"`` keeps the one factorised matrix.
+Curved [[shell]] kinds ``cylinder``, ``cylindrical_panel``, ``hemisphere``: quadratic gmsh
+meshes (:mod:`fsi.structure.meshing`), axis z, base z = 0.
+
 2D scenes: every part is a Timoshenko beam in the x–z plane (:mod:`fsi.structure.beam`): a
 wall x-/x+ is vertical (ends "bottom", "top"), a rectangle shell lies along x (ends "x0", "x1").
 
@@ -100,8 +108,6 @@ class Part:
 
 def _element(scene) -> str:
     s = scene.structure
-    if s.geometry != "linear":
-        raise NotImplementedError("structure.geometry = 'nonlinear' comes with a later issue")
     if s.shear_integration not in ELEMENTS:
         raise NotImplementedError(
             f"structure.shear_integration = {s.shear_integration!r} is not implemented; "
@@ -114,6 +120,9 @@ def _shell_part(shell, scene, element) -> Part:
     if shell.kind == "rectangle":
         sm = meshing.rectangle(shell.lx, shell.ly, shell.nx, shell.ny, shell.cell)
         supports = dict(shell.edges)
+    elif shell.kind in ("cylinder", "cylindrical_panel", "hemisphere"):
+        sm = _curved_mesh(shell)
+        supports = {k: v for k, v in shell.edges.items() if k in sm.edges}
     elif shell.kind == "folded":
         sm = meshing.folded(shell.lx, shell.ly, shell.nx, shell.ny, shell.cell)
         # x1 of the scene names the far edge of the second panel (z = lx)
@@ -123,6 +132,21 @@ def _shell_part(shell, scene, element) -> Part:
         supports = {k: v for k, v in shell.edges.items() if k in sm.edges}
     m = _model(sm, shell, supports, scene, element)
     return Part(shell.name, sm, m, list(shell.loads))
+
+
+def _curved_mesh(shell) -> meshing.ShellMesh:
+    """The quadratic gmsh mesh of a curved [[shell]] kind (axis z, base at z = 0)."""
+    if shell.kind == "cylinder":
+        return meshing.cylinder(
+            shell.radius, shell.height, shell.nx, shell.ny, shell.cell,
+            shell.bottom, shell.roof, shell.grading,
+        )  # fmt: skip
+    if shell.kind == "cylindrical_panel":
+        return meshing.cylindrical_panel(
+            shell.radius, shell.height, np.radians(shell.angle), shell.nx, shell.ny,
+            shell.cell, grading=shell.grading,
+        )  # fmt: skip
+    return meshing.hemisphere(shell.radius, shell.nx, shell.cell)
 
 
 def _wall_loads(scene, fake_fluid: bool) -> list:
@@ -185,7 +209,8 @@ def _beam_wall_part(wall, scene, element, fake_fluid: bool) -> Part:
 
 def _model(sm, obj, supports, scene, element, cls=None) -> ShellModel:
     mat = obj.material
-    return (cls or ShellModel)(
+    s = scene.structure
+    m = (cls or ShellModel)(
         sm,
         mat.E,
         mat.nu,
@@ -194,7 +219,10 @@ def _model(sm, obj, supports, scene, element, cls=None) -> ShellModel:
         degree=scene.structure.degree,
         element=element,
         supports=supports,
+        geometry=s.geometry,
     )
+    m.newton_options = {"rtol": s.newton_rtol, "atol": s.newton_atol, "max_it": s.newton_max_it}
+    return m
 
 
 class ShellSolver:
@@ -399,14 +427,18 @@ class ShellSolver:
         return {"dofs": part.model.num_dofs(), "frequencies_hz": freqs.tolist()}
 
     def _integrator(self, part: Part) -> Newmark:
+        """Newmark on the part; a nonlinear part with β = 1/4, γ = 1/2 takes the
+        energy-conserving step average (:mod:`fsi.structure.dynamics`: the plain trapezoidal
+        rule gains energy and blows up in large-amplitude nonlinear vibration)."""
         s = self.scene.structure
+        conserving = part.model.nonlinear and (s.newmark_beta, s.newmark_gamma) == (0.25, 0.5)
         args = (s.time_step, s.newmark_beta, s.newmark_gamma, s.rayleigh_alpha, s.rayleigh_beta)
         args += (s.newton_rtol, s.newton_atol, s.newton_max_it)
         if part.plastic is not None:  # the return mapping inside Newmark's Newton loop
             from .plastic_shell import PlasticNewmark
 
             return PlasticNewmark(part.model, part.plastic, *args)
-        return Newmark(part.model, *args)
+        return Newmark(part.model, *args, conserving=conserving)
 
     def setup_dynamics(self, static: bool = True) -> None:
         """Integrators at the static state of the constant loads and of the pressure set by the
