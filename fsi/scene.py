@@ -115,6 +115,11 @@ class FluidNumerics:
     reinit_interval: int = _num(30, ge=1, integer=True)  # steps between re-initialisations
     density_diffusion: float = _num(0.0, ge=0.0, le=1.0)  # δ of δ-SPH (0 = off; 0.1 typical)
     boundary_layers: int = _num(2, ge=1, le=6, integer=True)
+    # wall treatment: "dbc" dynamic boundary particles (Crespo et al. 2007), "mdbc" their
+    # density from a ghost node mirrored into the fluid (English et al. 2022), fsi.fluid.mdbc
+    wall: str = _choice("dbc", ("dbc", "mdbc"))
+    # particle shifting δr = −A h |v| Δt ∇C (Lind et al. 2012, Skillen et al. 2013): A, 0 = off
+    shifting: float = _num(0.0, ge=0.0, le=10.0)
     cfl: float = _num(0.3, gt=0.0, le=1.0)  # Δt = cfl·min(Δt_f, Δt_cv), paper eq. (12)
     energy: bool = _meta("bool", False)  # integrate the energy equation (11)
     threads: int = _num(0, ge=0, integer=True)  # Numba threads; 0 = all cores

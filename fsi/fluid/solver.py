@@ -29,12 +29,14 @@ from .boundaries import SIDES, tank_boundary
 from .equations import BOUNDARY, FLUID, VISCOSITY, compute_rates_sym, make_par
 from .integrators import corrector, predictor, time_step
 from .kernels import SUPPORT, get_kernel, kernel_w_array
+from .mdbc import ghost_density, interface_geometry
 from .neighbours import NeighbourSearch, make_grid, max_displacement
 from .particles import fluid_block, make_lattice, surface_function
 from .probes import interpolate, surface_elevation
 from .reinit import REINIT, mls_density, shepard_density
+from .shifting import shift
 
-_ARRAYS = ("pos", "vel", "rho", "ene", "mass", "kind", "side", "pid")
+_ARRAYS = ("pos", "vel", "rho", "ene", "mass", "kind", "side", "pid", "wnormal", "wdist")
 
 
 class FluidSolver:
@@ -140,6 +142,14 @@ class FluidSolver:
         self.kind = np.concatenate([np.full(nf, FLUID), np.full(nb, BOUNDARY)]).astype(np.int8)
         self.side = np.concatenate([np.full(nf, -1, dtype=np.int8), bside])
         self.pid = np.arange(nf + nb, dtype=np.int64)
+        # wall treatment: DBC, or mDBC with each boundary particle's interface normal and
+        # distance (its ghost node x_b + 2 d n, `mdbc`); zero for the fluid particles
+        self.mdbc = num.wall == "mdbc"
+        bn, bd = interface_geometry(bpos, tank.length, tank.width, dim)
+        self.wnormal = np.concatenate([np.zeros((nf, 3)), bn])
+        self.wdist = np.concatenate([np.zeros(nf), bd])
+        self.n_mdbc_fallback = 0
+        self.shifting = float(num.shifting)  # A of D = A h |v| Δt; 0 = no particle shifting
         n = nf + nb
         self.p = np.empty(n)
         self.acc = np.zeros((n, 3))
@@ -243,7 +253,18 @@ class FluidSolver:
             body[self._exc_axis] -= self._exc.acceleration(t)
         return body
 
+    def _wall_density(self) -> None:
+        """mDBC: every boundary particle's density from its ghost node (`mdbc.ghost_density`)."""
+        g = self.grid
+        self.n_mdbc_fallback += ghost_density(
+            self.pos, self.rho, self.mass, self.kind, self.wnormal, self.wdist, self.search.start,
+            g.lo, g.cs, g.n, self.radius, self._reach(self.radius), self.kernel.id, self.dim,
+            self.rho0,
+        )  # fmt: skip
+
     def _rates(self) -> None:
+        if self.mdbc:
+            self._wall_density()
         eos.pressures(self.rho, self.kind, self.rho0, self.B, self.gamma, self.p)
         s = self.search
         compute_rates_sym(
@@ -251,6 +272,17 @@ class FluidSolver:
             self.kernel.id, self.dim, self.visc, self.energy, self.acc, self.drho, self.de,
             self.vsig, self.npair, numba.get_num_threads(),
         )  # fmt: skip
+        if self.mdbc:  # the wall densities are set from the ghosts, not integrated
+            self.drho[self.kind != FLUID] = 0.0
+
+    def _shift(self, dt: float) -> None:
+        """Particle shifting after the corrector (`shifting`), into the predictor's scratch."""
+        s = self.search
+        shift(
+            self.pos, self.vel, self.mass, self.rho, self.kind, s.nbr, s.count, self.h,
+            self.kernel.id, self.dim, self.shifting, dt, 0.9, self.pos0,
+        )  # fmt: skip
+        self.pos += self.pos0
 
     def _reinitialise(self) -> None:
         s = self.search
@@ -292,6 +324,8 @@ class FluidSolver:
         predictor(*state, body, dt, self.rho0)
         self._rates()
         corrector(*state, self._body(self.time + 0.5 * dt), dt, self.rho0)
+        if self.shifting > 0.0:
+            self._shift(dt)
         if self.skin <= 0.0 or self._moved() > 0.5 * self.skin:
             self._resort()
         return dt
@@ -416,6 +450,8 @@ class FluidSolver:
             "kernel": self.kernel.name,
             "max_speed": vmax,
             "mls_fallbacks": self.n_reinit_fallback,
+            "wall": "mdbc" if self.mdbc else "dbc",
+            "mdbc_fallbacks": self.n_mdbc_fallback,
         }
 
     # ------------------------------------------------------------------ coupling interface
@@ -436,14 +472,22 @@ class FluidSolver:
         s = self._slots(ids)
         return self.pos[s].copy(), self.vel[s].copy()
 
-    def set_wall_motion(self, indices, positions, velocities) -> None:
+    def set_wall_motion(self, indices, positions, velocities, normals=None) -> None:
         """Move the boundary particles with stable ids ``indices`` to ``positions`` (M, 3) with
-        ``velocities`` (M, 3); held during the next steps until set again."""
+        ``velocities`` (M, 3); held during the next steps until set again. ``normals`` (M, 3),
+        optional: the new unit normals of the wall towards the liquid (mDBC ghost nodes
+        x + 2 d n; the distances d to the wall face keep their initial values)."""
         s = self._slots(indices)
         if np.any(self.kind[s] != BOUNDARY):
             raise ValueError("set_wall_motion moves boundary particles only")
         self.pos[s] = positions
         self.vel[s] = velocities  # the next step re-sorts only if this moved them by skin/2
+        if normals is not None:
+            nrm = np.asarray(normals, dtype=np.float64)
+            size = np.sqrt((nrm * nrm).sum(axis=1))
+            if nrm.shape != (len(s), 3) or np.any(size <= 0.0):
+                raise ValueError("set_wall_motion: normals must be (M, 3) non-zero vectors")
+            self.wnormal[s] = nrm / size[:, None]
 
     def save_state(self) -> dict:
         """A deep copy of everything that evolves (for sub-cycling and the warm-up)."""

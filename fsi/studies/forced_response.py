@@ -1,0 +1,143 @@
+"""Forced sloshing from rest against linear potential theory (issue 12, item 3).
+
+The 2D tank 0.8 m x 0.3 m (the paper's), at rest at t = 0, under the base acceleration
+a0 sin(ωt) along x at ω/ω1 = 0.5, 0.8, 0.9; a0 is set so that the linear peak run-up at the
+right wall is ``--peak`` (default 1 % of H). The SPH right-wall gauge (x = L, minus its reading
+at t = 0) is compared over the whole record with the modal solution of
+`fsi.fluid.linear_theory` (200 odd modes, undamped): the peak |η| error and the RMS difference
+over the record, both as fractions of the theoretical peak, and the error against time.
+
+Linearity: the second-order (Stokes) corrections of a standing wave are of relative size
+O(k1 ζ), 1.2 % at ζ = 1 % of H = 3 mm (k1 = π/L).
+
+    fsi study forced_response --out runs/forced [--quick] [--spacings 0.02,0.01] [--wall mdbc]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fsi.io.atomic import write_csv, write_json
+from fsi.io.plots import pyplot, save_figure
+
+L, H, G = 0.8, 0.3, 9.81
+
+
+def a0_for_peak(ratio: float, peak: float, duration: float) -> float:
+    """a0 [m/s²] whose linear right-wall response from rest peaks at ``peak`` [m] in the record."""
+    from fsi.fluid import linear_theory as lt
+
+    w = ratio * lt.frequency(1, L, H, G)
+    t = np.linspace(0.0, duration, 4001)
+    return peak / np.abs(lt.wall_elevation(t, 1.0, w, L, H, G)).max()
+
+
+def run_case(ratio, spacing, duration, peak, **numerics) -> dict:
+    """One SPH run against theory: summary figures and the two time series."""
+    from fsi.fluid import linear_theory as lt
+    from fsi.fluid.cases import sloshing_scene
+    from fsi.fluid.solver import FluidSolver
+
+    w = ratio * lt.frequency(1, L, H, G)
+    a0 = a0_for_peak(ratio, peak, duration)
+    exc = {"kind": "harmonic", "amplitude": a0, "frequency": w / (2 * math.pi), "direction": "x"}
+    scene = sloshing_scene(spacing=spacing, duration=duration, amplitude=0.0, excitation=exc,
+                           **({"kernel": "wendland"} | numerics))  # fmt: skip
+    s = FluidSolver(scene)
+    eta0 = s.probe_values()["eta_right"]
+    ts, ys = [0.0], [0.0]
+    t0 = time.perf_counter()
+    every = 5
+    while s.time < duration - 1e-12:
+        s.step()
+        if s.n_steps % every == 0:
+            ts.append(s.time)
+            ys.append(s.probe_values()["eta_right"] - eta0)
+    wall = time.perf_counter() - t0
+    ts, ys = np.array(ts), np.array(ys)
+    ref = lt.wall_elevation(ts, a0, w, L, H, G)
+    pk = np.abs(ref).max()
+    return {
+        "ratio": ratio,
+        "spacing": spacing,
+        "a0_m_s2": a0,
+        "peak_theory_m": pk,
+        "peak_sph_m": float(np.abs(ys).max()),
+        "peak_error": float(np.abs(ys).max() / pk - 1.0),
+        "rms_error": float(np.sqrt(np.mean((ys - ref) ** 2)) / pk),
+        "zeta_over_H": pk / H,
+        "wall_time_s": wall,
+        "steps": s.n_steps,
+        "particles": s.n_fluid + s.n_boundary,
+        "_t": ts,
+        "_sph": ys,
+        "_theory": ref,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="fsi study forced_response",
+                                 description=__doc__.split("\n")[0])  # fmt: skip
+    ap.add_argument("--out", type=Path, default=Path("runs/forced-response"))
+    ap.add_argument("--quick", action="store_true", help="dx = 0.04, 0.02 over 4 s")
+    ap.add_argument("--spacings", default=None, help="comma list [m] (default 0.04,0.02,0.01)")
+    ap.add_argument("--ratios", default="0.5,0.8,0.9", help="comma list of ω/ω1")
+    ap.add_argument("--duration", type=float, default=None, help="default 10 s")
+    ap.add_argument("--peak", type=float, default=0.01 * H, help="linear peak run-up [m]")
+    ap.add_argument("--wall", default="dbc", choices=["dbc", "mdbc"])
+    ap.add_argument("--h-ratio", type=float, default=2.0)
+    ap.add_argument("--shifting", type=float, default=0.0)
+    args = ap.parse_args(argv)
+    spacings = [0.04, 0.02] if args.quick else [0.04, 0.02, 0.01]
+    if args.spacings:
+        spacings = [float(v) for v in args.spacings.split(",")]
+    ratios = [float(v) for v in args.ratios.split(",")]
+    duration = args.duration or (4.0 if args.quick else 10.0)
+    num = {"wall": args.wall, "h_ratio": args.h_ratio, "shifting": args.shifting}
+    print(f"forced sloshing from rest vs linear theory, {duration} s, peak {args.peak * 1e3:.1f}"
+          f" mm ({args.peak / H:.1%} of H), {num}")  # fmt: skip
+    print(f"{'w/w1':>5} {'dx':>6} {'a0':>7} {'peak th':>8} {'peak sph':>8} {'peak err':>8} "
+          f"{'rms/peak':>8} {'wall [s]':>8}")  # fmt: skip
+    rows = []
+    for r in ratios:
+        for dx in spacings:
+            row = run_case(r, dx, duration, args.peak, **num)
+            rows.append(row)
+            print(f"{r:5.2f} {dx:6.3f} {row['a0_m_s2']:7.4f} {1e3 * row['peak_theory_m']:8.2f} "
+                  f"{1e3 * row['peak_sph_m']:8.2f} {row['peak_error']:+8.2%} "
+                  f"{row['rms_error']:8.2%} {row['wall_time_s']:8.1f}", flush=True)  # fmt: skip
+    args.out.mkdir(parents=True, exist_ok=True)
+    plain = [{k: v for k, v in row.items() if not k.startswith("_")} for row in rows]
+    series = [{"ratio": r["ratio"], "spacing": r["spacing"], "t": r["_t"], "sph": r["_sph"],
+               "theory": r["_theory"]} for r in rows]  # fmt: skip
+    write_json(args.out / "forced_response.json", {"rows": plain, "numerics": num,
+                                                   "series": series})  # fmt: skip
+    write_csv(args.out / "forced_response.csv", plain)
+    plt = pyplot()
+    fig, axes = plt.subplots(len(ratios), 2, figsize=(10, 2.6 * len(ratios)), squeeze=False)
+    for i, r in enumerate(ratios):
+        mine = [row for row in rows if row["ratio"] == r]
+        ax, ex = axes[i]
+        ax.plot(mine[0]["_t"], 1e3 * mine[0]["_theory"], "k-", lw=1.2, label="linear theory")
+        for row in mine:
+            ax.plot(row["_t"], 1e3 * row["_sph"], lw=0.8, label=f"SPH dx={row['spacing']}")
+            ex.plot(row["_t"], (row["_sph"] - row["_theory"]) / row["peak_theory_m"], lw=0.8,
+                    label=f"dx={row['spacing']}")  # fmt: skip
+        ax.set(ylabel="η(L) [mm]", title=f"ω/ω1 = {r}")
+        ex.set(ylabel="error / peak", title=f"ω/ω1 = {r}")
+        ax.legend(fontsize=7)
+        ex.legend(fontsize=7)
+    axes[-1][0].set_xlabel("t [s]")
+    axes[-1][1].set_xlabel("t [s]")
+    fig.tight_layout()
+    save_figure(fig, args.out / "forced_response.png")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,95 @@
+"""mDBC (`fsi.fluid.mdbc`) and particle shifting (`fsi.fluid.shifting`).
+
+References: the geometry of the ghost nodes (a mirror image across the wall face must land in
+the fluid region at the same distance); the first-order interpolation must reproduce a linear
+density field exactly (its defining property, English et al. 2022); hydrostatics
+p = ρ0 g (H − z) at the wall particles; Fick's law moves a displaced particle back towards the
+vacancy it left (Lind et al. 2012).
+"""
+
+import numpy as np
+
+from fsi.fluid.boundaries import tank_boundary
+from fsi.fluid.cases import hydrostatic_scene
+from fsi.fluid.mdbc import interface_geometry
+from fsi.fluid.particles import make_lattice
+from fsi.fluid.solver import FluidSolver
+
+
+def test_ghost_nodes_mirror_into_the_fluid():
+    lat = make_lattice(0.2, 0.0, 0.1, 0.01, 2)
+    bpos, _ = tank_boundary(lat, 0.2, 0.0, 0.15, 3)
+    n, d = interface_geometry(bpos, 0.2, 0.0, 2)
+    ghost = bpos + 2 * d[:, None] * n
+    assert np.allclose(np.linalg.norm(n, axis=1), 1.0)
+    assert (ghost[:, 0] > 0).all() and (ghost[:, 0] < 0.2).all() and (ghost[:, 2] > 0).all()
+    # distance from the ghost to the wall face equals that of the particle
+    face = bpos + d[:, None] * n
+    assert np.allclose(np.linalg.norm(ghost - face, axis=1), d)
+    corner = np.isclose(bpos[:, 0], -0.005) & np.isclose(bpos[:, 2], -0.005)
+    assert np.allclose(n[corner], [[2**-0.5, 0, 2**-0.5]]), "a corner's ghost is its mirror image"
+    first = np.isclose(bpos[:, 0], -0.005) & (bpos[:, 2] > 0)
+    assert np.allclose(n[first], [1, 0, 0]) and np.allclose(d[first], 0.005)
+
+
+def test_ghost_density_reproduces_a_linear_field():
+    s = FluidSolver(hydrostatic_scene(dim=2, spacing=0.01, wall="mdbc", kernel="wendland"),
+                    threads=1, warmup=False)  # fmt: skip
+    field = lambda p: 1000.0 + 3.0 * p[:, 0] - 20.0 * p[:, 2]  # noqa: E731
+    f = s.kind == 0
+    s.rho[f] = field(s.pos[f])
+    s._wall_density()
+    ghost = s.pos + 2 * s.wdist[:, None] * s.wnormal
+    # ghosts whose support (2h) lies inside the liquid: away from the free surface
+    deep = (s.kind == 1) & (ghost[:, 2] < 0.2 - 2 * s.h - 0.01) & (ghost[:, 2] > 0)
+    assert deep.sum() > 20
+    err = np.abs(s.rho[deep] - field(s.pos[deep])).max()
+    assert err < 1e-9 * 1000, f"linear field off by {err:.3e} kg/m3 at the wall particles"
+
+
+def wall_pressure(wall, delta):
+    sc = hydrostatic_scene(dim=2, spacing=0.01, duration=1.0, kernel="wendland", wall=wall,
+                           density_diffusion=delta)  # fmt: skip
+    s = FluidSolver(sc, threads=1)
+    H, rg = sc.tank.fill_depth, 1000.0 * 9.81
+    errs = []
+    while s.time < 1.0:
+        s.step()
+        if s.n_steps % 20 == 0 and s.time > 0.5:
+            p = s.pressure()
+            b = (s.kind == 1) & (s.side == 1) & (s.pos[:, 0] > -0.01) & (s.pos[:, 2] < H - 0.03)
+            errs.append((p[b] - rg * (H - s.pos[b, 2])) / (rg * H))
+    e = np.array(errs)
+    return e.mean(), e.std()
+
+
+def test_hydrostatic_wall_pressure_dbc_and_mdbc():
+    # p at the first layer of the left wall against ρ0 g (H − z): bias and noise within 2 % of
+    # ρ0 g H (measured about 0.5 % for both)
+    for wall in ("dbc", "mdbc"):
+        bias, noise = wall_pressure(wall, 0.0)
+        print(f"\n{wall}: wall pressure bias {bias:+.3%}, noise {noise:.3%} of rho g H")
+        assert abs(bias) < 0.02 and noise < 0.02, wall
+
+
+def test_shifting_moves_a_displaced_particle_back():
+    from fsi.fluid.shifting import shift
+
+    s = FluidSolver(hydrostatic_scene(dim=2, spacing=0.01, kernel="wendland"), threads=1,
+                    warmup=False)  # fmt: skip
+    f = np.flatnonzero(s.kind == 0)
+    a = f[np.argmin(np.abs(s.pos[f, 0] - 0.105) + np.abs(s.pos[f, 2] - 0.055))]
+    step = np.array([0.001, 0.0, 0.0005])
+    s.pos[a] += step
+    s.vel[:] = 0.0
+    s.vel[f, 0] = 0.1
+    moved = s.pid[a]
+    s._resort()
+    out = np.empty_like(s.pos)
+    shift(s.pos, s.vel, s.mass, s.rho, s.kind, s.search.nbr, s.search.count, s.h, s.kernel.id,
+          2, 2.0, 1e-4, 0.9, out)  # fmt: skip
+    b = s._slots([moved])[0]
+    assert out[b] @ step < 0, "the shift must point back towards the vacancy"
+    assert np.allclose(out[s.kind != 0], 0.0)
+    top = (s.kind == 0) & (s.pos[:, 2] > 0.2 - 0.01)
+    assert np.allclose(out[top], 0.0), "the surface layer is not shifted"
