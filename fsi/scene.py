@@ -448,6 +448,13 @@ def from_dict(data: dict, source: Path | None = None) -> Scene:
                 "fluid.numerics", None, "a [fluid.numerics] table with spacing is required"
             )
         num = _build(ctx, FluidNumerics, numerics, "fluid.numerics")
+        need = math.ceil(2.0 * num.h_ratio - 1e-9)
+        if num.wall == "mdbc" and num.boundary_layers < need:
+            raise ctx.fail(
+                "fluid.numerics.boundary_layers", num.boundary_layers,
+                f"wall = 'mdbc' needs the boundary layers to cover the kernel support 2h: at "
+                f"least ceil(2·h_ratio) = {need} for h_ratio = {num.h_ratio}",
+            )  # fmt: skip
         fluid = dataclasses.replace(fluid, numerics=num)
     walls = tuple(
         _build(ctx, Wall, w, f"wall[{i}]") for i, w in enumerate(_array(ctx, data, "wall"))

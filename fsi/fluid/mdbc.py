@@ -10,27 +10,33 @@ boundary interface (the wall face, half a spacing inside the first layer),
     x_g = x_b + 2 d_b n_b,                                                       (a)
 
 with n_b the unit normal towards the fluid and d_b the distance from b to the interface
-(at a corner, n_b points to the corner and d_b is the distance to it). The density field is
-interpolated at x_g to first order from the fluid particles j within 2h, and extrapolated back
-to the particle:
+(at a corner, n_b points to the corner and d_b is the distance to it). The density is
+interpolated at x_g to first order from the fluid particles j within 2h and carried back to
+the particle. English et al. extrapolate with the interpolated gradient,
+ρ_b = ρ_g + (x_b − x_g)·∇ρ_g; here the pressure is extrapolated with the gradient the momentum
+equation prescribes at a wall at rest in the tank frame, ∇P = ρ f (f: gravity plus the body
+force of the base excitation; the wall pressure of Adami, Hu & Adams 2012, J. Comput. Phys.
+231, has the same form):
 
-    ρ_b = ρ_g + (x_b − x_g)·∇ρ_g,                                                (b)
+    P_b = P(ρ_g) + ρ_g f·(x_b − x_g),   ρ_b = P⁻¹(P_b)  (eq. 6 inverted)            (b)
 
-Here (ρ_g, ∇ρ_g) come from the first-order moving-least-squares fit of the same basis as the
+Measured reason: the fitted gradient is multiplied by 2d/h (up to 3.3 for the third layer),
+and its noise set the still liquid moving — at dx = 0.02, h = 1.5 dx, 3 layers, the fluid
+reached 0.1 m/s within 2 s with the fitted gradient and 0.012 m/s with (b) (DBC: 0.017 m/s).
+Known weakness of both: the contact line. In still water the level read on the wall line sinks
+3.6 mm within 2 s at dx = 0.02 (DBC: +0.3 mm) while the rest of the surface rises 1 mm. The wall
+acceleration of a moving wall (`FluidSolver.set_wall_motion`) is not included in f.
+
+Here ρ_g comes from the first-order moving-least-squares fit of the same basis as the
 re-initialisation and the pressure probe (`reinit.linear_basis`):
 min Σ_j V_j W(x_g − x_j) (ρ_j − ρ_g − ∇ρ_g·(x_j − x_g))², i.e. A c = Σ_j m_j W_gj p_gj,
 A = Σ_j V_j W_gj p_gj p_gjᵀ, p_gj = (1, (x_g − x_j)/h), c = (ρ_g, −h∇ρ_g), which reproduces a
 linear (hydrostatic) density exactly, as the kernel-gradient-corrected interpolation of
 English et al. does. Where A is ill-conditioned it falls back to the Shepard value
-ρ_b = Σ m_j W / Σ V_j W (zeroth order). Where the ghost lies above the free surface, i.e. its
-colour Σ_j V_j W_gj is below ½ (the surface of the wave gauge, `probes`), the wall is dry there
-and ρ_b = ρ0: extrapolating the truncated fit into the air would press the wall particles just
-above the liquid against it. Known weakness: at the contact line the wall particle level with
-the top fluid row still gets a little more than the fluid's pressure, and the top corner
-particle sinks (the still level read on the wall line 3 mm low at dx = 0.02, h = 1.5 dx).
-The boundary particles keep their (wall) velocity; their pressure follows from eq. (6) and is
-kept >= 0 (`eos.pressures`), and they act on the fluid through (4) exactly
-as DBC particles do.
+ρ_b = Σ m_j W / Σ V_j W (zeroth order); where no fluid particle is within 2h of the ghost
+(a dry wall) ρ_b = ρ0. The boundary particles keep their (wall) velocity; their pressure
+follows from eq. (6) and is kept >= 0 (`eos.pressures`), and they act on the fluid through
+(4) exactly as DBC particles do.
 """
 
 from __future__ import annotations
@@ -40,6 +46,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .eos import tait_density, tait_pressure
 from .equations import FLUID
 from .kernels import kernel_w
 from .probes import _range
@@ -63,7 +70,24 @@ def interface_geometry(bpos: np.ndarray, length: float, width: float, dim: int):
 
 @njit(cache=True, parallel=True)
 def ghost_density(
-    pos, rho, mass, kind, normal, dist, start, lo, cs, n, radius, reach, kid, dim, rho0
+    pos,
+    rho,
+    mass,
+    kind,
+    normal,
+    dist,
+    start,
+    lo,
+    cs,
+    n,
+    radius,
+    reach,
+    kid,
+    dim,
+    rho0,
+    b_tait,
+    gamma,
+    body,
 ):
     """Set rho[b] of every boundary particle from its ghost node ((a), (b), see the module
     docstring); fluid particles are untouched. Returns the number of Shepard fallbacks."""
@@ -110,25 +134,22 @@ def ghost_density(
                         rhs[i] += mass[j] * w * vec[i]
                         for c in range(m):
                             mat[i, c] += vw * vec[i] * vec[c]
-        if den < 0.5:  # the ghost lies above the free surface (colour < ½): a dry wall
+        if den <= 0.0:  # no liquid within 2h of the ghost: a dry wall
             rho[b] = rho0
             continue
-        val = num / den
+        rho_g = num / den
         if nf > m and invert_small(mat, inv) <= COND_MAX:
-            coef = np.zeros(m)
-            for i in range(m):
-                for c in range(m):
-                    coef[i] += inv[i, c] * rhs[c]
-            # value at x_b of ρ(y) = c0 + c·(x_g − y)/h: (x_g − x_b)/h = 2 d n / h
-            linear_basis(vec, g[0] - pos[b, 0], g[1] - pos[b, 1], g[2] - pos[b, 2], h, dim)
             s = 0.0
-            for i in range(m):
-                s += coef[i] * vec[i]
+            for c in range(m):
+                s += inv[0, c] * rhs[c]
             if math.isfinite(s) and s > 0.0:
-                val = s
+                rho_g = s
             else:
                 fell[b] = 1
         else:
             fell[b] = 1
-        rho[b] = val
+        # (b): P_b = P(ρ_g) + ρ_g f·(x_b − x_g), x_b − x_g = −2 d n
+        fn = body[0] * normal[b, 0] + body[1] * normal[b, 1] + body[2] * normal[b, 2]
+        p_b = tait_pressure(rho_g, rho0, b_tait, gamma) - 2.0 * dist[b] * rho_g * fn
+        rho[b] = tait_density(max(p_b, -0.999 * b_tait), rho0, b_tait, gamma)
     return fell.sum()

@@ -259,7 +259,7 @@ class FluidSolver:
         self.n_mdbc_fallback += ghost_density(
             self.pos, self.rho, self.mass, self.kind, self.wnormal, self.wdist, self.search.start,
             g.lo, g.cs, g.n, self.radius, self._reach(self.radius), self.kernel.id, self.dim,
-            self.rho0,
+            self.rho0, self.B, self.gamma, self._body(self.time),
         )  # fmt: skip
 
     def _rates(self) -> None:

@@ -2,8 +2,9 @@
 
 The 2D tank 0.8 m x 0.3 m (the paper's), at rest at t = 0, under the base acceleration
 a0 sin(ωt) along x at ω/ω1 = 0.5, 0.8, 0.9; a0 is set so that the linear peak run-up at the
-right wall is ``--peak`` (default 1 % of H). The SPH right-wall gauge (x = L, minus its reading
-at t = 0) is compared over the whole record with the modal solution of
+right wall is ``--peak`` (default 1 % of H). The particle tank first settles 0.5 s at rest
+(`run_case`); the SPH right-wall gauge (x = L, minus its mean reading at the end of the
+settling) is then compared over the whole record with the modal solution of
 `fsi.fluid.linear_theory` (200 odd modes, undamped): the peak |η| error and the RMS difference
 over the record, both as fractions of the theoretical peak, and the error against time.
 
@@ -37,26 +38,47 @@ def a0_for_peak(ratio: float, peak: float, duration: float) -> float:
     return peak / np.abs(lt.wall_elevation(t, 1.0, w, L, H, G)).max()
 
 
-def run_case(ratio, spacing, duration, peak, **numerics) -> dict:
-    """One SPH run against theory: summary figures and the two time series."""
+def delayed_sine(path: Path, a0: float, omega: float, settle: float, duration: float) -> Path:
+    """Accelerogram CSV: 0 until ``settle``, then a0 sin(ω (t − settle)), every 2 ms (linear
+    interpolation of the sine: relative error (ω·2 ms)²/8 < 2e-5)."""
+    t = np.arange(0.0, settle + duration + 0.01, 2e-3)
+    a = np.where(t < settle, 0.0, a0 * np.sin(omega * (t - settle)))
+    write_csv(path, [(ti, ai) for ti, ai in zip(t, a, strict=True)], header=["t", "a"])
+    return path
+
+
+def run_case(ratio, spacing, duration, peak, settle=0.5, workdir=Path("."), **numerics) -> dict:
+    """One SPH run against theory: summary figures and the two time series.
+
+    The particle tank first settles for ``settle`` seconds at rest (the level read on the wall
+    line moves by up to 1 mm while the lattice relaxes, a third of the response); the gauge
+    zero is its mean reading over the last 0.2 s of it, and the forcing starts from rest then
+    (theory time t − settle)."""
     from fsi.fluid import linear_theory as lt
     from fsi.fluid.cases import sloshing_scene
     from fsi.fluid.solver import FluidSolver
 
     w = ratio * lt.frequency(1, L, H, G)
     a0 = a0_for_peak(ratio, peak, duration)
-    exc = {"kind": "harmonic", "amplitude": a0, "frequency": w / (2 * math.pi), "direction": "x"}
-    scene = sloshing_scene(spacing=spacing, duration=duration, amplitude=0.0, excitation=exc,
-                           **({"kernel": "wendland"} | numerics))  # fmt: skip
+    workdir.mkdir(parents=True, exist_ok=True)
+    rec = delayed_sine(workdir / f"accel_{ratio}_{spacing}.csv", a0, w, settle, duration)
+    exc = {"kind": "record", "record": str(rec), "direction": "x"}
+    scene = sloshing_scene(spacing=spacing, duration=settle + duration, amplitude=0.0,
+                           excitation=exc, **({"kernel": "wendland"} | numerics))  # fmt: skip
     s = FluidSolver(scene)
-    eta0 = s.probe_values()["eta_right"]
-    ts, ys = [0.0], [0.0]
+    zero = []
     t0 = time.perf_counter()
+    while s.time < settle - 1e-12:
+        s.step()
+        if s.time > settle - 0.2 and s.n_steps % 5 == 0:
+            zero.append(s.probe_values()["eta_right"])
+    eta0 = float(np.mean(zero))
+    ts, ys = [0.0], [s.probe_values()["eta_right"] - eta0]
     every = 5
-    while s.time < duration - 1e-12:
+    while s.time < settle + duration - 1e-12:
         s.step()
         if s.n_steps % every == 0:
-            ts.append(s.time)
+            ts.append(s.time - settle)
             ys.append(s.probe_values()["eta_right"] - eta0)
     wall = time.perf_counter() - t0
     ts, ys = np.array(ts), np.array(ys)
@@ -90,7 +112,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration", type=float, default=None, help="default 10 s")
     ap.add_argument("--peak", type=float, default=0.01 * H, help="linear peak run-up [m]")
     ap.add_argument("--wall", default="dbc", choices=["dbc", "mdbc"])
-    ap.add_argument("--h-ratio", type=float, default=2.0)
+    ap.add_argument("--h-ratio", type=float, default=1.5)
     ap.add_argument("--shifting", type=float, default=0.0)
     args = ap.parse_args(argv)
     spacings = [0.04, 0.02] if args.quick else [0.04, 0.02, 0.01]
@@ -98,7 +120,9 @@ def main(argv: list[str] | None = None) -> int:
         spacings = [float(v) for v in args.spacings.split(",")]
     ratios = [float(v) for v in args.ratios.split(",")]
     duration = args.duration or (4.0 if args.quick else 10.0)
-    num = {"wall": args.wall, "h_ratio": args.h_ratio, "shifting": args.shifting}
+    layers = math.ceil(2 * args.h_ratio - 1e-9) if args.wall == "mdbc" else 2
+    num = {"wall": args.wall, "h_ratio": args.h_ratio, "shifting": args.shifting,
+           "boundary_layers": layers}  # fmt: skip
     print(f"forced sloshing from rest vs linear theory, {duration} s, peak {args.peak * 1e3:.1f}"
           f" mm ({args.peak / H:.1%} of H), {num}")  # fmt: skip
     print(f"{'w/w1':>5} {'dx':>6} {'a0':>7} {'peak th':>8} {'peak sph':>8} {'peak err':>8} "
@@ -106,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for r in ratios:
         for dx in spacings:
-            row = run_case(r, dx, duration, args.peak, **num)
+            row = run_case(r, dx, duration, args.peak, workdir=args.out, **num)
             rows.append(row)
             print(f"{r:5.2f} {dx:6.3f} {row['a0_m_s2']:7.4f} {1e3 * row['peak_theory_m']:8.2f} "
                   f"{1e3 * row['peak_sph_m']:8.2f} {row['peak_error']:+8.2%} "

@@ -1,14 +1,15 @@
 """mDBC (`fsi.fluid.mdbc`) and particle shifting (`fsi.fluid.shifting`).
 
 References: the geometry of the ghost nodes (a mirror image across the wall face must land in
-the fluid region at the same distance); the first-order interpolation must reproduce a linear
-density field exactly (its defining property, English et al. 2022); hydrostatics
-p = ρ0 g (H − z) at the wall particles; Fick's law moves a displaced particle back towards the
-vacancy it left (Lind et al. 2012).
+the fluid region at the same distance); hydrostatics p = ρ0 g (H − z), both for the wall
+densities set from a hydrostatic fluid and for the wall particles of a still tank run; Fick's
+law moves a displaced particle back towards the vacancy it left (Lind et al. 2012).
 """
 
 import numpy as np
+import pytest
 
+from fsi.fluid import eos
 from fsi.fluid.boundaries import tank_boundary
 from fsi.fluid.cases import hydrostatic_scene
 from fsi.fluid.mdbc import interface_geometry
@@ -32,24 +33,31 @@ def test_ghost_nodes_mirror_into_the_fluid():
     assert np.allclose(n[first], [1, 0, 0]) and np.allclose(d[first], 0.005)
 
 
-def test_ghost_density_reproduces_a_linear_field():
-    s = FluidSolver(hydrostatic_scene(dim=2, spacing=0.01, wall="mdbc", kernel="wendland"),
-                    threads=1, warmup=False)  # fmt: skip
-    field = lambda p: 1000.0 + 3.0 * p[:, 0] - 20.0 * p[:, 2]  # noqa: E731
+def test_wall_density_is_hydrostatic_below_still_water():
+    # fluid at the hydrostatic density of the initial state, P = ρ0 g (H − z) in eq. (6); the
+    # wall particles must get the density of their own depth. The ghost value is first-order
+    # exact; carrying the pressure over 2d with ∇P = ρ_g g instead of ρ0 g adds
+    # (ρ_g − ρ0) g 2d / c0² (0.02 kg/m3 for the deepest layer), the bound used below
+    s = FluidSolver(hydrostatic_scene(dim=2, spacing=0.01, wall="mdbc", kernel="wendland",
+                                      boundary_layers=3), threads=1, warmup=False)  # fmt: skip
+    H = 0.2
     f = s.kind == 0
-    s.rho[f] = field(s.pos[f])
+    s.rho[f] = eos.hydrostatic_density(H - s.pos[f, 2], s.rho0, s.g, s.B)
     s._wall_density()
     ghost = s.pos + 2 * s.wdist[:, None] * s.wnormal
-    # ghosts whose support (2h) lies inside the liquid: away from the free surface
-    deep = (s.kind == 1) & (ghost[:, 2] < 0.2 - 2 * s.h - 0.01) & (ghost[:, 2] > 0)
-    assert deep.sum() > 20
-    err = np.abs(s.rho[deep] - field(s.pos[deep])).max()
-    assert err < 1e-9 * 1000, f"linear field off by {err:.3e} kg/m3 at the wall particles"
+    deep = (s.kind == 1) & (ghost[:, 2] < H - 2 * s.h - 0.01)  # support below the surface
+    assert deep.sum() > 40
+    exact = eos.hydrostatic_density(H - s.pos[deep, 2], s.rho0, s.g, s.B)
+    dist = s.wdist[deep]
+    ghost_rho = eos.hydrostatic_density(H - ghost[deep, 2], s.rho0, s.g, s.B)
+    bound = (ghost_rho - s.rho0) * s.g * 2 * dist / s.c0**2 * 1.1 + 1e-4
+    err = np.abs(s.rho[deep] - exact)
+    assert (err < bound).all(), f"wall density off hydrostatics by {err.max():.3e} kg/m3"
 
 
 def wall_pressure(wall, delta):
     sc = hydrostatic_scene(dim=2, spacing=0.01, duration=1.0, kernel="wendland", wall=wall,
-                           density_diffusion=delta)  # fmt: skip
+                           density_diffusion=delta, boundary_layers=3)  # fmt: skip
     s = FluidSolver(sc, threads=1)
     H, rg = sc.tank.fill_depth, 1000.0 * 9.81
     errs = []
@@ -93,3 +101,10 @@ def test_shifting_moves_a_displaced_particle_back():
     assert np.allclose(out[s.kind != 0], 0.0)
     top = (s.kind == 0) & (s.pos[:, 2] > 0.2 - 0.01)
     assert np.allclose(out[top], 0.0), "the surface layer is not shifted"
+
+
+def test_mdbc_needs_layers_covering_the_support():
+    from fsi.scene import SceneError
+
+    with pytest.raises(SceneError, match="boundary_layers.*at least ceil"):
+        hydrostatic_scene(dim=2, spacing=0.01, wall="mdbc", h_ratio=2.0, boundary_layers=3)
