@@ -43,7 +43,7 @@ def delayed_sine(path: Path, a0: float, omega: float, settle: float, duration: f
     interpolation of the sine: relative error (ω·2 ms)²/8 < 2e-5)."""
     t = np.arange(0.0, settle + duration + 0.01, 2e-3)
     a = np.where(t < settle, 0.0, a0 * np.sin(omega * (t - settle)))
-    write_csv(path, [(ti, ai) for ti, ai in zip(t, a, strict=True)], header=["t", "a"])
+    write_csv(path, [(ti, ai) for ti, ai in zip(t, a, strict=True)], header=["# t [s]", "a [m/s2]"])
     return path
 
 

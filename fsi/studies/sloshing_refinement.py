@@ -12,7 +12,8 @@ and logarithmic decrement against the laminar Stokes-layer estimate
 |error| and the wall time. Writes sloshing_refinement.json/.csv/.png into --out.
 
     fsi study sloshing_refinement --out runs/slosh-ref [--quick] [--spacing 0.04]
-        [--walls dbc,mdbc] [--h-ratio 2.0] [--alpha 0.01] [--duration 6]
+        [--walls dbc,mdbc] [--h-ratio 1.5] [--alpha 0.01] [--duration 6] [--delta 0.1]
+        [--shifting 2] [--levels 1]
 """
 
 from __future__ import annotations
@@ -67,6 +68,9 @@ def run_one(spacing: float, duration: float, kernel: str = "wendland", threads=N
         "wall": scene.fluid.numerics.wall,
         "h_ratio": scene.fluid.numerics.h_ratio,
         "alpha": scene.fluid.numerics.alpha,
+        "delta": scene.fluid.numerics.density_diffusion,
+        "reinit": scene.fluid.numerics.reinit,
+        "shifting": scene.fluid.numerics.shifting,
         "particles": s.n_fluid + s.n_boundary,
         "steps": s.n_steps,
         "period_s": fm["period"],
@@ -103,15 +107,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--levels", type=int, default=None, help="number of spacings (default 3)")
     ap.add_argument("--duration", type=float, default=None, help="default 6 s (5.4 periods)")
     ap.add_argument("--walls", default="dbc,mdbc", help="comma list of wall treatments")
-    ap.add_argument("--h-ratio", type=float, default=2.0)
+    ap.add_argument("--h-ratio", type=float, default=1.5)
     ap.add_argument("--alpha", type=float, default=0.01)
     ap.add_argument("--kernel", default="wendland", choices=["cubic", "wendland"])
+    ap.add_argument("--delta", type=float, default=0.0, help="δ-SPH δ (with it: no MLS)")
+    ap.add_argument("--shifting", type=float, default=0.0, help="particle shifting A")
     args = ap.parse_args(argv)
+    extra = {"shifting": args.shifting}
+    if args.delta > 0:
+        extra.update(density_diffusion=args.delta, reinit="none")
     levels = args.levels or (2 if args.quick else 3)
     duration = args.duration or (3.0 if args.quick else 6.0)
     walls = args.walls.split(",")
     print(f"first-mode sloshing, L = {L} m, H = {H} m, f1 = {f1_theory():.4f} Hz, {duration} s, "
-          f"kernel {args.kernel}, h = {args.h_ratio} dx, alpha = {args.alpha}")  # fmt: skip
+          f"kernel {args.kernel}, h = {args.h_ratio} dx, α = {args.alpha}, {extra}")  # fmt: skip
     print(f"{'wall':>5} {'dx [m]':>7} {'H/dx':>5} {'period':>8} {'error':>8} {'vs comp':>8} "
           f"{'gauge':>8} {'zeta':>7} {'wall [s]':>8} {'ms/step':>8}")  # fmt: skip
     rows = []
@@ -119,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
         layers = math.ceil(2 * args.h_ratio - 1e-9) if wall == "mdbc" else 2
         for k in range(levels):
             r = run_one(args.spacing / 2**k, duration, args.kernel, wall=wall, alpha=args.alpha,
-                        h_ratio=args.h_ratio, boundary_layers=layers)  # fmt: skip
+                        h_ratio=args.h_ratio, boundary_layers=layers, **extra)  # fmt: skip
             rows.append(r)
             print(f"{wall:>5} {r['spacing']:7.4f} {r['H_over_dx']:5.0f} {r['period_s']:8.4f} "
                   f"{r['error']:+8.2%} {r['error_vs_compressible']:+8.2%} "
