@@ -4,8 +4,8 @@ Harmonic base acceleration a_g = a0 sin(ω_f t) along x (body force in the tank 
 ω_f/ω1 = 0.8 … 1.2; for each run A_max, the highest level at the right-wall gauge above the
 initial level (as the gauge reads it at t = 0; tank 0.8 m long, 0.7 m high, water 0.3 m deep,
 as in scenes/rigid_tank.toml), is divided by the base displacement amplitude
-w = a0/ω_f². 2D by default (minutes); --dim 3 runs the 3D tank (width --width) at the
-coarser --spacing.
+w = a0/ω_f², and the time of that maximum is reported. 2D by default (minutes); --dim 3 runs
+the 3D tank (width --width) at the coarser --spacing.
 
     fsi study resonance --out runs/resonance [--quick] [--dim 3] [--spacing 0.02]
 """
@@ -35,11 +35,13 @@ def run_ratio(ratio, a0, spacing, duration, dim, width, kernel) -> dict:
     t0 = time.perf_counter()
     s = FluidSolver(scene)
     eta0 = s.probe_values()["eta_right"]  # initial level as read by the gauge (≈ H)
-    amax = -np.inf
+    amax, tmax = -np.inf, 0.0
     while s.time < duration:
         s.step()
         if s.n_steps % 10 == 0:
-            amax = max(amax, s.probe_values()["eta_right"] - eta0)
+            rise = s.probe_values()["eta_right"] - eta0
+            if rise > amax:
+                amax, tmax = rise, s.time
     w = a0 / (2 * math.pi * f) ** 2
     return {
         "ratio": ratio,
@@ -47,6 +49,7 @@ def run_ratio(ratio, a0, spacing, duration, dim, width, kernel) -> dict:
         "A_max_m": amax,
         "w_m": w,
         "A_max_over_w": amax / w,
+        "t_max_s": tmax,
         "wall_time_s": time.perf_counter() - t0,
         "particles": s.n_fluid + s.n_boundary,
     }
@@ -76,15 +79,16 @@ def main(argv: list[str] | None = None) -> int:
     duration = args.duration or (2.0 if args.quick else 8.0)
     print(f"resonance sweep, {args.dim}D, dx = {dx} m, a0 = {args.a0} m/s2, {duration} s")
     print(
-        f"{'w_f/w1':>7} {'f [Hz]':>7} {'A_max [mm]':>10} {'w [mm]':>8} {'A_max/w':>8} {'wall':>6}"
+        f"{'w_f/w1':>7} {'f [Hz]':>7} {'A_max [mm]':>10} {'t_max':>6} {'w [mm]':>8} {'A_max/w':>8}"
+        f" {'wall':>6}"
     )
     rows = []
     for r in ratios:
         row = run_ratio(r, args.a0, dx, duration, args.dim, args.width, args.kernel)
         rows.append(row)
         print(f"{r:7.2f} {row['frequency_hz']:7.3f} {1e3 * row['A_max_m']:10.2f} "
-              f"{1e3 * row['w_m']:8.3f} {row['A_max_over_w']:8.2f} {row['wall_time_s']:6.1f}",
-              flush=True)  # fmt: skip
+              f"{row['t_max_s']:6.2f} {1e3 * row['w_m']:8.3f} {row['A_max_over_w']:8.2f} "
+              f"{row['wall_time_s']:6.1f}", flush=True)  # fmt: skip
     args.out.mkdir(parents=True, exist_ok=True)
     write_json(args.out / "resonance.json", {"rows": rows, "dim": args.dim, "spacing": dx})
     write_csv(args.out / "resonance.csv", rows)
