@@ -108,3 +108,16 @@ def test_mdbc_needs_layers_covering_the_support():
 
     with pytest.raises(SceneError, match="boundary_layers.*at least ceil"):
         hydrostatic_scene(dim=2, spacing=0.01, wall="mdbc", h_ratio=2.0, boundary_layers=3)
+
+
+def test_set_wall_motion_takes_new_normals():
+    s = FluidSolver(hydrostatic_scene(dim=2, spacing=0.02, wall="mdbc", kernel="wendland",
+                                      boundary_layers=3), threads=1, warmup=False)  # fmt: skip
+    ids = s.wall_particles("x+")
+    pos, vel = s.wall_positions(ids)
+    tilt = np.tile([-2.0, 0.0, 0.2], (len(ids), 1))  # not unit length: normalised on the way in
+    s.set_wall_motion(ids, pos, vel, normals=tilt)
+    got = s.wnormal[s._slots(ids)]
+    assert np.allclose(got, tilt / np.linalg.norm(tilt[0]))
+    with pytest.raises(ValueError, match="normals"):
+        s.set_wall_motion(ids, pos, vel, normals=tilt[:-1])
