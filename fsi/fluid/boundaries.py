@@ -14,6 +14,8 @@ the x walls).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .particles import Lattice
@@ -53,3 +55,15 @@ def tank_boundary(lat: Lattice, length, width, height, layers) -> tuple[np.ndarr
         side[mid & (j >= ny)] = SIDES["y+"]
     assert (side >= 0).all()
     return np.ascontiguousarray(pts), side
+
+
+def layers_needed(wall: str, h_ratio: float) -> int:
+    """Boundary layers for a full kernel support at the wall, for h = h_ratio·dx.
+
+    The first fluid column sits dx/2 inside the wall face and layer k (k = 1, 2, ...) dx/2 + (k−1)
+    dx outside it, k dx away: DBC needs the layers with k dx < 2h, ceil(2 h_ratio) − 1 of them
+    (2 at h = 1.5 dx; with 2 at h = 2 dx still water drifts into the wall layer at 2–3 cm/s,
+    measured). mDBC takes one more (`fsi.scene` requires it): its ghosts mirror the deepest
+    layer 2·(layers − ½) dx into the fluid."""
+    n = math.ceil(2.0 * h_ratio - 1e-9)
+    return n if wall == "mdbc" else max(n - 1, 1)

@@ -17,12 +17,12 @@ O(k1 ζ), 1.2 % at ζ = 1 % of H = 3 mm (k1 = π/L).
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from pathlib import Path
 
 import numpy as np
 
+from fsi.fluid.boundaries import layers_needed
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
 
@@ -120,7 +120,7 @@ def main(argv: list[str] | None = None) -> int:
         spacings = [float(v) for v in args.spacings.split(",")]
     ratios = [float(v) for v in args.ratios.split(",")]
     duration = args.duration or (4.0 if args.quick else 10.0)
-    layers = math.ceil(2 * args.h_ratio - 1e-9) if args.wall == "mdbc" else 2
+    layers = layers_needed(args.wall, args.h_ratio)
     num = {"wall": args.wall, "h_ratio": args.h_ratio, "shifting": args.shifting,
            "boundary_layers": layers}  # fmt: skip
     print(f"forced sloshing from rest vs linear theory, {duration} s, peak {args.peak * 1e3:.1f}"

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fsi.fluid.boundaries import layers_needed
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
 
@@ -125,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{'gauge':>8} {'zeta':>7} {'wall [s]':>8} {'ms/step':>8}")  # fmt: skip
     rows = []
     for wall in walls:
-        layers = math.ceil(2 * args.h_ratio - 1e-9) if wall == "mdbc" else 2
+        layers = layers_needed(wall, args.h_ratio)
         for k in range(levels):
             r = run_one(args.spacing / 2**k, duration, args.kernel, wall=wall, alpha=args.alpha,
                         h_ratio=args.h_ratio, boundary_layers=layers, **extra)  # fmt: skip

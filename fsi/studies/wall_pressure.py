@@ -13,12 +13,12 @@ and .csv into --out.
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from pathlib import Path
 
 import numpy as np
 
+from fsi.fluid.boundaries import layers_needed
 from fsi.io.atomic import write_csv, write_json
 
 RHO0, G = 1000.0, 9.81
@@ -28,7 +28,7 @@ def run_case(wall: str, delta: float, spacing: float, duration: float, h_ratio: 
     from fsi.fluid.cases import hydrostatic_scene
     from fsi.fluid.solver import FluidSolver
 
-    layers = math.ceil(2 * h_ratio - 1e-9) if wall == "mdbc" else 2
+    layers = layers_needed(wall, h_ratio)
     scene = hydrostatic_scene(dim=2, spacing=spacing, duration=duration, kernel="wendland",
                               wall=wall, density_diffusion=delta, h_ratio=h_ratio,
                               boundary_layers=layers,

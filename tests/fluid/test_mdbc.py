@@ -121,3 +121,12 @@ def test_set_wall_motion_takes_new_normals():
     assert np.allclose(got, tilt / np.linalg.norm(tilt[0]))
     with pytest.raises(ValueError, match="normals"):
         s.set_wall_motion(ids, pos, vel, normals=tilt[:-1])
+
+
+def test_layers_needed_cover_the_support():
+    from fsi.fluid.boundaries import layers_needed
+
+    for hr in (1.2, 1.5, 2.0, 2.5):
+        k = layers_needed("dbc", hr)  # layer k is k dx from the first fluid column
+        assert k < 2 * hr <= k + 1, f"h = {hr} dx: {k} layers"
+        assert layers_needed("mdbc", hr) == k + 1
