@@ -338,6 +338,9 @@ class Coupling:
     # wall pressure from the fluid: "mls" first-order corrected, "shepard" the kernel-weighted
     # average of eq. (27)
     pressure: str = _choice("mls", ("mls", "shepard"))
+    # the load on the wall: "pressure" (the sampled wet-face pressure, f = −Q·P, eqs. 26–28) or
+    # "particle_force" (the fluid's force on the wall particles, applied conservatively)
+    load: str = _choice("pressure", ("pressure", "particle_force"))
     # "hydrostatic": the walls start in their static deflection under the liquid at rest;
     # "undeformed": from rest undeformed, the liquid's weight applied suddenly (free vibration
     # about the static state: the wet frequency)

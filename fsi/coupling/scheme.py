@@ -24,6 +24,16 @@ One structure step t_n → t_{n+1} = t_n + Δt_s (the structure's own step, scen
   weak compressibility keeps the added mass small over a step (`shared/reference/added_mass.md`:
   the group ρf c0 Δt / (ρs t)); the default.
 
+The load on the wall (``coupling.load``): "pressure", the paper's transfer (eqs. 26–28): the
+wet-face pressure sampled from the fluid, f = −Q·P; or "particle_force", the fluid's force on
+each wall particle (`Fluid.wall_forces`, the reaction of what the particle exerts on the fluid
+in eq. 4) applied at the particle's material point as consistent nodal loads, the transpose of
+the interpolation that moves the particle (`Structure.set_point_forces`): then the power the
+fluid receives from the wall particles and the power the structure receives from the fluid
+are the same sum Σ F·v, step by step — the transfer is conservative, whereas the sampled
+pressure and the wall particles' force differ by the wall's discretisation error (5 % at
+H/dx = 15, first order in dx; `tests/coupling`) and can feed energy into the wall.
+
 The structure's Newmark step must damp its unresolved high modes (the shear and membrane modes
 of the shell, ω Δt_s ≫ 1): the average-acceleration rule (γ = ½) keeps them undamped, their
 velocities alternate in sign from step to step, the wall particles carry those velocities into
@@ -60,6 +70,7 @@ from .transfer import (
 log = logging.getLogger(__name__)
 
 SCHEMES = ("staggered", "implicit")
+LOADS = ("pressure", "particle_force")
 
 
 class CouplingDivergedError(RuntimeError):
@@ -74,6 +85,8 @@ class CoupledScheme:
             raise TypeError("CoupledScheme needs a coupling.Fluid and a coupling.Structure")
         if config.scheme not in SCHEMES:
             raise ValueError(f"coupling.scheme must be one of {SCHEMES}, got {config.scheme!r}")
+        if config.load not in LOADS:
+            raise ValueError(f"coupling.load must be one of {LOADS}, got {config.load!r}")
         self.fluid, self.structure, self.config = fluid, structure, config
         self.order = PRESSURE_ORDER[config.pressure]
         self.dt = structure.time_step
@@ -98,16 +111,26 @@ class CoupledScheme:
             for w in self.wet
         }
 
-    def _set_pressures(self, pressures: dict) -> None:
-        for side, p in pressures.items():
-            self.structure.set_pressure(p, side)
+    def _sample(self, fluid, motions: dict) -> dict:
+        """The interface load of every side now: the wet-face pressures (load = "pressure"),
+        or the fluid's force on each wall particle (load = "particle_force")."""
+        if self.config.load == "pressure":
+            return pressures_from_fluid(fluid, motions, self.order)
+        return {w.side: fluid.wall_forces(w.ids) for w in self.wet}
+
+    def _set_pressures(self, loads: dict) -> None:
+        for w in self.wet:
+            if self.config.load == "pressure":
+                self.structure.set_pressure(loads[w.side], w.side)
+            else:
+                self.structure.set_point_forces(loads[w.side], w.particles)
 
     def initialise(self) -> None:
         """The hydrostatic initial state (module docstring)."""
         t0 = time.perf_counter()
         s = self.structure
         ref = {w.side: SurfaceMotion(w.particles.x0, 0.0, w.pressure_points.x0) for w in self.wet}
-        self._p_last = pressures_from_fluid(self.fluid, ref, self.order)
+        self._p_last = self._sample(self.fluid, ref)
         self._set_pressures(self._p_last)
         t1 = time.perf_counter()
         s.setup_dynamics(static=self.config.initial_state == "hydrostatic")
@@ -141,7 +164,7 @@ class CoupledScheme:
             a = (fl.time - t0) / dt
             h = fl.time - prev_t[0]
             now = {w.side: m0[w.side].blend(m1[w.side], a) for w in self.wet}
-            for side, p in pressures_from_fluid(fl, now, self.order).items():
+            for side, p in self._sample(fl, now).items():
                 acc[side] += 0.5 * h * (last[side] + p)
                 last[side] = p
             prev_t[0] = fl.time

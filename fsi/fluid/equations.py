@@ -369,22 +369,24 @@ def compute_rates_sym(
 
 
 @njit(cache=True)
-def boundary_force(ids, pos, vel, rho, p, mass, kind, nbr, count, par, kid, dim, visc):
-    """Force (3,) of the fluid on the boundary particles ``ids``: minus the sum of the forces of
-    (4) that these particles exert on their fluid neighbours f,
+def boundary_forces(ids, pos, vel, rho, p, mass, kind, nbr, count, par, kid, dim, visc):
+    """Force (M, 3) of the fluid on each boundary particle of ``ids``: minus the forces of (4)
+    that the particle exerts on its fluid neighbours f,
 
-        F = Σ_b Σ_f m_f m_b (P_f/ρ_f² + P_b/ρ_b² + Π_fb) ∇_f W_fb  (− the laminar term),
+        F_b = Σ_f m_f m_b (P_f/ρ_f² + P_b/ρ_b² + Π_fb) ∇_f W_fb  (− the laminar term),
 
-    i.e. what the coupling hands to the structure, evaluated pair by pair as the fluid sees it
-    (the neighbour list of a boundary particle holds its fluid neighbours only)."""
+    evaluated pair by pair as the fluid sees it (the neighbour list of a boundary particle
+    holds its fluid neighbours only), so Σ_b F_b·v_b is exactly the power the wall particles
+    put into the fluid."""
     h, rho0, c0, alpha, beta, nu, dhc, hydro, wvisc, eta2, r2max = scheme_constants(par)
-    fx = 0.0
-    fy = 0.0
-    fz = 0.0
+    out = np.zeros((ids.shape[0], 3))
     for i in range(ids.shape[0]):
         b = ids[i]
         m_b = mass[b]
         pb = p[b] / (rho[b] * rho[b])
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
         for k in range(count[b]):
             f = nbr[b, k]
             if kind[f] != FLUID:
@@ -405,9 +407,8 @@ def boundary_force(ids, pos, vel, rho, p, mass, kind, nbr, count, par, kid, dim,
             pi_fb = 0.0
             if visc == VISC_ARTIFICIAL:
                 if vr < 0.0:
-                    pi_fb = wvisc * monaghan_pi(
-                        h * vr * inv, c0, 0.5 * (rho[f] + rho[b]), alpha, beta
-                    )
+                    rhobar = 0.5 * (rho[f] + rho[b])
+                    pi_fb = wvisc * monaghan_pi(h * vr * inv, c0, rhobar, alpha, beta)
             else:
                 sl = wvisc * m_f * m_b * 4.0 * nu * fac * r2 * inv / (rho[f] + rho[b])
                 fx -= sl * dvx
@@ -417,8 +418,7 @@ def boundary_force(ids, pos, vel, rho, p, mass, kind, nbr, count, par, kid, dim,
             fx += c * dx
             fy += c * dy
             fz += c * dz
-    out = np.empty(3)
-    out[0] = fx
-    out[1] = fy
-    out[2] = fz
+        out[i, 0] = fx
+        out[i, 1] = fy
+        out[i, 2] = fz
     return out

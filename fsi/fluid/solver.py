@@ -28,7 +28,7 @@ from fsi.threads import default_threads
 
 from . import eos
 from .boundaries import SIDES, tank_boundary
-from .equations import BOUNDARY, FLUID, VISCOSITY, boundary_force, compute_rates_sym, make_par
+from .equations import BOUNDARY, FLUID, VISCOSITY, boundary_forces, compute_rates_sym, make_par
 from .integrators import corrector, predictor, time_step
 from .kernels import SUPPORT, get_kernel, kernel_w_array
 from .mdbc import ghost_density, interface_geometry
@@ -492,12 +492,16 @@ class FluidSolver:
     def wall_force(self, ids) -> np.ndarray:
         """Force [N] (3,) the fluid exerts on the boundary particles with stable ids ``ids``
         (pressure and viscous terms of (4), the reaction of what they exert on the fluid), at
-        the pressures and rates of the last step; [N/m] in 2D."""
+        the current state; [N/m] in 2D."""
+        return self.wall_forces(ids).sum(axis=0)
+
+    def wall_forces(self, ids) -> np.ndarray:
+        """The same per particle, (M, 3), in the order of ``ids``."""
         s = self._slots(ids)
         if self._stale:
             self._resort()
             s = self._slots(ids)
-        return boundary_force(
+        return boundary_forces(
             s.astype(np.int64), self.pos, self.vel, self.rho, self.pressure(), self.mass, self.kind,
             self.search.nbr, self.search.count, self.par, self.kernel.id, self.dim, self.visc,
         )  # fmt: skip

@@ -42,6 +42,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import dolfinx.fem.petsc
 import numpy as np
 from dolfinx import fem
 from petsc4py import PETSc
@@ -103,6 +104,8 @@ class Part:
     _pressure_form: fem.FormMetaClass | None = None
     _resultant_forms: list | None = None
     _rot: tuple | None = None  # (collapsed rotation Function, dof map)
+    _point_forces: np.ndarray | None = None  # consistent nodal loads of `set_point_forces`
+    _point_resultant: np.ndarray | None = None
     plastic: object | None = None  # PlasticShell when the material has a yield_stress
 
 
@@ -451,10 +454,15 @@ class ShellSolver:
             m = part.model
             const = [ld for ld in part.loads if getattr(ld, "time", "constant") == "constant"]
             d0 = None
-            if static and (const or part.pressure is not None):
+            if static and (const or part.pressure is not None or part._point_forces is not None):
                 L, pts = loads_mod.load_terms(m, const)
                 if part.pressure is not None:
                     L = L + loads_mod.pressure_form(m, part.pressure)
+                if part._point_forces is not None:
+                    nz = np.flatnonzero(part._point_forces)
+                    pts = list(pts) + list(
+                        zip(nz.tolist(), part._point_forces[nz].tolist(), strict=True)
+                    )
                 if part.plastic is not None:  # the plastic static state, history committed
                     from .plastic_shell import solve_static
 
@@ -478,6 +486,9 @@ class ShellSolver:
             fp = self._pressure_vector(part, bcs=True)
             f.axpy(1.0, fp)
             fp.destroy()
+        if part._point_forces is not None:
+            f.array[:] += part._point_forces
+            dolfinx.fem.petsc.set_bc(f, part.model.bcs)
         return f
 
     # ---- output ------------------------------------------------------------------------
@@ -680,9 +691,27 @@ class ShellSolver:
         prt.pressure.interpolate(p)
         prt.pressure.x.scatter_forward()
 
+    def set_point_forces(self, forces, binding: Binding) -> None:
+        """Forces (M,3) [N] acting at bound points, as consistent nodal loads: the transpose of
+        the binding's interpolation. The points move as x = x0 + u(ξ) + d θ(ξ) × n0, so the
+        virtual work F·δx gives f_u = Iᵀ F and f_θ = Iᵀ (d n0 × F) (beam: f_β = Iᵀ (d t0·F)),
+        and the power the forces put into the structure is Σ F·v of the points, exactly: what
+        the fluid's particles receive back (fsi.coupling, load = "particle_force")."""
+        p = self._part(binding.part)
+        if binding.matrix is None:
+            binding.matrix = self._interpolation(p, binding)
+        F = np.asarray(forces, dtype=float)
+        d = binding.offset
+        if p.model.cell == "interval":
+            g = [F[:, 0], F[:, 2], d * np.sum(binding.tangent * F, axis=1)]
+        else:
+            mom = d[:, None] * np.cross(binding.normal, F)
+            g = [F[:, 0], F[:, 1], F[:, 2], mom[:, 0], mom[:, 1], mom[:, 2]]
+        p._point_forces = binding.matrix.T @ np.concatenate(g)
+        p._point_resultant = F.sum(axis=0)
+
     def _pressure_vector(self, p: Part, bcs: bool) -> PETSc.Vec:
         """f_fs = −Q·P (eqs. 26, 28): the assembled −∫ p e3·δu dA of the current pressure."""
-        import dolfinx.fem.petsc
 
         fp = dolfinx.fem.petsc.assemble_vector(p._pressure_form)
         fp.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
@@ -695,23 +724,28 @@ class ShellSolver:
         over every node (the supports' rows included), ``integral`` ∫ −p e3 dA; equal to
         round-off since the shape functions sum to one."""
         p = self._part(part)
-        if p.pressure is None:
+        if p.pressure is None and p._point_forces is None:
             return {"nodal": np.zeros(3), "integral": np.zeros(3)}
-        fp = self._pressure_vector(p, bcs=False)
-        arr = fp.array.copy()
-        fp.destroy()
+        arr = np.zeros(p.model.V.dofmap.index_map.size_local * p.model.V.dofmap.index_map_bs)
+        if p.pressure is not None:
+            fp = self._pressure_vector(p, bcs=False)
+            arr += fp.array
+            fp.destroy()
+        if p._point_forces is not None:
+            arr += p._point_forces
         X, dofs, axes = self._wall_cache(p)
         nodal = np.zeros(3)
         for dd, ax in zip(dofs, axes, strict=True):
             nodal[AXES[ax]] = arr[dd].sum()
-        if p._resultant_forms is None:
-            e3 = p.model.e3
-            comps = [e3[i] for i in range(e3.ufl_shape[0])]
-            p._resultant_forms = [fem.form(-p.pressure * c * p.model.dx_load) for c in comps]
-        vals = [fem.assemble_scalar(f) for f in p._resultant_forms]
-        integral = np.zeros(3)
-        for ax in axes:
-            integral[AXES[ax]] = vals[p.model.components[ax]]
+        integral = np.zeros(3) if p._point_forces is None else p._point_resultant.copy()
+        if p.pressure is not None:
+            if p._resultant_forms is None:
+                e3 = p.model.e3
+                comps = [e3[i] for i in range(e3.ufl_shape[0])]
+                p._resultant_forms = [fem.form(-p.pressure * c * p.model.dx_load) for c in comps]
+            vals = [fem.assemble_scalar(f) for f in p._resultant_forms]
+            for ax in axes:
+                integral[AXES[ax]] += vals[p.model.components[ax]]
         return {"nodal": nodal, "integral": integral}
 
     def advance(self, dt: float) -> float:
@@ -736,8 +770,13 @@ class ShellSolver:
         pressures = {
             p.name: p.pressure.x.array.copy() for p in self.parts if p.pressure is not None
         }
+        points = {
+            p.name: (p._point_forces.copy(), p._point_resultant.copy())
+            for p in self.parts
+            if p._point_forces is not None
+        }
         parts = {p.name: p.integrator.state() for p in self.parts}
-        return {"t": self.t, "parts": parts, "pressure": pressures}
+        return {"t": self.t, "parts": parts, "pressure": pressures, "point_forces": points}
 
     def restore_state(self, s) -> None:
         if any(p.integrator is None for p in self.parts):
@@ -747,6 +786,9 @@ class ShellSolver:
             p.integrator.restore(s["parts"][p.name])
             if p.name in s.get("pressure", {}):
                 self.set_pressure(s["pressure"][p.name], p.name)
+            if p.name in s.get("point_forces", {}):
+                f, r = s["point_forces"][p.name]
+                p._point_forces, p._point_resultant = f.copy(), r.copy()
 
 
 @dataclass

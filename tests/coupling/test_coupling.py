@@ -225,3 +225,62 @@ def test_paper_tank_static_state_matches_the_structure_alone():
               f"at z = {ref['max_deflection_at'][2]:.2f} m: {err:+.2%}")  # fmt: skip
         assert abs(err) < 0.03
         assert abs(got["max_deflection_at"][2] - ref["max_deflection_at"][2]) < 0.6
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_particle_forces_do_the_work_of_the_particles(dim):
+    """load = "particle_force": the nodal loads of forces F at bound points are the transpose
+    of the map that moves the points, so for any wall velocity v̇ the power f·ḋ the structure
+    receives equals Σ F·v of the points (to round-off) — the transfer neither makes nor loses
+    energy."""
+    from fsi.structure.solver import ShellSolver
+
+    if dim == 2:
+        scene = _tank2d(0.05, SIDE_WALL)
+    else:
+        edges = {"bottom": "clamped", "left": "clamped", "right": "clamped", "top": "free"}
+        scene = scenes.from_dict(
+            {
+                "scene": {"name": "w3", "dimension": 3, "duration": 0.1},
+                "tank": {"length": 0.6, "width": 0.4, "height": 0.5, "fill_depth": 0.3},
+                "fluid": {"numerics": {"spacing": 0.05}},
+                "wall": [{**SIDE_WALL, "elements": 16, "supports": edges}],
+            }
+        )
+    s = ShellSolver(scene)
+    s.setup_dynamics()
+    rng = np.random.default_rng(1)
+    x = scene.tank.length + np.array([0.025, 0.075])
+    pts = np.array([[xi, rng.uniform(0, 0.4) if dim == 3 else 0.0, rng.uniform(-0.05, 0.55)]
+                    for xi in x for _ in range(40)])  # fmt: skip
+    b = s.bind(pts, "x+")
+    n = s.parts[0].integrator.d.array.size
+    vel = rng.standard_normal(n)
+    _, v_pts = s.surface_state(b, (np.zeros(n), vel))
+    F = rng.standard_normal((len(pts), 3))
+    if dim == 2:
+        F[:, 1] = 0.0
+    s.set_point_forces(F, b)
+    work_structure = s.parts[0]._point_forces @ vel
+    work_points = np.sum(F * v_pts)
+    assert abs(work_structure - work_points) < 1e-10 * np.abs(F * v_pts).sum()
+    assert np.allclose(s.interface_force("x+")["nodal"], F.sum(axis=0))
+
+
+def test_particle_force_load_on_the_elastic_plate(tmp_path):
+    """Item 2 with load = "particle_force": the same plate within 3 % of the Timoshenko value."""
+    import dataclasses
+
+    _, w_timo = fourey_reference()
+    scene = fourey_scene(0.05, 0.3)
+    scene = dataclasses.replace(
+        scene, coupling=dataclasses.replace(scene.coupling, load="particle_force")
+    )
+    out = _Out(tmp_path)
+    drive(CoupledModel(scene), scene, out)
+    t = np.array([r[0] for r in out.rows])
+    w = -np.array([r[1]["w"] for r in out.rows])
+    mean = w[t >= 0.15].mean()
+    print(f"particle forces: w_mid {mean:.4e} m, {mean / w_timo - 1:+.2%} from Timoshenko")
+    assert abs(mean / w_timo - 1) < 0.03
+    assert np.ptp(w[t >= 0.15]) < 0.05 * mean
