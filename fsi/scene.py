@@ -335,9 +335,10 @@ class Coupling:
     tolerance: float = _num(1.0e-4, gt=0.0, lt=1.0)  # implicit: |r| / |Δd| of the interface
     max_iterations: int = _num(20, ge=1, le=200, integer=True)  # implicit: per structure step
     relaxation: float = _num(0.5, gt=0.0, le=1.0)  # implicit: first Aitken factor ω0
-    # wall pressure from the fluid: "mls" first-order corrected, "shepard" the kernel-weighted
-    # average of eq. (27)
-    pressure: str = _choice("mls", ("mls", "shepard"))
+    # wall pressure from the fluid (fsi.coupling.transfer): "body_average" the kernel-weighted
+    # average of eq. (27) with the body-force gradient, "shepard" the plain average, "mls" the
+    # first-order corrected interpolation (it amplifies the particle noise at the wet face)
+    pressure: str = _choice("body_average", ("body_average", "shepard", "mls"))
     # the load on the wall: "pressure" (the sampled wet-face pressure, f = −Q·P, eqs. 26–28) or
     # "particle_force" (the fluid's force on the wall particles, applied conservatively)
     load: str = _choice("pressure", ("pressure", "particle_force"))

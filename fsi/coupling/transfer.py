@@ -22,8 +22,13 @@ gauge within 0.1 s).
 
 Pressure (eqs. 26–28). The wall's pressure space is Lagrange P1/Q1 on the wall mesh; at its
 dof points, moved to the current wet face (offset +t/2 towards the liquid), the fluid pressure
-is sampled from the fluid particles within 2h — the MLS-corrected interpolation by default, or
-the kernel-weighted (Shepard) average of eq. (27) — and handed to the structure, which
+is sampled from the fluid particles within 2h — by default the kernel-weighted average of
+eq. (27) with each particle's pressure carried to the point by the body-force gradient
+("body_average": exact at rest, and an average, so it does not amplify the particle noise where
+the wall cuts the kernel support), or the plain average ("shepard", biased by O(ρ g h) at a
+bottom), or the MLS-corrected interpolation ("mls", which extrapolates from one side at the
+wet face: on the paper's tank the walls then start vibrating after 1 s, ±60 mm at the top by
+3 s) — and handed to the structure, which
 assembles the nodal forces f = −Q·P, Q = ∫ Nᵀ n N dA (`fsi.structure.loads.pressure_form`).
 """
 
@@ -35,8 +40,9 @@ import numpy as np
 
 from .interface import Fluid, Structure
 
-#: scene coupling.pressure -> order of `Fluid.sample_pressure` (1 MLS-corrected, 0 Shepard)
-PRESSURE_ORDER = {"mls": 1, "shepard": 0}
+#: scene coupling.pressure -> order of `Fluid.sample_pressure` (1 MLS-corrected, 0 Shepard,
+#: 2 Shepard with the body-force gradient)
+PRESSURE_ORDER = {"mls": 1, "shepard": 0, "body_average": 2}
 
 
 @dataclass

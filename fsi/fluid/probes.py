@@ -162,3 +162,43 @@ def surface_elevation(
             out[k] = top * dzs
         else:
             out[k] = (top + (c[top] - thr) / (c[top] - c[top + 1])) * dzs
+
+
+@njit(cache=True, parallel=True)
+def body_corrected_average(
+    points, radius, reach, pos, p, vol, kind, start, lo, cs, n, kid, dim, rho0, body, out
+):
+    """out[k] = the kernel-weighted average (eq. 27) of the fluid pressures carried to the
+    point q with the body-force gradient ∇P = ρ0 b (b = g plus the excitation's body force,
+    the tank frame):
+
+        P(q) = Σ_b W_qb V_b [P_b + ρ0 b·(q − r_b)] / Σ_b W_qb V_b,
+
+    exact for a liquid at rest in the (uniformly accelerated) tank, and an average rather than
+    an extrapolation where the kernel support is cut by a wall (the MLS-corrected sample
+    amplifies the particle noise there); 0 where no fluid particle is within ``radius``."""
+    h = 0.5 * radius
+    r2 = radius * radius
+    for k in prange(points.shape[0]):
+        q = points[k]
+        x0, x1 = _range(q[0], reach, lo[0], cs, n[0])
+        y0, y1 = _range(q[1], reach, lo[1], cs, n[1])
+        z0, z1 = _range(q[2], reach, lo[2], cs, n[2])
+        num = 0.0
+        den = 0.0
+        for z in range(z0, z1 + 1):
+            for y in range(y0, y1 + 1):
+                row = n[0] * (y + n[1] * z)
+                for b in range(start[row + x0], start[row + x1 + 1]):
+                    if kind[b] != FLUID:
+                        continue
+                    dx = q[0] - pos[b, 0]
+                    dy = q[1] - pos[b, 1]
+                    dz = q[2] - pos[b, 2]
+                    d2 = dx * dx + dy * dy + dz * dz
+                    if d2 >= r2:
+                        continue
+                    w = kernel_w(kid, math.sqrt(d2), h, dim) * vol[b]
+                    num += w * (p[b] + rho0 * (body[0] * dx + body[1] * dy + body[2] * dz))
+                    den += w
+        out[k] = num / den if den > 0.0 else 0.0

@@ -34,7 +34,7 @@ from .kernels import SUPPORT, get_kernel, kernel_w_array
 from .mdbc import ghost_density, interface_geometry
 from .neighbours import NeighbourSearch, make_grid, max_displacement
 from .particles import fluid_block, make_lattice, surface_function
-from .probes import interpolate, surface_elevation
+from .probes import body_corrected_average, interpolate, surface_elevation
 from .reinit import REINIT, mls_density, shepard_density
 from .shifting import shift
 
@@ -387,8 +387,13 @@ class FluidSolver:
         return out
 
     def sample_pressure(self, points, radius: float | None = None, order: int | None = None):
-        """Pressure [Pa] at points (M, 3) from the fluid particles within ``radius`` (default 2h):
-        MLS-corrected kernel interpolation with Shepard fallback, 0 at dry points."""
+        """Pressure [Pa] at points (M, 3) from the fluid particles within ``radius`` (default 2h),
+        0 at dry points: ``order`` 1 MLS-corrected kernel interpolation with Shepard fallback,
+        0 Shepard (the kernel-weighted average of eq. 27), 2 that average with each particle's
+        pressure carried to the point by the body-force gradient (`probes.body_corrected_average`;
+        the coupling's default)."""
+        if order == 2:
+            return self._body_corrected_pressure(points, radius)
         pts = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
         if self.dim == 2:
             pts = pts.copy()
@@ -400,6 +405,21 @@ class FluidSolver:
             pts, r, self._reach(r), self.pos, self.pressure(), self.mass / self.rho, self.kind,
             self.search.start, g.lo, g.cs, g.n, self.kernel.id, self.dim,
             self.probe_order if order is None else order, out,
+        )  # fmt: skip
+        return out
+
+    def _body_corrected_pressure(self, points, radius=None) -> np.ndarray:
+        pts = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
+        if self.dim == 2:
+            pts = pts.copy()
+            pts[:, 1] = 0.0
+        g = self.grid
+        out = np.empty(len(pts))
+        r = float(radius or self.radius)
+        body_corrected_average(
+            pts, r, self._reach(r), self.pos, self.pressure(), self.mass / self.rho, self.kind,
+            self.search.start, g.lo, g.cs, g.n, self.kernel.id, self.dim, self.rho0,
+            self._body(self.time), out,
         )  # fmt: skip
         return out
 
