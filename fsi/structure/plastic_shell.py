@@ -311,6 +311,9 @@ class PlasticNewmark(Newmark):
         if self.rb:
             self.J.axpy(g * self.rb / (b * dt), self.K, same)
 
+    def update_tangent(self, d, d_old=None) -> None:
+        """Nothing to do: :meth:`internal_force` has rebuilt the iteration matrix at d."""
+
     def step(self, f_ext: PETSc.Vec) -> float:
         """One step; the Newton ``atol`` of the step is raised to ``LOAD_ATOL`` × the size of the
         forces (‖f_ext‖, ‖f_int(d_n)‖) when that is larger, as in :func:`solve_static` (the

@@ -77,7 +77,7 @@ def _wall_scene(geometry: str) -> scenes.Scene:
 def walls():
     out = {}
     for g in ("linear", "nonlinear"):
-        s = ShellSolver(_wall_scene(g))
+        s = ShellSolver(_wall_scene(g), fake_fluid=True)  # the liquid at rest as its load
         s.setup_dynamics()
         out[g] = s
     return out
