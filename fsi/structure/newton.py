@@ -250,8 +250,11 @@ class NewtonSolver:
             log.debug("    it %2d  λ = %.6g  |R| = %.3e", it, float(self.lam.value), rn)
             if not np.isfinite(rn) or rn > self.divergence * r0:
                 return False, res
-            # at it = 0 only the absolute test: the state already balances the new load
-            if rn <= self.atol or (it > 0 and rn <= self.rtol * r_ref):
+            # at it = 0 only the absolute test: the state already balances the new load (under
+            # displacement control never at it = 0: the new prescribed value enters by the solve)
+            if (rn <= self.atol and (it > 0 or control is None)) or (
+                it > 0 and rn <= self.rtol * r_ref
+            ):
                 return True, res
             if it == self.max_it:
                 return False, res
