@@ -14,7 +14,7 @@ import logging
 import time
 from pathlib import Path
 
-from fsi import driver
+from fsi import driver, signals
 from fsi import scene as scenes
 from fsi.io import RunOutput
 from fsi.io.report import PICTURE_ENTRIES, make_pictures
@@ -102,12 +102,15 @@ def run(
         t0 = time.perf_counter()
         model = driver.model_for(scene)
         setup_s = time.perf_counter() - t0
-        out.start()
-        bar = Progress(scene.duration, progress)
-        try:
-            summary = driver.run_model(model, scene, out, bar, setup_s)
-        finally:
-            bar.close()
+        # from the moment the run is in place a signal only asks the loop to stop (it then
+        # writes the summary): raised there, it would leave a run folder without one
+        with signals.polling():
+            out.start()
+            bar = Progress(scene.duration, progress)
+            try:
+                summary = driver.run_model(model, scene, out, bar, setup_s)
+            finally:
+                bar.close()
         return _pictures(summary, out)
 
 
