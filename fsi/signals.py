@@ -39,6 +39,11 @@ class Stop(KeyboardInterrupt):
 def _handler(signum, frame) -> None:
     mode = _state["mode"]
     if mode == "raise":
+        # noted as well: a raise inside a ctypes callback (Numba's JIT calls back from llvmlite)
+        # is printed and swallowed, so there only the note is left, for the time loop to stop on
+        _state["requested"] = signum
+        if frame is not None and "llvmlite" in frame.f_code.co_filename:
+            return
         raise Stop(signum)
     if _state["requested"] is None:
         _state["requested"] = signum

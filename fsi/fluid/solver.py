@@ -392,35 +392,19 @@ class FluidSolver:
         0 Shepard (the kernel-weighted average of eq. 27), 2 that average with each particle's
         pressure carried to the point by the body-force gradient (`probes.body_corrected_average`;
         the coupling's default)."""
+        pts = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
+        if self.dim == 2:
+            pts = pts.copy()
+            pts[:, 1] = 0.0
+        g = self.grid
+        out = np.empty(len(pts))
+        r = float(radius or self.radius)
+        common = (pts, r, self._reach(r), self.pos, self.pressure(), self.mass / self.rho)
+        common += (self.kind, self.search.start, g.lo, g.cs, g.n, self.kernel.id, self.dim)
         if order == 2:
-            return self._body_corrected_pressure(points, radius)
-        pts = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
-        if self.dim == 2:
-            pts = pts.copy()
-            pts[:, 1] = 0.0
-        g = self.grid
-        out = np.empty(len(pts))
-        r = float(radius or self.radius)
-        interpolate(
-            pts, r, self._reach(r), self.pos, self.pressure(), self.mass / self.rho, self.kind,
-            self.search.start, g.lo, g.cs, g.n, self.kernel.id, self.dim,
-            self.probe_order if order is None else order, out,
-        )  # fmt: skip
-        return out
-
-    def _body_corrected_pressure(self, points, radius=None) -> np.ndarray:
-        pts = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
-        if self.dim == 2:
-            pts = pts.copy()
-            pts[:, 1] = 0.0
-        g = self.grid
-        out = np.empty(len(pts))
-        r = float(radius or self.radius)
-        body_corrected_average(
-            pts, r, self._reach(r), self.pos, self.pressure(), self.mass / self.rho, self.kind,
-            self.search.start, g.lo, g.cs, g.n, self.kernel.id, self.dim, self.rho0,
-            self._body(self.time), out,
-        )  # fmt: skip
+            body_corrected_average(*common, self.rho0, self._body(self.time), out)
+        else:
+            interpolate(*common, self.probe_order if order is None else order, out)
         return out
 
     def probe_values(self) -> dict[str, float]:
