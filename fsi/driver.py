@@ -89,12 +89,14 @@ class StructureModel:
 
     kind = "structure"
 
-    def __init__(self, scene, structure=None):
+    def __init__(self, scene, structure=None, initial=None):
+        """``initial(structure)`` sets the initial state instead of `setup_dynamics` (the
+        coupling's hydrostatic initial state)."""
         from fsi.structure.solver import ShellSolver
 
         self.scene = scene
         self.structure = structure if structure is not None else ShellSolver(scene)
-        self.structure.setup_dynamics()
+        (initial or ShellSolver.setup_dynamics)(self.structure)
         self.n = 0
         self._series = None
         self._e0 = {p.name: p.integrator.energies() for p in self.structure.parts}
@@ -171,17 +173,13 @@ class CoupledModel:
 
         self.scene = scene
         self.fluid = FluidModel(scene, FluidSolver(scene))
-        self.structure = StructureModel.__new__(StructureModel)
-        self.structure.scene = scene
-        self.structure.structure = ShellSolver(scene)
-        self.structure.n, self.structure._series = 0, None
+        structure = ShellSolver(scene)
         sides = [w.side for w in scene.walls]
-        self.scheme = CoupledScheme(
-            self.fluid.fluid, self.structure.structure, sides, scene.coupling
+        self.scheme = CoupledScheme(self.fluid.fluid, structure, sides, scene.coupling)
+        self.structure = StructureModel(
+            scene, structure, initial=lambda _: self.scheme.initialise()
         )
-        self.scheme.initialise()
-        parts = self.structure.structure.parts
-        self.structure._e0 = {p.name: p.integrator.energies() for p in parts}
+        parts = structure.parts
         self.static = {
             p.name: self.structure.structure._describe(p, p._w0) for p in parts if p._w0 is not None
         }
