@@ -33,7 +33,6 @@ EXIT = {
     "complete": 0,
     "error": 1,  # an internal error (a bug): the traceback is printed, please report it
     "refused": 2,  # bad scene, bad arguments, output folder refused or not writable, no memory
-    "not_available": 3,
     "nonfinite": 4,  # diverged: NaN or infinity in the state
     "left_domain": 5,  # diverged: more fluid particles left the tank than tolerated
     "dt_collapse": 6,  # diverged: the time step fell below its floor
@@ -47,7 +46,6 @@ EXIT_HELP = """exit codes:
   1    internal error (a bug: the traceback is printed; please report it)
   2    refused: bad scene or arguments, an output folder that is refused or not
        writable, a full disk, not enough memory for the scene
-  3    a part of the model that is not available yet
   4-7  the run diverged and was stopped (4: NaN/infinity in the state, 5: fluid
        particles left the tank, 6: the time step collapsed, 7: a Newton solve failed);
        OUT/summary.json says what, where and when, and the last good snapshot is kept
@@ -280,7 +278,7 @@ def _check(args) -> int:
 def _run(args) -> int:
     from fsi import resources
     from fsi import scene as scenes
-    from fsi.run import NotAvailableError, default_output, quick_variant, resume, run
+    from fsi.run import default_output, quick_variant, resume, run
 
     if args.resume is not None:
         if args.scene is not None or args.set or args.quick or args.out or args.force:
@@ -298,11 +296,7 @@ def _run(args) -> int:
         resources.check_memory(est)
     out = args.out or default_output(scene)
     log.info("running %s -> %s", scene.name, out)
-    try:
-        summary = run(scene, out, force=args.force, progress=not args.quiet)
-    except NotAvailableError as err:
-        print(f"fsi: not available yet: {err}", file=sys.stderr)
-        return EXIT["not_available"]
+    summary = run(scene, out, force=args.force, progress=not args.quiet)
     out = Path(summary.get("directory", out))
     print(f"\n{scene.name}: {summary['status']} in {summary['wall_time_s']:.1f} s wall time")
     if summary.get("diverged"):

@@ -22,10 +22,6 @@ from fsi.io.report import PICTURE_ENTRIES, make_pictures
 log = logging.getLogger("fsi")
 
 
-class NotAvailableError(RuntimeError):
-    """A part of the model that this version does not provide yet."""
-
-
 def default_output(scene: scenes.Scene) -> Path:
     return scene.output.directory or Path("runs") / scene.name
 

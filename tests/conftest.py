@@ -38,6 +38,33 @@ PLATE = {
 }
 
 
+def write_quad_msh(path, corners, n=4):
+    """A transfinite n x n quad mesh of the quadrilateral ``corners`` written by gmsh, with edges
+    named y0, x1, y1, x0 (in the order corner 0-1, 1-2, 2-3, 3-0); returns ``path``."""
+    import gmsh
+
+    from fsi.structure import meshing
+
+    meshing._gmsh()
+    geo = gmsh.model.geo
+    p = [geo.addPoint(*c) for c in corners]
+    ln = [geo.addLine(p[i], p[(i + 1) % 4]) for i in range(4)]
+    s = geo.addPlaneSurface([geo.addCurveLoop(ln)])
+    for c in ln:
+        geo.mesh.setTransfiniteCurve(c, n + 1)
+    geo.mesh.setTransfiniteSurface(s)
+    geo.mesh.setRecombine(2, s)
+    geo.synchronize()
+    for k, (name, c) in enumerate(zip(("y0", "x1", "y1", "x0"), ln, strict=True), start=1):
+        gmsh.model.addPhysicalGroup(1, [c], k)
+        gmsh.model.setPhysicalName(1, k, name)
+    gmsh.model.addPhysicalGroup(2, [s], 1)
+    gmsh.model.mesh.generate(2)
+    gmsh.write(str(path))
+    gmsh.clear()
+    return path
+
+
 @pytest.fixture
 def rigid_2d() -> dict:
     return copy.deepcopy(RIGID_2D)

@@ -17,7 +17,7 @@ import sys
 import time
 
 import pytest
-from conftest import PLATE, RIGID_2D
+from conftest import PLATE, RIGID_2D, write_quad_msh
 
 from fsi import cli
 from fsi import scene as scenes
@@ -54,29 +54,7 @@ def _plate(**edges):
 
 def _skewed_msh(path, n=2):
     """A parallelogram plate (edges x0 and x1 slanted at 27°) meshed with quads by gmsh."""
-    import gmsh
-
-    from fsi.structure import meshing
-
-    meshing._gmsh()
-    geo = gmsh.model.geo
-    corners = ((0, 0, 0), (1, 0, 0), (1.5, 1, 0), (0.5, 1, 0))
-    p = [geo.addPoint(*c) for c in corners]
-    ln = [geo.addLine(p[i], p[(i + 1) % 4]) for i in range(4)]
-    s = geo.addPlaneSurface([geo.addCurveLoop(ln)])
-    for c in ln:
-        geo.mesh.setTransfiniteCurve(c, n + 1)
-    geo.mesh.setTransfiniteSurface(s)
-    geo.mesh.setRecombine(2, s)
-    geo.synchronize()
-    for k, (name, c) in enumerate(zip(("y0", "x1", "y1", "x0"), ln, strict=True), start=1):
-        gmsh.model.addPhysicalGroup(1, [c], k)
-        gmsh.model.setPhysicalName(1, k, name)
-    gmsh.model.addPhysicalGroup(2, [s], 1)
-    gmsh.model.mesh.generate(2)
-    gmsh.write(str(path))
-    gmsh.clear()
-    return path
+    return write_quad_msh(path, ((0, 0, 0), (1, 0, 0), (1.5, 1, 0), (0.5, 1, 0)), n)
 
 
 def _mesh_plate(tmp_path, edges, shear="reduced"):

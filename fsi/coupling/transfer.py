@@ -96,17 +96,17 @@ def displacement_to_fluid(fluid: Fluid, wet: WetSide, motion: SurfaceMotion) -> 
 
 
 def pressures_from_fluid(fluid: Fluid, motions: dict, order: int = 1) -> dict:
-    """`pressure_from_fluid` of several sides in one sampling pass: {side: pressures}."""
+    """The wet-face pressures of several sides in one sampling pass: {side: pressures}."""
     sides = list(motions)
     pts = np.concatenate([motions[k].xp for k in sides])
-    p = pressure_from_fluid(fluid, SurfaceMotion(pts, 0.0, pts), order)
+    p = wet_face_pressure(fluid, pts, order)
     cuts = np.cumsum([len(motions[k].xp) for k in sides])[:-1]
     return dict(zip(sides, np.split(p, cuts), strict=True))
 
 
-def pressure_from_fluid(fluid: Fluid, motion: SurfaceMotion, order: int = 1) -> np.ndarray:
-    """Fluid pressure [Pa] at the side's wet-face points (particles within 2h; eq. 27), never
+def wet_face_pressure(fluid: Fluid, points: np.ndarray, order: int = 1) -> np.ndarray:
+    """Fluid pressure [Pa] at wet-face points (particles within 2h; eq. 27), never
     below zero: the liquid pushes the wall but does not pull it (as the wall particles' own
     pressure, `fsi.fluid.eos.pressures`); near the free surface the corrected interpolation
     extrapolates the linear profile to negative values within 2h above it."""
-    return np.maximum(fluid.sample_pressure(motion.xp, order=order), 0.0)
+    return np.maximum(fluid.sample_pressure(points, order=order), 0.0)

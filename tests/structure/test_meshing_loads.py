@@ -3,6 +3,7 @@
 import dolfinx.fem.petsc
 import numpy as np
 import pytest
+from conftest import write_quad_msh
 from dolfinx import fem
 
 from fsi.structure import loads, meshing
@@ -100,34 +101,10 @@ def test_point_load_and_interaction_matrix():
     assert Q.getSize() == (m.num_dofs(), Vp.dofmap.index_map.size_global)
 
 
-def _write_square_msh(path, corners, n=4):
-    """A transfinite n x n quad mesh of the quadrilateral ``corners`` written by gmsh, with edges
-    named y0, x1, y1, x0 (in the order corner 0-1, 1-2, 2-3, 3-0)."""
-    import gmsh
-
-    meshing._gmsh()
-    geo = gmsh.model.geo
-    p = [geo.addPoint(*c) for c in corners]
-    ln = [geo.addLine(p[i], p[(i + 1) % 4]) for i in range(4)]
-    s = geo.addPlaneSurface([geo.addCurveLoop(ln)])
-    for c in ln:
-        geo.mesh.setTransfiniteCurve(c, n + 1)
-    geo.mesh.setTransfiniteSurface(s)
-    geo.mesh.setRecombine(2, s)
-    geo.synchronize()
-    for k, (name, c) in enumerate(zip(("y0", "x1", "y1", "x0"), ln, strict=True), start=1):
-        gmsh.model.addPhysicalGroup(1, [c], k)
-        gmsh.model.setPhysicalName(1, k, name)
-    gmsh.model.addPhysicalGroup(2, [s], 1)
-    gmsh.model.mesh.generate(2)
-    gmsh.write(str(path))
-    gmsh.clear()
-
-
 def test_mesh_file_round_trip(tmp_path):
     """A .msh written by gmsh and read back gives the same plate solution (hard SS works)."""
     path = tmp_path / "plate.msh"
-    _write_square_msh(path, ((0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)))
+    write_quad_msh(path, ((0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)))
     sm = meshing.from_file(path)
     assert sm.edges["x0"].normal == 0 and sm.edges["y1"].normal == 1
     ss = {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
@@ -144,7 +121,7 @@ def test_wall_mesh_file_normal_points_into_the_tank(tmp_path):
     (the default +z reference is normal to a vertical wall and would leave the side to chance).
     """
     path = tmp_path / "wall.msh"
-    _write_square_msh(path, ((5, 0, 0), (5, 2, 0), (5, 2, 3), (5, 0, 3)))
+    write_quad_msh(path, ((5, 0, 0), (5, 2, 0), (5, 2, 3), (5, 0, 3)))
     for side in ("x-", "x+"):
         sm = meshing.from_file(path, normal=meshing.INWARD[side])
         _, _, e3, _ = cell_frames(sm)
