@@ -86,8 +86,10 @@ def run(
     *,
     force: bool = False,
     progress: bool = False,
+    pictures: bool = True,
 ) -> dict:
-    """Run a scene; returns the summary that is also written to OUT/summary.json.
+    """Run a scene; returns the summary that is also written to OUT/summary.json
+    (``pictures``: then make the renders, the animation and report.html).
 
     The output is written beside OUT until the model is built (``RunOutput.start``), so a run
     that fails during set-up leaves an earlier run in OUT as it was.
@@ -107,7 +109,7 @@ def run(
                 summary = driver.run_model(model, scene, out, bar, setup_s)
             finally:
                 bar.close()
-        return _pictures(summary, out)
+        return _pictures(summary, out) if pictures else summary
 
 
 def _pictures(summary: dict, out: RunOutput) -> dict:

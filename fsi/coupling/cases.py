@@ -21,8 +21,10 @@ def fourey_scene(
     plate_density: float = PLATE["rho"],
     time_step: float = 5e-4,
     scheme: str = "staggered",
+    initial_state: str = "hydrostatic",
 ) -> scenes.Scene:
-    """The plate as the bottom wall (mid-line t/2 below the tank floor), a mid-span probe."""
+    """The plate as the bottom wall (mid-line t/2 below the tank floor), a mid-span probe;
+    ``initial_state`` "undeformed" releases the flat plate under the water column."""
     p = PLATE
     return scenes.from_dict(
         {
@@ -34,7 +36,7 @@ def fourey_scene(
                       "material": {"E": p["E"], "nu": p["nu"], "density": plate_density},
                       "supports": {"left": "clamped", "right": "clamped"}}],
             "structure": {"numerics": {"analysis": "dynamic", "time_step": time_step}},
-            "coupling": {"scheme": scheme},
+            "coupling": {"scheme": scheme, "initial_state": initial_state},
             "probe": [{"name": "w", "kind": "displacement", "shell": "bottom",
                        "position": [p["L"] / 2, 0.0, -p["t"] / 2], "component": "z"}],
             "output": {"interval": 10.0},

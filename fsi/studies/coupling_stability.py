@@ -25,13 +25,13 @@ import numpy as np
 from fsi.io.atomic import write_csv, write_json
 
 
-def run_one(spacing, duration, factor, time_step, scheme) -> dict:
+def run_one(spacing, duration, factor, time_step, scheme, initial="undeformed") -> dict:
     from fsi.coupling.cases import PLATE, RHO_W, fourey_reference, fourey_scene
     from fsi.driver import CoupledModel
 
     rho = PLATE["rho"] / factor
     scene = fourey_scene(spacing, duration, plate_density=rho, time_step=time_step,
-                         scheme=scheme)  # fmt: skip
+                         scheme=scheme, initial_state=initial)  # fmt: skip
     w_ref = fourey_reference(rho)[1]
     t0 = time.perf_counter()
     m = CoupledModel(scene)
@@ -51,12 +51,11 @@ def run_one(spacing, duration, factor, time_step, scheme) -> dict:
     wall = time.perf_counter() - t0
     ts, ws = np.array(ts), np.array(ws)
     late = ts >= duration / 2
+    mean, ptp = math.nan, math.nan
     if status == "stable":
         mean, ptp = ws[late].mean(), np.ptp(ws[late])
         if abs(mean / w_ref - 1) > 0.1 or ptp > 0.2 * w_ref:
             status = "unstable"
-    else:
-        mean, ptp = math.nan, math.nan
     c0 = scene.derived.c0
     its = m.scheme.iterations
     return {
@@ -67,8 +66,8 @@ def run_one(spacing, duration, factor, time_step, scheme) -> dict:
         "group": RHO_W * c0 * time_step / (rho * PLATE["t"]),
         "status": status,
         "t_end": float(ts[-1]) if len(ts) else 0.0,
-        "w_mean_over_static": mean / w_ref if status == "stable" else math.nan,
-        "ptp_over_static": ptp / w_ref if status == "stable" else math.nan,
+        "w_mean_over_static": mean / w_ref,
+        "ptp_over_static": ptp / w_ref,
         "iterations_mean": float(np.mean(its)) if its else math.nan,
         "iterations_max": int(max(its)) if its else 0,
         "wall_time_s": wall,
@@ -83,9 +82,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--spacing", type=float, default=0.05)
     ap.add_argument("--duration", type=float, default=None)
     ap.add_argument("--time-step", type=float, default=5e-4)
+    ap.add_argument(
+        "--factors", default=None, help="comma list of ρs·t divisors (default 1,10,100)"
+    )
     args = ap.parse_args(argv)
     duration = args.duration or (0.1 if args.quick else 0.3)
     factors = (1, 10) if args.quick else (1, 10, 100)
+    if args.factors:
+        factors = tuple(float(f) for f in args.factors.split(","))
     print(f"Fourey plate, dx = {args.spacing} m, {duration} s; lighter plates at fixed c0")
     head = (f"{'ρs·t':>7} {'scheme':>9} {'Δt_s':>8} {'ρf c0 Δt/ρs t':>13} {'status':>22} "
             f"{'t_end':>6} {'w/w_st':>7} {'ptp':>6} {'its':>9} {'wall':>6}")  # fmt: skip

@@ -12,8 +12,11 @@ the 3D tank (width --width) at the coarser --spacing.
 
 ``--tank paper`` sweeps scenes/deformable_tank.toml (5.0 × 5.5 × 8.0 m, 4 m of water, the two
 Table 1 walls, f1 = 0.393 Hz) and the same tank with rigid walls (its [[wall]]s removed) at
-each ratio: A_max at the right-wall gauge over w, both curves on one plot. Long: about
-2 × 5 min a ratio for 10 s on an idle 2-core machine.
+each ratio (ω_f/ω1 = 0.9 … 1.1): A_max at the right-wall gauge over w, both curves on one plot,
+and the two tanks side by side at the time of the deformable tank's largest run-up (the
+paper's Figs. 17-18). Each run is an ordinary run folder under OUT (probes, snapshots, summary);
+a complete one is read again instead of repeated, so a stopped sweep continues. Long: about
+2 × 5-10 min a ratio for 10 s on a 2-core machine.
 
     fsi study resonance --tank paper --out runs/resonance-paper [--duration 10] [--ratios ...]
 """
@@ -21,6 +24,7 @@ each ratio: A_max at the right-wall gauge over w, both curves on one plot. Long:
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import time
 from pathlib import Path
@@ -63,72 +67,137 @@ def run_ratio(ratio, a0, spacing, duration, dim, width, kernel) -> dict:
     }
 
 
-def run_paper_ratio(ratio: float, duration: float, deformable: bool, spacing=None) -> dict:
-    """One run of the paper's tank at ω_f/ω1 = ratio (deformable, or its [[wall]]s removed)."""
+def paper_scene(ratio: float, duration: float, deformable: bool, spacing=None, threads=None):
+    """The paper's tank at ω_f/ω1 = ratio: deformable, or its [[wall]]s and their probes removed
+    (the rigid twin); elevations every 0.02 s."""
     import dataclasses
 
     from fsi import scene as scenes
-    from fsi.driver import CoupledModel, FluidModel
 
     base = scenes.load(Path(__file__).resolve().parents[2] / "scenes" / "deformable_tank.toml")
-    over = {"scene.duration": duration, "excitation.frequency": ratio * base.derived.f1}
+    over = {
+        "scene.duration": duration,
+        "excitation.frequency": ratio * base.derived.f1,
+        "output.probe_interval": 0.02,
+    }
     if spacing:
         over["fluid.numerics.spacing"] = spacing
+    if threads:
+        over["fluid.numerics.threads"] = threads
     scene = base.with_overrides(over)
-    gauge = [p for p in scene.probes if p.name == "gauge_right"]
     if not deformable:
-        scene = dataclasses.replace(scene, walls=(), probes=tuple(gauge))
-    t0 = time.perf_counter()
-    model = CoupledModel(scene) if deformable else FluidModel(scene)
-    fluid = model.fluid if deformable else model
-    eta0 = fluid.probe_values()["gauge_right"]
-    amax, t_max = -np.inf, 0.0
-    while model.time < duration - 1e-9:
-        model.step()
-        if model.steps % 5 == 0:
-            eta = fluid.probe_values()["gauge_right"] - eta0
-            if eta > amax:
-                amax, t_max = eta, model.time
-    a0 = scene.excitation.amplitude
+        fluid_probes = tuple(p for p in scene.probes if p.kind == "elevation")
+        scene = dataclasses.replace(scene, walls=(), probes=fluid_probes)
+    return scene
+
+
+def run_paper_ratio(ratio, duration, deformable, out: Path, spacing=None, threads=None) -> dict:
+    """One run of the paper's tank (`paper_scene`) into ``out`` (an ordinary run folder: probes,
+    snapshots, summary); a complete run already there is read, not repeated. A_max: the
+    highest rise of the right-wall gauge over its level at t = 0."""
+    from fsi.run import run
+
+    summary_path = out / "summary.json"
+    done = summary_path.is_file() and json.loads(summary_path.read_text()).get("status")
+    if done != "complete":
+        scene = paper_scene(ratio, duration, deformable, spacing, threads)
+        run(scene, out, force=out.exists(), pictures=False)
+    summary = json.loads(summary_path.read_text())
+    if summary.get("status") != "complete":
+        raise RuntimeError(f"{out}: the run ended {summary.get('status')!r}")
+    probes = np.genfromtxt(out / "probes.csv", delimiter=",", names=True)
+    rise = probes["gauge_right"] - probes["gauge_right"][0]
+    k = int(np.argmax(rise))
+    scene = paper_scene(ratio, duration, deformable, spacing)
     f = scene.excitation.frequency
-    w = a0 / (2 * math.pi * f) ** 2
-    return {
+    w = scene.excitation.amplitude / (2 * math.pi * f) ** 2
+    row = {
         "ratio": ratio,
         "deformable": deformable,
         "frequency_hz": f,
-        "A_max_m": amax,
-        "t_at_max_s": t_max,
+        "A_max_m": float(rise[k]),
+        "t_at_max_s": float(probes["t"][k]),
         "w_m": w,
-        "A_max_over_w": amax / w,
-        "wall_time_s": time.perf_counter() - t0,
+        "A_max_over_w": float(rise[k]) / w,
+        "wall_time_s": summary.get("loop_time_s", math.nan) + summary.get("setup_time_s", 0.0),
+        "particles": summary.get("particles"),
+        "run": out.name,
     }
+    top = probes["wall_top_centre"] if deformable else np.full(1, math.nan)  # Fig. 16
+    row.update(wall_top_mean_m=top.mean(), wall_top_min_m=top.min(), wall_top_max_m=top.max())
+    return row
+
+
+def side_by_side(rigid: Path, deformable: Path, t: float, path: Path) -> Path:
+    """The rigid and the deformable tank at the snapshot nearest ``t``, one picture beside the
+    other (the paper's Figs. 17-18); each drawn by ``fsi render`` in a child process (VTK and
+    DOLFINx do not share a process, see fsi.io.report)."""
+    import subprocess
+    import sys
+    import tempfile
+
+    from PIL import Image, ImageDraw
+
+    images = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for run_dir, name in ((rigid, "rigid"), (deformable, "deformable")):
+            png = Path(tmp) / f"{name}.png"
+            cmd = [sys.executable, "-m", "fsi.cli", "render", str(run_dir), "--time", f"{t}",
+                   "--png", str(png), "--camera", "front", "--size", "700x600"]  # fmt: skip
+            subprocess.run(cmd, check=True, capture_output=True)
+            im = Image.open(png).convert("RGB")
+            ImageDraw.Draw(im).text((10, 45), f"{name} walls", fill="black")
+            images.append(im)
+    w = sum(im.width for im in images)
+    joined = Image.new("RGB", (w, max(im.height for im in images)), "white")
+    x = 0
+    for im in images:
+        joined.paste(im, (x, 0))
+        x += im.width
+    from fsi.io.atomic import atomic_path
+
+    with atomic_path(path) as tmp_path:
+        joined.save(tmp_path, format="png")
+    return path
 
 
 def main_paper(args) -> int:
-    ratios = [float(r) for r in args.ratios.split(",")] if args.ratios else [0.9, 1.0, 1.1]
+    ratios = (
+        [float(r) for r in args.ratios.split(",")] if args.ratios else [0.9, 0.95, 1.0, 1.05, 1.1]
+    )
     duration = args.duration or 10.0
     print(f"paper's tank, rigid and deformable, {duration} s, ratios {ratios}")
     print(f"{'w_f/w1':>7} {'walls':>10} {'A_max [m]':>9} {'t_max':>6} {'A_max/w':>8} {'wall':>6}")
+    args.out.mkdir(parents=True, exist_ok=True)
     rows = []
     for r in ratios:
         for deformable in (False, True):
-            row = run_paper_ratio(r, duration, deformable, args.spacing)
-            rows.append(row)
             kind = "deformable" if deformable else "rigid"
+            run_dir = args.out / f"ratio{r:.3f}-{kind}"
+            row = run_paper_ratio(r, duration, deformable, run_dir, args.spacing, args.threads)
+            rows.append(row)
             print(f"{r:7.3f} {kind:>10} {row['A_max_m']:9.4f} {row['t_at_max_s']:6.2f} "
                   f"{row['A_max_over_w']:8.3f} {row['wall_time_s']:6.0f}", flush=True)  # fmt: skip
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_json(args.out / "resonance_paper.json", {"rows": rows, "duration": duration})
-    write_csv(args.out / "resonance_paper.csv", rows)
+            write_json(args.out / "resonance_paper.json", {"rows": rows, "duration": duration})
+            write_csv(args.out / "resonance_paper.csv", rows)
     fig, ax = pyplot().subplots(figsize=(5, 3.5))
     for deformable, style in ((False, "o-"), (True, "s--")):
-        sel = [r for r in rows if r["deformable"] == deformable]
+        sel = sorted((r for r in rows if r["deformable"] == deformable), key=lambda r: r["ratio"])
         label = "deformable" if deformable else "rigid"
         ax.plot([r["ratio"] for r in sel], [r["A_max_over_w"] for r in sel], style, label=label)
     ax.set(xlabel="ω_f / ω1", ylabel="A_max / w", title="paper's tank (Fig. 15)")
     ax.legend()
     fig.tight_layout()
     save_figure(fig, args.out / "resonance_paper.png")
+    # Figs. 17-18: both tanks at the time of the deformable tank's largest run-up
+    peak = max((r for r in rows if r["deformable"]), key=lambda r: r["A_max_m"])
+    twin = next(r for r in rows if not r["deformable"] and r["ratio"] == peak["ratio"])
+    png = side_by_side(args.out / twin["run"], args.out / peak["run"], peak["t_at_max_s"],
+                       args.out / "rigid_beside_deformable.png")  # fmt: skip
+    print(
+        f"rigid (left) and deformable (right) at t = {peak['t_at_max_s']:.2f} s, "
+        f"ω_f/ω1 = {peak['ratio']}: {png}"
+    )
     return 0
 
 
@@ -151,6 +220,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tank", default="small", choices=["small", "paper"],
                     help="small: the 0.8 m rigid tank; paper: the deformable tank and its "
                     "rigid twin")  # fmt: skip
+    ap.add_argument("--threads", type=int, default=None,
+                    help="--tank paper: Numba threads of a run (default: the scene's)")  # fmt: skip
     args = ap.parse_args(argv)
     if args.tank == "paper":
         return main_paper(args)
