@@ -961,87 +961,123 @@ def _as_float(ctx: _Ctx, value: Any, path: str) -> float:
     return float(value)
 
 
+# ---- conversion of one field, by the ``kind`` of its declaration (_meta) ------------------------
+def _number(ctx: _Ctx, meta, value: Any, path: str):
+    if value is None:
+        return None
+    if meta["kind"] == "int" and (isinstance(value, bool) or not isinstance(value, int)):
+        raise ctx.fail(path, value, "must be an integer" + _range_text(meta))
+    number = _as_float(ctx, value, path)
+    for key, ok in (
+        ("gt", lambda b: number > b),
+        ("ge", lambda b: number >= b),
+        ("lt", lambda b: number < b),
+        ("le", lambda b: number <= b),
+    ):
+        if meta.get(key) is not None and not ok(meta[key]):
+            hint = f" ({meta['hint']})" if meta.get("hint") else ""
+            raise ctx.fail(path, value, f"must be {_bounds(meta)}{hint}")
+    return int(value) if meta["kind"] == "int" else number
+
+
+def _one_of(ctx: _Ctx, value: Any, options, path: str):
+    if value not in options:
+        hint = difflib.get_close_matches(str(value), [str(o) for o in options], n=1)
+        extra = f"; did you mean {hint[0]!r}?" if hint else ""
+        raise ctx.fail(path, value, f"must be one of {list(options)}{extra}")
+    return value
+
+
+def _string(ctx: _Ctx, meta, value: Any, path: str):
+    if not isinstance(value, str) or not value:
+        raise ctx.fail(path, value, "must be a non-empty string")
+    return value
+
+
+def _name(ctx: _Ctx, meta, value: Any, path: str):
+    if not isinstance(value, str) or not _NAME.fullmatch(value):
+        raise ctx.fail(
+            path,
+            value,
+            "must be a plain word of letters, digits, '_', '-' and '.', starting with a "
+            "letter or digit, at most 64 characters (it names the folder runs/NAME)",
+        )
+    return value
+
+
+def _boolean(ctx: _Ctx, meta, value: Any, path: str):
+    if not isinstance(value, bool):
+        raise ctx.fail(path, value, "must be true or false")
+    return value
+
+
+def _file_path(ctx: _Ctx, meta, value: Any, path: str):
+    if not isinstance(value, str) or not value:
+        raise ctx.fail(path, value, "must be a file path (string)")
+    p = Path(value)
+    return p if p.is_absolute() else (ctx.base / p).resolve()
+
+
+def _vec3(ctx: _Ctx, meta, value: Any, path: str):
+    if not isinstance(value, list) or len(value) not in (2, 3):
+        raise ctx.fail(path, value, "must be a list [x, y, z] (or [x, y]) in m")
+    vec = [_as_float(ctx, v, f"{path}[{j}]") for j, v in enumerate(value)]
+    return tuple(vec + [0.0] * (3 - len(vec)))
+
+
+def _sound_speed_value(ctx: _Ctx, meta, value: Any, path: str):
+    if value == "auto":
+        return value
+    number = _as_float(ctx, value, path) if not isinstance(value, str) else None
+    if number is None or number <= 0:
+        raise ctx.fail(path, value, "must be 'auto' (c0 = 10 sqrt(g H)) or a number > 0 m/s")
+    return number
+
+
+def _material(ctx: _Ctx, meta, value: Any, path: str):
+    mat = _build(ctx, Material, value, path)
+    _check_material(ctx, mat, path)
+    return mat
+
+
+def _supports(ctx: _Ctx, meta, value: Any, path: str):
+    table = _table(ctx, value, path)
+    edges = meta["edges"]
+    _check_keys(ctx, table, edges, path)
+    for edge, cond in table.items():
+        _one_of(ctx, cond, SUPPORTS, f"{path}.{edge}")
+    default = _WALL_SUPPORTS if "left" in edges else _SHELL_EDGES
+    return {**default, **table}
+
+
+def _strings(ctx: _Ctx, meta, value: Any, path: str):
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise ctx.fail(path, value, "must be a list of strings")
+    bad = [v for v in value if v not in meta["options"]]
+    if bad:
+        raise ctx.fail(path, bad, f"allowed: {list(meta['options'])}")
+    return tuple(value)
+
+
+#: kind of a field's declaration -> its conversion (value checked, normalised, or a ctx.fail)
+_CONVERSIONS = {
+    "float": _number,
+    "int": _number,
+    "choice": lambda ctx, meta, value, path: _one_of(ctx, value, meta["options"], path),
+    "str": _string,
+    "name": _name,
+    "bool": _boolean,
+    "path": _file_path,
+    "vec3": _vec3,
+    "sound_speed": _sound_speed_value,
+    "material": _material,
+    "supports": _supports,
+    "strings": _strings,
+}
+
+
 def _convert(ctx: _Ctx, meta, value: Any, path: str):
-    kind = meta.get("kind")
-    if kind in ("float", "int"):
-        if value is None:
-            return None
-        if kind == "int" and (isinstance(value, bool) or not isinstance(value, int)):
-            raise ctx.fail(path, value, "must be an integer" + _range_text(meta))
-        number = _as_float(ctx, value, path)
-        for key, ok in (
-            ("gt", lambda b: number > b),
-            ("ge", lambda b: number >= b),
-            ("lt", lambda b: number < b),
-            ("le", lambda b: number <= b),
-        ):
-            if meta.get(key) is not None and not ok(meta[key]):
-                hint = f" ({meta['hint']})" if meta.get("hint") else ""
-                raise ctx.fail(path, value, f"must be {_bounds(meta)}{hint}")
-        return int(value) if kind == "int" else number
-    if kind == "choice":
-        if value not in meta["options"]:
-            hint = difflib.get_close_matches(str(value), [str(o) for o in meta["options"]], n=1)
-            extra = f"; did you mean {hint[0]!r}?" if hint else ""
-            raise ctx.fail(path, value, f"must be one of {list(meta['options'])}{extra}")
-        return value
-    if kind == "str":
-        if not isinstance(value, str) or not value:
-            raise ctx.fail(path, value, "must be a non-empty string")
-        return value
-    if kind == "name":
-        if not isinstance(value, str) or not _NAME.fullmatch(value):
-            raise ctx.fail(
-                path,
-                value,
-                "must be a plain word of letters, digits, '_', '-' and '.', starting with a "
-                "letter or digit, at most 64 characters (it names the folder runs/NAME)",
-            )
-        return value
-    if kind == "bool":
-        if not isinstance(value, bool):
-            raise ctx.fail(path, value, "must be true or false")
-        return value
-    if kind == "path":
-        if not isinstance(value, str) or not value:
-            raise ctx.fail(path, value, "must be a file path (string)")
-        p = Path(value)
-        return p if p.is_absolute() else (ctx.base / p).resolve()
-    if kind == "vec3":
-        if not isinstance(value, list) or len(value) not in (2, 3):
-            raise ctx.fail(path, value, "must be a list [x, y, z] (or [x, y]) in m")
-        vec = [_as_float(ctx, v, f"{path}[{j}]") for j, v in enumerate(value)]
-        return tuple(vec + [0.0] * (3 - len(vec)))
-    if kind == "sound_speed":
-        if value == "auto":
-            return value
-        number = _as_float(ctx, value, path) if not isinstance(value, str) else None
-        if number is None or number <= 0:
-            raise ctx.fail(path, value, "must be 'auto' (c0 = 10 sqrt(g H)) or a number > 0 m/s")
-        return number
-    if kind == "material":
-        mat = _build(ctx, Material, value, path)
-        _check_material(ctx, mat, path)
-        return mat
-    if kind == "supports":
-        table = _table(ctx, value, path)
-        edges = meta["edges"]
-        _check_keys(ctx, table, edges, path)
-        for edge, cond in table.items():
-            if cond not in SUPPORTS:
-                hint = difflib.get_close_matches(str(cond), SUPPORTS, n=1)
-                extra = f"; did you mean {hint[0]!r}?" if hint else ""
-                raise ctx.fail(f"{path}.{edge}", cond, f"must be one of {list(SUPPORTS)}{extra}")
-        default = _WALL_SUPPORTS if "left" in edges else _SHELL_EDGES
-        return {**default, **table}
-    if kind == "strings":
-        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-            raise ctx.fail(path, value, "must be a list of strings")
-        bad = [v for v in value if v not in meta["options"]]
-        if bad:
-            raise ctx.fail(path, bad, f"allowed: {list(meta['options'])}")
-        return tuple(value)
-    raise AssertionError(f"no conversion for {kind!r}")  # a declaration error, not a user error
+    return _CONVERSIONS[meta["kind"]](ctx, meta, value, path)
 
 
 # --------------------------------------------------------------------------------------------
