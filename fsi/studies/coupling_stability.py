@@ -1,14 +1,17 @@
 """Added-mass study of the partitioned scheme (issue 7, item 5): where staggering fails.
 
 The hydrostatic water column on the elastic plate (`fsi.coupling.cases`, Fourey et al. 2017)
-with the plate made lighter — ρs·t divided by 1, 10, 100 (ρs lowered, t and so the stiffness
-kept) — at fixed c0 (10 √(gH) = 44.3 m/s) and fixed fluid spacing. For each mass, three runs of
-``--duration`` s: staggered at Δt_s, staggered at Δt_s/2, implicit (Aitken) at Δt_s. A run is
-*stable* when it completes with the mid-span deflection's mean over the second half within 10 %
-of the static value (the Timoshenko strip, `fourey_reference`) and its peak-to-peak below 20 %;
-*diverged* when |w| exceeds 20 times the static value or turns non-finite (the run is stopped
-there). The group of van Brummelen (2009) for a compressible fluid, ρf c0 Δt_s / (ρs t), is
-printed beside each row (``shared/reference/added_mass.md``).
+with the plate made lighter — ρs·t divided by 1, 10, 100, 1000, 3000, 10000 (ρs lowered, t and
+so the stiffness kept) — at fixed c0 (10 √(gH) = 44.3 m/s) and fixed fluid spacing. The plate
+is released flat under the water column (``initial_state = "undeformed"``), so every run
+starts with a step load: a scheme that amplifies the interface error shows it at once. For
+each mass, four runs of ``--duration`` s: staggered at Δt_s, Δt_s/2 and Δt_s/4, implicit
+(Aitken) at Δt_s. A run is *stable* when it completes with the mid-span deflection's mean over
+the second half within 10 % of the static value (the Timoshenko strip, `fourey_reference`) and
+its peak-to-peak below 20 % of it; *unstable* when it completes outside that; *diverged* when
+|w| exceeds 20 times the static value or turns non-finite (the run is stopped there). The group
+of van Brummelen (2009) for a compressible fluid, ρf c0 Δt_s / (ρs t), is printed beside each
+row (``shared/reference/added_mass.md``).
 
     fsi study coupling_stability --out runs/coupling-stability [--quick] [--spacing 0.05]
 """
@@ -78,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="fsi study coupling_stability",
                                  description=__doc__.split("\n")[0])  # fmt: skip
     ap.add_argument("--out", type=Path, default=Path("runs/coupling-stability"))
-    ap.add_argument("--quick", action="store_true", help="factors 1 and 10, 0.1 s")
+    ap.add_argument("--quick", action="store_true", help="factors 1 and 10000, 0.1 s")
     ap.add_argument("--spacing", type=float, default=0.05)
     ap.add_argument("--duration", type=float, default=None)
     ap.add_argument("--time-step", type=float, default=5e-4)
@@ -86,8 +89,8 @@ def main(argv: list[str] | None = None) -> int:
         "--factors", default=None, help="comma list of ρs·t divisors (default 1,10,100)"
     )
     args = ap.parse_args(argv)
-    duration = args.duration or (0.1 if args.quick else 0.3)
-    factors = (1, 10) if args.quick else (1, 10, 100)
+    duration = args.duration or (0.1 if args.quick else 1.0)
+    factors = (1, 10000) if args.quick else (1, 10, 100, 1000, 3000, 10000)
     if args.factors:
         factors = tuple(float(f) for f in args.factors.split(","))
     print(f"Fourey plate, dx = {args.spacing} m, {duration} s; lighter plates at fixed c0")
@@ -96,14 +99,15 @@ def main(argv: list[str] | None = None) -> int:
     print(head)
     rows = []
     for f in factors:
-        for scheme, dt in (("staggered", args.time_step), ("staggered", args.time_step / 2),
-                           ("implicit", args.time_step)):  # fmt: skip
+        step = args.time_step
+        for scheme, dt in (("staggered", step), ("staggered", step / 2), ("staggered", step / 4),
+                           ("implicit", step)):  # fmt: skip
             r = run_one(args.spacing, duration, f, dt, scheme)
             rows.append(r)
             its = (
                 f"{r['iterations_mean']:.1f}/{r['iterations_max']}" if r["iterations_max"] else "-"
             )
-            print(f"{r['rho_s_t']:7.2f} {scheme:>9} {dt:8.1e} {r['group']:13.3f} "
+            print(f"{r['rho_s_t']:7.3g} {scheme:>9} {dt:8.1e} {r['group']:13.3f} "
                   f"{r['status']:>22} {r['t_end']:6.3f} {r['w_mean_over_static']:7.3f} "
                   f"{r['ptp_over_static']:6.3f} {its:>9} {r['wall_time_s']:6.1f}",
                   flush=True)  # fmt: skip

@@ -8,8 +8,18 @@ from fsi.fluid.solver import FluidSolver
 
 
 @pytest.fixture(scope="module")
-def solver():
-    return FluidSolver(hydrostatic_scene(dim=2, length=0.1, depth=0.1, spacing=0.01, duration=0.1))
+def built():
+    """One solver for the module (compiling is the slow part) and its state at t = 0."""
+    s = FluidSolver(hydrostatic_scene(dim=2, length=0.1, depth=0.1, spacing=0.01, duration=0.1))
+    return s, s.save_state()
+
+
+@pytest.fixture
+def solver(built):
+    """The module's solver back at t = 0: no test sees what another one did to it."""
+    s, initial = built
+    s.restore_state(initial)
+    return s
 
 
 def test_runner_interface(solver):
