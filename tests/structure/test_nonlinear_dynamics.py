@@ -74,13 +74,21 @@ def _wall_scene(geometry: str) -> scenes.Scene:
 
 
 @pytest.fixture(scope="module")
-def walls():
+def built_walls():
     out = {}
     for g in ("linear", "nonlinear"):
         s = ShellSolver(_wall_scene(g), fake_fluid=True)  # the liquid at rest as its load
         s.setup_dynamics()
-        out[g] = s
+        out[g] = (s, s.save_state())
     return out
+
+
+@pytest.fixture
+def walls(built_walls):
+    """The module's walls back in their initial state: no test sees another one's steps."""
+    for s, initial in built_walls.values():
+        s.restore_state(initial)
+    return {g: s for g, (s, _) in built_walls.items()}
 
 
 def test_nonlinear_wall_at_rest_is_near_the_linear_one(walls):
