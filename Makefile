@@ -1,6 +1,7 @@
 # make demo: install what is missing, run the default scene (the paper's rigid tank, 3D).
-# make test: install what is missing, run the tests.
-.PHONY: setup demo test lint
+# make test: install what is missing, run the tests (the fast tier; make test-slow: the long
+# validations; CI runs both).
+.PHONY: setup demo test test-slow lint
 PY := .venv/bin/python
 
 setup:
@@ -10,7 +11,10 @@ demo: setup
 	$(PY) -m fsi.cli run scenes/rigid_tank.toml --out runs/rigid_tank --force
 
 test: setup
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -m "not slow"
+
+test-slow: setup
+	$(PY) -m pytest -q -m slow
 
 lint: setup
 	.venv/bin/ruff check . && .venv/bin/ruff format --check .

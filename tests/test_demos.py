@@ -12,7 +12,14 @@ import pytest
 DEMOS = sorted((Path(__file__).resolve().parents[1] / "demos").glob("*.py"))
 
 
-@pytest.mark.parametrize("demo", DEMOS, ids=[d.stem for d in DEMOS])
+#: demos whose quick run is a long validation (the test tier `make test-slow`)
+SLOW = {"sloshing_rigid"}
+
+
+@pytest.mark.parametrize(
+    "demo", [pytest.param(d, marks=pytest.mark.slow) if d.stem in SLOW else d for d in DEMOS],
+    ids=[d.stem for d in DEMOS],
+)
 def test_demo_runs_quick(demo, tmp_path):
     env = {**os.environ, "FSI_QUICK": "1", "MPLBACKEND": "Agg"}
     proc = subprocess.run(

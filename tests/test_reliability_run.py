@@ -245,6 +245,7 @@ def test_kill_9_leaves_whole_rows(tmp_path, root):
     assert _rows(out / "probes.csv") > 50
 
 
+@pytest.mark.slow
 def test_resume_after_sigterm_is_identical(tmp_path, root):
     """SIGTERM half way, `fsi run --resume OUT`: probes.csv byte for byte the uninterrupted one."""
     path = _file(tmp_path, _slow(interval=0.2))

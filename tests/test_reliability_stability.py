@@ -10,9 +10,12 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from fsi import cli
 
 
+@pytest.mark.slow
 def test_quiet_tank_and_thin_plate(tmp_path):
     out = tmp_path / "stab"
     assert cli.main(["-q", "study", "stability", "--quick", "--cases", "quiet,thin_plate",

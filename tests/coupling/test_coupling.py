@@ -119,7 +119,7 @@ def test_fluid_force_on_the_wall_converges_to_the_transferred_force():
     assert gaps[1] < 0.03 and rate > 0.9
 
 
-@pytest.mark.parametrize("dx", [0.05, 0.025])
+@pytest.mark.parametrize("dx", [0.05, pytest.param(0.025, marks=pytest.mark.slow)])
 def test_hydrostatic_column_on_elastic_plate(dx, tmp_path):
     """Item 2: the mid-span deflection, averaged over the last 0.15 s (the column's acoustic
     period 4H/c0 = 0.18 s), within 3 % of the Timoshenko value; stable (no growth)."""
@@ -139,6 +139,7 @@ def test_hydrostatic_column_on_elastic_plate(dx, tmp_path):
     assert np.ptp(w[late]) < 0.05 * mean, "the plate oscillates by more than 5 %: unstable?"
 
 
+@pytest.mark.slow
 def test_stiff_walls_give_the_rigid_tank(tmp_path):
     """One frame for both sides: a deformable tank whose wall is 10⁴ times stiffer than steel
     sloshes as the rigid tank under the same base excitation (wall elevation within 1 mm of a

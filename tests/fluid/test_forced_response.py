@@ -16,6 +16,7 @@ import pytest
 from fsi.studies.forced_response import run_case
 
 
+@pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue 12: SPH forced response off linear theory")
 def test_forced_response_at_half_the_first_frequency(tmp_path):
     r = run_case(0.5, 0.02, 4.0, 0.003, settle=0.5, workdir=tmp_path, h_ratio=1.5)

@@ -56,6 +56,7 @@ def check(scene, s, rows, label):
     return out, vmax, inside.all()
 
 
+@pytest.mark.slow
 def test_hydrostatic_2d_and_noise_of_the_three_density_treatments():
     noise = {}
     for label, kw in {
@@ -89,6 +90,7 @@ def test_hydrostatic_2d_default_cubic_kernel_is_noisier():
     assert vmax < 0.05, f"peak speed {vmax:.2%} of sqrt(gH)"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dim", [3])
 def test_hydrostatic_3d_small(dim):
     scene = hydrostatic_scene(

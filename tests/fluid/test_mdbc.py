@@ -33,6 +33,7 @@ def test_ghost_nodes_mirror_into_the_fluid():
     assert np.allclose(n[first], [1, 0, 0]) and np.allclose(d[first], 0.005)
 
 
+@pytest.mark.slow
 def test_wall_density_is_hydrostatic_below_still_water():
     # fluid at the hydrostatic density of the initial state, P = ρ0 g (H − z) in eq. (6); the
     # wall particles must get the density of their own depth. The ghost value is first-order

@@ -324,6 +324,7 @@ def test_wide_strip_cylindrical_bending_limit_moment():
     solver.destroy()
 
 
+@pytest.mark.slow
 def test_load_above_collapse_is_reported(tmp_path):
     """A static scene loaded past its collapse load (1.2 p_u; the 4 x 4 plate above collapses
     at 1.037 p_u) stops with a message naming the load factor it carried, λ ≈ 1.037/1.2."""
