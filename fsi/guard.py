@@ -129,15 +129,19 @@ class FluidGuard:
             )
         dt = solver.last_dt
         if not dt >= self.dt_floor:
+            where = limiting_particle(solver)
             raise Diverged(
                 "dt_collapse",
                 f"the time step fell to {dt:.3g} s at t = {t:.6g} s (step {step}), below "
                 f"fluid.numerics.dt_floor = {self.scene.fluid.numerics.dt_floor:g} of the "
-                f"estimate at rest {self.dt0:.3g} s",
+                f"estimate at rest {self.dt0:.3g} s; limited by {where['limit']} of fluid "
+                f"particle id {where['particle_id']} at {where['position']}, "
+                f"{where['nearest_boundary_distance']:.3g} m from the nearest boundary particle",
                 dt=float(dt),
                 dt_floor=float(self.dt_floor),
                 dt_estimate=float(self.dt0),
                 **when,
+                **where,
             )
 
     def summary(self) -> dict:
@@ -154,3 +158,27 @@ def newton_failure(err: Exception, t: float | None = None) -> Diverged | None:
     if "Newton" not in text and "converge" not in text:
         return None
     return Diverged("newton", f"structure: {text}", time=t)
+
+
+def limiting_particle(solver) -> dict:
+    """The fluid particle that sets the step of eq. (12) (the larger of its force |f| and its
+    signal speed, each as the step it allows), with its state and its distance to the nearest
+    boundary particle: where a collapsing step comes from."""
+    fluid = np.flatnonzero(solver.kind == 0)
+    f = np.linalg.norm(solver.acc[fluid], axis=1)
+    t_force = np.sqrt(solver.h / np.maximum(f, 1e-300))
+    t_signal = solver.h / (solver.c0 + solver.vsig[fluid])
+    k_f, k_s = int(np.argmin(t_force)), int(np.argmin(t_signal))
+    by_force = t_force[k_f] <= t_signal[k_s]
+    i = int(fluid[k_f if by_force else k_s])
+    wall = solver.kind != 0
+    gap = np.linalg.norm(solver.pos[wall] - solver.pos[i], axis=1) if wall.any() else [np.inf]
+    return {
+        "limit": "the force" if by_force else "the signal speed",
+        "particle_id": int(solver.pid[i]),
+        "position": [round(float(v), 6) for v in solver.pos[i]],
+        "velocity": [float(v) for v in solver.vel[i]],
+        "acceleration": [float(v) for v in solver.acc[i]],
+        "density": float(solver.rho[i]),
+        "nearest_boundary_distance": float(np.min(gap)),
+    }

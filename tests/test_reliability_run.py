@@ -111,9 +111,13 @@ def test_guard_nonfinite_and_dt_collapse(small_solver):
         )
         sol.vel[k, 1] = 0.0
         sol.last_dt = 0.5 * scene.fluid.numerics.dt_floor * scene.derived.dt_estimate
+        sol.acc[k] = [1e9, 0.0, 0.0]  # the particle whose force collapses the step: named
         with pytest.raises(guard.Diverged) as err:
             g.check(sol)
         assert err.value.reason == "dt_collapse" and "dt_floor" in err.value.message
+        where = err.value.diagnostics
+        assert where["particle_id"] == sol.pid[k] and where["limit"] == "the force"
+        assert 0 < where["nearest_boundary_distance"] < 1.0
     finally:
         sol.restore_state(state)
 

@@ -93,18 +93,17 @@ def paper_scene(ratio: float, duration: float, deformable: bool, spacing=None, t
 
 def run_paper_ratio(ratio, duration, deformable, out: Path, spacing=None, threads=None) -> dict:
     """One run of the paper's tank (`paper_scene`) into ``out`` (an ordinary run folder: probes,
-    snapshots, summary); a complete run already there is read, not repeated. A_max: the
-    highest rise of the right-wall gauge over its level at t = 0."""
+    snapshots, summary); a complete (or diverged) run already there is read, not repeated.
+    A_max: the highest rise of the right-wall gauge over its level at t = 0, up to the end of
+    the run (a diverged run says so in ``status`` and ``t_end_s``)."""
     from fsi.run import run
 
     summary_path = out / "summary.json"
     done = summary_path.is_file() and json.loads(summary_path.read_text()).get("status")
-    if done != "complete":
+    if done not in ("complete", "diverged"):  # a diverged run is a result: it is not repeated
         scene = paper_scene(ratio, duration, deformable, spacing, threads)
         run(scene, out, force=out.exists(), pictures=False)
     summary = json.loads(summary_path.read_text())
-    if summary.get("status") != "complete":
-        raise RuntimeError(f"{out}: the run ended {summary.get('status')!r}")
     probes = np.genfromtxt(out / "probes.csv", delimiter=",", names=True)
     rise = probes["gauge_right"] - probes["gauge_right"][0]
     k = int(np.argmax(rise))
@@ -122,6 +121,9 @@ def run_paper_ratio(ratio, duration, deformable, out: Path, spacing=None, thread
         "wall_time_s": summary.get("loop_time_s", math.nan) + summary.get("setup_time_s", 0.0),
         "particles": summary.get("particles"),
         "run": out.name,
+        "status": summary.get("status"),
+        "t_end_s": summary.get("time"),
+        "diverged": summary.get("diverged", {}).get("message", ""),
     }
     top = probes["wall_top_centre"] if deformable else np.full(1, math.nan)  # Fig. 16
     row.update(wall_top_mean_m=top.mean(), wall_top_min_m=top.min(), wall_top_max_m=top.max())
@@ -176,8 +178,14 @@ def main_paper(args) -> int:
             run_dir = args.out / f"ratio{r:.3f}-{kind}"
             row = run_paper_ratio(r, duration, deformable, run_dir, args.spacing, args.threads)
             rows.append(row)
+            ended = (
+                ""
+                if row["status"] == "complete"
+                else f"  {row['status']} at {row['t_end_s']:.3f} s"
+            )
             print(f"{r:7.3f} {kind:>10} {row['A_max_m']:9.4f} {row['t_at_max_s']:6.2f} "
-                  f"{row['A_max_over_w']:8.3f} {row['wall_time_s']:6.0f}", flush=True)  # fmt: skip
+                  f"{row['A_max_over_w']:8.3f} {row['wall_time_s']:6.0f}{ended}",
+                  flush=True)  # fmt: skip
             write_json(args.out / "resonance_paper.json", {"rows": rows, "duration": duration})
             write_csv(args.out / "resonance_paper.csv", rows)
     fig, ax = pyplot().subplots(figsize=(5, 3.5))
