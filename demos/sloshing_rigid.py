@@ -17,11 +17,11 @@
 
 # +
 import argparse
-import math
 import os
 import time
 
 from fsi.fluid.cases import fit_period, sloshing_scene
+from fsi.fluid.linear_theory import sloshing_frequency
 from fsi.fluid.solver import FluidSolver
 
 ap = argparse.ArgumentParser(description=__doc__)
@@ -29,12 +29,10 @@ ap.add_argument("--quick", action="store_true", default=os.environ.get("FSI_QUIC
 args, _ = ap.parse_known_args()
 # -
 
-# The linear-theory frequency, with the same symbols as above.
+# The linear-theory frequency ω1 / 2π (`fsi.fluid.linear_theory`, the formula above).
 
 L, H, g, A = 0.8, 0.3, 9.81, 0.002
-k = math.pi / L
-omega1 = math.sqrt(g * k * math.tanh(k * H))
-f1 = omega1 / (2 * math.pi)
+f1 = sloshing_frequency(L, H, g)
 print(f"linear theory: f1 = {f1:.4f} Hz, T1 = {1 / f1:.4f} s")
 
 # The scene (the same dataclasses a TOML file gives), then the time loop: the gauge at x = L

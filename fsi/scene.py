@@ -39,7 +39,9 @@ from typing import Any
 
 import numpy as np
 
-GAMMA_TAIT = 7.0  # exponent of the Tait equation of state (paper, eq. 6)
+from fsi.fluid import scales as fluid_scales
+from fsi.fluid.linear_theory import sloshing_frequency
+
 SUPPORTS = ("clamped", "simply_supported", "soft_simply_supported", "free")
 SIDES_3D = ("x-", "x+", "y-", "y+", "bottom")
 SIDES_2D = ("x-", "x+", "bottom")
@@ -490,19 +492,13 @@ def _set_dotted(data: dict, key: str, value: Any, source: Path | None) -> None:
 # Derived values
 
 
-def sloshing_frequency(length: float, depth: float, g: float = 9.81, mode: int = 1) -> float:
-    """Linear sloshing frequency [Hz] of a rectangular tank: ω² = g k tanh(k H), k = nπ/L."""
-    k = mode * math.pi / length
-    return math.sqrt(g * k * math.tanh(k * depth)) / (2.0 * math.pi)
-
-
 def _derive(s: Scene) -> Derived:
     if not s.has_fluid:
         return Derived()
     tank, fluid, num = s.tank, s.fluid, s.fluid.numerics
     dim, dx = s.dimension, num.spacing
-    h = num.h_ratio * dx
-    c0 = _sound_speed(num.sound_speed, fluid.gravity, tank.fill_depth)
+    h = fluid_scales.smoothing_length(dx, num.h_ratio)
+    c0 = fluid_scales.sound_speed(num.sound_speed, fluid.gravity, tank.fill_depth)
     nx, nz = round((tank.column_length or tank.length) / dx), round(tank.fill_depth / dx)
     ny = round(tank.width / dx) if dim == 3 else 1
     nzt, lay = round(tank.height / dx), num.boundary_layers
@@ -510,23 +506,16 @@ def _derive(s: Scene) -> Derived:
         n_boundary = (nx + 2 * lay) * (ny + 2 * lay) * (nzt + lay) - nx * ny * nzt
     else:
         n_boundary = (nx + 2 * lay) * (nzt + lay) - nx * nzt
-    dt_f = math.sqrt(h / fluid.gravity) if fluid.gravity > 0 else math.inf
     return Derived(
         h=h,
         c0=c0,
-        B=c0**2 * fluid.density / GAMMA_TAIT,
-        dt_estimate=num.cfl * min(dt_f, h / c0),
+        B=fluid_scales.tait_b(c0, fluid.density),
+        dt_estimate=fluid_scales.dt_at_rest(h, c0, fluid.gravity, num.cfl),
         n_fluid=nx * ny * nz,
         n_boundary=n_boundary,
         mass=fluid.density * dx**dim,
         f1=sloshing_frequency(tank.length, tank.fill_depth, fluid.gravity),
     )
-
-
-def _sound_speed(value, g: float, depth: float) -> float:
-    if value == "auto":
-        return 10.0 * math.sqrt(max(g, 1e-12) * depth)
-    return float(value)
 
 
 # --------------------------------------------------------------------------------------------

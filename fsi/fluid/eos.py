@@ -4,27 +4,15 @@
 
 with c0 the numerical speed of sound, by default c0 = 10·√(g H) ("auto", H = fill depth), so that
 the density varies by about 1 % (weakly compressible). The local sound speed is
-c = c0 (ρ/ρ0)^((γ−1)/2).
+c = c0 (ρ/ρ0)^((γ−1)/2). c0 and B are derived in `scales`.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit, prange
 
-GAMMA = 7.0
-
-
-def sound_speed_auto(gravity: float, fill_depth: float) -> float:
-    """c0 = 10 √(g H): ten times the largest shallow-water wave speed (Monaghan 1994)."""
-    return 10.0 * math.sqrt(gravity * fill_depth)
-
-
-def tait_b(c0: float, rho0: float, gamma: float = GAMMA) -> float:
-    """B = c0² ρ0 / γ [Pa]."""
-    return c0 * c0 * rho0 / gamma
+from .scales import GAMMA
 
 
 @njit(cache=True, inline="always")

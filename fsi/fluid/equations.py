@@ -27,6 +27,7 @@ spurious for a deforming one); they exert the pressure and viscous forces of (4)
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -40,67 +41,100 @@ VISC_ARTIFICIAL = 0
 VISC_LAMINAR = 1
 VISCOSITY = {"artificial": VISC_ARTIFICIAL, "laminar": VISC_LAMINAR}
 
-# indices into the parameter vector `par` handed to the loops
-P_H, P_RHO0, P_B, P_GAMMA, P_C0, P_ALPHA, P_BETA, P_NU, P_DELTA, P_G = range(10)
-P_HYDRO = 10  # 1.0: hydrostatic correction of the δ-SPH term, 0.0: original Molteni–Colagrossi
-P_WALLVISC = 11  # factor on the viscous term of fluid–boundary pairs (1 = as fluid–fluid)
-N_PAR = 12
+
+class Scheme(NamedTuple):
+    """The named parameters of the pair loops (a Numba-typed record; built once per solver).
+
+    h smoothing length [m], rho0 reference density, b and gamma of the Tait equation (6), c0
+    sound speed, alpha and beta of Monaghan's viscosity, nu kinematic viscosity (laminar
+    term), delta of δ-SPH (0: off), g gravity, hydrostatic (the Δρ^H correction of δ-SPH),
+    wall_visc (factor on the viscous term of fluid–boundary pairs, 1 = as fluid–fluid),
+    kernel (registry id, `kernels`), dim (2 or 3), visc (VISC_*), energy (integrate (11))."""
+
+    h: float
+    rho0: float
+    b: float
+    gamma: float
+    c0: float
+    alpha: float
+    beta: float
+    nu: float
+    delta: float
+    g: float
+    hydrostatic: bool = True
+    wall_visc: float = 1.0
+    kernel: int = 0
+    dim: int = 2
+    visc: int = VISC_ARTIFICIAL
+    energy: bool = False
 
 
-def make_par(
-    h, rho0, b, gamma, c0, alpha, beta, nu, delta, g, hydrostatic=True, wall_visc=1.0
-) -> np.ndarray:
-    """Pack the scalar parameters of the loops into one float64 vector (indices P_*)."""
-    par = np.zeros(N_PAR)
-    par[P_H], par[P_RHO0], par[P_B], par[P_GAMMA], par[P_C0] = h, rho0, b, gamma, c0
-    par[P_ALPHA], par[P_BETA], par[P_NU], par[P_DELTA], par[P_G] = alpha, beta, nu, delta, g
-    par[P_HYDRO] = 1.0 if hydrostatic else 0.0
-    par[P_WALLVISC] = wall_visc
-    return par
+_SCHEME_TYPES = (float,) * 10 + (bool, float, int, int, int, bool)  # Scheme's fields, in order
+
+
+def make_scheme(**kw) -> Scheme:
+    """A `Scheme` with every value converted to its field's type, so that the compiled loops see
+    one signature whether a caller passes 1 or 1.0."""
+    s = Scheme(**kw)
+    return Scheme(*(t(v) for t, v in zip(_SCHEME_TYPES, s, strict=True)))
+
+
+# -------------------------------------------------------------------------------------------
+# One pair's terms: the only implementation, inlined into every loop (`compute_rates`,
+# `compute_rates_sym`, `boundary_forces`, the benchmark's plain cell-list loop).
+# F = fac = (dW/dr)/r, inv = 1/(r_ab² + η²), vr = v_ab·r_ab.
 
 
 @njit(cache=True, inline="always")
-def pressure_term(p_a, rho_a, p_b, rho_b):
-    """P_a/ρ_a² + P_b/ρ_b², the symmetric pressure factor of the momentum equation (4)."""
-    return p_a / (rho_a * rho_a) + p_b / (rho_b * rho_b)
+def viscous_mu(h, vr, inv):
+    """μ_ab = h v_ab·r_ab / (r_ab² + η²) of Monaghan's viscosity, also the signal speed of (12)."""
+    return h * vr * inv
 
 
 @njit(cache=True, inline="always")
-def artificial_viscosity(vr, r2, h, cbar, rhobar, alpha, beta, eta2):
-    """Π_ab of Monaghan (1992): (−α c̄ μ + β μ²)/ρ̄ for approaching pairs (v_ab·r_ab < 0), else 0,
-    with μ = h v_ab·r_ab / (r_ab² + η²)."""
-    if vr >= 0.0:
+def artificial_viscosity(mu, cbar, rhobar, alpha, beta):
+    """Π_ab of Monaghan (1992): (−α c̄ μ_ab + β μ_ab²)/ρ̄_ab for approaching pairs (μ_ab < 0,
+    i.e. v_ab·r_ab < 0), else 0."""
+    if mu >= 0.0:
         return 0.0
-    mu = h * vr / (r2 + eta2)
     return (-alpha * cbar * mu + beta * mu * mu) / rhobar
 
 
 @njit(cache=True, inline="always")
-def monaghan_pi(mu, cbar, rhobar, alpha, beta):
-    """Π_ab from a precomputed μ_ab < 0 (the form `artificial_viscosity` uses in the loop)."""
-    return (-alpha * cbar * mu + beta * mu * mu) / rhobar
+def pressure_term(pr_a, pr_b):
+    """P_a/ρ_a² + P_b/ρ_b² of the momentum equation (4), from P/ρ² per particle
+    (`pressure_over_rho2`)."""
+    return pr_a + pr_b
 
 
 @njit(cache=True, inline="always")
-def laminar_viscosity(rdw, r2, rho_a, rho_b, nu, eta2):
-    """Scalar s of the Lo & Shao (2002) laminar term dv_a/dt += m_b s v_ab,
-    s = 4 ν (r_ab·∇_a W_ab) / ((ρ_a + ρ_b)(r_ab² + η²)) (s <= 0: it damps v_ab)."""
-    return 4.0 * nu * rdw / ((rho_a + rho_b) * (r2 + eta2))
+def momentum_term(pterm, pi_ab, fac):
+    """(P_a/ρ_a² + P_b/ρ_b² + Π_ab) F: dv_a/dt −= m_b · this · r_ab and dv_b/dt += m_a · this ·
+    r_ab (eq. 4, ∇_a W_ab = F r_ab = −∇_b W_ba)."""
+    return (pterm + pi_ab) * fac
+
+
+@njit(cache=True, inline="always")
+def laminar_viscosity(nu, fac, r2, inv, rho_a, rho_b):
+    """s = 4 ν (r_ab·∇_a W_ab) / ((ρ_a + ρ_b)(r_ab² + η²)) of Lo & Shao (2002): dv_a/dt += m_b s
+    v_ab and dv_b/dt −= m_a s v_ab (s <= 0: it damps v_ab)."""
+    return 4.0 * nu * fac * r2 * inv / (rho_a + rho_b)
 
 
 @njit(cache=True, inline="always")
 def continuity_term(m_b, vdw):
-    """m_b v_ab·∇_a W_ab, one pair's share of the continuity equation (5)."""
+    """m_b v_ab·∇_a W_ab, one pair's share of the continuity equation (5) (vdw = F v_ab·r_ab)."""
     return m_b * vdw
 
 
 @njit(cache=True, inline="always")
-def density_diffusion(rho_a, rho_b, drho_h, rdw, r2, v_b, dhc, eta2):
-    """δ-SPH term (Molteni & Colagrossi 2009): 2 δ h c0 (ρ_a − ρ_b + Δρ^H_ba) (r_ab·∇W)/(r²+η²) V_b.
+def density_diffusion(dhc, rho_a, rho_b, drho_h, fac, r2, inv):
+    """d = 2 δ h c0 (ρ_a − ρ_b + Δρ^H_ba) (r_ab·∇_a W_ab)/(r_ab² + η²) of δ-SPH (Molteni &
+    Colagrossi 2009): dρ_a/dt += d V_b and dρ_b/dt −= d V_a.
 
     ``dhc`` = δ h c0; ``drho_h`` = Δρ^H_ba = ρ^H_b − ρ^H_a, the hydrostatic density difference
     (0 for the original scheme)."""
-    return 2.0 * dhc * (rho_a - rho_b + drho_h) * rdw / (r2 + eta2) * v_b
+    return 2.0 * dhc * (rho_a - rho_b + drho_h) * fac * r2 * inv
 
 
 @njit(cache=True, inline="always")
@@ -120,50 +154,42 @@ def pressure_over_rho2(p, rho):
 
 @njit(cache=True, inline="always")
 def scheme_constants(par):
-    """The scheme's constants from ``par``, shared by both pair loops so they cannot drift apart.
-
-    Returns h, ρ0, c0, α, β, ν, δ h c0 (δ-SPH), the hydrostatic δ-SPH factor g ρ0 / c0², the wall
-    viscosity factor, η² = 0.01 h² (the singularity guard of Π and Δt_cv) and (2h)².
-    """
-    h = par[P_H]
-    rho0 = par[P_RHO0]
-    c0 = par[P_C0]
-    dhc = par[P_DELTA] * h * c0
-    hydro = par[P_HYDRO] * par[P_G] * rho0 / (c0 * c0)
+    """The constants every pair loop derives from the `Scheme` ``par``, in one place:
+    δ h c0 (δ-SPH), the hydrostatic δ-SPH factor g ρ0 / c0² (Δρ^H_ba = this · (z_a − z_b); 0
+    when ``par.hydrostatic`` is off), η² = 0.01 h² (the singularity guard of Π and Δt_cv) and
+    the squared support (2h)²."""
+    h = par.h
+    c0 = par.c0
+    dhc = par.delta * h * c0
+    hydro = par.g * par.rho0 / (c0 * c0) if par.hydrostatic else 0.0
     eta2 = 0.01 * h * h
     r2max = (SUPPORT * h) ** 2
-    return (h, rho0, c0, par[P_ALPHA], par[P_BETA], par[P_NU], dhc, hydro, par[P_WALLVISC],
-            eta2, r2max)  # fmt: skip
+    return dhc, hydro, eta2, r2max
+
+
+def rate_buffers(nchunk: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The per-worker accumulators of `compute_rates_sym`: (nchunk, n, 6) float64 and
+    (nchunk, n) int32, allocated once per solver (`buffer_bytes` is their size)."""
+    return np.zeros((nchunk, n, 6)), np.zeros((nchunk, n), dtype=np.int32)
+
+
+def buffer_bytes(nchunk: int, n: int) -> int:
+    """Bytes of `rate_buffers` (nchunk, n): 52 per particle and worker thread."""
+    return nchunk * n * (6 * 8 + 4)
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def compute_rates(
-    pos,
-    vel,
-    rho,
-    p,
-    mass,
-    kind,
-    nbr,
-    count,
-    par,
-    kid,
-    dim,
-    visc,
-    energy,
-    acc,
-    drho,
-    de,
-    vsig,
-    npair,
-):
-    """Rates of every particle a from its neighbour list (both stages of the integrator).
+def compute_rates(pos, vel, rho, p, mass, kind, nbr, count, par, acc, drho, de, vsig, npair):
+    """Rates of every particle a from its neighbour list, each pair seen from both sides (the
+    reference for `compute_rates_sym`; the same term functions).
 
     Writes acc[a] (interaction part of dv/dt, gravity and body force excluded), drho[a],
-    de[a] (when ``energy``), vsig[a] = max_b |h v_ab·r_ab/(r_ab² + η²)| (time step (12)) and
-    npair[a], the number of pairs evaluated (r_ab < 2h; the list also holds the skin).
+    de[a] (when ``par.energy``), vsig[a] = max_b |h v_ab·r_ab/(r_ab² + η²)| (time step (12))
+    and npair[a], the number of pairs evaluated (r_ab < 2h; the list also holds the skin).
     """
-    h, rho0, c0, alpha, beta, nu, dhc, hydro, wvisc, eta2, r2max = scheme_constants(par)
+    dhc, hydro, eta2, r2max = scheme_constants(par)
+    h, c0, alpha, beta, nu, wvisc = par.h, par.c0, par.alpha, par.beta, par.nu, par.wall_visc
+    kid, dim, visc, energy = par.kernel, par.dim, par.visc, par.energy
     npart = pos.shape[0]
     pr = pressure_over_rho2(p, rho)  # a separate function: the two loops must not be fused
     for a in prange(npart):
@@ -206,28 +232,27 @@ def compute_rates(
                 continue
             rho_b = rho[b]
             inv = 1.0 / (r2 + eta2)
-            mu = h * vr * inv  # μ_ab of Monaghan's viscosity, also the signal speed of (12)
+            mu = viscous_mu(h, vr, inv)
             fluid_b = kind[b] == FLUID
-            pterm = pr[a] + pr[b]  # = pressure_term(p_a, rho_a, p_b, rho_b)
+            pterm = pressure_term(pr[a], pr[b])
             pi_ab = 0.0
             if visc == VISC_ARTIFICIAL:
-                if vr < 0.0:  # = artificial_viscosity(vr, r2, h, c0, ρ̄, α, β, η²)
-                    pi_ab = monaghan_pi(mu, c0, 0.5 * (rho_a + rho_b), alpha, beta)
-                    if not fluid_b:
-                        pi_ab *= wvisc
+                pi_ab = artificial_viscosity(mu, c0, 0.5 * (rho_a + rho_b), alpha, beta)
+                if not fluid_b:
+                    pi_ab *= wvisc
             else:
-                sl = m_b * 4.0 * nu * fac * r2 * inv / (rho_a + rho_b)  # = laminar_viscosity
+                sl = laminar_viscosity(nu, fac, r2, inv, rho_a, rho_b)
                 if not fluid_b:
                     sl *= wvisc
-                ax += sl * dvx
-                ay += sl * dvy
-                az += sl * dvz
-            f = -m_b * (pterm + pi_ab) * fac
-            ax += f * dx
-            ay += f * dy
-            az += f * dz
+                ax += m_b * sl * dvx
+                ay += m_b * sl * dvy
+                az += m_b * sl * dvz
+            f = momentum_term(pterm, pi_ab, fac)
+            ax -= m_b * f * dx
+            ay -= m_b * f * dy
+            az -= m_b * f * dz
             if dhc > 0.0 and fluid_b:
-                dr += 2.0 * dhc * (rho_a - rho_b + hydro * dz) * fac * r2 * inv * (m_b / rho_b)
+                dr += density_diffusion(dhc, rho_a, rho_b, hydro * dz, fac, r2, inv) * (m_b / rho_b)
             if energy:
                 ea += energy_term(m_b, pterm, pi_ab, fac * vr)
             mu = abs(mu)
@@ -243,28 +268,32 @@ def compute_rates(
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def compute_rates_sym(
-    pos, vel, rho, p, mass, kind, nbr, count, par, kid, dim, visc, energy, acc, drho, de, vsig,
-    npair, nchunk,
-):  # fmt: skip
+def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, acc, drho, de, vsig, npair,
+                      buf, cnt):  # fmt: skip
     """The same rates as `compute_rates`, each pair evaluated once (b > a) and given to both.
 
     ∇_b W_ba = −∇_a W_ab and v_ba = −v_ab, so one kernel evaluation serves both particles:
     continuity m_b F v_ab·r_ab → a and m_a F v_ab·r_ab → b; momentum −m_b(...)F r_ab → a and
     +m_a(...)F r_ab → b; δ-SPH and the laminar term change sign for b. The particles are cut
-    into blocks of 256 dealt round-robin to ``nchunk`` workers (one per thread), each
-    accumulating into its own buffer (no races, no atomics); the buffers are summed at the end.
+    into blocks of 256 dealt round-robin to nchunk = buf.shape[0] workers (one per thread),
+    each accumulating into its own slice of ``buf`` (nchunk, >= n, 6) and ``cnt`` (nchunk,
+    >= n), from `rate_buffers` (no races, no atomics; zeroed here); they are summed at the end.
     """
-    h, rho0, c0, alpha, beta, nu, dhc, hydro, wvisc, eta2, r2max = scheme_constants(par)
+    dhc, hydro, eta2, r2max = scheme_constants(par)
+    h, c0, alpha, beta, nu, wvisc = par.h, par.c0, par.alpha, par.beta, par.nu, par.wall_visc
+    kid, dim, visc, energy = par.kernel, par.dim, par.visc, par.energy
     n = pos.shape[0]
+    nchunk = buf.shape[0]
     pr = pressure_over_rho2(p, rho)
-    buf = np.zeros((nchunk, n, 6))  # ax, ay, az, drho, de, vsig
-    cnt = np.zeros((nchunk, n), dtype=np.int32)
     block = 256
     nblocks = (n + block - 1) // block
     for c in prange(nchunk):
-        bc = buf[c]
+        bc = buf[c]  # ax, ay, az, drho, de, vsig
         nc = cnt[c]
+        for a in range(n):  # (a slice assignment here trips Numba 0.56's parfor pass)
+            for j in range(6):
+                bc[a, j] = 0.0
+            nc[a] = 0
         for blk in range(c, nblocks, nchunk):  # blocks dealt round-robin: balanced load
             for a in range(blk * block, min((blk + 1) * block, n)):
                 xa = pos[a, 0]
@@ -301,16 +330,15 @@ def compute_rates_sym(
                     bc[b, 3] += continuity_term(m_a, fac * vr)
                     rho_b = rho[b]
                     inv = 1.0 / (r2 + eta2)
-                    mu = h * vr * inv
-                    pterm = pr[a] + pr[b]
+                    mu = viscous_mu(h, vr, inv)
+                    pterm = pressure_term(pr[a], pr[b])
                     pi_ab = 0.0
                     if visc == VISC_ARTIFICIAL:
-                        if vr < 0.0:
-                            pi_ab = monaghan_pi(mu, c0, 0.5 * (rho_a + rho_b), alpha, beta)
-                            if not (fluid_a and fluid_b):
-                                pi_ab *= wvisc
+                        pi_ab = artificial_viscosity(mu, c0, 0.5 * (rho_a + rho_b), alpha, beta)
+                        if not (fluid_a and fluid_b):
+                            pi_ab *= wvisc
                     else:
-                        sl = 4.0 * nu * fac * r2 * inv / (rho_a + rho_b)
+                        sl = laminar_viscosity(nu, fac, r2, inv, rho_a, rho_b)
                         if not (fluid_a and fluid_b):
                             sl *= wvisc
                         if fluid_a:
@@ -321,7 +349,7 @@ def compute_rates_sym(
                             bc[b, 0] -= m_a * sl * dvx
                             bc[b, 1] -= m_a * sl * dvy
                             bc[b, 2] -= m_a * sl * dvz
-                    f = (pterm + pi_ab) * fac
+                    f = momentum_term(pterm, pi_ab, fac)
                     amu = abs(mu)
                     if fluid_a:
                         bc[a, 0] -= m_b * f * dx
@@ -340,7 +368,7 @@ def compute_rates_sym(
                         if amu > bc[b, 5]:
                             bc[b, 5] = amu
                     if dhc > 0.0 and fluid_a and fluid_b:
-                        d = 2.0 * dhc * (rho_a - rho_b + hydro * dz) * fac * r2 * inv
+                        d = density_diffusion(dhc, rho_a, rho_b, hydro * dz, fac, r2, inv)
                         bc[a, 3] += d * (m_b / rho_b)
                         bc[b, 3] -= d * (m_a / rho_a)
     for a in prange(n):
@@ -369,7 +397,7 @@ def compute_rates_sym(
 
 
 @njit(cache=True)
-def boundary_forces(ids, pos, vel, rho, p, mass, kind, nbr, count, par, kid, dim, visc):
+def boundary_forces(ids, pos, vel, rho, p, mass, kind, nbr, count, par):
     """Force (M, 3) of the fluid on each boundary particle of ``ids``: minus the forces of (4)
     that the particle exerts on its fluid neighbours f,
 
@@ -378,7 +406,9 @@ def boundary_forces(ids, pos, vel, rho, p, mass, kind, nbr, count, par, kid, dim
     evaluated pair by pair as the fluid sees it (the neighbour list of a boundary particle
     holds its fluid neighbours only), so Σ_b F_b·v_b is exactly the power the wall particles
     put into the fluid."""
-    h, rho0, c0, alpha, beta, nu, dhc, hydro, wvisc, eta2, r2max = scheme_constants(par)
+    dhc, hydro, eta2, r2max = scheme_constants(par)
+    h, c0, alpha, beta, nu, wvisc = par.h, par.c0, par.alpha, par.beta, par.nu, par.wall_visc
+    kid, dim, visc = par.kernel, par.dim, par.visc
     out = np.zeros((ids.shape[0], 3))
     for i in range(ids.shape[0]):
         b = ids[i]
@@ -406,15 +436,16 @@ def boundary_forces(ids, pos, vel, rho, p, mass, kind, nbr, count, par, kid, dim
             m_f = mass[f]
             pi_fb = 0.0
             if visc == VISC_ARTIFICIAL:
-                if vr < 0.0:
-                    rhobar = 0.5 * (rho[f] + rho[b])
-                    pi_fb = wvisc * monaghan_pi(h * vr * inv, c0, rhobar, alpha, beta)
+                mu = viscous_mu(h, vr, inv)
+                rhobar = 0.5 * (rho[f] + rho[b])
+                pi_fb = wvisc * artificial_viscosity(mu, c0, rhobar, alpha, beta)
             else:
-                sl = wvisc * m_f * m_b * 4.0 * nu * fac * r2 * inv / (rho[f] + rho[b])
+                sl = wvisc * m_f * m_b * laminar_viscosity(nu, fac, r2, inv, rho[f], rho[b])
                 fx -= sl * dvx
                 fy -= sl * dvy
                 fz -= sl * dvz
-            c = m_f * m_b * (p[f] / (rho[f] * rho[f]) + pb + pi_fb) * fac
+            pterm = pressure_term(p[f] / (rho[f] * rho[f]), pb)
+            c = m_f * m_b * momentum_term(pterm, pi_fb, fac)
             fx += c * dx
             fy += c * dy
             fz += c * dz

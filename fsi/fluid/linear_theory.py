@@ -64,6 +64,12 @@ def frequency(n: int, length: float, depth: float, g: float = 9.81) -> float:
     return math.sqrt(g * k * math.tanh(k * depth))
 
 
+def sloshing_frequency(length: float, depth: float, g: float = 9.81, mode: int = 1) -> float:
+    """f_n = ω_n / 2π [Hz] of eq. (1), the first sloshing frequency f1 for ``mode`` = 1 (the
+    one home of f1: ``fsi check``, the studies and the tests import it)."""
+    return frequency(mode, length, depth, g) / (2.0 * math.pi)
+
+
 def compressible_frequency(
     n: int, length: float, depth: float, c: float, g: float = 9.81, tol: float = 1e-14
 ) -> float:

@@ -1,7 +1,7 @@
 """Probes: kernel interpolation at arbitrary points, the free-surface gauge, the pressure probe.
 
 Both read the fluid particles only (boundary particles are not part of the liquid) through the
-solver's cell lists, for any search radius.
+solver's cell lists, for any search radius; the kernel is always the fluid's W(·, h).
 
 - Pressure at a point x (and `FluidSolver.sample_pressure`): kernel interpolation, first-order
   MLS-corrected, P(x) = Σ_b P_b V_b β(x)·(1, (x − x_b)/h) W(x − x_b), which reproduces a linear
@@ -38,12 +38,17 @@ def _range(q, r, lo, cs, n):
 
 
 @njit(cache=True)
-def _interp_one(q, radius, reach, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order):
-    """(value, colour) at point q (3,): MLS-corrected (order 1) or Shepard (order 0).
+def _interp_one(
+    q, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0, body
+):
+    """(value, colour) at point q (3,): MLS-corrected (order 1) or Shepard (order 0) sum of the
+    particle values carried to q with the gradient ρ0 b (``body`` = 0: the values themselves),
 
-    Cells are searched out to ``reach`` >= radius (radius + the distance particles may have moved
-    since they were sorted into the cells)."""
-    h = 0.5 * radius
+        value_b = vals_b + ρ0 b·(q − r_b),
+
+    from the fluid particles within ``radius`` of q, weighted by the fluid's kernel W(·, h)
+    (the search radius does not change the kernel). Cells are searched out to ``reach`` >=
+    radius (radius + the distance particles may have moved since they were sorted)."""
     m = dim + 1
     x0, x1 = _range(q[0], reach, lo[0], cs, n[0])
     y0, y1 = _range(q[1], reach, lo[1], cs, n[1])
@@ -68,13 +73,14 @@ def _interp_one(q, radius, reach, pos, vals, vol, kind, start, lo, cs, n, kid, d
                 if d2 >= r2:
                     continue
                 w = kernel_w(kid, math.sqrt(d2), h, dim) * vol[b]
+                val = vals[b] + rho0 * (body[0] * dx + body[1] * dy + body[2] * dz)
                 nf += 1
-                num += vals[b] * w
+                num += val * w
                 den += w
                 if order > 0:
                     linear_basis(vec, dx, dy, dz, h, dim)
                     for i in range(m):
-                        rhs[i] += vals[b] * w * vec[i]
+                        rhs[i] += val * w * vec[i]
                         for j in range(m):
                             mat[i, j] += w * vec[i] * vec[j]
     if den <= 0.0:
@@ -95,24 +101,35 @@ def _interp_one(q, radius, reach, pos, vals, vol, kind, start, lo, cs, n, kid, d
 
 @njit(cache=True, parallel=True)
 def interpolate(
-    points, radius, reach, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, out
-):
-    """out[k] = interpolated ``vals`` at points[k] (see module docstring)."""
+    points, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0, body,
+    out,
+):  # fmt: skip
+    """out[k] = interpolated ``vals`` at points[k] (see module docstring and `_interp_one`).
+
+    ``order`` 0 with ``body`` = g plus the excitation's body force (the tank frame) is the
+    body-corrected average of the pressure (eq. 27 carried by ∇P = ρ0 b),
+
+        P(q) = Σ_b W_qb V_b [P_b + ρ0 b·(q − r_b)] / Σ_b W_qb V_b,
+
+    exact for a liquid at rest in the (uniformly accelerated) tank, and an average rather than
+    an extrapolation where the kernel support is cut by a wall (the MLS-corrected sample
+    amplifies the particle noise there); 0 where no fluid particle is within ``radius``."""
     for k in prange(points.shape[0]):
         out[k] = _interp_one(
-            points[k], radius, reach, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order
-        )[0]
+            points[k], radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order,
+            rho0, body,
+        )[0]  # fmt: skip
 
 
 @njit(cache=True)
-def colour_column(x, y, ztop, dzs, radius, reach, pos, vol, kind, start, lo, cs, n, kid, dim):
-    """c(z_s) = Σ_b V_b W(|(x, y, z_s) − r_b|) at z_s = s·dzs, 0 <= z_s <= ztop, fluid b only.
+def colour_column(x, y, ztop, dzs, radius, reach, h, pos, vol, kind, start, lo, cs, n, kid, dim):
+    """c(z_s) = Σ_b V_b W(|(x, y, z_s) − r_b|, h) at z_s = s·dzs, 0 <= z_s <= ztop, fluid b
+    only.
 
     Each particle within ``radius`` of the vertical line adds to the samples within its reach
     (a scatter: O(particles near the line × radius/dzs), not O(samples × cells))."""
     ns = int(ztop / dzs) + 2
     c = np.zeros(ns)
-    h = 0.5 * radius
     r2 = radius * radius
     x0, x1 = _range(x, reach, lo[0], cs, n[0])
     y0, y1 = _range(y, reach, lo[1], cs, n[1])
@@ -139,13 +156,13 @@ def colour_column(x, y, ztop, dzs, radius, reach, pos, vol, kind, start, lo, cs,
 
 @njit(cache=True, parallel=True)
 def surface_elevation(
-    gauges, ztop, dzs, radius, reach, pos, vol, kind, start, lo, cs, n, kid, dim, out
+    gauges, ztop, dzs, radius, reach, h, pos, vol, kind, start, lo, cs, n, kid, dim, out
 ):
     """out[k] = free-surface z on the vertical line gauges[k] = (x, y) (colour function ½ max)."""
     for k in prange(gauges.shape[0]):
         c = colour_column(
-            gauges[k, 0], gauges[k, 1], ztop, dzs, radius, reach, pos, vol, kind, start, lo, cs,
-            n, kid, dim,
+            gauges[k, 0], gauges[k, 1], ztop, dzs, radius, reach, h, pos, vol, kind, start, lo,
+            cs, n, kid, dim,
         )  # fmt: skip
         ns = c.shape[0]
         cmax = c.max()
@@ -162,43 +179,3 @@ def surface_elevation(
             out[k] = top * dzs
         else:
             out[k] = (top + (c[top] - thr) / (c[top] - c[top + 1])) * dzs
-
-
-@njit(cache=True, parallel=True)
-def body_corrected_average(
-    points, radius, reach, pos, p, vol, kind, start, lo, cs, n, kid, dim, rho0, body, out
-):
-    """out[k] = the kernel-weighted average (eq. 27) of the fluid pressures carried to the
-    point q with the body-force gradient ∇P = ρ0 b (b = g plus the excitation's body force,
-    the tank frame):
-
-        P(q) = Σ_b W_qb V_b [P_b + ρ0 b·(q − r_b)] / Σ_b W_qb V_b,
-
-    exact for a liquid at rest in the (uniformly accelerated) tank, and an average rather than
-    an extrapolation where the kernel support is cut by a wall (the MLS-corrected sample
-    amplifies the particle noise there); 0 where no fluid particle is within ``radius``."""
-    h = 0.5 * radius
-    r2 = radius * radius
-    for k in prange(points.shape[0]):
-        q = points[k]
-        x0, x1 = _range(q[0], reach, lo[0], cs, n[0])
-        y0, y1 = _range(q[1], reach, lo[1], cs, n[1])
-        z0, z1 = _range(q[2], reach, lo[2], cs, n[2])
-        num = 0.0
-        den = 0.0
-        for z in range(z0, z1 + 1):
-            for y in range(y0, y1 + 1):
-                row = n[0] * (y + n[1] * z)
-                for b in range(start[row + x0], start[row + x1 + 1]):
-                    if kind[b] != FLUID:
-                        continue
-                    dx = q[0] - pos[b, 0]
-                    dy = q[1] - pos[b, 1]
-                    dz = q[2] - pos[b, 2]
-                    d2 = dx * dx + dy * dy + dz * dz
-                    if d2 >= r2:
-                        continue
-                    w = kernel_w(kid, math.sqrt(d2), h, dim) * vol[b]
-                    num += w * (p[b] + rho0 * (body[0] * dx + body[1] * dy + body[2] * dz))
-                    den += w
-        out[k] = num / den if den > 0.0 else 0.0

@@ -88,25 +88,48 @@ def invert_small(a, inv):
     return norm * ninv
 
 
+@njit(cache=True, inline="always")
+def fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, moments, mat, vec):
+    """The one traversal of a's fluid neighbours b (self included, W_ab > 0) shared by Shepard
+    and MLS: returns (Σ m_b W_ab, Σ V_b W_ab, their number); with ``moments`` it also adds the
+    MLS moment matrix A_a = Σ V_b W_ab p(r_ab) ⊗ p(r_ab) (eq. 9) into ``mat`` (``vec`` is
+    scratch for p)."""
+    num = 0.0
+    den = 0.0
+    nf = 0
+    m = mat.shape[0]
+    for k in range(count[a]):
+        b = nbr[a, k]
+        if kind[b] != FLUID:
+            continue
+        dx = pos[a, 0] - pos[b, 0]
+        dy = pos[a, 1] - pos[b, 1]
+        dz = pos[a, 2] - pos[b, 2]
+        w = kernel_w(kid, math.sqrt(dx * dx + dy * dy + dz * dz), h, dim)
+        if w <= 0.0:
+            continue
+        nf += 1
+        vw = mass[b] / rho[b] * w
+        num += mass[b] * w
+        den += vw
+        if moments:
+            linear_basis(vec, dx, dy, dz, h, dim)
+            for i in range(m):
+                for j in range(m):
+                    mat[i, j] += vw * vec[i] * vec[j]
+    return num, den, nf
+
+
 @njit(cache=True, parallel=True)
 def shepard_density(pos, rho, mass, kind, nbr, count, h, kid, dim, out):
     """out[a] = Σ m_b W_ab / Σ V_b W_ab over fluid neighbours (fluid a; boundary a copied)."""
+    mat, vec = np.empty((0, 0)), np.empty(0)  # no moments: never touched
     for a in prange(pos.shape[0]):
         if kind[a] != FLUID:
             out[a] = rho[a]
             continue
-        num = 0.0
-        den = 0.0
-        for k in range(count[a]):
-            b = nbr[a, k]
-            if kind[b] != FLUID:
-                continue
-            dx = pos[a, 0] - pos[b, 0]
-            dy = pos[a, 1] - pos[b, 1]
-            dz = pos[a, 2] - pos[b, 2]
-            w = kernel_w(kid, math.sqrt(dx * dx + dy * dy + dz * dz), h, dim)
-            num += mass[b] * w
-            den += mass[b] / rho[b] * w
+        num, den, nf = fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, False,
+                                  mat, vec)  # fmt: skip
         out[a] = num / den if den > 0.0 else rho[a]
 
 
@@ -125,27 +148,8 @@ def mls_density(pos, rho, mass, kind, nbr, count, h, kid, dim, out):
         mat = np.zeros((m, m))
         inv = np.empty((m, m))
         vec = np.empty(m)
-        num0 = 0.0
-        den0 = 0.0
-        nf = 0
-        for k in range(count[a]):
-            b = nbr[a, k]
-            if kind[b] != FLUID:
-                continue
-            dx = pos[a, 0] - pos[b, 0]
-            dy = pos[a, 1] - pos[b, 1]
-            dz = pos[a, 2] - pos[b, 2]
-            w = kernel_w(kid, math.sqrt(dx * dx + dy * dy + dz * dz), h, dim)
-            if w <= 0.0:
-                continue
-            nf += 1
-            vw = mass[b] / rho[b] * w
-            num0 += mass[b] * w
-            den0 += vw
-            linear_basis(vec, dx, dy, dz, h, dim)
-            for i in range(m):
-                for j in range(m):
-                    mat[i, j] += vw * vec[i] * vec[j]
+        num0, den0, nf = fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, True,
+                                    mat, vec)  # fmt: skip
         shep = num0 / den0 if den0 > 0.0 else rho[a]
         cond = invert_small(mat, inv) if nf > m else np.inf
         if cond > COND_MAX:

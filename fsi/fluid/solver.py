@@ -26,15 +26,23 @@ import numpy as np
 
 from fsi.threads import default_threads
 
-from . import eos
+from . import eos, scales
 from .boundaries import SIDES, tank_boundary
-from .equations import BOUNDARY, FLUID, VISCOSITY, boundary_forces, compute_rates_sym, make_par
+from .equations import (
+    BOUNDARY,
+    FLUID,
+    VISCOSITY,
+    boundary_forces,
+    compute_rates_sym,
+    make_scheme,
+    rate_buffers,
+)
 from .integrators import corrector, predictor, time_step
 from .kernels import SUPPORT, get_kernel, kernel_w_array
 from .mdbc import ghost_density, interface_geometry
 from .neighbours import NeighbourSearch, make_grid, max_displacement
 from .particles import fluid_block, make_lattice, surface_function
-from .probes import body_corrected_average, interpolate, surface_elevation
+from .probes import interpolate, surface_elevation
 from .reinit import REINIT, mls_density, shepard_density
 from .shifting import shift
 
@@ -78,15 +86,11 @@ class FluidSolver:
         dx = num.spacing
         self.rho0 = fluid.density
         self.g = fluid.gravity
-        self.h = num.h_ratio * dx
+        self.h = scales.smoothing_length(dx, num.h_ratio)
         depth = tank.fill_depth
-        self.c0 = (
-            eos.sound_speed_auto(self.g, depth)
-            if num.sound_speed == "auto"
-            else float(num.sound_speed)
-        )
-        self.gamma = eos.GAMMA
-        self.B = eos.tait_b(self.c0, self.rho0, self.gamma)
+        self.c0 = scales.sound_speed(num.sound_speed, self.g, depth)
+        self.gamma = scales.GAMMA
+        self.B = scales.tait_b(self.c0, self.rho0, self.gamma)
         self.kernel = get_kernel(num.kernel)
         if num.viscosity not in VISCOSITY:
             raise ValueError(f"unknown viscosity {num.viscosity!r}; choose from {list(VISCOSITY)}")
@@ -96,20 +100,12 @@ class FluidSolver:
         self.cfl = num.cfl
         self.energy = bool(num.energy)
         self.probe_order = probe_order
-        self.par = make_par(
-            self.h,
-            self.rho0,
-            self.B,
-            self.gamma,
-            self.c0,
-            num.alpha,
-            num.beta_visc,
-            fluid.viscosity,
-            num.density_diffusion,
-            self.g,
-            ddt_hydrostatic,
-            wall_viscosity,
-        )
+        self.par = make_scheme(
+            h=self.h, rho0=self.rho0, b=self.B, gamma=self.gamma, c0=self.c0, alpha=num.alpha,
+            beta=num.beta_visc, nu=fluid.viscosity, delta=num.density_diffusion, g=self.g,
+            hydrostatic=ddt_hydrostatic, wall_visc=wall_viscosity, kernel=self.kernel.id,
+            dim=dim, visc=self.visc, energy=self.energy,
+        )  # fmt: skip
 
         # --- particles: fluid lattice in hydrostatic equilibrium, boundary layers
         lat = make_lattice(tank.length, tank.width, depth, dx, dim)
@@ -159,6 +155,7 @@ class FluidSolver:
         self.drho = np.zeros(n)
         self.de = np.zeros(n)
         self.vsig = np.zeros(n)
+        self._buffers = rate_buffers(0, 0)  # per-thread accumulators, sized by `_rate_buffers`
         self.pos0 = np.empty_like(self.pos)
         self.vel0 = np.empty_like(self.vel)
         self.rho_n = np.empty(n)
@@ -272,11 +269,19 @@ class FluidSolver:
         s = self.search
         compute_rates_sym(
             self.pos, self.vel, self.rho, self.p, self.mass, self.kind, s.nbr, s.count, self.par,
-            self.kernel.id, self.dim, self.visc, self.energy, self.acc, self.drho, self.de,
-            self.vsig, self.npair, numba.get_num_threads(),
+            self.acc, self.drho, self.de, self.vsig, self.npair, *self._rate_buffers(),
         )  # fmt: skip
         if self.mdbc:  # the wall densities are set from the ghosts, not integrated
             self.drho[self.kind != FLUID] = 0.0
+
+    def _rate_buffers(self) -> tuple[np.ndarray, np.ndarray]:
+        """The per-thread accumulators of `compute_rates_sym`, (threads, n, 6) and (threads, n),
+        allocated once per solver and again only when the particles or the threads grow."""
+        buf, cnt = self._buffers
+        nchunk, n = numba.get_num_threads(), self.pos.shape[0]
+        if buf.shape[0] != nchunk or buf.shape[1] < n:
+            self._buffers = buf, cnt = rate_buffers(nchunk, n)
+        return buf, cnt
 
     def _shift(self, dt: float) -> None:
         """Particle shifting after the corrector (`shifting`), into the predictor's scratch."""
@@ -381,17 +386,18 @@ class FluidSolver:
         vol = self.mass / self.rho
         surface_elevation(
             np.ascontiguousarray(gauges, dtype=np.float64), self.ztop, 0.25 * self.lattice.dz,
-            self.radius, self._reach(self.radius), self.pos, vol, self.kind, self.search.start,
-            g.lo, g.cs, g.n, self.kernel.id, self.dim, out,
+            self.radius, self._reach(self.radius), self.h, self.pos, vol, self.kind,
+            self.search.start, g.lo, g.cs, g.n, self.kernel.id, self.dim, out,
         )  # fmt: skip
         return out
 
     def sample_pressure(self, points, radius: float | None = None, order: int | None = None):
-        """Pressure [Pa] at points (M, 3) from the fluid particles within ``radius`` (default 2h),
-        0 at dry points: ``order`` 1 MLS-corrected kernel interpolation with Shepard fallback,
-        0 Shepard (the kernel-weighted average of eq. 27), 2 that average with each particle's
-        pressure carried to the point by the body-force gradient (`probes.body_corrected_average`;
-        the coupling's default)."""
+        """Pressure [Pa] at points (M, 3) from the fluid particles within ``radius`` (default
+        2h; the kernel is W(·, h) whatever the radius), 0 at dry points: ``order`` 1
+        MLS-corrected kernel interpolation with Shepard fallback, 0 Shepard (the
+        kernel-weighted average of eq. 27), 2 that average with each particle's pressure
+        carried to the point by the body-force gradient (`probes.interpolate` with the body
+        force; the coupling's default)."""
         pts = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
         if self.dim == 2:
             pts = pts.copy()
@@ -399,12 +405,13 @@ class FluidSolver:
         g = self.grid
         out = np.empty(len(pts))
         r = float(radius or self.radius)
-        common = (pts, r, self._reach(r), self.pos, self.pressure(), self.mass / self.rho)
+        common = (pts, r, self._reach(r), self.h, self.pos, self.pressure(), self.mass / self.rho)
         common += (self.kind, self.search.start, g.lo, g.cs, g.n, self.kernel.id, self.dim)
         if order == 2:
-            body_corrected_average(*common, self.rho0, self._body(self.time), out)
+            interpolate(*common, 0, self.rho0, self._body(self.time), out)
         else:
-            interpolate(*common, self.probe_order if order is None else order, out)
+            order = self.probe_order if order is None else order
+            interpolate(*common, order, 0.0, np.zeros(3), out)
         return out
 
     def probe_values(self) -> dict[str, float]:
@@ -507,7 +514,7 @@ class FluidSolver:
             s = self._slots(ids)
         return boundary_forces(
             s.astype(np.int64), self.pos, self.vel, self.rho, self.pressure(), self.mass, self.kind,
-            self.search.nbr, self.search.count, self.par, self.kernel.id, self.dim, self.visc,
+            self.search.nbr, self.search.count, self.par,
         )  # fmt: skip
 
     def set_wall_motion(self, indices, positions, velocities, normals=None) -> None:

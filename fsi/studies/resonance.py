@@ -37,10 +37,10 @@ from fsi.io.plots import pyplot, save_figure
 
 def run_ratio(ratio, a0, spacing, duration, dim, width, kernel) -> dict:
     from fsi.fluid.cases import sloshing_scene
+    from fsi.fluid.linear_theory import sloshing_frequency
     from fsi.fluid.solver import FluidSolver
-    from fsi.studies.sloshing_refinement import f1_theory
 
-    f = ratio * f1_theory()
+    f = ratio * sloshing_frequency(0.8, 0.3)  # the paper's tank of sloshing_scene
     exc = {"kind": "harmonic", "amplitude": a0, "frequency": f, "direction": "x"}
     scene = sloshing_scene(spacing=spacing, duration=duration, amplitude=0.0, dim=dim,
                            width=width, excitation=exc, kernel=kernel, height=0.7)  # fmt: skip

@@ -26,16 +26,11 @@ from pathlib import Path
 import numpy as np
 
 from fsi.fluid.boundaries import layers_needed
+from fsi.fluid.linear_theory import sloshing_frequency
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
 
 L, H, G = 0.8, 0.3, 9.81
-
-
-def f1_theory(length=L, depth=H, g=G) -> float:
-    """Linear first sloshing frequency [Hz]: ω² = g k tanh(k H), k = π/L."""
-    k = math.pi / length
-    return math.sqrt(g * k * math.tanh(k * depth)) / (2 * math.pi)
 
 
 def run_one(spacing: float, duration: float, kernel: str = "wendland", threads=None,
@@ -59,7 +54,7 @@ def run_one(spacing: float, duration: float, kernel: str = "wendland", threads=N
             gauge.append(s.probe_values()["eta_right"])
             mode.append(modal_amplitude(s.pos, s.mass, s.rho, s.kind == 0, L))
     wall = time.perf_counter() - t1
-    f1 = f1_theory()
+    f1 = sloshing_frequency(L, H, G)
     fc = lt.compressible_frequency(1, L, H, s.c0) / (2 * math.pi)
     fm = fit_damped_oscillation(ts, mode, f1)
     fg = fit_damped_oscillation(ts, gauge, f1)
@@ -120,7 +115,8 @@ def main(argv: list[str] | None = None) -> int:
     levels = args.levels or (2 if args.quick else 3)
     duration = args.duration or (3.0 if args.quick else 6.0)
     walls = args.walls.split(",")
-    print(f"first-mode sloshing, L = {L} m, H = {H} m, f1 = {f1_theory():.4f} Hz, {duration} s, "
+    f1 = sloshing_frequency(L, H, G)
+    print(f"first-mode sloshing, L = {L} m, H = {H} m, f1 = {f1:.4f} Hz, {duration} s, "
           f"kernel {args.kernel}, h = {args.h_ratio} dx, α = {args.alpha}, {extra}")  # fmt: skip
     print(f"{'wall':>5} {'dx [m]':>7} {'H/dx':>5} {'period':>8} {'error':>8} {'vs comp':>8} "
           f"{'gauge':>8} {'zeta':>7} {'wall [s]':>8} {'ms/step':>8}")  # fmt: skip

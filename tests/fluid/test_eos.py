@@ -2,12 +2,12 @@
 
 import numpy as np
 
-from fsi.fluid import eos
+from fsi.fluid import eos, scales
 
 
 def test_tait_and_inverse():
     rho0, c0 = 1000.0, 17.0
-    b = eos.tait_b(c0, rho0)
+    b = scales.tait_b(c0, rho0)
     assert b == c0**2 * rho0 / 7.0
     rho = np.linspace(990.0, 1020.0, 7)
     p = np.empty_like(rho)
@@ -19,7 +19,7 @@ def test_tait_and_inverse():
 
 def test_hydrostatic_density_gives_rho_g_depth():
     rho0, g, c0 = 1000.0, 9.81, 17.0
-    b = eos.tait_b(c0, rho0)
+    b = scales.tait_b(c0, rho0)
     depth = np.array([-0.1, 0.0, 0.1, 0.3])
     rho = eos.hydrostatic_density(depth, rho0, g, b)
     p = b * ((rho / rho0) ** 7 - 1.0)

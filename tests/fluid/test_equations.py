@@ -1,5 +1,9 @@
 """The pair loop `compute_rates` against a plain NumPy evaluation of eqs. (4), (5), (11), the
-viscosity terms and δ-SPH, on a small random particle set (all pairs, no cell lists)."""
+viscosity terms and δ-SPH, on a small random particle set (all pairs, no cell lists).
+
+`numpy_rates` is an independent reference on purpose: it writes the equations of
+`fsi.fluid.equations`' docstring out again in NumPy (it shares no code with the loops), so a
+slip in the one implementation of the pair terms there shows up here."""
 
 import numpy as np
 import pytest
@@ -12,14 +16,25 @@ from fsi.fluid.equations import (
     artificial_viscosity,
     compute_rates,
     compute_rates_sym,
-    make_par,
+    make_scheme,
+    rate_buffers,
 )
 from fsi.fluid.kernels import CUBIC, WENDLAND, cubic_fac, wendland_fac
 from fsi.fluid.neighbours import NeighbourSearch, make_grid
 
 
-def numpy_rates(pos, vel, rho, p, m, kind, par, kid, dim, visc):
-    h, rho0, c0, alpha, beta, nu, delta, g = (par[i] for i in (0, 1, 4, 5, 6, 7, 8, 9))
+def numpy_rates(pos, vel, rho, p, m, kind, par):
+    h, rho0, c0, alpha, beta, nu, delta, g = (
+        par.h,
+        par.rho0,
+        par.c0,
+        par.alpha,
+        par.beta,
+        par.nu,
+        par.delta,
+        par.g,
+    )
+    kid, dim, visc = par.kernel, par.dim, par.visc
     fac_fn = cubic_fac if kid == CUBIC else wendland_fac
     eta2 = 0.01 * h * h
     n = len(pos)
@@ -70,15 +85,14 @@ def test_rates_match_numpy(dim, kid, visc):
     b = c0**2 * rho0 / 7
     p = b * ((rho / rho0) ** 7 - 1)
     m = np.full(n, 0.02)
-    par = make_par(h, rho0, b, 7.0, c0, 0.1, 0.2, 1e-3, 0.1, 9.81)
+    par = make_scheme(h=h, rho0=rho0, b=b, gamma=7.0, c0=c0, alpha=0.1, beta=0.2, nu=1e-3,
+                      delta=0.1, g=9.81, kernel=kid, dim=dim, visc=visc, energy=True)  # fmt: skip
     nbr = np.tile(np.arange(n, dtype=np.int32), (n, 1))  # everybody is a candidate
     count = np.full(n, n, dtype=np.int32)
     acc, drho, de, vs = np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.zeros(n)
     npair = np.zeros(n, dtype=np.int64)
-    compute_rates(
-        pos, vel, rho, p, m, kind, nbr, count, par, kid, dim, visc, True, acc, drho, de, vs, npair
-    )
-    ra, rd, re = numpy_rates(pos, vel, rho, p, m, kind, par, kid, dim, visc)
+    compute_rates(pos, vel, rho, p, m, kind, nbr, count, par, acc, drho, de, vs, npair)
+    ra, rd, re = numpy_rates(pos, vel, rho, p, m, kind, par)
     d2 = ((pos[:, None] - pos[None]) ** 2).sum(axis=2)
     close = (d2 < 4 * h * h) & ~np.eye(n, dtype=bool)
     close[kind == BOUNDARY] &= (kind == FLUID)[None, :].repeat((kind == BOUNDARY).sum(), 0)
@@ -89,9 +103,10 @@ def test_rates_match_numpy(dim, kid, visc):
 
 
 def test_artificial_viscosity_only_for_approaching_pairs():
-    assert artificial_viscosity(0.1, 0.01, 0.1, 10.0, 1000.0, 0.1, 0.0, 1e-4) == 0.0
-    pi = artificial_viscosity(-0.1, 0.01, 0.1, 10.0, 1000.0, 0.1, 0.0, 1e-4)
+    # μ = h v_ab·r_ab / (r² + η²): h = 0.1, v_ab·r_ab = ±0.1, r² = 0.01, η² = 1e-4
     mu = 0.1 * -0.1 / (0.01 + 1e-4)
+    assert artificial_viscosity(-mu, 10.0, 1000.0, 0.1, 0.0) == 0.0
+    pi = artificial_viscosity(mu, 10.0, 1000.0, 0.1, 0.0)
     assert pi == pytest.approx(-0.1 * 10.0 * mu / 1000.0) and pi > 0
 
 
@@ -111,7 +126,9 @@ def test_symmetric_loop_matches_the_full_loop(dim, visc, nchunk):
     b = 100.0**2 * 1000 / 7
     p = b * ((rho / 1000) ** 7 - 1)
     m = 0.02 * (1 + 0.1 * rng.uniform(size=n))
-    par = make_par(h, 1000.0, b, 7.0, 100.0, 0.1, 0.2, 1e-3, 0.1, 9.81, wall_visc=0.5)
+    par = make_scheme(h=h, rho0=1000.0, b=b, gamma=7.0, c0=100.0, alpha=0.1, beta=0.2, nu=1e-3,
+                      delta=0.1, g=9.81, wall_visc=0.5, kernel=CUBIC, dim=dim, visc=visc,
+                      energy=True)  # fmt: skip
     grid = make_grid([0, 0, 0], [0.5, 0.5, 0.5], 2.2 * h, dim)
     ns = NeighbourSearch(grid, 2.2 * h, n)
     order = ns.sort_order(pos)
@@ -123,9 +140,9 @@ def test_symmetric_loop_matches_the_full_loop(dim, visc, nchunk):
     for sym in (False, True):
         acc, drho, de, vs = np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.zeros(n)
         npair = np.zeros(n, dtype=np.int64)
-        args = (pos, vel, rho, p, m, kind, ns.nbr, ns.count, par, CUBIC, dim, visc, True)
+        args = (pos, vel, rho, p, m, kind, ns.nbr, ns.count, par)
         if sym:
-            compute_rates_sym(*args, acc, drho, de, vs, npair, nchunk)
+            compute_rates_sym(*args, acc, drho, de, vs, npair, *rate_buffers(nchunk, n))
         else:
             compute_rates(*args, acc, drho, de, vs, npair)
         out.append((acc, drho, de, vs, npair))

@@ -13,12 +13,12 @@ import math
 import numpy as np
 
 from fsi.fluid.cases import sloshing_scene
+from fsi.fluid.linear_theory import sloshing_frequency
 from fsi.fluid.solver import FluidSolver
-from fsi.studies.sloshing_refinement import f1_theory
 
 
 def test_moving_walls_equal_body_force():
-    f = f1_theory()
+    f = sloshing_frequency(0.8, 0.3)  # the tank of sloshing_scene
     w, a0, dx, t_end = 2 * math.pi * f, 0.5, 0.02, 1.5
     exc = {"kind": "harmonic", "amplitude": a0, "frequency": f, "phase": math.pi / 2}
     a = FluidSolver(sloshing_scene(spacing=dx, amplitude=0.0, excitation=exc, kernel="wendland"))

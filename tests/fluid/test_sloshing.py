@@ -6,18 +6,16 @@ rest. The period of the right-wall gauge (the paper's A_max gauge) must be withi
 fitted (decaying cosine on a slowly drifting mean) over 2.5 s (2.2 periods) at dx = H/30.
 """
 
-import math
-
 import numpy as np
 
 from fsi.fluid.cases import fit_period, sloshing_scene
+from fsi.fluid.linear_theory import sloshing_frequency
 from fsi.fluid.solver import FluidSolver
 
 
 def test_first_mode_period_within_2_percent():
     L, H, g = 0.8, 0.3, 9.81
-    k = math.pi / L
-    f1 = math.sqrt(g * k * math.tanh(k * H)) / (2 * math.pi)
+    f1 = sloshing_frequency(L, H, g)
     assert abs(f1 - 0.898) < 1e-3
     s = FluidSolver(sloshing_scene(spacing=0.01, duration=2.5, kernel="wendland"))
     ts, right, left = [], [], []
