@@ -47,7 +47,9 @@ class Scheme(NamedTuple):
 
     h smoothing length [m], rho0 reference density, b and gamma of the Tait equation (6), c0
     sound speed, alpha and beta of Monaghan's viscosity, nu kinematic viscosity (laminar
-    term), delta of δ-SPH (0: off), g gravity, hydrostatic (the Δρ^H correction of δ-SPH),
+    term), delta of δ-SPH (0: off), g gravity, hydrostatic (factor on the Δρ^H correction
+    of δ-SPH: 1 on, 0 the original scheme; a float, not a bool: a branch on it here costs the
+    pair loop about 5 % with Numba 0.56),
     wall_visc (factor on the viscous term of fluid–boundary pairs, 1 = as fluid–fluid),
     kernel (registry id, `kernels`), dim (2 or 3), visc (VISC_*), energy (integrate (11))."""
 
@@ -61,7 +63,7 @@ class Scheme(NamedTuple):
     nu: float
     delta: float
     g: float
-    hydrostatic: bool = True
+    hydrostatic: float = 1.0
     wall_visc: float = 1.0
     kernel: int = 0
     dim: int = 2
@@ -69,7 +71,7 @@ class Scheme(NamedTuple):
     energy: bool = False
 
 
-_SCHEME_TYPES = (float,) * 10 + (bool, float, int, int, int, bool)  # Scheme's fields, in order
+_SCHEME_TYPES = (float,) * 12 + (int, int, int, bool)  # Scheme's fields, in order
 
 
 def make_scheme(**kw) -> Scheme:
@@ -93,10 +95,9 @@ def viscous_mu(h, vr, inv):
 
 @njit(cache=True, inline="always")
 def artificial_viscosity(mu, cbar, rhobar, alpha, beta):
-    """Π_ab of Monaghan (1992): (−α c̄ μ_ab + β μ_ab²)/ρ̄_ab for approaching pairs (μ_ab < 0,
-    i.e. v_ab·r_ab < 0), else 0."""
-    if mu >= 0.0:
-        return 0.0
+    """Π_ab of Monaghan (1992) for an approaching pair: (−α c̄ μ_ab + β μ_ab²)/ρ̄_ab. Π_ab = 0
+    when v_ab·r_ab >= 0; the loops test that before the call (a test in here, inlined, costs
+    the 3D pair loop about 8 % with Numba 0.56)."""
     return (-alpha * cbar * mu + beta * mu * mu) / rhobar
 
 
@@ -156,12 +157,12 @@ def pressure_over_rho2(p, rho):
 def scheme_constants(par):
     """The constants every pair loop derives from the `Scheme` ``par``, in one place:
     δ h c0 (δ-SPH), the hydrostatic δ-SPH factor g ρ0 / c0² (Δρ^H_ba = this · (z_a − z_b); 0
-    when ``par.hydrostatic`` is off), η² = 0.01 h² (the singularity guard of Π and Δt_cv) and
+    when ``par.hydrostatic`` = 0), η² = 0.01 h² (the singularity guard of Π and Δt_cv) and
     the squared support (2h)²."""
     h = par.h
     c0 = par.c0
     dhc = par.delta * h * c0
-    hydro = par.g * par.rho0 / (c0 * c0) if par.hydrostatic else 0.0
+    hydro = par.hydrostatic * par.g * par.rho0 / (c0 * c0)
     eta2 = 0.01 * h * h
     r2max = (SUPPORT * h) ** 2
     return dhc, hydro, eta2, r2max
@@ -237,9 +238,10 @@ def compute_rates(pos, vel, rho, p, mass, kind, nbr, count, par, acc, drho, de, 
             pterm = pressure_term(pr[a], pr[b])
             pi_ab = 0.0
             if visc == VISC_ARTIFICIAL:
-                pi_ab = artificial_viscosity(mu, c0, 0.5 * (rho_a + rho_b), alpha, beta)
-                if not fluid_b:
-                    pi_ab *= wvisc
+                if vr < 0.0:
+                    pi_ab = artificial_viscosity(mu, c0, 0.5 * (rho_a + rho_b), alpha, beta)
+                    if not fluid_b:
+                        pi_ab *= wvisc
             else:
                 sl = laminar_viscosity(nu, fac, r2, inv, rho_a, rho_b)
                 if not fluid_b:
@@ -334,9 +336,11 @@ def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, acc, drho, 
                     pterm = pressure_term(pr[a], pr[b])
                     pi_ab = 0.0
                     if visc == VISC_ARTIFICIAL:
-                        pi_ab = artificial_viscosity(mu, c0, 0.5 * (rho_a + rho_b), alpha, beta)
-                        if not (fluid_a and fluid_b):
-                            pi_ab *= wvisc
+                        if vr < 0.0:
+                            rhobar = 0.5 * (rho_a + rho_b)
+                            pi_ab = artificial_viscosity(mu, c0, rhobar, alpha, beta)
+                            if not (fluid_a and fluid_b):
+                                pi_ab *= wvisc
                     else:
                         sl = laminar_viscosity(nu, fac, r2, inv, rho_a, rho_b)
                         if not (fluid_a and fluid_b):
@@ -436,9 +440,10 @@ def boundary_forces(ids, pos, vel, rho, p, mass, kind, nbr, count, par):
             m_f = mass[f]
             pi_fb = 0.0
             if visc == VISC_ARTIFICIAL:
-                mu = viscous_mu(h, vr, inv)
-                rhobar = 0.5 * (rho[f] + rho[b])
-                pi_fb = wvisc * artificial_viscosity(mu, c0, rhobar, alpha, beta)
+                if vr < 0.0:
+                    mu = viscous_mu(h, vr, inv)
+                    rhobar = 0.5 * (rho[f] + rho[b])
+                    pi_fb = wvisc * artificial_viscosity(mu, c0, rhobar, alpha, beta)
             else:
                 sl = wvisc * m_f * m_b * laminar_viscosity(nu, fac, r2, inv, rho[f], rho[b])
                 fx -= sl * dvx

@@ -103,8 +103,8 @@ class FluidSolver:
         self.par = make_scheme(
             h=self.h, rho0=self.rho0, b=self.B, gamma=self.gamma, c0=self.c0, alpha=num.alpha,
             beta=num.beta_visc, nu=fluid.viscosity, delta=num.density_diffusion, g=self.g,
-            hydrostatic=ddt_hydrostatic, wall_visc=wall_viscosity, kernel=self.kernel.id,
-            dim=dim, visc=self.visc, energy=self.energy,
+            hydrostatic=1.0 if ddt_hydrostatic else 0.0, wall_visc=wall_viscosity,
+            kernel=self.kernel.id, dim=dim, visc=self.visc, energy=self.energy,
         )  # fmt: skip
 
         # --- particles: fluid lattice in hydrostatic equilibrium, boundary layers

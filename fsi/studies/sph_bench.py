@@ -101,9 +101,11 @@ def plain_rates(pos, vel, rho, p, mass, kind, head, nxt, lo, cs, n, par, acc, dr
                                 dr += continuity_term(mass[b], fac * vr)
                                 if kind[a] == FLUID:
                                     pt = pressure_term(p[a] / rho[a] ** 2, p[b] / rho[b] ** 2)
-                                    mu = viscous_mu(h, vr, 1.0 / (r2 + eta2))
-                                    rb = 0.5 * (rho[a] + rho[b])
-                                    pi = artificial_viscosity(mu, c0, rb, alpha, beta)
+                                    pi = 0.0
+                                    if vr < 0.0:
+                                        mu = viscous_mu(h, vr, 1.0 / (r2 + eta2))
+                                        rb = 0.5 * (rho[a] + rho[b])
+                                        pi = artificial_viscosity(mu, c0, rb, alpha, beta)
                                     f = momentum_term(pt, pi, fac)
                                     ax -= mass[b] * f * dx
                                     ay -= mass[b] * f * dy

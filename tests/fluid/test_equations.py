@@ -102,10 +102,11 @@ def test_rates_match_numpy(dim, kid, visc):
     np.testing.assert_allclose(de, re, rtol=1e-9, atol=1e-9 * np.abs(re).max(), err_msg="de/dt")
 
 
-def test_artificial_viscosity_only_for_approaching_pairs():
-    # μ = h v_ab·r_ab / (r² + η²): h = 0.1, v_ab·r_ab = ±0.1, r² = 0.01, η² = 1e-4
+def test_artificial_viscosity_of_an_approaching_pair():
+    # Monaghan (1992): Π = (−α c̄ μ + β μ²)/ρ̄ with μ = h v_ab·r_ab / (r² + η²) < 0 (h = 0.1,
+    # v_ab·r_ab = −0.1, r² = 0.01, η² = 1e-4); the loops give Π = 0 to receding pairs
+    # (test_rates_match_numpy)
     mu = 0.1 * -0.1 / (0.01 + 1e-4)
-    assert artificial_viscosity(-mu, 10.0, 1000.0, 0.1, 0.0) == 0.0
     pi = artificial_viscosity(mu, 10.0, 1000.0, 0.1, 0.0)
     assert pi == pytest.approx(-0.1 * 10.0 * mu / 1000.0) and pi > 0
 

@@ -15,14 +15,15 @@ import pytest
 
 from fsi.fluid import linear_theory as lt
 from fsi.fluid.oscillation import fit_damped_oscillation
+from fsi.fluid.scales import sound_speed_auto
 
 L, H, G = 0.8, 0.3, 9.81
 
 
 def test_first_mode_frequency_and_compressible_shift():
-    f1 = lt.frequency(1, L, H) / (2 * math.pi)
+    f1 = lt.sloshing_frequency(L, H)
     assert abs(f1 - 0.898) < 1e-3, f"f1 = {f1:.4f} Hz, paper 0.898 Hz"
-    c0 = 10 * math.sqrt(G * H)
+    c0 = sound_speed_auto(G, H)  # the scheme's c0 = 10 sqrt(g H)
     shift = lt.compressible_frequency(1, L, H, c0) / lt.frequency(1, L, H) - 1
     # a compressible liquid is slower; the shift is of order −(ω/(c k))²·(1 + …)/2 ≈ −0.25 %
     assert -0.004 < shift < -0.001, f"compressible shift {shift:+.3%}"
