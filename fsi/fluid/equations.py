@@ -48,8 +48,7 @@ class Scheme(NamedTuple):
     h smoothing length [m], rho0 reference density, b and gamma of the Tait equation (6), c0
     sound speed, alpha and beta of Monaghan's viscosity, nu kinematic viscosity (laminar
     term), delta of δ-SPH (0: off), g gravity, hydrostatic (factor on the Δρ^H correction
-    of δ-SPH: 1 on, 0 the original scheme; a float, not a bool: a branch on it here costs the
-    pair loop about 5 % with Numba 0.56),
+    of δ-SPH: 1 on, 0 the original scheme),
     wall_visc (factor on the viscous term of fluid–boundary pairs, 1 = as fluid–fluid),
     kernel (registry id, `kernels`), dim (2 or 3), visc (VISC_*), energy (integrate (11))."""
 
