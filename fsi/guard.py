@@ -127,7 +127,7 @@ class FluidGuard:
                 **when,
                 **where,
             )
-        dt = solver.last_dt
+        dt = solver.last_dt_allowed  # eq. (12): not a step cut short to land on a coupling time
         if not dt >= self.dt_floor:
             where = limiting_particle(solver)
             raise Diverged(

@@ -17,7 +17,8 @@ SLOW = {"sloshing_rigid"}
 
 
 @pytest.mark.parametrize(
-    "demo", [pytest.param(d, marks=pytest.mark.slow) if d.stem in SLOW else d for d in DEMOS],
+    "demo",
+    [pytest.param(d, marks=pytest.mark.slow) if d.stem in SLOW else d for d in DEMOS],
     ids=[d.stem for d in DEMOS],
 )
 def test_demo_runs_quick(demo, tmp_path):

@@ -110,7 +110,7 @@ def test_guard_nonfinite_and_dt_collapse(small_solver):
             err.value.reason == "nonfinite" and err.value.diagnostics["particle_id"] == sol.pid[k]
         )
         sol.vel[k, 1] = 0.0
-        sol.last_dt = 0.5 * scene.fluid.numerics.dt_floor * scene.derived.dt_estimate
+        sol.last_dt_allowed = 0.5 * scene.fluid.numerics.dt_floor * scene.derived.dt_estimate
         sol.acc[k] = [1e9, 0.0, 0.0]  # the particle whose force collapses the step: named
         with pytest.raises(guard.Diverged) as err:
             g.check(sol)

@@ -34,7 +34,7 @@ class FakeFluid:
         self.ene, self.mass = np.zeros(15), np.ones(15)
         self.kind = np.r_[np.zeros(10), np.ones(5)].astype(np.int8)
         self.side, self.pid = np.zeros(15, np.int8), np.arange(15)
-        self.last_dt = 0.01
+        self.last_dt = self.last_dt_allowed = 0.01
 
     def step(self):
         if self.n_steps == self.stop_at:

@@ -182,6 +182,7 @@ class FluidSolver:
         self.interactions = 0
         self.run_time_s = 0.0
         self.last_dt = 0.0
+        self.last_dt_allowed = math.inf  # eq. (12) at the last step, before any landing cut
         self.min_dt = math.inf
         self.compile_time_s = 0.0
         exc = scene.excitation
@@ -316,7 +317,7 @@ class FluidSolver:
         self.restore_state(state)
         self.compile_time_s = max((t1 - t0) - (t2 - t1), 0.0)
 
-    def _step_impl(self, reinit: bool, dt_max: float = math.inf) -> float:
+    def _step_impl(self, reinit: bool, dt_max: float = math.inf, land: bool = False) -> float:
         if self._stale or self._moved() > 0.5 * self.skin:  # e.g. walls moved by the coupling
             self._resort()
         if reinit and self.reinit:
@@ -327,6 +328,9 @@ class FluidSolver:
             self.acc, self.vsig, self.kind, self.rho, self.h, self.c0, self.rho0, self.gamma,
             body, self.cfl,
         )  # fmt: skip
+        self.last_dt_allowed = dt
+        if land and dt < dt_max:  # the time left in equal shares: no sliver of a last step
+            dt = dt_max / math.ceil(dt_max / dt)
         dt = min(dt, dt_max)
         state = (self.pos, self.vel, self.rho, self.ene, self.pos0, self.vel0, self.rho_n)
         state = (*state, self.ene_n, self.acc, self.drho, self.de, self.kind)
@@ -340,11 +344,15 @@ class FluidSolver:
         return dt
 
     # ------------------------------------------------------------------ the runner's interface
-    def step(self, dt_max: float = math.inf) -> float:
-        """One predictor–corrector step of Δt = min(eq. (12), ``dt_max``); returns the Δt used."""
+    def step(self, dt_max: float = math.inf, land: bool = False) -> float:
+        """One predictor–corrector step of Δt = min(eq. (12), ``dt_max``); returns the Δt used
+        (eq. (12)'s own value is ``last_dt_allowed``). With ``land``, ``dt_max`` is the time
+        left to an instant the run must land on (a coupling step): the step is then
+        dt_max / ceil(dt_max / Δt12), one of equal shares of what is left, so the last step
+        before that instant is never a sliver (which the guard would take for a collapse)."""
         t0 = time.perf_counter()
         reinit = self.n_steps > 0 and self.n_steps % self.reinit_interval == 0
-        dt = self._step_impl(reinit, dt_max)
+        dt = self._step_impl(reinit, dt_max, land)
         pairs = int(self.npair.sum())  # pairs evaluated per rate evaluation (r < 2h)
         self.run_time_s += time.perf_counter() - t0
         self.interactions += 2 * pairs
@@ -355,8 +363,9 @@ class FluidSolver:
         return dt
 
     def advance(self, t_end: float, before_step=None, callback=None) -> int:
-        """Step until ``time == t_end`` exactly, the last step shortened so as not to overshoot
-        (a step shorter than 1e-9 of the last is folded into the one before).
+        """Step until ``time == t_end`` exactly, in steps of eq. (12) shortened to equal shares
+        of the time left (`step` with ``land``), so as neither to overshoot nor to end on a
+        sliver.
 
         ``before_step(solver)`` runs before every step (the coupling moves the wall particles
         there), ``callback(solver)`` after it. Returns the number of steps taken."""
@@ -366,7 +375,7 @@ class FluidSolver:
             if before_step is not None:
                 before_step(self)
             left = t_end - self.time
-            self.step(dt_max=left)
+            self.step(dt_max=left, land=True)
             if abs(t_end - self.time) <= tol:
                 self.time = t_end  # land on t_end exactly (round-off of the sum of steps)
             n += 1
