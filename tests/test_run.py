@@ -18,6 +18,7 @@ import pytest
 from fsi import run as runner
 from fsi import scene as scenes
 from fsi.io import read_pvd
+from fsi.structure.analytic import navier_ss
 
 
 class FakeFluid:
@@ -116,16 +117,12 @@ def test_quick_variant_is_coarser_and_shorter(rigid_2d):
 
 def test_plate_scene_runs_fem_only_and_matches_navier(root, tmp_path):
     # Navier's double sine series for a simply supported plate under uniform q (Timoshenko &
-    # Woinowsky-Krieger 1959, §30, eq. 131): w = 16 q / (π^6 D) Σ sin(mπ/2) sin(nπ/2) / (m n
-    # (m²/a² + n²/b²)²), m, n odd. Tolerance 0.5 % (issue 4, item 1).
+    # Woinowsky-Krieger 1959, §30, eq. 131; fsi.structure.analytic.navier_ss, checked against
+    # their Table 8 in tests/structure/test_plate_statics.py). Tolerance 0.5 % (issue 4, item 1).
     scene = scenes.load(root / "scenes/plate_navier.toml")
     sh = scene.shells[0]
     E, nu, t, q = sh.material.E, sh.material.nu, sh.thickness, scene.shells[0].loads[0].pressure
-    D = E * t**3 / (12 * (1 - nu**2))
-    odd = np.arange(1, 200, 2.0)
-    m, n = np.meshgrid(odd, odd)
-    terms = np.sin(m * np.pi / 2) * np.sin(n * np.pi / 2) / (m * n * (m**2 + n**2) ** 2)
-    w_navier = 16 * q / (np.pi**6 * D) * terms.sum()
+    w_navier = navier_ss(E, nu, t, sh.lx, sh.ly, q, sh.lx / 2, sh.ly / 2, mindlin=False)[0]
     summary = runner.run(scene, tmp_path / "out")
     assert summary["model"] == "structure" and summary["particles"] == 0 and summary["dofs"] > 0
     w = -summary["probes"]["w_centre"]["final"]  # pressure pushes along -z

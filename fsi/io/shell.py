@@ -90,3 +90,15 @@ def _vtu_arrays(functions) -> tuple:
 
 def _degree(f) -> int:
     return f.function_space.ufl_element().degree()
+
+
+def write_frames(model, shell_dir, frames, filename: str) -> Path:
+    """All ``frames`` (t, mixed Function w) of a model to ``shell_dir``/``filename`` (+ .h5,
+    + the VTU series) at once; returns the .xdmf path."""
+    series = ShellSeries(model, shell_dir, filename)
+    try:
+        for t, w in frames:
+            series.write(t, w)
+    finally:
+        series.close()
+    return series.target

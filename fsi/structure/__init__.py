@@ -10,6 +10,11 @@ Modules, one concept each:
 - :mod:`loads`      the one pressure load term (interaction matrix Q), hydrostatic, point, weight
 - :mod:`modal`      K φ = ω² M φ with SLEPc
 - :mod:`dynamics`   Newmark-β with a Newton-form step, Rayleigh damping, base acceleration
+- :mod:`linear_solvers` the PETSc solves: options prefixes, converged-reason checks
+- :mod:`parts`      the parts (mesh + model + loads) of a scene's [[shell]] and [[wall]]
+- :mod:`analyses`   static and modal analyses, the dynamic start (integrator, static state)
+- :mod:`probes`     displacement probes
+- :mod:`binding`    points bound to the mid-surface: kinematics and consistent point loads
 - :mod:`solver`     ShellSolver(scene) for the runner and the coupling interface
 - :mod:`analytic`   Navier series and plate frequencies (studies, demos)
 """

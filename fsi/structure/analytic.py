@@ -1,9 +1,13 @@
-"""Closed-form plate references used by the studies and demos (the tests recompute their own).
+"""Closed-form plate references, the one home of each (tests, studies, demos import them; the
+tests check each series against the tables of its source first).
 
 - :func:`navier_ss`: simply supported rectangular plate a x b under uniform or triangular
   (hydrostatic) pressure, double sine series (Timoshenko & Woinowsky-Krieger, *Theory of Plates
   and Shells*, §28-30); ``mindlin=True`` multiplies each term by 1 + D k²/(k_s G t), the exact
   Reissner–Mindlin solution for hard simple supports.
+- :func:`levy_ss_clamped`: the rectangular plate a x b under uniform pressure, simply supported
+  at x = 0, y = 0, y = b and clamped at x = a, by Lévy's single series (Kirchhoff; T&WK ch. 6,
+  tabulated for b/a = 1 as w_max = 0.00279 q a⁴/D and clamped-edge moment -0.084 q a²);
 - :func:`f_mn`: natural frequencies of the simply supported plate,
   f_mn = (π/2)(m²/a² + n²/b²) √(D/(ρ t)) (Leissa, NASA SP-160, eq. 4.26).
 """
@@ -38,6 +42,35 @@ def navier_ss(
     Mx = qmn / k2**2 * (am**2 + nu * bn**2) * s
     My = qmn / k2**2 * (bn**2 + nu * am**2) * s
     return float(w.sum()), float(Mx.sum()), float(My.sum())
+
+
+def levy_ss_clamped(E, nu, t, a, b, q0, x, y, terms=201) -> tuple[float, float]:
+    """Kirchhoff (w, M_x = -D(w_xx + ν w_yy)) at (x, y) of the plate a x b under q0, simply
+    supported at x = 0, y = 0 and y = b and clamped at x = a (w > 0 along the load).
+
+    w = Σ_n W_n(x) sin(αy), n odd, α = nπ/b, each W_n solving D(W'''' − 2α²W'' + α⁴W) =
+    4 q0/(nπ) with W = W'' = 0 at x = 0 and W = W' = 0 at x = a; the homogeneous part in the
+    bounded basis e^{-αx}, αx e^{-αx}, e^{-αs}, αs e^{-αs} (s = a − x)."""
+    D = rigidity(E, nu, t)
+    w = mx = 0.0
+    for n in range(1, terms + 1, 2):
+        al = n * np.pi / b
+        wp = 4 * q0 / (n * np.pi) / (D * al**4)  # particular solution
+        e, aa = np.exp(-al * a), al * a
+        rows = [
+            [1, 0, e, aa * e],  # W(0) = 0
+            [1, -2, e, e * (aa - 2)],  # W''(0)/α² = 0
+            [e, aa * e, 1, 0],  # W(a) = 0
+            [-e, e * (1 - aa), 1, -1],  # W'(a)/α = 0
+        ]
+        c = np.linalg.solve(np.array(rows), [-wp, 0.0, -wp, 0.0])
+        f0, f1 = np.exp(-al * x), np.exp(-al * (a - x))
+        sx, ss = al * x, al * (a - x)
+        W = wp + c[0] * f0 + c[1] * sx * f0 + c[2] * f1 + c[3] * ss * f1
+        W2 = al**2 * (c[0] * f0 + c[1] * f0 * (sx - 2) + c[2] * f1 + c[3] * f1 * (ss - 2))
+        w += W * np.sin(al * y)
+        mx += -D * (W2 - nu * al**2 * W) * np.sin(al * y)
+    return float(w), float(mx)
 
 
 def f_mn(E, nu, rho, t, a, b, m, n) -> float:

@@ -37,6 +37,12 @@ so that Δdᵀ ∫ f_int = Π(d_{n+1}) − Π(d_n) and ½vᵀMv + Π changes by 
 damping only: exact energy balance up to the 3-point Gauss rule in s (exact for Π of degree ≤ 6
 along the step) and the Newton tolerance. Its tangent is M/(2βΔt²) + γC/(2βΔt) +
 Σ_g w_g s_g K_t(d_n + s_g Δd). For a linear model it is the trapezoidal rule itself.
+
+PETSc: the step's LU solver has the options prefix ``fsi_newmark_`` (``-fsi_newmark_ksp_type``,
+``-fsi_newmark_pc_type`` ...), the start's mass solve ``fsi_newmark_mass_``
+(:mod:`fsi.structure.linear_solvers`); a failed solve raises
+:class:`~fsi.structure.linear_solvers.LinearSolveError` with the KSP's converged reason. The
+matrices, vectors, solvers and compiled forms are made once per integrator and reused.
 """
 
 from __future__ import annotations
@@ -46,6 +52,12 @@ from dataclasses import dataclass
 import numpy as np
 from dolfinx import fem
 from petsc4py import PETSc
+
+from .linear_solvers import checked_solve
+
+#: PETSc options prefix of the step's solver (``-fsi_newmark_ksp_type`` ...); the start's mass
+#: solve has ``fsi_newmark_mass_``
+PREFIX = "fsi_newmark_"
 
 
 @dataclass
@@ -83,17 +95,17 @@ class Newmark:
         self.rtol, self.atol, self.max_it = rtol, atol, max_it
         self.linear = not getattr(model, "nonlinear", False)
         self.conserving = conserving and not self.linear
-        self.K = model.assemble_matrix(model.stiffness_form(), diagonal=1.0)
-        self.M = model.assemble_matrix(model.mass_form(), diagonal=1.0)
+        self.K = model.assemble_matrix("stiffness", diagonal=1.0)
+        self.M = model.assemble_matrix("mass", diagonal=1.0)
         c0 = 1.0 / (beta * dt**2)
         c1 = gamma / (beta * dt)
         # J = K + c0 M + c1 (α M + β K)
         self.J = self.K.copy()
         self.J.scale(1.0 + c1 * self.rb)
         self.J.axpy(c0 + c1 * self.ra, self.M)
-        self.ksp = model.solver(self.J)
-        self.ksp.setOptionsPrefix(f"newmark_{id(self):x}_")
+        self.ksp = model.solver(self.J, PREFIX)
         self.ksp.setUp()
+        self._mass_ksp = None  # M a0 = ..., made on the first `initialise`
         self.c0, self.c1 = c0, c1
         if not self.linear:
             self._wd = fem.Function(model.V, name="d")  # the iterate the forms are evaluated at
@@ -119,6 +131,7 @@ class Newmark:
             if model.bcs
             else np.zeros(0, np.int32)
         )
+        self._bc_zeros = np.zeros(len(self._bc_dofs))
 
     # ---- operators -------------------------------------------------------------------
     def _at(self, d: PETSc.Vec) -> None:
@@ -207,11 +220,8 @@ class Newmark:
     def ground_load(self, direction: str) -> PETSc.Vec:
         """M r with the unconstrained mass (the supports move with the ground), zero on the
         constrained rows: multiply by -a_g(t) to get the tank-frame inertia load."""
-        import dolfinx.fem.petsc
-
         r = self.influence_vector(direction)
-        M_free = dolfinx.fem.petsc.assemble_matrix(fem.form(self.model.mass_form()))
-        M_free.assemble()
+        M_free = self.model.assemble_matrix("mass", bcs=[])
         out = r.duplicate()
         M_free.mult(r, out)
         out.setValues(self._bc_dofs, np.zeros(len(self._bc_dofs)))
@@ -239,11 +249,11 @@ class Newmark:
         rhs.axpy(-1.0, self._tmp2)
         self.damping_force(self.v, self._tmp2)
         rhs.axpy(-1.0, self._tmp2)
-        rhs.setValues(self._bc_dofs, np.zeros(len(self._bc_dofs)))
+        rhs.setValues(self._bc_dofs, self._bc_zeros)
         rhs.assemble()
-        ksp = self.model.solver(self.M)
-        ksp.solve(rhs, self.a)
-        ksp.destroy()
+        if self._mass_ksp is None:
+            self._mass_ksp = self.model.solver(self.M, PREFIX + "mass_")
+        checked_solve(self._mass_ksp, rhs, self.a, f"Newmark start at t = {t0:.6g}")
         self.t = t0
         self.work_ext = self.work_damp = 0.0
 
@@ -264,7 +274,7 @@ class Newmark:
         v_star.axpy(dt * (1 - g), self.a)
         d = self.d  # Newton iterate, starts at d_n (the a_{n+1} = a_n predictor fails worse)
         R = self._tmp
-        zeros = np.zeros(len(self._bc_dofs))
+        zeros = self._bc_zeros
         r0 = None
         step_its = 0
         for _ in range(self.max_it):
@@ -303,12 +313,7 @@ class Newmark:
                 break
             if not self.linear:
                 self.update_tangent(d, d_old if self.conserving else None)
-            self.ksp.solve(R, du)
-            if self.ksp.getConvergedReason() < 0:
-                raise RuntimeError(
-                    f"Newmark: linear solve failed ({self.ksp.getConvergedReason()}) at t = "
-                    f"{self.t + dt:.6g}"
-                )
+            checked_solve(self.ksp, R, du, f"Newmark Newton step at t = {self.t + dt:.6g}")
             d.axpy(-1.0, du)
             self.newton_its += 1
             step_its += 1

@@ -12,10 +12,14 @@ interaction matrix Q of the paper's equations (26)/(28): f = Q p.
 
 Load kinds (``fsi.scene.Load``): ``uniform`` (pressure [Pa]), ``hydrostatic``
 (p = density·gravity·max(level - x[axis], 0)), ``point`` (force [N] along -e3 at ``position``,
-applied to the nearest node), ``self_weight`` (material density, gravity along -z).
+applied to the nearest node), ``self_weight`` (material density, gravity along -z). The
+records :func:`hydrostatic_load` and :func:`self_weight_load` stand for such a scene load where
+no scene gives one (a wall's liquid at rest, a coupled wall's weight; studies, tests).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import dolfinx.fem.petsc
 import numpy as np
@@ -24,6 +28,28 @@ from dolfinx import fem
 from petsc4py import PETSc
 
 from .meshing import AXES
+
+
+@dataclass(frozen=True)
+class LoadRecord:
+    """A load built in code, read like a ``fsi.scene.Load`` by :func:`load_terms`."""
+
+    kind: str
+    gravity: float
+    density: float | None = None
+    level: float | None = None
+    axis: str = "z"
+    time: str = "constant"
+
+
+def hydrostatic_load(density: float, gravity: float, level: float, axis: str = "z") -> LoadRecord:
+    """The hydrostatic pressure ρ g max(level − x[axis], 0) of a liquid at rest, as a load."""
+    return LoadRecord("hydrostatic", gravity, density, level, axis)
+
+
+def self_weight_load(gravity: float) -> LoadRecord:
+    """The self-weight (material density, gravity along −z), as a load."""
+    return LoadRecord("self_weight", gravity)
 
 
 def hydrostatic_pressure(model, density: float, gravity: float, level: float, axis: str = "z"):

@@ -43,7 +43,7 @@ API (everything a material or a structural model needs):
 
     solver = NewtonSolver(F, w, bcs, lam, J=None, point_loads=None, hooks=None,
                           rtol=1e-8, atol=1e-10, stol=1e-11, max_it=25, max_cuts=8,
-                          extrapolate=False, prefix="newton_")
+                          extrapolate=False, prefix="fsi_newton_")
     records = solver.solve([0.25, 0.5, 1.0], increment=0.05, callback=None)
     records = solver.solve_displacement(dof, [c1, c2, ...], increment=..., callback=None)
 
@@ -62,9 +62,10 @@ API (everything a material or a structural model needs):
 - One INFO line per increment (shown by ``fsi run`` / ``-v``): λ, the iterations and the whole
   residual history ‖R‖ of the increment, where quadratic convergence shows as the exponent
   doubling per iteration; each iteration also at DEBUG (``-vv``).
-- The linear solver is a direct MUMPS LU KSP with its own options prefix (``prefix``; PETSc
-  options ``-<prefix>ksp_type`` etc. apply); a failed solve raises :class:`LinearSolveError`
-  with PETSc's converged reason.
+- The linear solver is a direct MUMPS LU KSP with its own options prefix (``prefix``, default
+  ``fsi_newton_``; PETSc options ``-fsi_newton_ksp_type`` etc. apply,
+  :mod:`fsi.structure.linear_solvers`); a failed solve is a diverged iteration (cut back),
+  :class:`LinearSolveError` with PETSc's converged reason in the log.
 """
 
 from __future__ import annotations
@@ -79,22 +80,13 @@ import ufl
 from dolfinx import fem
 from petsc4py import PETSc
 
-log = logging.getLogger(__name__)
+from .linear_solvers import LinearSolveError, checked_solve, direct_solver
 
-#: KSP converged reasons by value (for error messages)
-KSP_REASONS = {
-    getattr(PETSc.KSP.ConvergedReason, k): k
-    for k in dir(PETSc.KSP.ConvergedReason)
-    if not k.startswith("_") and isinstance(getattr(PETSc.KSP.ConvergedReason, k), int)
-}
+log = logging.getLogger(__name__)
 
 
 class NewtonDivergence(RuntimeError):
     """Newton did not converge even after the allowed increment cuts."""
-
-
-class LinearSolveError(RuntimeError):
-    """A linear solve failed (PETSc KSP converged reason < 0)."""
 
 
 @dataclass
@@ -107,38 +99,6 @@ class StepRecord:
     cuts: int = 0  # halvings before this increment converged
     target: bool = False  # a requested λ (or controlled displacement)
     control: float | None = None  # displacement-control value c (None under load control)
-
-
-def direct_solver(A: PETSc.Mat, prefix: str) -> PETSc.KSP:
-    """MUMPS LU with its own options prefix (command-line options ``-<prefix>...`` apply)."""
-    ksp = PETSc.KSP().create(A.getComm())
-    ksp.setOptionsPrefix(prefix)
-    ksp.setOperators(A)
-    ksp.setType("preonly")
-    pc = ksp.getPC()
-    pc.setType("lu")
-    pc.setFactorSolverType("mumps")
-    ksp.setFromOptions()
-    return ksp
-
-
-def checked_solve(ksp: PETSc.KSP, b: PETSc.Vec, x: PETSc.Vec) -> None:
-    """ksp.solve(b, x); raise :class:`LinearSolveError` with the reason if it failed (a PETSc
-    error inside the solve, e.g. a MUMPS factorisation failure, included)."""
-    try:
-        ksp.solve(b, x)
-    except PETSc.Error as e:
-        r = ksp.getConvergedReason()
-        raise LinearSolveError(
-            f"linear solve (prefix {ksp.getOptionsPrefix()!r}) failed: PETSc error {e.ierr}, "
-            f"{KSP_REASONS.get(r, r)} ({r}); singular tangent?"
-        ) from e
-    r = ksp.getConvergedReason()
-    if r < 0:
-        raise LinearSolveError(
-            f"linear solve (prefix {ksp.getOptionsPrefix()!r}) failed: "
-            f"{KSP_REASONS.get(r, r)} ({r})"
-        )
 
 
 def _as_list(hooks) -> list:
@@ -167,7 +127,7 @@ class NewtonSolver:
         divergence: float = 1e8,
         easy_its: int = 8,
         extrapolate: bool = False,
-        prefix: str = "newton_",
+        prefix: str = "fsi_newton_",
     ):
         self.w, self.bcs, self.lam = w, list(bcs), lam
         self.F = fem.form(F)
@@ -185,6 +145,7 @@ class NewtonSolver:
         self.ksp = direct_solver(self.A, prefix)
         self.total_iterations = 0
         self._force_scale = None
+        self._linear_failure = None  # the reason of the last try's failed linear solve
 
     # ---- hooks -------------------------------------------------------------------------
     def _hook(self, name: str, *args) -> None:
@@ -230,6 +191,7 @@ class NewtonSolver:
         """Newton iterations at fixed λ (``control`` None) or under displacement control
         ``control = (dof, c)``. Returns (converged, residual norms)."""
         self.lam.value = lam
+        self._linear_failure = None
         res = []
         r0 = None
         if self._force_scale is None:
@@ -268,6 +230,7 @@ class NewtonSolver:
                     self._bordered_correction(*control)
             except LinearSolveError as e:
                 log.debug("    linear solve failed: %s", e)
+                self._linear_failure = str(e)
                 self.ksp.destroy()  # a failed MUMPS factorisation poisons later solves
                 self.ksp = direct_solver(self.A, self.prefix)
                 return False, res
@@ -355,6 +318,7 @@ class NewtonSolver:
                             f"{current:.6g}, λ = {lam_old:.6g}) after {self.max_cuts} "
                             f"increment halvings; residuals of the last try: "
                             + ", ".join(f"{r:.3e}" for r in res)
+                            + (f"; then {self._linear_failure}" if self._linear_failure else "")
                         )
                     step *= 0.5
                 self._hook("commit")

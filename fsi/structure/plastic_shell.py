@@ -98,6 +98,9 @@ class PlasticShell:
             self.material, t, nq, n_z=n_z, rule=rule, mode=mode if self.beam else "plane_stress"
         )
         self._e, self._k = np.zeros((nq, 3)), np.zeros((nq, 3))
+        self._density = fem.Function(self.VE)  # an energy density at the points
+        self._density_form = fem.form(self._density * self.dx)  # its integral, compiled once
+        self._rest = None  # (w, compiled ½ a_el(w, w)) of `elastic_energy`
 
     # ---- generalised strains and forms --------------------------------------------------
     def gen_strain(self, w):
@@ -170,9 +173,8 @@ class PlasticShell:
     def dissipated_energy(self) -> float:
         """Plastic work of the committed state over the whole mid-surface [J] (per unit width
         for the beam): ∫ ∫ σ_Y dε̄p dζ dA."""
-        f = fem.Function(self.VE)
-        f.x.array[self._edofs.reshape(-1)] = self.section.dissipation_density()
-        return float(fem.assemble_scalar(fem.form(f * self.dx)))
+        self._density.x.array[self._edofs.reshape(-1)] = self.section.dissipation_density()
+        return float(fem.assemble_scalar(self._density_form))
 
     def elastic_energy(self, w) -> float:
         """Stored elastic energy of the state of the last :meth:`update` (``w``) [J]:
@@ -183,10 +185,11 @@ class PlasticShell:
             eps[:, :, 1:] = sec.lat
         ee = eps - sec.ep
         dens = 0.5 * np.einsum("qsi,ij,qsj,s->q", ee, self.material.C, ee, sec.w)
-        f = fem.Function(self.VE)
-        f.x.array[self._edofs.reshape(-1)] = dens
-        layers = fem.assemble_scalar(fem.form(f * self.dx))
-        rest = fem.assemble_scalar(fem.form(0.5 * self.elastic_rest(w, w)))
+        self._density.x.array[self._edofs.reshape(-1)] = dens
+        layers = fem.assemble_scalar(self._density_form)
+        if self._rest is None or self._rest[0] is not w:
+            self._rest = (w, fem.form(0.5 * self.elastic_rest(w, w)))
+        rest = fem.assemble_scalar(self._rest[1])
         return float(layers + rest)
 
     def plastic_fraction(self) -> float:
@@ -218,7 +221,11 @@ def solve_static(
     1e-16 × the internal forces × the conditioning, which a small load increment's
     ``rtol`` × ‖R₀‖ or a fixed ``atol`` in newtons can lie below (seen: a floor of 3e-6 N
     under a 1e-8 × 3.3 N target). Under displacement control give the load scale yourself:
-    λ then multiplies a unit load whose size says nothing of the reactions."""
+    λ then multiplies a unit load whose size says nothing of the reactions.
+
+    PETSc: the Newton tangent's LU has the options prefix ``fsi_plastic_`` unless ``prefix``
+    is given (:mod:`fsi.structure.linear_solvers`)."""
+    newton.setdefault("prefix", "fsi_plastic_")
     w = model.function("w")
     lam = fem.Constant(model.mesh, PETSc.ScalarType(0.0))
     F = plastic.residual_form(w)
@@ -237,7 +244,9 @@ def solve_static(
         if f_pt is None:
             unit.set(0.0)
         if load_form is not None:
-            unit.axpy(1.0, model.assemble_vector(load_form))
+            f_load = model.assemble_vector(load_form)
+            unit.axpy(1.0, f_load)
+            f_load.destroy()
         dolfinx.fem.petsc.set_bc(unit, model.bcs, scale=0.0)
         newton["atol"] = max(newton.get("atol", 1e-10), LOAD_ATOL * unit.norm())
         log.debug("plastic statics: |f(λ=1)| = %.3e, atol %.3e", unit.norm(), newton["atol"])

@@ -75,19 +75,19 @@ def free_rigid_modes(model) -> list[str]:
 
 def preflight(scene) -> dict:
     """Build the structure of ``scene``; SceneError for what a run would refuse. Returns sizes."""
-    from fsi.structure import solver as ss
+    from fsi.structure import parts as ps
 
     try:
-        element = ss._element(scene)
+        element = ps.element_name(scene)
     except NotImplementedError as err:
         field = "geometry" if scene.structure.geometry != "linear" else "shear_integration"
         raise SceneError(f"{_where(scene)}field 'structure.numerics.{field}': {err}") from None
     builders = []
     for i, sh in enumerate(scene.shells):
-        build = ss._beam_shell_part if scene.dimension == 2 else ss._shell_part
+        build = ps.beam_shell_part if scene.dimension == 2 else ps.shell_part
         builders.append((f"shell[{i}]", sh, build, "edges"))
     for i, w in enumerate(scene.walls):
-        wall = ss._beam_wall_part if scene.dimension == 2 else ss._wall_part
+        wall = ps.beam_wall_part if scene.dimension == 2 else ps.wall_part
         build = functools.partial(wall, fake_fluid=False)
         builders.append((f"wall[{i}]", w, build, "supports"))
     dofs = 0

@@ -59,6 +59,7 @@ from .kinematics import (
     frame_functions,
     geometry_degree,
 )
+from .linear_solvers import checked_solve, direct_solver
 from .materials import LinearElastic
 from .meshing import cell_nodes
 
@@ -185,6 +186,7 @@ class ShellModel:
             raise ValueError(f"geometry must be one of {GEOMETRIES}, got {geometry!r}")
         self.geometry = geometry
         self.nonlinear = geometry == "nonlinear"
+        self._forms: dict[str, fem.FormMetaClass] = {}  # compiled once (:meth:`form`)
         if kinematics_cls is None:
             kinematics_cls = NonlinearKinematics if self.nonlinear else LinearKinematics
         self.sm = shell_mesh
@@ -338,7 +340,7 @@ class ShellModel:
         v = ufl.TestFunction(self.V)
         return fem.Constant(self.mesh, PETSc.ScalarType(0.0)) * v[0] * self.dx_load
 
-    def newton(self, L, point_loads=(), w=None, prefix="shell_static_", **kw):
+    def newton(self, L, point_loads=(), w=None, prefix="fsi_newton_", **kw):
         """A :class:`~fsi.structure.newton.NewtonSolver` for f_int(w) = λ (L + point loads),
         its load factor a Constant starting at 0. Returns (solver, w)."""
         from .newton import NewtonSolver
@@ -392,14 +394,30 @@ class ShellModel:
         return bcs
 
     # ---- assembly and solves -----------------------------------------------------------
-    def assemble_matrix(self, form, diagonal: float = 1.0) -> PETSc.Mat:
-        A = dolfinx.fem.petsc.assemble_matrix(fem.form(form), bcs=self.bcs, diagonal=diagonal)
+    def form(self, name: str) -> fem.FormMetaClass:
+        """The compiled form ``name`` ("stiffness" or "mass"), compiled once per model."""
+        f = self._forms.get(name)
+        if f is None:
+            ufl_form = {"stiffness": self.stiffness_form, "mass": self.mass_form}[name]()
+            f = self._forms[name] = fem.form(ufl_form)
+        return f
+
+    @staticmethod
+    def _compiled(form) -> fem.FormMetaClass:
+        return form if isinstance(form, fem.FormMetaClass) else fem.form(form)
+
+    def assemble_matrix(self, form, diagonal: float = 1.0, bcs=None) -> PETSc.Mat:
+        """The matrix of ``form`` (a name of :meth:`form`, a compiled or a UFL form) with the
+        supports' rows and columns replaced by ``diagonal`` (``bcs`` default: the supports)."""
+        form = self.form(form) if isinstance(form, str) else self._compiled(form)
+        bcs = self.bcs if bcs is None else bcs
+        A = dolfinx.fem.petsc.assemble_matrix(form, bcs=bcs, diagonal=diagonal)
         A.assemble()
         return A
 
     def assemble_vector(self, form, point_loads=()) -> PETSc.Vec:
         """Load vector with point loads added and the (homogeneous) supports applied."""
-        b = dolfinx.fem.petsc.assemble_vector(fem.form(form))
+        b = dolfinx.fem.petsc.assemble_vector(self._compiled(form))
         b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
         for dof, value in point_loads:
             b.setValue(dof, value, addv=PETSc.InsertMode.ADD_VALUES)
@@ -407,38 +425,35 @@ class ShellModel:
         dolfinx.fem.petsc.set_bc(b, self.bcs)
         return b
 
-    def solver(self, A: PETSc.Mat) -> PETSc.KSP:
-        """A direct (LU, MUMPS) solver; the factorisation is kept for repeated solves (PETSc
-        options from the command line / environment still apply via setFromOptions)."""
-        ksp = PETSc.KSP().create(self.mesh.comm)
-        ksp.setOperators(A)
-        ksp.setType("preonly")
-        ksp.getPC().setType("lu")
-        ksp.getPC().setFactorSolverType("mumps")
-        ksp.setFromOptions()
-        return ksp
+    def solver(self, A: PETSc.Mat, prefix: str = "fsi_static_") -> PETSc.KSP:
+        """A direct (LU, MUMPS) solver with the options prefix ``prefix``
+        (:mod:`fsi.structure.linear_solvers`); the factorisation is kept for repeated solves."""
+        return direct_solver(A, prefix)
 
     def function(self, name: str = "w") -> fem.Function:
         return fem.Function(self.V, name=name)
 
     def solve_static(self, L, point_loads=(), steps: int = 10) -> fem.Function:
-        """Static solve; returns the mixed Function (u, θ). Linear: K w = f. Nonlinear: Newton
-        on f_int(w) = λ f with λ = 1/steps, 2/steps, ..., 1 (cut back on divergence); the
+        """Static solve; returns the mixed Function (u, θ). Linear: K w = f (KSP prefix
+        ``fsi_static_``; a failed solve raises with its reason). Nonlinear: Newton on
+        f_int(w) = λ f with λ = 1/steps, 2/steps, ..., 1 (cut back on divergence); the
         records of the increments are kept in ``self.newton_records``."""
         if self.nonlinear:
             s, w = self.newton(L, point_loads, **getattr(self, "newton_options", {}))
             self.newton_records = s.solve(np.linspace(0, 1, steps + 1)[1:], 1.0 / steps)
             s.destroy()
             return w
-        K = self.assemble_matrix(self.stiffness_form())
+        K = self.assemble_matrix("stiffness")
         b = self.assemble_vector(L, point_loads)
         w = self.function("static")
         ksp = self.solver(K)
-        ksp.solve(b, w.vector)
+        try:
+            checked_solve(ksp, b, w.vector, "linear statics")
+        finally:
+            ksp.destroy()
+            K.destroy()
+            b.destroy()
         w.x.scatter_forward()
-        ksp.destroy()
-        K.destroy()
-        b.destroy()
         return w
 
     # ---- post-processing ---------------------------------------------------------------

@@ -9,51 +9,27 @@ flat plate clamped along the fold and simply supported on the other three edges.
 Two references:
 - the same flat panel, meshed alike and solved by the same code. The discretisation errors
   are then the same, so this comparison isolates the joint;
-- the Lévy series of that panel (Kirchhoff; Timoshenko & Woinowsky-Krieger, *Theory of
-  Plates and Shells*, 2nd ed., ch. 6, the plate with three edges simply supported and one
-  built in, tabulated for b/a = 1 as w_max = 0.00279 q a⁴/D and clamped-edge moment
-  -0.084 q a²). It is computed here: w = Σ_n W_n(x) sin(nπy/a), n odd, and each
-  W_n solves D(W'''' - 2α²W'' + α⁴W) = 4q/(nπ), with α = nπ/a, W = W'' = 0 at x = 0 (simple
-  support) and W = W' = 0 at x = a (clamped).
+- the Lévy series of that panel (Kirchhoff; :func:`fsi.structure.analytic.levy_ss_clamped`,
+  checked here first against Timoshenko & Woinowsky-Krieger, *Theory of Plates and Shells*,
+  2nd ed., ch. 6, the plate with three edges simply supported and one built in, tabulated for
+  b/a = 1 as w_max = 0.00279 q a⁴/D and clamped-edge moment -0.084 q a²).
 
 The fold transmits a bending moment from one panel to the other. A hinge would carry none, and
 the panel would then deflect like the simply supported plate, 0.00406 q a⁴/D (T&WK Table 8).
 """
 
-import numpy as np
-
 from fsi.structure import loads, meshing
+from fsi.structure.analytic import levy_ss_clamped, rigidity
 from fsi.structure.shell import ShellModel
 
 E, NU, A, Q0, T = 210e9, 0.3, 1.0, 1.0e3, 0.01
-D = E * T**3 / (12 * (1 - NU**2))
+D = rigidity(E, NU, T)
 
 
-def levy_clamped_edge(x, y, terms=201):
-    """Kirchhoff w and M_x = -D(w_xx + ν w_yy) at (x, y) of the square plate (side A) under Q0,
-    simply supported at x = 0, y = 0 and y = A, and clamped at x = A (w > 0 along the load).
-
-    Homogeneous part in the bounded basis e^{-αx}, αx e^{-αx}, e^{-αs}, αs e^{-αs} (s = A - x).
-    """
-    w = mx = 0.0
-    for n in range(1, terms + 1, 2):
-        al = n * np.pi / A
-        wp = 4 * Q0 / (n * np.pi) / (D * al**4)  # particular solution
-        e, aa = np.exp(-al * A), al * A
-        rows = [
-            [1, 0, e, aa * e],  # W(0) = 0
-            [1, -2, e, e * (aa - 2)],  # W''(0)/α² = 0
-            [e, aa * e, 1, 0],  # W(A) = 0
-            [-e, e * (1 - aa), 1, -1],  # W'(A)/α = 0
-        ]
-        c = np.linalg.solve(np.array(rows), [-wp, 0.0, -wp, 0.0])
-        f0, f1 = np.exp(-al * x), np.exp(-al * (A - x))
-        sx, ss = al * x, al * (A - x)
-        W = wp + c[0] * f0 + c[1] * sx * f0 + c[2] * f1 + c[3] * ss * f1
-        W2 = al**2 * (c[0] * f0 + c[1] * f0 * (sx - 2) + c[2] * f1 + c[3] * f1 * (ss - 2))
-        w += W * np.sin(al * y)
-        mx += -D * (W2 - NU * al**2 * W) * np.sin(al * y)
-    return w, mx
+def levy_clamped_edge(x, y):
+    """Kirchhoff w and M_x at (x, y) of the square panel (side A) under Q0, simply supported at
+    x = 0, y = 0 and y = A and clamped at x = A (:func:`fsi.structure.analytic.levy_ss_clamped`)."""
+    return levy_ss_clamped(E, NU, T, A, A, Q0, x, y)
 
 
 def _solve(sm, supports):

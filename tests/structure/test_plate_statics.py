@@ -1,6 +1,6 @@
 """Verification of the shell statics against plate theory (issue 4, items 1-3).
 
-References are computed here, independently of the package:
+References (:mod:`fsi.structure.analytic`, each series checked against its source's table):
 - Navier double-sine series of a simply supported rectangular plate (Timoshenko &
   Woinowsky-Krieger, *Theory of Plates and Shells*, 2nd ed., §28-30), with the Mindlin
   (thick plate) factor 1 + D k²/(k_s G t) per term for the hard simple support, for which the
@@ -13,7 +13,7 @@ References are computed here, independently of the package:
 import numpy as np
 import pytest
 
-from fsi.structure import loads, meshing
+from fsi.structure import analytic, loads, meshing
 from fsi.structure.shell import ShellModel
 
 E, NU, A, Q0 = 210e9, 0.3, 1.0, 1.0e3
@@ -23,27 +23,26 @@ CENTRE = [[A / 2, A / 2, 0.0]]
 
 
 def rigidity(t):
-    return E * t**3 / (12 * (1 - NU**2))
+    return analytic.rigidity(E, NU, t)
 
 
-def navier(t, x, y, load="uniform", mindlin=True, terms=401):
-    """Deflection w and moment M_x of the SS square plate (side A) at (x, y), load Q0 [Pa].
+def navier(t, x, y, load="uniform", mindlin=True):
+    """Deflection w and moment M_x of the SS square plate (side A) at (x, y), load Q0 [Pa]
+    (:func:`fsi.structure.analytic.navier_ss`, checked against T&WK's table below).
 
     uniform: q = Q0; triangular: q = Q0 (1 - x/A) (hydrostatic, zero at x = A).
-    q_mn: uniform 16 Q0/(π² m n), m, n odd; triangular 8 Q0/(π² m n), n odd, all m.
     """
-    D, G, ks = rigidity(t), E / 2 / (1 + NU), 5 / 6
-    m = np.arange(1, terms + 1)[:, None]
-    n = np.arange(1, terms + 1)[None, :]
-    if load == "uniform":
-        qmn = np.where((m % 2 == 1) & (n % 2 == 1), 16 * Q0 / (np.pi**2 * m * n), 0.0)
-    else:  # Q0 (1 - x/A): ∫ (1 - x/A) sin(mπx/A) dx = A/(mπ) for every m
-        qmn = np.where(n % 2 == 1, 8 * Q0 / (np.pi**2 * m * n), 0.0)
-    k2 = (m**2 + n**2) * np.pi**2 / A**2
-    s = np.sin(m * np.pi * x / A) * np.sin(n * np.pi * y / A)
-    w = qmn / (D * k2**2) * (1 + (D * k2 / (ks * G * t) if mindlin else 0.0)) * s
-    Mx = qmn / k2**2 * ((m * np.pi / A) ** 2 + NU * (n * np.pi / A) ** 2) * s
-    return float(w.sum()), float(Mx.sum())
+    w, mx, _ = analytic.navier_ss(E, NU, t, A, A, Q0, x, y, load=load, mindlin=mindlin)
+    return w, mx
+
+
+def test_navier_series_matches_timoshenko_table():
+    """The Kirchhoff series reproduces T&WK Table 8 (b/a = 1, ν = 0.3): centre deflection
+    0.00406 q a⁴/D and centre moments M_x = M_y = 0.0479 q a²."""
+    t = 0.01 * A
+    w, mx, my = analytic.navier_ss(E, NU, t, A, A, Q0, A / 2, A / 2, mindlin=False)
+    assert round(w * rigidity(t) / (Q0 * A**4), 5) == 0.00406
+    assert round(mx / (Q0 * A**2), 4) == round(my / (Q0 * A**2), 4) == 0.0479
 
 
 def solve(n, t, supports, cell="quadrilateral", element="reduced", p=None):

@@ -1,0 +1,157 @@
+"""Spatial points bound to material points of a part (the coupling's kinematics and load
+transfer on the structure's side).
+
+A point x is bound to the material point ξ of the mid-surface found by projecting x along the
+reference normal n0 (clipped to the part), and keeps its signed distance d along n0. It moves
+with the fibre through ξ: x = x0 + u(ξ) + d θ(ξ) × n0 for a shell (the fibre displacement
+u + ζ θ × e3, :mod:`fsi.structure.kinematics`), x0 + U + d β t0 for a beam (U + ζ β t,
+:mod:`fsi.structure.beam`). Forces F at the points are, by the virtual work F·δx, the
+consistent nodal loads f_u = Iᵀ F, f_θ = Iᵀ (d n0 × F) (beam: f_β = Iᵀ (d t0·F)), I being the
+interpolation matrix of the binding (:func:`interpolation_matrix`), so the power they put into
+the structure is exactly Σ F·v of the points.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from dolfinx import fem
+
+
+@dataclass
+class Binding:
+    """Spatial points bound to material points of a part: their reference positions ``x0``
+    (M,3), the material points ξ (M,3) on the mid-surface in cells ``cells``, the signed
+    distance ``offset`` (M,) along the reference normal ``normal`` (M,3, towards the liquid)
+    and the reference tangent ``tangent`` (M,3; the beam's axis). A point beyond an edge keeps
+    its tangential distance from ξ and moves with the fibre at ξ."""
+
+    part: str
+    x0: np.ndarray
+    xi: np.ndarray
+    cells: np.ndarray
+    offset: np.ndarray
+    normal: np.ndarray
+    tangent: np.ndarray
+    matrix: object = None  # the sparse interpolation matrix, built on first use
+
+
+def bind(part, points, offset=None) -> Binding:
+    """Bind spatial points (M,3) to material points of a flat part: each is projected along the
+    reference normal n0 onto the mid-surface (clipped to the part, so points beyond an edge
+    follow the edge) and keeps its signed distance d along n0 (``offset``: given instead, a
+    number or (M,) array)."""
+    m = part.model
+    pts = np.atleast_2d(np.asarray(points, dtype=float))
+    x = m.mesh.geometry.x
+    n0 = np.asarray(m.normal_at(x[0]), dtype=float)
+    if m.cell != "interval":
+        nc = m.mesh.topology.index_map(m.mesh.topology.dim).size_local
+        normals = np.array([m.normal_at(c) for c in x[:: max(1, len(x) // 50)]])
+        if nc and np.abs(normals @ n0).min() < 1.0 - 1e-9:
+            raise NotImplementedError(
+                f"part {part.name!r}: binding particles to a curved shell is not implemented"
+            )
+    d = (pts - x[0]) @ n0
+    xi = pts - d[:, None] * n0
+    xi = np.clip(xi, x.min(axis=0), x.max(axis=0))
+    cells = m._cells_at(xi)
+    if any(len(c) == 0 for c in cells):
+        raise ValueError(f"part {part.name!r}: a bound point found no cell")
+    off = d if offset is None else np.broadcast_to(np.asarray(offset, float), d.shape).copy()
+    return Binding(
+        part.name,
+        xi + off[:, None] * n0 + (pts - d[:, None] * n0 - xi),
+        xi,
+        np.array([c[0] for c in cells], dtype=np.int32),
+        off,
+        np.tile(n0, (len(xi), 1)),
+        np.tile(np.asarray(m.sm.e1_ref(x[:1])[0], float), (len(xi), 1)),
+    )
+
+
+def surface_state(part, binding: Binding, state) -> tuple[np.ndarray, np.ndarray]:
+    """Positions and velocities (M,3) of the bound points for the (d, v) mixed-space arrays
+    ``state`` of the part."""
+    u_d, r_d = _eval_fields(part, state[0], binding)
+    u_v, r_v = _eval_fields(part, state[1], binding)
+    d, n0, t0 = binding.offset[:, None], binding.normal, binding.tangent
+    if part.model.cell == "interval":  # beam in the x-z plane: U = (u_x, u_z), β scalar
+
+        def lift(u, r):
+            full = np.zeros((len(u), 3))
+            full[:, 0], full[:, 2] = u[:, 0], u[:, 1]
+            return full + d * r[:, :1] * t0
+
+        return binding.x0 + lift(u_d, r_d), lift(u_v, r_v)
+    return binding.x0 + u_d + d * np.cross(r_d, n0), u_v + d * np.cross(r_v, n0)
+
+
+def point_loads(part, binding: Binding, forces) -> tuple[np.ndarray, np.ndarray]:
+    """(the consistent nodal loads (mixed-space array) of the forces (M,3) [N] at the bound
+    points, their resultant (3,))."""
+    if binding.matrix is None:
+        binding.matrix = interpolation_matrix(part, binding)
+    F = np.asarray(forces, dtype=float)
+    d = binding.offset
+    if part.model.cell == "interval":
+        g = [F[:, 0], F[:, 2], d * np.sum(binding.tangent * F, axis=1)]
+    else:
+        mom = d[:, None] * np.cross(binding.normal, F)
+        g = [F[:, 0], F[:, 1], F[:, 2], mom[:, 0], mom[:, 1], mom[:, 2]]
+    return binding.matrix.T @ np.concatenate(g), F.sum(axis=0)
+
+
+def _eval_fields(part, array: np.ndarray, b: Binding):
+    """(u, rotation) at the bound points from a mixed-space array: one sparse product with the
+    binding's interpolation matrix."""
+    if b.matrix is None:
+        b.matrix = interpolation_matrix(part, b)
+    vals = (b.matrix @ array).reshape(-1, len(b.xi)).T  # (M, n_u + n_rot)
+    nu = len(part.model.components)
+    return vals[:, :nu], vals[:, nu:]
+
+
+def interpolation_matrix(part, b: Binding):
+    """The sparse matrix I ((n_u + n_rot)·M × N) with I @ w = every displacement and rotation
+    component at the M bound points, for a mixed-space array w of N dofs.
+
+    Built once per binding by evaluating each basis function of each collapsed scalar subspace
+    at the points of the cells in its support (DOLFINx 0.5 has no point interpolation matrix),
+    so a coupling step costs one sparse product, not 2(n_u + n_rot) `Function.eval` calls."""
+    import scipy.sparse as sp
+
+    m = part.model
+    npts = len(b.xi)
+    by_cell: dict[int, list[int]] = {}
+    for i, c in enumerate(b.cells):
+        by_cell.setdefault(int(c), []).append(i)
+    by_cell = {c: np.asarray(ix) for c, ix in by_cell.items()}
+    subs = [(0, c) for c in range(len(m.components))]
+    rot = m.V.sub(1)
+    nrot = rot.num_sub_spaces
+    subs += [(1, c) for c in range(nrot)] if nrot else [(1, None)]
+    rows, cols, vals = [], [], []
+    for k, (a, c) in enumerate(subs):
+        Vs, smap = (m.V.sub(a) if c is None else m.V.sub(a).sub(c)).collapse()
+        smap = np.asarray(smap)
+        f = fem.Function(Vs)
+        support: dict[int, list[int]] = {}
+        for cell in by_cell:
+            for j in Vs.dofmap.cell_dofs(cell):
+                support.setdefault(int(j), []).append(cell)
+        for j, cells in support.items():
+            ix = np.concatenate([by_cell[c_] for c_ in cells])
+            f.x.array[j] = 1.0
+            v = np.asarray(f.eval(b.xi[ix], b.cells[ix])).reshape(-1)
+            f.x.array[j] = 0.0
+            keep = v != 0.0
+            rows.append(k * npts + ix[keep])
+            cols.append(np.full(int(keep.sum()), smap[j]))
+            vals.append(v[keep])
+    n = m.V.dofmap.index_map.size_local * m.V.dofmap.index_map_bs
+    return sp.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+        shape=(len(subs) * npts, n),
+    )
