@@ -16,5 +16,5 @@ Modules, one concept each:
 - :mod:`probes`     displacement probes
 - :mod:`binding`    points bound to the mid-surface: kinematics and consistent point loads
 - :mod:`solver`     ShellSolver(scene) for the runner and the coupling interface
-- :mod:`analytic`   Navier series and plate frequencies (studies, demos)
+- :mod:`analytic`   Navier and Lévy plate series, plate frequencies (tests, studies, demos)
 """

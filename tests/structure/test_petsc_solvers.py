@@ -83,3 +83,30 @@ def test_newton_divergence_names_the_linear_solver_reason():
     with options("fsi_newton_", ONE_CG_ITERATION), pytest.raises(NewtonDivergence) as err:
         m.solve_static(loads.pressure_form(m, 1e3), steps=1)
     assert "DIVERGED_MAX_IT" in str(err.value) and "fsi_newton_" in str(err.value)
+
+
+def test_a_step_compiles_no_form_and_reuses_its_vectors(root, monkeypatch):
+    """The structure's time step (the paper's walls under a coupling pressure) compiles no form
+    and assembles into the vectors of the first step: fem.form is made to fail after it."""
+    import dolfinx.fem
+    import numpy as np
+
+    from fsi import scene as scenes
+    from fsi.structure.solver import ShellSolver
+
+    s = ShellSolver(scenes.load(root / "scenes" / "deformable_tank.toml"))
+    for p in s.parts:
+        s.apply_pressure(lambda x: 1e4 * np.maximum(4.0 - x[2], 0.0), p.name)
+    s.setup_dynamics()
+    s.advance(s.time_step)
+    s.interface_force(s.parts[0].name)
+    vectors = [(id(p._f), id(p._fp)) for p in s.parts]
+
+    def no_compile(*args, **kw):
+        raise AssertionError("fem.form called inside a step")
+
+    monkeypatch.setattr(dolfinx.fem, "form", no_compile)
+    for _ in range(3):
+        s.advance(s.time_step)
+        s.interface_force(s.parts[0].name)
+    assert [(id(p._f), id(p._fp)) for p in s.parts] == vectors
