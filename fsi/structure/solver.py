@@ -30,7 +30,8 @@ import numpy as np
 from dolfinx import fem
 from petsc4py import PETSc
 
-from . import analyses, binding, parts, probes
+from . import analyses, parts, probes
+from . import binding as bound
 from . import loads as loads_mod
 from .binding import Binding
 from .meshing import AXES
@@ -136,9 +137,6 @@ class ShellSolver:
     def time_step(self) -> float:
         return self.scene.structure.time_step
 
-    def part_names(self) -> list[str]:
-        return [p.name for p in self.parts]
-
     def _wall_cache(self, p: Part):
         if p._wall is None:
             m = p.model
@@ -170,7 +168,7 @@ class ShellSolver:
     def bind(self, points, part: str | None = None, offset=None) -> Binding:
         """Bind spatial points (M,3) to material points of a flat part
         (:func:`fsi.structure.binding.bind`)."""
-        return binding.bind(self._part(part), points, offset)
+        return bound.bind(self._part(part), points, offset)
 
     def pressure_binding(self, part: str | None = None) -> Binding:
         """The dof points of the part's pressure space, bound with the offset t/2 towards the
@@ -191,13 +189,13 @@ class ShellSolver:
             out[p.name] = (d, nm.v.array + dt * nm.a.array)
         return out
 
-    def surface_state(self, binding_, state=None) -> tuple[np.ndarray, np.ndarray]:
+    def surface_state(self, binding, state=None) -> tuple[np.ndarray, np.ndarray]:
         """Positions and velocities (M,3) of the bound points (:func:`fsi.structure.binding.
         surface_state`); ``state`` = (d, v) arrays of the part (default: now)."""
-        p = self._part(binding_.part)
+        p = self._part(binding.part)
         if state is None:
             state = self.state_arrays()[p.name]
-        return binding.surface_state(p, binding_, state)
+        return bound.surface_state(p, binding, state)
 
     def _pressure_space(self, p: Part) -> Part:
         """Create the part's pressure Function once: Lagrange P1/Q1 on the part's mesh. The SPH
@@ -222,13 +220,13 @@ class ShellSolver:
         prt.pressure.interpolate(p)
         prt.pressure.x.scatter_forward()
 
-    def set_point_forces(self, forces, binding_: Binding) -> None:
+    def set_point_forces(self, forces, binding: Binding) -> None:
         """Forces (M,3) [N] acting at bound points, as consistent nodal loads
         (:func:`fsi.structure.binding.point_loads`): the power they put into the structure is
         Σ F·v of the points, exactly what the fluid's particles receive back (fsi.coupling,
         load = "particle_force")."""
-        p = self._part(binding_.part)
-        p._point_forces, p._point_resultant = binding.point_loads(p, binding_, forces)
+        p = self._part(binding.part)
+        p._point_forces, p._point_resultant = bound.point_loads(p, binding, forces)
 
     def interface_force(self, part: str | None = None) -> dict:
         """Resultant [N] (3,) of the interface load: ``nodal`` the sum of the nodal forces −Q·P
