@@ -216,22 +216,19 @@ class FluidBox:
         import dolfinx.fem.petsc
         import ufl
         from dolfinx import fem
-        from petsc4py import PETSc
+
+        from fsi.structure.linear_solvers import checked_solve, direct_solver
 
         u, v = ufl.TrialFunction(self.V), ufl.TestFunction(self.V)
         a = (ufl.inner(ufl.grad(u), ufl.grad(v)) - kappa**2 * u * v) * ufl.dx
         A = dolfinx.fem.petsc.assemble_matrix(fem.form(a), bcs=self.bcs)
         A.assemble()
-        ksp = PETSc.KSP().create(self.mesh.comm)
-        ksp.setOperators(A)
-        ksp.setType("preonly")
-        ksp.getPC().setType("lu")
-        ksp.getPC().setFactorSolverType("mumps")
+        ksp = direct_solver(A, "fsi_added_mass_")
         phi = A.createVecRight()
         n = len(loads)
         Ma = np.zeros((n, n))
         for j, b in enumerate(loads):
-            ksp.solve(b, phi)
+            checked_solve(ksp, b, phi, f"added mass (Laplace problem, κ = {kappa:g} 1/m)")
             for i, bi in enumerate(loads):
                 Ma[i, j] = rho * bi.dot(phi)
         ksp.destroy()

@@ -15,6 +15,7 @@ prefix                solve                                                     
 ``fsi_newmark_mass_`` Newmark start, M a0 = f0 − C v0 − f_int(d0)                   dynamics
 ``fsi_modal_``        SLEPc EPS of K φ = ω² M φ (its shift-invert KSP:              modal
                       ``fsi_modal_st_``)
+``fsi_added_mass_``   the Laplace problem of the wet-mode reference (coupling)      added_mass
 ====================  ============================================================  ==========
 
 :func:`checked_solve` raises :class:`LinearSolveError` naming the KSP's converged reason
