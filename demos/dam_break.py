@@ -10,7 +10,8 @@
 # **Reference.** Martin & Moyce (1952), Phil. Trans. R. Soc. A 244:312–324, column a = 2.25 in:
 # non-dimensional front Z = z/a against T = t √(2g/a); Koshizuka & Oka (1996) alongside.
 #
-# **Claim checked at the end.** Z(T) is within 10 % of Martin & Moyce for 1 <= T <= 3.
+# **Claim checked at the end.** Z(T) is within 10 % of Martin & Moyce for 1 <= T <= 3 (the
+# suite runs this demo as its dam-break validation; there is no second copy in tests/).
 
 # +
 import argparse
@@ -37,5 +38,6 @@ for tr, zr, z, e in rows:
 for tr, zr, z, e in compare(T, Z, KOSHIZUKA_OKA, (0.0, 3.2)):
     print(f"Koshizuka & Oka T = {tr:.3f}: {zr:.3f}, SPH {z:.3f} ({e:+.2%})")
 worst = max(abs(r[3]) for r in rows)
+assert len(rows) == 3 and Z[0] == 1.0 and Z[-1] - Z[0] > 1.0, "the front did not run out"
 assert worst < 0.10, f"front off Martin & Moyce by {worst:.1%} (limit 10 %)"
 print(f"claim holds: worst error {worst:.1%} for 1 <= T <= 3")
