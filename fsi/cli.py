@@ -403,9 +403,11 @@ def _module_main(module: str, argv: list[str]) -> int:
 def _logging(verbose: int, quiet: bool) -> None:
     """fsi's own log at INFO (-q: WARNING, -vv: DEBUG); everything else at WARNING (-v: INFO).
 
-    The others are kept out by a filter on the handler, not by the root logger's level: the
-    compiler lines of FFCx's JIT are logged to the root logger by distutils, which sets the
-    root logger's level itself (``distutils.log.set_verbosity``)."""
+    The others are kept out by a filter on fsi's own handler, not by the root logger's level:
+    the compiler lines of FFCx's JIT are logged to the root logger by distutils, which sets
+    the root logger's level itself (``distutils.log.set_verbosity``). Handlers that are there
+    already (an embedding program's, pytest's) are left as they are: a filter put on them
+    would outlive the command and hide fsi's DEBUG records from them."""
     debug = verbose > 1
     own = logging.WARNING if quiet else (logging.DEBUG if debug else logging.INFO)
     other = logging.DEBUG if debug else (logging.INFO if verbose and not quiet else logging.WARNING)
@@ -414,9 +416,17 @@ def _logging(verbose: int, quiet: bool) -> None:
         mine = record.name == "fsi" or record.name.startswith("fsi.")
         return record.levelno >= (own if mine else other)
 
-    logging.basicConfig(level=min(own, other), format="%(levelname)s %(name)s: %(message)s")
-    for handler in logging.getLogger().handlers:
-        handler.addFilter(keep)
+    root = logging.getLogger()
+    ours = [h for h in root.handlers if getattr(h, "fsi_cli", False)]
+    if not root.handlers:  # a handler of our own; one that is already there (pytest's) is kept
+        handler = logging.StreamHandler()
+        handler.setFormatter(logging.Formatter("%(levelname)s %(name)s: %(message)s"))
+        handler.fsi_cli = True
+        root.addHandler(handler)
+        ours = [handler]
+    for handler in ours:
+        handler.filters = [keep]  # a second call replaces the filter, it does not stack one
+        root.setLevel(min(own, other))
     logging.getLogger("fsi").setLevel(own)
 
 
