@@ -152,6 +152,9 @@ def _parser() -> argparse.ArgumentParser:
     one = sub.add_parser("render", parents=[looks], help="one picture of a finished run")
     one.add_argument("--time", type=float, help="s; the nearest snapshot (default: the last)")
     one.add_argument("--png", type=Path, help="the file (default: OUT/renders/view_...png)")
+    one.add_argument(
+        "--range", type=_pair, metavar="LO,HI", help="colour range (default: 1st-99th percentile)"
+    )
 
     names = _study_names()
     s = sub.add_parser(
@@ -167,6 +170,14 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("name", choices=sorted(BENCHES))
     b.add_argument("args", nargs=argparse.REMAINDER)
     return p
+
+
+def _pair(text: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: give LO,HI, two numbers") from None
+    return lo, hi
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -366,9 +377,8 @@ def _render(args) -> int:
     default = f"view_{'last' if args.time is None else f'{args.time:g}s'}_{args.field}.png"
     path = args.png or args.out / "renders" / default
     try:
-        made = render(
-            args.out, path, time=args.time, colour=args.field, camera=args.camera, size=args.size
-        )
+        made = render(args.out, path, time=args.time, colour=args.field, camera=args.camera,
+                      size=args.size, clim=args.range)  # fmt: skip
     except (FileNotFoundError, ValueError) as err:  # not a run, no snapshots, a bad camera
         print(f"fsi: error: {err}", file=sys.stderr)
         return 2

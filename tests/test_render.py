@@ -238,6 +238,18 @@ def test_fsi_render_draws_another_time_field_and_camera(run3d, tmp_path):
     assert map_fraction(img, "viridis") > 0.01  # speed = t: one colour, but on the map
     bad = subprocess.run(cmd[:5] + ["--camera", "sideways"], capture_output=True, text=True)
     assert bad.returncode == 2 and "camera 'sideways'" in bad.stderr
+    # a given colour range is the one drawn: speed = t = 0.29 everywhere sits at 0.3 of the map
+    # in 0..0.97 (blue-teal), at its high end in -10..0.29 (yellow)
+    for rng, end, other in (
+        ("0,0.97", (0.2, 0.4), (0.9, 1.0)),
+        ("-10,0.29", (0.9, 1.0), (0.2, 0.4)),
+    ):
+        done = subprocess.run(cmd + [f"--range={rng}"], capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        img = np.asarray(Image.open(png).convert("RGB"))
+        assert map_fraction(img, "viridis", *end) > 10 * map_fraction(img, "viridis", *other), rng
+    flipped = subprocess.run(cmd + ["--range=5,1"], capture_output=True, text=True)
+    assert flipped.returncode == 2 and "low end must be below" in flipped.stderr
 
 
 def test_view_refuses_3d_in_a_process_with_dolfinx(tmp_path, monkeypatch):

@@ -194,9 +194,16 @@ def _round_scale(s: float) -> float:
 # ---- views -------------------------------------------------------------------------------------
 class Snapshots:
     """The snapshots ``frames`` (indices into ``run.times``; default all) of a run read once,
-    with the colour range of ``colour`` and the shells' warp scale over all of them."""
+    with the colour range of ``colour`` (or the given ``clim``: to compare runs in one range)
+    and the shells' warp scale over all of them."""
 
-    def __init__(self, run: Run, colour: str = "pressure", frames: list[int] | None = None):
+    def __init__(
+        self,
+        run: Run,
+        colour: str = "pressure",
+        frames: list[int] | None = None,
+        clim: tuple[float, float] | None = None,
+    ):
         if colour not in FIELDS:
             raise ValueError(f"colour field {colour!r}: one of {', '.join(FIELDS)}")
         self.run, self.colour = run, colour
@@ -210,7 +217,7 @@ class Snapshots:
             t_shell = np.array([t for t, _ in series])
             nearest = {k: int(np.argmin(np.abs(t_shell - times[k]))) for k in self.frames}
             self.shells[name] = {k: shell_frame(series[j][1]) for k, j in nearest.items()}
-        self.clim = _clim([v for _, v in self.fluid.values()])
+        self.clim = tuple(clim) if clim else _clim([v for _, v in self.fluid.values()])
         all_shells = [f for frames_ in self.shells.values() for f in frames_.values()]
         self.scale, self.umax = warp_scale(all_shells)
         self.ulim = (0.0, self.umax if self.umax > 0 else 1.0)
@@ -557,12 +564,16 @@ def render(
     colour: str = "pressure",
     camera: str = "iso",
     size: tuple[int, int] = (800, 600),
+    clim: tuple[float, float] | None = None,
 ) -> Path:
-    """One picture of a finished run at the snapshot nearest ``time`` (default: the last)."""
+    """One picture of a finished run at the snapshot nearest ``time`` (default: the last);
+    ``clim``: the colour range (default: that of the snapshot, 1st to 99th percentile)."""
     run = load_run(out_dir)
     times = run.times
     if not len(times):
         raise ValueError(f"{out_dir}: no particle or shell snapshots to draw")
     k = len(times) - 1 if time is None else int(np.argmin(np.abs(times - time)))
-    with View(Snapshots(run, colour, [k]), camera=camera, size=size) as view:
+    if clim is not None and not clim[0] < clim[1]:
+        raise ValueError(f"colour range {clim}: the low end must be below the high end")
+    with View(Snapshots(run, colour, [k], clim), camera=camera, size=size) as view:
         return view.save(k, Path(path))

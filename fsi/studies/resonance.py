@@ -131,21 +131,30 @@ def run_paper_ratio(ratio, duration, deformable, out: Path, spacing=None, thread
 
 
 def side_by_side(rigid: Path, deformable: Path, t: float, path: Path) -> Path:
-    """The rigid and the deformable tank at the snapshot nearest ``t``, one picture beside the
-    other (the paper's Figs. 17-18); each drawn by ``fsi render`` in a child process (VTK and
-    DOLFINx do not share a process, see fsi.io.report)."""
+    """The rigid and the deformable tank at their common snapshot nearest ``t``, one picture
+    beside the other in one pressure range (the paper's Figs. 17-18); each drawn by
+    ``fsi render`` in a child process (VTK and DOLFINx do not share a process, see
+    fsi.io.report)."""
     import subprocess
     import sys
     import tempfile
 
     from PIL import Image, ImageDraw
 
+    from fsi.io.render import _clim, fluid_frame, load_run
+
+    runs = [load_run(rigid), load_run(deformable)]
+    times = runs[0].times
+    t_snap = float(times[np.argmin(np.abs(times - t))])  # both runs write the same instants
+    frames = [r.particles[int(np.argmin(np.abs(r.times - t_snap)))][1] for r in runs]
+    lo, hi = _clim([fluid_frame(f, "pressure")[1] for f in frames])
     images = []
     with tempfile.TemporaryDirectory() as tmp:
         for run_dir, name in ((rigid, "rigid"), (deformable, "deformable")):
             png = Path(tmp) / f"{name}.png"
-            cmd = [sys.executable, "-m", "fsi.cli", "render", str(run_dir), "--time", f"{t}",
-                   "--png", str(png), "--camera", "front", "--size", "700x600"]  # fmt: skip
+            cmd = [sys.executable, "-m", "fsi.cli", "render", str(run_dir), "--time", f"{t_snap}",
+                   "--png", str(png), "--camera", "front", "--size", "700x600",
+                   f"--range={lo},{hi}"]  # fmt: skip
             subprocess.run(cmd, check=True, capture_output=True)
             im = Image.open(png).convert("RGB")
             ImageDraw.Draw(im).text((10, 45), f"{name} walls", fill="black")
