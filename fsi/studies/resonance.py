@@ -13,10 +13,10 @@ the 3D tank (width --width) at the coarser --spacing.
 ``--tank paper`` sweeps scenes/deformable_tank.toml (5.0 × 5.5 × 8.0 m, 4 m of water, the two
 Table 1 walls, f1 = 0.393 Hz) and the same tank with rigid walls (its [[wall]]s removed) at
 each ratio (ω_f/ω1 = 0.9 … 1.1): A_max at the right-wall gauge over w, both curves on one plot,
-and the two tanks side by side at the time of the deformable tank's largest run-up (the
-paper's Figs. 17-18). Each run is an ordinary run folder under OUT (probes, snapshots, summary);
-a complete one is read again instead of repeated, so a stopped sweep continues. Long: about
-2 × 5-10 min a ratio for 10 s on a 2-core machine.
+and at each ratio the two tanks side by side at the time of the deformable tank's largest
+run-up (the paper's Figs. 17-18). Each run is an ordinary run folder under OUT (probes,
+snapshots, summary); a complete one is read again instead of repeated, so a stopped sweep
+continues. Long: about 2 × 5-10 min a ratio for 10 s on a 2-core machine.
 
     fsi study resonance --tank paper --out runs/resonance-paper [--duration 10] [--ratios ...]
 """
@@ -206,15 +206,13 @@ def main_paper(args) -> int:
     ax.legend()
     fig.tight_layout()
     save_figure(fig, args.out / "resonance_paper.png")
-    # Figs. 17-18: both tanks at the time of the deformable tank's largest run-up
-    peak = max((r for r in rows if r["deformable"]), key=lambda r: r["A_max_m"])
-    twin = next(r for r in rows if not r["deformable"] and r["ratio"] == peak["ratio"])
-    png = side_by_side(args.out / twin["run"], args.out / peak["run"], peak["t_at_max_s"],
-                       args.out / "rigid_beside_deformable.png")  # fmt: skip
-    print(
-        f"rigid (left) and deformable (right) at t = {peak['t_at_max_s']:.2f} s, "
-        f"ω_f/ω1 = {peak['ratio']}: {png}"
-    )
+    # Figs. 17-18: at each ratio, both tanks at the time of the deformable tank's largest run-up
+    for dr in (r for r in rows if r["deformable"]):
+        twin = next(r for r in rows if not r["deformable"] and r["ratio"] == dr["ratio"])
+        png = args.out / f"rigid_beside_deformable_ratio{dr['ratio']:.3f}.png"
+        side_by_side(args.out / twin["run"], args.out / dr["run"], dr["t_at_max_s"], png)
+        print(f"rigid (left) and deformable (right) at t = {dr['t_at_max_s']:.2f} s, "
+              f"ω_f/ω1 = {dr['ratio']}: {png}")  # fmt: skip
     return 0
 
 
