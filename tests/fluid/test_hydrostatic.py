@@ -78,6 +78,7 @@ def test_hydrostatic_2d_and_noise_of_the_three_density_treatments():
     assert noise["MLS"] < noise["none"] and noise["delta-SPH"] < noise["none"], noise
 
 
+@pytest.mark.slow
 def test_hydrostatic_2d_default_cubic_kernel_is_noisier():
     # The scene defaults (cubic spline, MLS): recorded, not held to item 3. The square lattice
     # rearranges under the cubic spline (peak speed ~10 % of sqrt(gH) at 0.25 s, 1-2 % at 2 s;

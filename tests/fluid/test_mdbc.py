@@ -72,6 +72,7 @@ def wall_pressure(wall, delta):
     return e.mean(), e.std()
 
 
+@pytest.mark.slow
 def test_hydrostatic_wall_pressure_dbc_and_mdbc():
     # p at the first layer of the left wall against ρ0 g (H − z): bias and noise within 2 % of
     # ρ0 g H (measured about 0.5 % for both)
