@@ -161,9 +161,10 @@ def newton_failure(err: Exception, t: float | None = None) -> Diverged | None:
 
 
 def limiting_particle(solver) -> dict:
-    """The fluid particle that sets the step of eq. (12) (the larger of its force |f| and its
-    signal speed, each as the step it allows), with its state and its distance to the nearest
-    boundary particle: where a collapsing step comes from."""
+    """The fluid particle with the smallest step of eq. (12) (its force |f| or its signal
+    speed, each as the step it allows), from the rates of the step just taken (eq. (12) itself
+    used the first stage's; the body force is left out), with its state and its distance to
+    the nearest boundary particle: where a collapsing step comes from."""
     fluid = np.flatnonzero(solver.kind == 0)
     f = np.linalg.norm(solver.acc[fluid], axis=1)
     t_force = np.sqrt(solver.h / np.maximum(f, 1e-300))

@@ -9,6 +9,7 @@ colour map; the report parses as HTML, is self-contained and names every probe a
 from __future__ import annotations
 
 import base64
+import copy
 import io
 import json
 from html.parser import HTMLParser
@@ -16,6 +17,7 @@ from html.parser import HTMLParser
 import meshio
 import numpy as np
 import pytest
+from conftest import PLATE
 from PIL import Image
 from test_render import map_fraction, write_run
 
@@ -26,26 +28,15 @@ from fsi.io.plots import probe_plots
 from fsi.io.render import load_run
 from fsi.io.report import make_pictures, study_report
 
-PLATE_DYNAMIC = {
-    "scene": {"name": "plate_dyn", "dimension": 3, "duration": 0.02},
-    "shell": [
-        {
-            "name": "plate",
-            "kind": "rectangle",
-            "lx": 1.0,
-            "ly": 1.0,
-            "thickness": 0.01,
-            "material": {"E": 2.1e11, "nu": 0.3, "density": 7850.0},
-            "nx": 4,
-            "ny": 4,
-            "edges": {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")},
-        }
-    ],
-    "load": [{"kind": "uniform", "pressure": 1000.0, "time": "step"}],
-    "structure": {"numerics": {"analysis": "dynamic", "time_step": 0.002}},
-    "probe": [{"name": "w_centre", "kind": "displacement", "position": [0.5, 0.5, 0.0]}],
-    "output": {"interval": 0.004},
-}
+# the shared plate (conftest.PLATE) in Newmark dynamics under a step load, snapshots every 2 steps
+PLATE_DYNAMIC = copy.deepcopy(PLATE)
+PLATE_DYNAMIC["scene"] = {"name": "plate_dyn", "dimension": 3, "duration": 0.02}
+PLATE_DYNAMIC["shell"][0].update(
+    nx=4, ny=4, edges={e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
+)
+PLATE_DYNAMIC["load"] = [{"kind": "uniform", "pressure": 1000.0, "time": "step"}]
+PLATE_DYNAMIC["structure"] = {"numerics": {"analysis": "dynamic", "time_step": 0.002}}
+PLATE_DYNAMIC["output"] = {"interval": 0.004}
 
 
 class Page(HTMLParser):

@@ -77,6 +77,18 @@ def simpson(n: int) -> tuple[np.ndarray, np.ndarray]:
 RULES = {"lobatto": lobatto, "simpson": simpson}
 
 
+@njit(cache=True, inline="always")
+def _lateral_inverse(D, Dff, Dffi):
+    """Dffi = the inverse of the lateral block D_ff (rows and columns 1, 2 of D), embedded in a
+    3x3 with a unit (0, 0) entry so that inv3 serves."""
+    Dff[0, 0], Dff[0, 1], Dff[0, 2] = 1.0, 0.0, 0.0
+    Dff[1, 0], Dff[2, 0] = 0.0, 0.0
+    for i in range(1, 3):
+        for j in range(1, 3):
+            Dff[i, j] = D[i, j]
+    inv3(Dff, Dffi)
+
+
 @njit(cache=True)
 def _uniaxial_point(eps, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D, lat, wv, wm):
     """Layer with σ22 = σ12 = 0: Newton on the lateral strains (lat: initial guess, updated);
@@ -90,22 +102,11 @@ def _uniaxial_point(eps, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D, lat, wv, wm)
         eb, dg = return_point(e, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D, wv, wm)
         if abs(sig[1]) + abs(sig[2]) <= 1e-12 * sy:
             break
-        # solve the 2x2 system D_ff Δ = −σ_f (embedded in a 3x3 with a unit (0, 0) entry)
-        Dff[0, 0], Dff[0, 1], Dff[0, 2] = 1.0, 0.0, 0.0
-        Dff[1, 0], Dff[2, 0] = 0.0, 0.0
-        for i in range(1, 3):
-            for j in range(1, 3):
-                Dff[i, j] = D[i, j]
-        inv3(Dff, Dffi)
+        _lateral_inverse(D, Dff, Dffi)  # Δ = −D_ff⁻¹ σ_f
         for i in range(1, 3):
             e[i] -= Dffi[i, 1] * sig[1] + Dffi[i, 2] * sig[2]
     lat[0], lat[1] = e[1], e[2]
-    Dff[0, 0], Dff[0, 1], Dff[0, 2] = 1.0, 0.0, 0.0
-    Dff[1, 0], Dff[2, 0] = 0.0, 0.0
-    for i in range(1, 3):
-        for j in range(1, 3):
-            Dff[i, j] = D[i, j]
-    inv3(Dff, Dffi)
+    _lateral_inverse(D, Dff, Dffi)
     d = D[0, 0]
     for i in range(1, 3):
         for j in range(1, 3):

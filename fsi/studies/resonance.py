@@ -98,16 +98,15 @@ def run_paper_ratio(ratio, duration, deformable, out: Path, spacing=None, thread
     the run (a diverged run says so in ``status`` and ``t_end_s``)."""
     from fsi.run import run
 
+    scene = paper_scene(ratio, duration, deformable, spacing, threads)
     summary_path = out / "summary.json"
     done = summary_path.is_file() and json.loads(summary_path.read_text()).get("status")
     if done not in ("complete", "diverged"):  # a diverged run is a result: it is not repeated
-        scene = paper_scene(ratio, duration, deformable, spacing, threads)
         run(scene, out, force=out.exists(), pictures=False)
     summary = json.loads(summary_path.read_text())
     probes = np.genfromtxt(out / "probes.csv", delimiter=",", names=True)
     rise = probes["gauge_right"] - probes["gauge_right"][0]
     k = int(np.argmax(rise))
-    scene = paper_scene(ratio, duration, deformable, spacing)
     f = scene.excitation.frequency
     w = scene.excitation.amplitude / (2 * math.pi * f) ** 2
     row = {
