@@ -16,6 +16,7 @@ def test_check_prints_derived_values(root, capsys):
     assert cli.main(["check", str(root / "scenes/deformable_tank.toml")]) == 0
     text = capsys.readouterr().out
     assert "first sloshing frequency = 0.393 Hz" in text and "coupling" in text
+    assert "# derived: structure.numerics.newmark_gamma = 0.6 because" in text
 
 
 def test_check_bad_scene_exits_2_with_the_field(tmp_path, capsys):

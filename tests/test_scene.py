@@ -237,3 +237,32 @@ def test_resolved_toml_is_valid_toml(root):
     data = tomllib.loads(text)
     assert data["excitation"]["frequency"] == pytest.approx(0.8982518546, rel=1e-9)
     assert "frequency_ratio" not in data["excitation"]
+
+
+def test_coupled_newmark_is_implied_and_shown_as_derived(root, tmp_path):
+    # A deformable wall's Newmark step defaults to γ = 0.6, β = (γ + ½)²/4 = 0.3025 (the
+    # numerical damping of the shell's unresolved modes, fsi.coupling.scheme); a rigid scene and
+    # a shell alone keep average acceleration γ = ½, β = ¼. The implied values are noted and
+    # printed as derived, and the resolved file repeats them as written values.
+    s = scenes.load(root / "scenes/deformable_tank.toml")
+    assert (s.structure.newmark_gamma, s.structure.newmark_beta) == (0.6, 0.3025)
+    assert {n.path: n.value for n in s.implied} == {
+        "structure.numerics.newmark_gamma": 0.6,
+        "structure.numerics.newmark_beta": 0.3025,
+    }
+    text = resolved_toml(s)
+    assert "# derived: structure.numerics.newmark_gamma = 0.6 because a coupled wall" in text
+    path = tmp_path / "scene.resolved.toml"
+    path.write_text(text)
+    again = scenes.load(path)
+    assert again.structure == s.structure and again.implied == ()
+    # one of the pair written: nothing implied (the file's choice is kept whole)
+    mine = s.with_overrides({"structure.numerics.newmark_gamma": 0.55})
+    assert (mine.structure.newmark_gamma, mine.structure.newmark_beta) == (0.55, 0.25)
+    assert mine.implied == ()
+    # an override of an unrelated field re-implies the pair, still noted as derived
+    longer = s.with_overrides({"scene.duration": 0.5})
+    assert longer.structure == s.structure and longer.implied == s.implied
+    rigid = scenes.load(root / "scenes/rigid_tank.toml")
+    assert (rigid.structure.newmark_gamma, rigid.structure.newmark_beta) == (0.5, 0.25)
+    assert rigid.implied == ()

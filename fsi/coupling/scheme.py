@@ -69,8 +69,10 @@ from .transfer import (
 
 log = logging.getLogger(__name__)
 
+#: the choices of the scene's [coupling] (fsi.scene.schema.Coupling reads them from here)
 SCHEMES = ("staggered", "implicit")
 LOADS = ("pressure", "particle_force")
+INITIAL_STATES = ("hydrostatic", "undeformed")
 
 
 class CouplingDivergedError(RuntimeError):
@@ -83,10 +85,6 @@ class CoupledScheme:
     def __init__(self, fluid: Fluid, structure: Structure, sides, config):
         if not isinstance(fluid, Fluid) or not isinstance(structure, Structure):
             raise TypeError("CoupledScheme needs a coupling.Fluid and a coupling.Structure")
-        if config.scheme not in SCHEMES:
-            raise ValueError(f"coupling.scheme must be one of {SCHEMES}, got {config.scheme!r}")
-        if config.load not in LOADS:
-            raise ValueError(f"coupling.load must be one of {LOADS}, got {config.load!r}")
         self.fluid, self.structure, self.config = fluid, structure, config
         self.order = PRESSURE_ORDER[config.pressure]
         self.dt = structure.time_step

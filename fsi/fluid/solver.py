@@ -84,11 +84,11 @@ class FluidSolver:
         dx = num.spacing
         self.rho0 = fluid.density
         self.g = fluid.gravity
-        self.h = scales.smoothing_length(dx, num.h_ratio)
+        # h, c0 and B as the scene derived them once (`fsi.fluid.scales`, `scene.derived`)
+        d = scene.derived
+        self.h, self.c0, self.B = d.h, d.c0, d.B
         depth = tank.fill_depth
-        self.c0 = scales.sound_speed(num.sound_speed, self.g, depth)
         self.gamma = scales.GAMMA
-        self.B = scales.tait_b(self.c0, self.rho0, self.gamma)
         self.kernel = get_kernel(num.kernel)
         if num.viscosity not in VISCOSITY:
             raise ValueError(f"unknown viscosity {num.viscosity!r}; choose from {list(VISCOSITY)}")

@@ -335,4 +335,5 @@ def resolved_toml(scene: scenes.Scene) -> str:
         f"# Resolved scene written by fsi {fsi.__version__}: every default filled in.\n"
         f"# Derived: {json.dumps(finite_json(scenes.derived_dict(scene)))}\n"
     )
+    head += "".join(f"# {note}\n" for note in scene.implied)  # not written in the scene
     return head + toml_writer.dumps(scenes.to_dict(scene))

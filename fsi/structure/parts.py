@@ -40,7 +40,7 @@ class Part:
     integrator: Newmark | None = None
     pressure: fem.Function | None = None
     result: dict = field(default_factory=dict)
-    thickness: float = 0.0
+    wet_offset: float = 0.0  # a wall's t/2 from its mid-surface to the wet face
     # caches filled on first use
     _probes: list | None = None  # (name, component, position, cells)
     _u_probe: tuple | None = None  # (collapsed displacement Function, dof map)
@@ -121,7 +121,7 @@ def wall_part(wall, scene, element, fake_fluid: bool) -> Part:
     tank = scene.tank
     if tank is None:
         raise ValueError("a [[wall]] needs a [tank] for its size")
-    half = 0.5 * wall.thickness
+    half = wall.mid_offset
     if wall.mesh_file is not None:  # its pressure side is the inside of the tank, as generated
         normal = (0.0, 0.0, 1.0) if wall.side == "bottom" else meshing.INWARD[wall.side]
         sm = meshing.from_file(wall.mesh_file, normal=normal)
@@ -132,7 +132,7 @@ def wall_part(wall, scene, element, fake_fluid: bool) -> Part:
             wall.side, tank.length, tank.width, tank.height, wall.elements, wall.cell, offset=half
         )
     m = model(sm, wall, dict(wall.supports), scene, element)
-    return Part(wall.side, sm, m, wall_loads(scene, fake_fluid), thickness=wall.thickness)
+    return Part(wall.side, sm, m, wall_loads(scene, fake_fluid), wet_offset=wall.mid_offset)
 
 
 def beam_shell_part(shell, scene, element) -> Part:
@@ -150,7 +150,7 @@ def beam_wall_part(wall, scene, element, fake_fluid: bool) -> Part:
     "bottom", "top"; the bottom (side = "bottom") a horizontal one, ends "left", "right"; the
     mid-line t/2 outside the tank's inner face."""
     tank = scene.tank
-    half = 0.5 * wall.thickness
+    half = wall.mid_offset
     if wall.side == "bottom":
         p0, p1, names, nrm = (0, 0, -half), (tank.length, 0, -half), ("left", "right"), (0, 0, 1.0)
     else:
@@ -160,7 +160,7 @@ def beam_wall_part(wall, scene, element, fake_fluid: bool) -> Part:
     sm = meshing.line(p0, p1, wall.elements, names, nrm)
     supports = {k: v for k, v in wall.supports.items() if k in names}
     m = model(sm, wall, supports, scene, element, BeamModel)
-    return Part(wall.side, sm, m, wall_loads(scene, fake_fluid), thickness=wall.thickness)
+    return Part(wall.side, sm, m, wall_loads(scene, fake_fluid), wet_offset=wall.mid_offset)
 
 
 def model(sm, obj, supports, scene, element, cls=None) -> ShellModel:

@@ -175,7 +175,7 @@ class ShellSolver:
         liquid: where the wet face is, and so where the fluid pressure is sampled."""
         p = self._pressure_space(self._part(part))
         X = p.pressure.function_space.tabulate_dof_coordinates()
-        return self.bind(X, p.name, offset=0.5 * p.thickness)
+        return self.bind(X, p.name, offset=p.wet_offset)
 
     def state_arrays(self, predict: float = 0.0) -> dict:
         """(d, v) mixed-space arrays of every part: now, or predicted ``predict`` ahead by the

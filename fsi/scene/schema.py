@@ -1,0 +1,410 @@
+"""The scene's schema: frozen dataclasses in SI units (m, s, kg, Pa), each field declared with
+its default, its allowed range or choices and its unit, so that validation
+(:mod:`fsi.scene.validation`) and its messages come from the declaration.
+
+A default that depends on other fields is declared next to the field as an :class:`Implied`
+with the reason; the reader fills it in where the scene does not give the field, and keeps a
+note of it (``Scene.implied``) so that ``fsi check`` shows it as derived.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fsi.coupling.scheme import INITIAL_STATES, LOADS, SCHEMES
+from fsi.coupling.transfer import PRESSURE_ORDER
+
+from .derived import Derived, Implied
+
+SUPPORTS = ("clamped", "simply_supported", "soft_simply_supported", "free")
+SIDES_3D = ("x-", "x+", "y-", "y+", "bottom")
+SIDES_2D = ("x-", "x+", "bottom")
+
+
+class SceneError(ValueError):
+    """A scene that cannot be run; the message says where and why."""
+
+
+# --------------------------------------------------------------------------------------------
+# Field declarations: the default, the allowed range or choices and the unit live next to the
+# field, so that validation and the messages come from one place.
+
+
+def _num(
+    default=dataclasses.MISSING,
+    *,
+    gt=None,
+    ge=None,
+    le=None,
+    lt=None,
+    unit="",
+    integer=False,
+    hint="",
+    implied: Implied | None = None,
+):
+    meta = {"kind": "int" if integer else "float", "gt": gt, "ge": ge, "le": le, "lt": lt}
+    meta.update(unit=unit, hint=hint, implied=implied)
+    return field(default=default, metadata=meta)
+
+
+def _choice(default, options):
+    return field(default=default, metadata={"kind": "choice", "options": tuple(options)})
+
+
+def _meta(kind, default=dataclasses.MISSING, **extra):
+    if isinstance(default, dict | list | tuple):
+        return field(default_factory=lambda: default, metadata={"kind": kind, **extra})
+    return field(default=default, metadata={"kind": kind, **extra})
+
+
+@dataclass(frozen=True, kw_only=True)
+class SceneInfo:
+    name: str = _meta("name", "scene")  # a plain word: runs/NAME is its default output
+    dimension: int = _choice(3, (2, 3))
+    duration: float = _num(1.0, gt=0.0, unit="s")  # simulated time
+
+
+@dataclass(frozen=True, kw_only=True)
+class Tank:
+    """Inner size of a rectangular tank: 0 ≤ x ≤ length, 0 ≤ y ≤ width, 0 ≤ z ≤ height."""
+
+    length: float = _num(gt=0.0, unit="m")  # along x, the excitation direction
+    width: float = _num(0.0, ge=0.0, unit="m")  # along y; ignored in 2D
+    height: float = _num(gt=0.0, unit="m")
+    fill_depth: float = _num(gt=0.0, unit="m")  # still-water depth H
+    # "cosine": z = H + initial_amplitude·cos(πx/length), the first sloshing mode at rest
+    initial_surface: str = _choice("flat", ("flat", "cosine"))
+    initial_amplitude: float = _num(0.0, ge=0.0, unit="m")
+    # the liquid fills only 0 ≤ x ≤ column_length (a dam-break column on a dry bed); None: all
+    column_length: float | None = _num(None, gt=0.0, unit="m")
+
+
+@dataclass(frozen=True, kw_only=True)
+class FluidNumerics:
+    spacing: float = _num(gt=0.0, unit="m")  # initial particle spacing dx
+    h_ratio: float = _num(
+        1.5, ge=1.0, le=3.0, hint="h = h_ratio·spacing must not be below the spacing"
+    )
+    kernel: str = _choice("cubic", ("cubic", "wendland"))
+    viscosity: str = _choice("artificial", ("artificial", "laminar"))
+    alpha: float = _num(0.01, ge=0.0, le=1.0)  # Monaghan artificial viscosity α
+    # factor on the viscous term of fluid–boundary pairs: 1 = as between fluid particles (a
+    # no-slip wall with the scheme's viscosity), 0 = free slip (fsi.fluid.equations)
+    wall_viscosity: float = _num(1.0, ge=0.0, le=1.0)
+    beta_visc: float = _num(0.0, ge=0.0, le=2.0)  # Monaghan artificial viscosity β
+    sound_speed: Any = _meta("sound_speed", "auto")  # m/s, or "auto": c0 = 10·sqrt(g·H)
+    reinit: str = _choice("mls", ("mls", "shepard", "none"))
+    reinit_interval: int = _num(30, ge=1, integer=True)  # steps between re-initialisations
+    density_diffusion: float = _num(0.0, ge=0.0, le=1.0)  # δ of δ-SPH (0 = off; 0.1 typical)
+    boundary_layers: int = _num(2, ge=1, le=6, integer=True)
+    # wall treatment: "dbc" dynamic boundary particles (Crespo et al. 2007), "mdbc" their
+    # density from a ghost node mirrored into the fluid (English et al. 2022), fsi.fluid.mdbc
+    wall: str = _choice("dbc", ("dbc", "mdbc"))
+    # particle shifting δr = −A h |v| Δt ∇C (Lind et al. 2012, Skillen et al. 2013): A, 0 = off
+    shifting: float = _num(0.0, ge=0.0, le=10.0)
+    cfl: float = _num(0.3, gt=0.0, le=1.0)  # Δt = cfl·min(Δt_f, Δt_cv), paper eq. (12)
+    energy: bool = _meta("bool", False)  # integrate the energy equation (11)
+    # divergence guard (fsi/guard.py): fluid particles tolerated beyond the tank's walls, and
+    # the floor of Δt as a fraction of the estimate at rest
+    lost_particles: int = _num(0, ge=0, integer=True)
+    dt_floor: float = _num(1.0e-3, gt=0.0, lt=1.0)
+    threads: int = _num(0, ge=0, integer=True)  # Numba threads; 0 = the cores free of other work
+
+
+@dataclass(frozen=True, kw_only=True)
+class Fluid:
+    density: float = _num(1000.0, gt=0.0, unit="kg/m3")  # reference density ρ0
+    viscosity: float = _num(1.0e-6, ge=0.0, unit="m2/s")  # kinematic viscosity ν
+    gravity: float = _num(9.81, ge=0.0, unit="m/s2")
+    numerics: FluidNumerics | None = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class Excitation:
+    """Base acceleration a_g(t) of the tank, applied in the tank frame."""
+
+    kind: str = _choice("none", ("none", "harmonic", "record"))
+    amplitude: float = _num(0.0, ge=0.0, unit="m/s2")  # a0 of a0·sin(2πft + phase)
+    frequency: float = _num(0.0, ge=0.0, unit="Hz")  # resolved from frequency_ratio·f1 if given
+    direction: str = _choice("x", ("x", "y"))
+    record: Path | None = _meta("path", None)  # CSV: t [s], a [m/s2]
+    record_scale: float = _num(1.0, unit="-")
+    phase: float = _num(0.0, unit="rad")
+
+    def acceleration(self, t: float) -> float:
+        """a_g(t): a0·sin(2πft + φ), or the record linearly interpolated (0 outside it)."""
+        if self.kind == "harmonic":
+            return self.amplitude * math.sin(2.0 * math.pi * self.frequency * t + self.phase)
+        if self.kind == "record":
+            ts, acc = self.samples()
+            return float(np.interp(t, ts, acc, left=0.0, right=0.0))
+        return 0.0
+
+    def samples(self) -> tuple[np.ndarray, np.ndarray]:
+        """The record as (t, a·record_scale) arrays, for kernels that interpolate it themselves."""
+        ts, acc = read_record(str(self.record))
+        return ts, acc * self.record_scale
+
+
+@functools.lru_cache(maxsize=8)
+def read_record(path: str) -> tuple[np.ndarray, np.ndarray]:
+    data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
+    if data.shape[1] < 2 or data.shape[0] < 2:
+        raise SceneError(f"{path}: an accelerogram needs two columns (t, a) and two rows at least")
+    ts, acc = data[:, 0].copy(), data[:, 1].copy()
+    bad = np.flatnonzero(~(np.isfinite(ts) & np.isfinite(acc)))
+    if bad.size:
+        raise SceneError(
+            f"{path}: row {bad[0] + 1} of the accelerogram is not a finite number "
+            f"(t = {ts[bad[0]]}, a = {acc[bad[0]]}); {bad.size} such row(s)"
+        )
+    if np.any(np.diff(ts) <= 0):
+        raise SceneError(f"{path}: the times of an accelerogram must increase strictly")
+    return ts, acc
+
+
+@dataclass(frozen=True, kw_only=True)
+class Material:
+    E: float = _num(gt=0.0, unit="Pa")
+    nu: float = _num(0.3, ge=0.0, lt=0.5)
+    density: float = _num(gt=0.0, unit="kg/m3")
+    yield_stress: float | None = _num(None, gt=0.0, unit="Pa")  # σ_y; given: elasto-plastic
+    hardening: float = _num(0.0, ge=0.0, unit="Pa")  # A, linear isotropic (paper eq. 22)
+    # Hill coefficients of the generalised Huber–Mises yield function (paper eq. 19, see
+    # fsi.structure.plasticity): yield stress σ_y/√α1 along e1, σ_y/√α2 along e2,
+    # σ_y/√(3 α3) in in-plane shear; α12 couples σ11 σ22; α4, α5 transverse shear 13, 23
+    alpha1: float = _num(1.0, gt=0.0)
+    alpha2: float = _num(1.0, gt=0.0)
+    alpha12: float = _num(1.0)
+    alpha3: float = _num(1.0, gt=0.0)
+    alpha4: float = _num(1.0, gt=0.0)
+    alpha5: float = _num(1.0, gt=0.0)
+
+
+WALL_SUPPORTS = {"bottom": "clamped", "left": "clamped", "right": "clamped", "top": "free"}
+SHELL_EDGES = {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
+#: the edges each shell kind has (a curved edge takes clamped, soft_simply_supported, free)
+SHELL_KIND_EDGES = {
+    "rectangle": ("x0", "x1", "y0", "y1"),
+    "folded": ("x0", "x1", "y0", "y1"),
+    "cylinder": ("bottom", "top"),
+    "cylindrical_panel": ("bottom", "top", "side0", "side1"),
+    "hemisphere": ("equator",),
+}
+SHELL_EDGES_ALL = ("x0", "x1", "y0", "y1", "bottom", "top", "side0", "side1", "equator")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Wall:
+    """A deformable side of the tank (the others stay rigid).
+
+    Its mid-surface lies t/2 outside the tank's inner face, so the wet face is the tank's inner
+    face of the scene. Edges of a side wall: bottom, top, left, right (left/right at the lower /
+    upper horizontal coordinate); of the bottom (side = "bottom"): left/right at x = 0 / length
+    and, in 3D, bottom/top at y = 0 / width.
+    """
+
+    side: str = _choice(None, SIDES_3D)
+    thickness: float = _num(gt=0.0, unit="m")
+    material: Material = _meta("material")
+    elements: int = _num(160, ge=1, integer=True)  # shell elements on this wall (approximate)
+    cell: str = _choice("quadrilateral", ("quadrilateral", "triangle"))
+    mesh_file: Path | None = _meta("path", None)
+    supports: dict = _meta("supports", WALL_SUPPORTS, edges=("bottom", "top", "left", "right"))
+
+    @property
+    def mid_offset(self) -> float:
+        """t/2: how far the mid-surface lies outside the wet face (the tank's inner face)."""
+        return 0.5 * self.thickness
+
+
+@dataclass(frozen=True, kw_only=True)
+class Load:
+    """A load on a shell. Pressure acts along the shell normal (see fsi.structure.loads)."""
+
+    kind: str = _choice(None, ("uniform", "hydrostatic", "point", "self_weight"))
+    shell: str | None = _meta("str", None)  # name of the shell it acts on (the only one if None)
+    pressure: float = _num(0.0, unit="Pa")  # uniform
+    density: float = _num(1000.0, gt=0.0, unit="kg/m3")  # hydrostatic: p = ρ g max(level - s, 0)
+    gravity: float = _num(9.81, ge=0.0, unit="m/s2")
+    level: float = _num(0.0, unit="m")  # hydrostatic: free-surface coordinate along `axis`
+    axis: str = _choice("y", ("x", "y", "z"))
+    force: float = _num(0.0, unit="N")  # point load, along -normal for force > 0
+    position: tuple = _meta("vec3", (0.0, 0.0, 0.0))
+    time: str = _choice("constant", ("constant", "step"))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Shell:
+    """A plate or shell on its own (FEM only)."""
+
+    name: str = _meta("str", "plate")
+    kind: str = _choice(
+        "rectangle", ("rectangle", "folded", "mesh", "cylinder", "cylindrical_panel", "hemisphere")
+    )
+    lx: float = _num(1.0, gt=0.0, unit="m")
+    ly: float = _num(1.0, gt=0.0, unit="m")
+    # curved kinds (axis z, base z = 0): nx cells around (cylinder: a multiple of 4) or along
+    # a meridian (hemisphere), ny cells up the height
+    radius: float = _num(1.0, gt=0.0, unit="m")
+    height: float = _num(1.0, gt=0.0, unit="m")
+    angle: float = _num(90.0, gt=0.0, le=360.0, unit="deg")  # cylindrical_panel opening
+    grading: float = _num(1.0, ge=1.0, le=100.0)  # top / bottom cell height (refines the base)
+    bottom: bool = _meta("bool", False)  # cylinder: a flat bottom plate
+    roof: bool = _meta("bool", False)  # cylinder: a flat roof plate
+    mesh_file: Path | None = _meta("path", None)
+    thickness: float = _num(gt=0.0, unit="m")
+    material: Material = _meta("material")
+    nx: int = _num(16, ge=1, le=2000, integer=True)
+    ny: int = _num(16, ge=1, le=2000, integer=True)
+    cell: str = _choice("quadrilateral", ("quadrilateral", "triangle"))
+    edges: dict = _meta("supports", SHELL_EDGES, edges=SHELL_EDGES_ALL)
+    loads: tuple = _meta("loads", ())
+
+
+def _coupled_newmark(scene, written: set) -> bool:
+    """A scene with a deformable [[wall]] that sets neither Newmark parameter itself."""
+    return bool(scene.walls) and not {"newmark_beta", "newmark_gamma"} & written
+
+
+_DAMPED = (
+    "a coupled wall's Newmark step must damp the shell's unresolved high modes (ω Δt ≫ 1), "
+    "which the partitioned step feeds back into the fluid otherwise (fsi.coupling.scheme)"
+)
+_COUPLED_GAMMA = Implied(0.6, _coupled_newmark, _DAMPED)
+_COUPLED_BETA = Implied(
+    0.3025,
+    _coupled_newmark,
+    "β = (γ + ½)²/4 with the coupled γ = 0.6 keeps the Newmark step unconditionally stable",
+)
+
+
+@dataclass(frozen=True, kw_only=True)
+class StructureNumerics:
+    degree: int = _num(2, ge=1, le=3, integer=True)
+    geometry: str = _choice("linear", ("linear", "nonlinear"))
+    analysis: str = _choice("static", ("static", "modal", "dynamic"))
+    modes: int = _num(4, ge=1, le=100, integer=True)
+    time_step: float = _num(1.0e-3, gt=0.0, unit="s")
+    # average acceleration (γ = ½, β = ¼: no numerical damping) unless the scene is coupled
+    newmark_beta: float = _num(0.25, gt=0.0, le=0.5, implied=_COUPLED_BETA)
+    newmark_gamma: float = _num(0.5, ge=0.5, le=1.0, implied=_COUPLED_GAMMA)
+    rayleigh_alpha: float = _num(0.0, ge=0.0, unit="1/s")
+    rayleigh_beta: float = _num(0.0, ge=0.0, unit="s")
+    newton_rtol: float = _num(1.0e-8, gt=0.0, lt=1.0)
+    newton_atol: float = _num(1.0e-10, gt=0.0)
+    newton_max_it: int = _num(25, ge=1, integer=True)
+    load_steps: int = _num(10, ge=1, le=100000, integer=True)  # static plastic: λ increments
+    thickness_points: int = _num(15, ge=3, le=101, integer=True)  # plastic layers (Lobatto)
+    shear_integration: str = _choice("reduced", ("reduced", "full", "mitc"))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Coupling:
+    """The partitioned fluid–structure scheme (fsi.coupling.scheme)."""
+
+    # "staggered": one fluid pass per structure step (conventional serial staggering, CSS);
+    # "implicit": fixed-point iterations per structure step with Aitken relaxation
+    scheme: str = _choice("staggered", SCHEMES)
+    tolerance: float = _num(1.0e-4, gt=0.0, lt=1.0)  # implicit: |r| / |Δd| of the interface
+    max_iterations: int = _num(20, ge=1, le=200, integer=True)  # implicit: per structure step
+    relaxation: float = _num(0.5, gt=0.0, le=1.0)  # implicit: first Aitken factor ω0
+    # wall pressure from the fluid (fsi.coupling.transfer): "body_average" the kernel-weighted
+    # average of eq. (27) with the body-force gradient, "shepard" the plain average, "mls" the
+    # first-order corrected interpolation (it amplifies the particle noise at the wet face)
+    pressure: str = _choice("body_average", tuple(PRESSURE_ORDER))
+    # the load on the wall: "pressure" (the sampled wet-face pressure, f = −Q·P, eqs. 26–28) or
+    # "particle_force" (the fluid's force on the wall particles, applied conservatively)
+    load: str = _choice("pressure", LOADS)
+    # "hydrostatic": the walls start in their static deflection under the liquid at rest;
+    # "undeformed": from rest undeformed, the liquid's weight applied suddenly (free vibration
+    # about the static state: the wet frequency)
+    initial_state: str = _choice("hydrostatic", INITIAL_STATES)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Probe:
+    name: str = _meta("str")
+    kind: str = _choice(None, ("elevation", "pressure", "displacement", "force"))
+    position: tuple = _meta("vec3", (0.0, 0.0, 0.0))  # elevation: the gauge is the line at (x, y)
+    component: str = _choice("z", ("x", "y", "z", "magnitude"))
+    shell: str | None = _meta("str", None)  # shell name or wall side of a displacement probe
+
+
+@dataclass(frozen=True, kw_only=True)
+class Output:
+    directory: Path | None = _meta("path", None)
+    interval: float = _num(0.05, gt=0.0, unit="s")  # snapshot interval
+    probe_interval: float = _num(0.0, ge=0.0, unit="s")  # 0: every step
+    # full state to OUT/checkpoint every so many minutes of wall time (0: only at a stop)
+    checkpoint_interval: float = _num(10.0, ge=0.0, unit="min")
+    fields: tuple = _meta(
+        "strings",
+        ("position", "velocity", "density", "pressure"),
+        options=(
+            "position",
+            "velocity",
+            "density",
+            "pressure",
+            "displacement",
+            "rotation",
+            "stress",
+        ),
+    )
+
+
+@dataclass(frozen=True, kw_only=True)
+class Scene:
+    scene: SceneInfo = field(default_factory=SceneInfo)
+    tank: Tank | None = None
+    fluid: Fluid | None = None
+    excitation: Excitation = field(default_factory=Excitation)
+    walls: tuple = ()
+    shells: tuple = ()
+    structure: StructureNumerics = field(default_factory=StructureNumerics)
+    coupling: Coupling = field(default_factory=Coupling)
+    probes: tuple = ()
+    output: Output = field(default_factory=Output)
+    source: Path | None = field(default=None, compare=False)
+    derived: Derived = field(default_factory=Derived, compare=False)
+    # [excitation] as written (amplitude_g, frequency_ratio kept), so that --set re-resolves it
+    written_excitation: dict = field(default_factory=dict, compare=False)
+    # the defaults implied by other fields (ImpliedValue: path, value, reason), see Implied
+    implied: tuple = field(default=(), compare=False)
+
+    @property
+    def name(self) -> str:
+        return self.scene.name
+
+    @property
+    def dimension(self) -> int:
+        return self.scene.dimension
+
+    @property
+    def duration(self) -> float:
+        return self.scene.duration
+
+    @property
+    def has_fluid(self) -> bool:
+        return self.tank is not None and self.fluid is not None
+
+    @property
+    def has_structure(self) -> bool:
+        return bool(self.walls or self.shells)
+
+    @property
+    def is_coupled(self) -> bool:
+        return self.has_fluid and bool(self.walls)
+
+    def with_overrides(self, overrides: dict[str, Any]) -> Scene:
+        """A new, re-validated scene with dotted keys replaced (`fsi.scene.overrides.apply`)."""
+        from .overrides import apply
+
+        return apply(self, overrides)

@@ -1,0 +1,422 @@
+"""Validation: every field checked against its declaration (:mod:`fsi.scene.schema`: kind,
+range, choices, unit) as it is read, then the checks that involve several fields.
+
+Every error is a :class:`SceneError` whose message names the file, the field, the bad value and
+what is allowed; an unknown key gets a "did you mean" hint.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+from .schema import (
+    SHELL_EDGES,
+    SHELL_KIND_EDGES,
+    SIDES_2D,
+    SIDES_3D,
+    SUPPORTS,
+    WALL_SUPPORTS,
+    Material,
+    Probe,
+    Scene,
+    SceneError,
+    Shell,
+    StructureNumerics,
+)
+
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
+
+
+def _check_material(ctx, m: Material, path: str) -> None:
+    """Plastic fields only with a yield stress; a convex Hill surface; α4 = α5 = 1 (the
+    transverse shear stays elastic in the shell model, so they could not act)."""
+    plastic = ("hardening", "alpha1", "alpha2", "alpha12", "alpha3", "alpha4", "alpha5")
+    defaults = {f.name: f.default for f in dataclasses.fields(Material)}
+    if m.yield_stress is None:
+        for name in plastic:
+            if getattr(m, name) != defaults[name]:
+                raise ctx.fail(
+                    f"{path}.{name}", getattr(m, name), "needs a yield_stress (plastic material)"
+                )
+        return
+    if m.alpha12**2 >= 4 * m.alpha1 * m.alpha2:
+        raise ctx.fail(
+            f"{path}.alpha12", m.alpha12, "must satisfy α12² < 4 α1 α2 (a convex yield surface)"
+        )
+    for name in ("alpha4", "alpha5"):
+        if getattr(m, name) != 1.0:
+            raise ctx.fail(
+                f"{path}.{name}",
+                getattr(m, name),
+                "must be 1: the transverse shear stays elastic in the shell model",
+            )
+
+
+# --------------------------------------------------------------------------------------------
+# Reading
+
+
+class Ctx:
+    """Where a value came from, for the messages."""
+
+    def __init__(self, source: Path | None):
+        self.source = source
+        self.base = source.parent if source else Path.cwd()
+
+    def fail(self, path: str, value: Any, allowed: str) -> SceneError:
+        where = f"{self.source}: " if self.source else ""
+        return SceneError(f"{where}field '{path}' = {value!r}: {allowed}")
+
+
+def _check_shell(ctx: Ctx, i: int, sh: Shell, structure: StructureNumerics) -> None:
+    """Edges named for the shell's kind; curved edges take no hard simple support."""
+    allowed = SHELL_KIND_EDGES.get(sh.kind)
+    if allowed is None:  # a mesh file: its physical groups are checked when it is read
+        return
+    curved = sh.kind in ("cylinder", "cylindrical_panel", "hemisphere")
+    for edge, cond in sh.edges.items():
+        if edge in SHELL_EDGES and cond == SHELL_EDGES[edge] and edge not in allowed:
+            continue  # the default of the flat kinds, not given by the user
+        if edge not in allowed:
+            raise ctx.fail(f"shell[{i}].edges.{edge}", cond, f"a {sh.kind} has the edges {allowed}")
+        if curved and cond == "simply_supported":
+            raise ctx.fail(
+                f"shell[{i}].edges.{edge}",
+                cond,
+                "a curved edge takes 'clamped', 'soft_simply_supported' or 'free'",
+            )
+    if sh.kind == "cylinder" and sh.nx % 4:
+        raise ctx.fail(f"shell[{i}].nx", sh.nx, "a cylinder needs a multiple of 4 cells around")
+
+
+def check_scene(ctx: Ctx, s: Scene) -> None:
+    """Checks that involve several fields."""
+    for i, sh in enumerate(s.shells):
+        _check_shell(ctx, i, sh, s.structure)
+    if s.structure.geometry == "nonlinear" and s.structure.shear_integration == "mitc":
+        raise ctx.fail(
+            "structure.numerics.shear_integration",
+            "mitc",
+            "geometry = 'nonlinear' needs 'reduced' or 'full' (no large-rotation MITC)",
+        )
+    if s.fluid is not None and s.tank is None:
+        raise ctx.fail("tank", None, "a [tank] is required when [fluid] is given")
+    if s.tank is not None and s.fluid is None:
+        raise ctx.fail(
+            "fluid", None, "a [fluid] with [fluid.numerics] is required when [tank] is given"
+        )
+    if not s.has_fluid and not s.shells:
+        raise ctx.fail(
+            "scene", s.name, "nothing to compute: give a [tank] with [fluid], or a [[shell]]"
+        )
+    if s.walls and not s.has_fluid:
+        raise ctx.fail(
+            "wall", [w.side for w in s.walls], "a deformable [[wall]] needs a [tank] and [fluid]"
+        )
+    num = s.fluid.numerics if s.fluid is not None else None
+    need = math.ceil(2.0 * num.h_ratio - 1e-9) if num is not None else 0
+    if num is not None and num.wall == "mdbc" and num.boundary_layers < need:
+        raise ctx.fail(
+            "fluid.numerics.boundary_layers", num.boundary_layers,
+            f"wall = 'mdbc' needs the boundary layers to cover the kernel support 2h: at "
+            f"least ceil(2·h_ratio) = {need} for h_ratio = {num.h_ratio}",
+        )  # fmt: skip
+    if s.fluid is not None and s.fluid.gravity <= 0 and s.fluid.numerics.sound_speed == "auto":
+        raise ctx.fail(
+            "fluid.gravity",
+            s.fluid.gravity,
+            "must be > 0 m/s2 with fluid.numerics.sound_speed = 'auto' (c0 = 10 sqrt(g H)); "
+            "for a liquid without gravity give the sound speed in m/s",
+        )
+    if s.tank is not None:
+        t, dim = s.tank, s.dimension
+        if dim == 3 and t.width <= 0:
+            raise ctx.fail("tank.width", t.width, "must be > 0 m in a 3D scene")
+        if t.fill_depth >= t.height:
+            raise ctx.fail(
+                "tank.fill_depth", t.fill_depth, f"must be below the tank height {t.height} m"
+            )
+        if t.fill_depth + t.initial_amplitude >= t.height:
+            raise ctx.fail(
+                "tank.initial_amplitude",
+                t.initial_amplitude,
+                "the wave crest must stay below the tank top",
+            )
+        if t.initial_surface == "cosine" and t.initial_amplitude <= 0:
+            raise ctx.fail(
+                "tank.initial_amplitude", t.initial_amplitude, "must be > 0 m for a cosine surface"
+            )
+        if t.column_length is not None and t.column_length > t.length:
+            raise ctx.fail(
+                "tank.column_length", t.column_length, f"must be <= the tank length {t.length} m"
+            )
+        dx = s.fluid.numerics.spacing
+        liquid_length = t.column_length or t.length
+        smallest = min(liquid_length, t.fill_depth, *([t.width] if dim == 3 else []))
+        if dx > smallest / 4:
+            raise ctx.fail(
+                "fluid.numerics.spacing",
+                dx,
+                f"must be at most a quarter of the smallest liquid dimension ({smallest} m): "
+                f"<= {smallest / 4:g} m",
+            )
+        sides = SIDES_3D if dim == 3 else SIDES_2D
+        seen = set()
+        for i, w in enumerate(s.walls):
+            if w.side not in sides:
+                raise ctx.fail(
+                    f"wall[{i}].side", w.side, f"a {dim}D tank has the sides {list(sides)}"
+                )
+            if w.side in seen:
+                raise ctx.fail(f"wall[{i}].side", w.side, "each side can be deformable once")
+            seen.add(w.side)
+    plastic = [o for o in (*s.shells, *s.walls) if o.material.yield_stress is not None]
+    if plastic and s.structure.analysis == "modal":
+        raise ctx.fail(
+            "structure.numerics.analysis",
+            s.structure.analysis,
+            "natural modes are elastic: a plastic material (yield_stress) needs 'static' or "
+            "'dynamic'",
+        )
+    for path, obj in [(f"shell[{i}]", sh) for i, sh in enumerate(s.shells)] + [
+        (f"wall[{i}]", w) for i, w in enumerate(s.walls)
+    ]:
+        if getattr(obj, "kind", None) == "mesh" and obj.mesh_file is None:
+            raise ctx.fail(
+                f"{path}.mesh_file", None, "a gmsh .msh file is required for kind 'mesh'"
+            )
+        if obj.mesh_file is not None and not obj.mesh_file.is_file():
+            raise ctx.fail(f"{path}.mesh_file", str(obj.mesh_file), "file not found")
+    for i, p in enumerate(s.probes):
+        _check_probe(ctx, s, i, p)
+    names = [p.name for p in s.probes]
+    if len(set(names)) != len(names):
+        raise ctx.fail("probe.name", names, "probe names must be distinct")
+
+
+def _check_probe(ctx: Ctx, s: Scene, i: int, p: Probe) -> None:
+    x, y, z = p.position
+    if p.kind in ("elevation", "pressure"):
+        if s.tank is None:
+            raise ctx.fail(f"probe[{i}].kind", p.kind, "a fluid probe needs a [tank]")
+        t = s.tank
+        inside = 0 <= x <= t.length and (s.dimension == 2 or 0 <= y <= t.width)
+        if p.kind == "pressure":
+            inside = inside and 0 <= z <= t.height
+        if not inside:
+            box = f"[0, {t.length}] x [0, {t.width}] x [0, {t.height}] m"
+            raise ctx.fail(f"probe[{i}].position", list(p.position), f"outside the tank {box}")
+        return
+    targets = [sh.name for sh in s.shells] + [w.side for w in s.walls]
+    if not targets:
+        raise ctx.fail(
+            f"probe[{i}].kind", p.kind, "a structural probe needs a [[shell]] or a [[wall]]"
+        )
+    target = p.shell if p.shell is not None else (targets[0] if len(targets) == 1 else None)
+    if target not in targets:
+        raise ctx.fail(f"probe[{i}].shell", p.shell, f"must name one of {targets}")
+    shell = next((sh for sh in s.shells if sh.name == target), None)
+    if shell is not None and shell.kind == "rectangle":
+        if not (0 <= x <= shell.lx and 0 <= y <= shell.ly):
+            raise ctx.fail(
+                f"probe[{i}].position",
+                list(p.position),
+                f"outside the plate [0, {shell.lx}] x [0, {shell.ly}] m",
+            )
+
+
+# --------------------------------------------------------------------------------------------
+# Generic, metadata-driven building of one section
+
+
+def as_table(ctx: Ctx, value: Any, path: str) -> dict:
+    if not isinstance(value, dict):
+        raise ctx.fail(path, value, "must be a table")
+    return value
+
+
+def as_array(ctx: Ctx, data: dict, key: str) -> list[dict]:
+    value = data.get(key, [])
+    if isinstance(value, dict):
+        value = [value]
+    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+        raise ctx.fail(key, value, f"must be an array of tables ([[{key}]])")
+    return value
+
+
+def check_keys(ctx: Ctx, table: dict, allowed, path: str) -> None:
+    for key in table:
+        if key not in allowed:
+            hint = difflib.get_close_matches(key, list(allowed), n=1, cutoff=0.6)
+            where = f"{path}.{key}" if path else key
+            msg = (
+                f"unknown key; did you mean '{hint[0]}'?"
+                if hint
+                else f"unknown key; allowed: {sorted(allowed)}"
+            )
+            raise ctx.fail(where, table[key], msg)
+
+
+def build(ctx: Ctx, cls, table: Any, path: str):
+    table = as_table(ctx, table, path)
+    fields = {
+        f.name: f for f in dataclasses.fields(cls) if f.init and f.name not in ("loads", "numerics")
+    }
+    check_keys(ctx, table, fields, path)
+    kwargs = {}
+    for name, f in fields.items():
+        fpath = f"{path}.{name}"
+        if name in table:
+            kwargs[name] = _convert(ctx, f.metadata, table[name], fpath)
+        elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            raise ctx.fail(fpath, None, "is required" + _range_text(f.metadata))
+        elif f.metadata.get("kind") == "choice" and f.default is None:
+            raise ctx.fail(fpath, None, f"is required: one of {list(f.metadata['options'])}")
+        elif f.metadata.get("kind") == "str" and f.default is dataclasses.MISSING:
+            raise ctx.fail(fpath, None, "is required")
+    return cls(**kwargs)
+
+
+def _bounds(meta) -> str:
+    """'> 0 and <= 3 m': the allowed range of a numeric field, for the messages."""
+    ops = (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<="))
+    parts = [f"{op} {meta[key]}" for key, op in ops if meta.get(key) is not None]
+    unit = f" {meta['unit']}" if meta.get("unit") else ""
+    return " and ".join(parts) + unit if parts else unit.strip()
+
+
+def _range_text(meta) -> str:
+    bounds = _bounds(meta)
+    return f" ({bounds})" if bounds else ""
+
+
+def as_float(ctx: Ctx, value: Any, path: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ctx.fail(path, value, "must be a number")
+    if not math.isfinite(value):
+        raise ctx.fail(path, value, "must be finite")
+    return float(value)
+
+
+# ---- conversion of one field, by the ``kind`` of its declaration (_meta) ------------------------
+def _number(ctx: Ctx, meta, value: Any, path: str):
+    if value is None:
+        return None
+    if meta["kind"] == "int" and (isinstance(value, bool) or not isinstance(value, int)):
+        raise ctx.fail(path, value, "must be an integer" + _range_text(meta))
+    number = as_float(ctx, value, path)
+    for key, ok in (
+        ("gt", lambda b: number > b),
+        ("ge", lambda b: number >= b),
+        ("lt", lambda b: number < b),
+        ("le", lambda b: number <= b),
+    ):
+        if meta.get(key) is not None and not ok(meta[key]):
+            hint = f" ({meta['hint']})" if meta.get("hint") else ""
+            raise ctx.fail(path, value, f"must be {_bounds(meta)}{hint}")
+    return int(value) if meta["kind"] == "int" else number
+
+
+def _one_of(ctx: Ctx, value: Any, options, path: str):
+    if value not in options:
+        hint = difflib.get_close_matches(str(value), [str(o) for o in options], n=1)
+        extra = f"; did you mean {hint[0]!r}?" if hint else ""
+        raise ctx.fail(path, value, f"must be one of {list(options)}{extra}")
+    return value
+
+
+def _string(ctx: Ctx, meta, value: Any, path: str):
+    if not isinstance(value, str) or not value:
+        raise ctx.fail(path, value, "must be a non-empty string")
+    return value
+
+
+def _name(ctx: Ctx, meta, value: Any, path: str):
+    if not isinstance(value, str) or not _NAME.fullmatch(value):
+        raise ctx.fail(
+            path,
+            value,
+            "must be a plain word of letters, digits, '_', '-' and '.', starting with a "
+            "letter or digit, at most 64 characters (it names the folder runs/NAME)",
+        )
+    return value
+
+
+def _boolean(ctx: Ctx, meta, value: Any, path: str):
+    if not isinstance(value, bool):
+        raise ctx.fail(path, value, "must be true or false")
+    return value
+
+
+def _file_path(ctx: Ctx, meta, value: Any, path: str):
+    if not isinstance(value, str) or not value:
+        raise ctx.fail(path, value, "must be a file path (string)")
+    p = Path(value)
+    return p if p.is_absolute() else (ctx.base / p).resolve()
+
+
+def _vec3(ctx: Ctx, meta, value: Any, path: str):
+    if not isinstance(value, list) or len(value) not in (2, 3):
+        raise ctx.fail(path, value, "must be a list [x, y, z] (or [x, y]) in m")
+    vec = [as_float(ctx, v, f"{path}[{j}]") for j, v in enumerate(value)]
+    return tuple(vec + [0.0] * (3 - len(vec)))
+
+
+def _sound_speed_value(ctx: Ctx, meta, value: Any, path: str):
+    if value == "auto":
+        return value
+    number = as_float(ctx, value, path) if not isinstance(value, str) else None
+    if number is None or number <= 0:
+        raise ctx.fail(path, value, "must be 'auto' (c0 = 10 sqrt(g H)) or a number > 0 m/s")
+    return number
+
+
+def _material(ctx: Ctx, meta, value: Any, path: str):
+    mat = build(ctx, Material, value, path)
+    _check_material(ctx, mat, path)
+    return mat
+
+
+def _supports(ctx: Ctx, meta, value: Any, path: str):
+    table = as_table(ctx, value, path)
+    edges = meta["edges"]
+    check_keys(ctx, table, edges, path)
+    for edge, cond in table.items():
+        _one_of(ctx, cond, SUPPORTS, f"{path}.{edge}")
+    default = WALL_SUPPORTS if "left" in edges else SHELL_EDGES
+    return {**default, **table}
+
+
+def _strings(ctx: Ctx, meta, value: Any, path: str):
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise ctx.fail(path, value, "must be a list of strings")
+    bad = [v for v in value if v not in meta["options"]]
+    if bad:
+        raise ctx.fail(path, bad, f"allowed: {list(meta['options'])}")
+    return tuple(value)
+
+
+#: kind of a field's declaration -> its conversion (value checked, normalised, or a ctx.fail)
+_CONVERSIONS = {
+    "float": _number,
+    "int": _number,
+    "choice": lambda ctx, meta, value, path: _one_of(ctx, value, meta["options"], path),
+    "str": _string,
+    "name": _name,
+    "bool": _boolean,
+    "path": _file_path,
+    "vec3": _vec3,
+    "sound_speed": _sound_speed_value,
+    "material": _material,
+    "supports": _supports,
+    "strings": _strings,
+}
+
+
+def _convert(ctx: Ctx, meta, value: Any, path: str):
+    return _CONVERSIONS[meta["kind"]](ctx, meta, value, path)
