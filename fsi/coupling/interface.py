@@ -1,8 +1,12 @@
-"""What the coupling needs of each participant (duck typing, checked with ``isinstance``).
+"""The contract between the coupling and each partner: every call that `fsi.coupling.scheme`
+and `fsi.coupling.transfer` make on the fluid, on the structure and on the structure's bound
+points, and nothing else (``tests/coupling/test_interface.py`` checks that the solvers, and any
+test double, have each member with a compatible signature).
 
 The fluid (`fsi.fluid.solver.FluidSolver`) and the structure (`fsi.structure.solver.ShellSolver`)
-implement these protocols; tests drive either one alone against a fake partner that implements
-the other. Points are (M, 3) arrays in the tank frame (2D scenes: the x–z plane, y = 0).
+implement these protocols; neither imports the other, and a test may drive either alone
+against a fake partner. Points are (M, 3) arrays in the tank frame (2D scenes: the x–z plane,
+y = 0); particle ids are the fluid's stable ids (`wall_particles`).
 """
 
 from __future__ import annotations
@@ -13,8 +17,15 @@ import numpy as np
 
 
 @runtime_checkable
+class Bound(Protocol):
+    """Points bound to material points of a structural part (`Structure.bind`)."""
+
+    x0: np.ndarray  # (M, 3) reference positions of the points
+
+
+@runtime_checkable
 class Fluid(Protocol):
-    """The SPH side: boundary particles that can be moved, pressures that can be sampled."""
+    """The SPH side: boundary particles that can be moved, pressures and forces to sample."""
 
     time: float
 
@@ -28,23 +39,29 @@ class Fluid(Protocol):
     def wall_positions(self, ids) -> tuple[np.ndarray, np.ndarray]:
         """(positions, velocities) of those particles."""
 
-    def set_wall_motion(self, ids, positions, velocities) -> None:
-        """Move those particles (held until set again)."""
+    def set_wall_motion(self, indices, positions, velocities) -> None:
+        """Move those particles (held until set again): eq. (25)."""
 
     def sample_pressure(self, points, radius=None, order=None) -> np.ndarray:
-        """Pressure at points from the fluid particles within ``radius`` (default 2h)."""
+        """Pressure at points from the fluid particles within ``radius`` (default 2h): eq. (27);
+        ``order`` as `fsi.coupling.transfer.PRESSURE_ORDER`."""
+
+    def wall_forces(self, ids) -> np.ndarray:
+        """Force (M, 3) of the fluid on each of those particles (load = "particle_force")."""
 
     def wall_force(self, ids) -> np.ndarray:
-        """Force (3,) of the fluid on those particles."""
+        """Their resultant (3,)."""
 
-    def save_state(self) -> dict: ...
+    def save_state(self) -> dict:
+        """Everything that evolves (the implicit scheme's restart from t_n)."""
 
-    def restore_state(self, state: dict) -> None: ...
+    def restore_state(self, state: dict) -> None:
+        """Back to a state of `save_state`, bitwise."""
 
 
 @runtime_checkable
 class Structure(Protocol):
-    """The shell side: a wet surface with material points, a pressure load, Newmark steps."""
+    """The shell side: a wet surface with material points, an interface load, Newmark steps."""
 
     @property
     def time(self) -> float: ...
@@ -52,11 +69,11 @@ class Structure(Protocol):
     @property
     def time_step(self) -> float: ...
 
-    def bind(self, points, part=None, offset=None):
-        """Bind spatial points to material points of a part (a `Binding`)."""
+    def bind(self, points, part=None, offset=None) -> Bound:
+        """Bind spatial points to material points of a part."""
 
-    def pressure_binding(self, part=None):
-        """The points where the part wants its pressure (the wet face), bound."""
+    def pressure_binding(self, part=None) -> Bound:
+        """The points where the part takes its pressure (the wet face), bound."""
 
     def state_arrays(self, predict: float = 0.0) -> dict:
         """{part: (d, v)} now, or predicted ``predict`` seconds ahead."""
@@ -65,17 +82,23 @@ class Structure(Protocol):
         """(positions, velocities) of bound points for a part state (default: now)."""
 
     def set_pressure(self, values, part=None) -> None:
-        """The pressure at the points of `pressure_binding`."""
+        """The pressure at the points of `pressure_binding`: the load f = −Q·P of eq. (28)."""
+
+    def set_point_forces(self, forces, binding) -> None:
+        """Forces (M, 3) at bound points, as consistent nodal loads (load = "particle_force")."""
 
     def interface_force(self, part=None) -> dict:
         """Resultant of the interface load: {"nodal": (3,), "integral": (3,)}."""
 
-    def setup_dynamics(self) -> None:
-        """Static initial state under the loads and the pressure set; Newmark from there."""
+    def setup_dynamics(self, static: bool = True) -> None:
+        """Newmark from the static state under the loads and the pressure set (``static``), or
+        from rest undeformed with every load applied suddenly."""
 
     def advance(self, dt: float) -> float:
         """One step of the structure's own Δt."""
 
-    def save_state(self) -> dict: ...
+    def save_state(self) -> dict:
+        """Everything that evolves."""
 
-    def restore_state(self, state: dict) -> None: ...
+    def restore_state(self, state: dict) -> None:
+        """Back to a state of `save_state`."""

@@ -270,16 +270,16 @@ class ShellSolver:
         parts_ = {p.name: p.integrator.state() for p in self.parts}
         return {"t": self.t, "parts": parts_, "pressure": pressures, "point_forces": points}
 
-    def restore_state(self, s) -> None:
+    def restore_state(self, state) -> None:
         if any(p.integrator is None for p in self.parts):
             self.setup_dynamics()
-        self.t = s["t"]
+        self.t = state["t"]
         for p in self.parts:
-            p.integrator.restore(s["parts"][p.name])
-            if p.name in s.get("pressure", {}):
-                self.set_pressure(s["pressure"][p.name], p.name)
-            if p.name in s.get("point_forces", {}):
-                f, r = s["point_forces"][p.name]
+            p.integrator.restore(state["parts"][p.name])
+            if p.name in state.get("pressure", {}):
+                self.set_pressure(state["pressure"][p.name], p.name)
+            if p.name in state.get("point_forces", {}):
+                f, r = state["point_forces"][p.name]
                 p._point_forces, p._point_resultant = f.copy(), r.copy()
 
 
