@@ -9,10 +9,20 @@ c = c0 (ρ/ρ0)^((γ−1)/2). c0 and B are derived in `scales`.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit, prange
 
 from .scales import GAMMA
+
+
+class Tait(NamedTuple):
+    """The constants of eq. (6): reference density ρ0 [kg/m³], B [Pa], exponent γ."""
+
+    rho0: float
+    b: float
+    gamma: float
 
 
 @njit(cache=True, inline="always")

@@ -42,6 +42,7 @@ follows from eq. (6) and is kept >= 0 (`eos.pressures`), and they act on the flu
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -49,7 +50,7 @@ from numba import njit, prange
 from .eos import tait_density, tait_pressure
 from .equations import FLUID
 from .kernels import kernel_w
-from .probes import _range
+from .probes import cell_range
 from .reinit import COND_MAX, invert_small, linear_basis
 
 
@@ -68,30 +69,22 @@ def interface_geometry(bpos: np.ndarray, length: float, width: float, dim: int):
     return np.ascontiguousarray(v / d[:, None]), d
 
 
+class Faces(NamedTuple):
+    """Each particle's way to the boundary interface: the unit normal n_b towards the fluid
+    (N, 3) and the distance d_b (N,) of (a); zero for the fluid particles."""
+
+    normal: np.ndarray
+    dist: np.ndarray
+
+
 @njit(cache=True, parallel=True)
-def ghost_density(
-    pos,
-    rho,
-    mass,
-    kind,
-    normal,
-    dist,
-    start,
-    lo,
-    cs,
-    n,
-    radius,
-    reach,
-    kid,
-    dim,
-    rho0,
-    b_tait,
-    gamma,
-    body,
-):
+def ghost_density(rho, mass, pos, kind, faces, st, cells, tait, body):
     """Set rho[b] of every boundary particle from its ghost node ((a), (b), see the module
-    docstring); fluid particles are untouched. Returns the number of Shepard fallbacks."""
-    h = 0.5 * radius
+    docstring; the kernel sum of `probes.Stencil` over the fluid particles of ``cells``, the
+    equation of state ``tait`` (`eos.Tait`), the body force ``body``); fluid particles are
+    untouched. Returns the number of Shepard fallbacks."""
+    normal, dist, start, n, h, dim = faces.normal, faces.dist, cells.start, cells.n, st.h, st.dim
+    rho0, b_tait, gamma, kid, radius = tait.rho0, tait.b, tait.gamma, st.kid, st.radius
     m = dim + 1
     r2 = radius * radius
     npart = pos.shape[0]
@@ -102,9 +95,9 @@ def ghost_density(
         g = np.empty(3)
         for k in range(3):
             g[k] = pos[b, k] + 2.0 * dist[b] * normal[b, k]
-        x0, x1 = _range(g[0], reach, lo[0], cs, n[0])
-        y0, y1 = _range(g[1], reach, lo[1], cs, n[1])
-        z0, z1 = _range(g[2], reach, lo[2], cs, n[2])
+        x0, x1 = cell_range(g[0], st.reach, cells, 0)
+        y0, y1 = cell_range(g[1], st.reach, cells, 1)
+        z0, z1 = cell_range(g[2], st.reach, cells, 2)
         mat = np.zeros((m, m))
         inv = np.empty((m, m))
         rhs = np.zeros(m)

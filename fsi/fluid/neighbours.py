@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -38,6 +39,17 @@ class Grid:
     @property
     def ncells(self) -> int:
         return int(self.n[0] * self.n[1] * self.n[2])
+
+
+class Cells(NamedTuple):
+    """The particles sorted into a grid, as the kernels that search it take them: the
+    particles of cell c are start[c]:start[c + 1] of the sorted arrays; lower corner ``lo``
+    (3,), cell side ``cs``, cells per axis ``n`` (3,) int64, cell ids x fastest."""
+
+    start: np.ndarray
+    lo: np.ndarray
+    cs: float
+    n: np.ndarray
 
 
 def make_grid(lo, hi, radius: float, dim: int, sub: int = 2) -> Grid:
@@ -176,6 +188,11 @@ class NeighbourSearch:
             if worst <= self.nbr.shape[1]:
                 return
             self.nbr = np.empty((pos.shape[0], int(worst * 1.25) + 8), dtype=np.int32)
+
+    @property
+    def cells(self) -> Cells:
+        """The grid with the current sort (`Cells`)."""
+        return Cells(self.start, self.grid.lo, self.grid.cs, self.grid.n)
 
     @property
     def mean_neighbours(self) -> float:

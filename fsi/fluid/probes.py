@@ -21,6 +21,7 @@ solver's cell lists, for any search radius; the kernel is always the fluid's W(�
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -30,36 +31,56 @@ from .kernels import kernel_w
 from .reinit import COND_MAX, invert_small, linear_basis
 
 
+class Stencil(NamedTuple):
+    """The kernel sum of a probe: W(·, h) of kernel ``kid`` in ``dim`` dimensions over the
+    particles within ``radius`` (the search radius does not change the kernel), the cells
+    searched out to ``reach`` >= radius (radius + the distance particles may have moved since
+    they were sorted)."""
+
+    h: float
+    radius: float
+    reach: float
+    kid: int
+    dim: int
+
+
+class Sources(NamedTuple):
+    """The particles a probe sums over (the fluid ones, kind == FLUID), sorted by cell."""
+
+    pos: np.ndarray  # (N, 3)
+    vol: np.ndarray  # (N,) V = m / ρ
+    kind: np.ndarray  # (N,) int8
+
+
 @njit(cache=True, inline="always")
-def _range(q, r, lo, cs, n):
-    c0 = int(math.floor((q - r - lo) / cs))
-    c1 = int(math.floor((q + r - lo) / cs))
-    return max(c0, 0), min(c1, n - 1)
+def cell_range(q, r, cells, k):
+    """The cells along axis k that hold points within r of the coordinate q (clamped)."""
+    c0 = int(math.floor((q - r - cells.lo[k]) / cells.cs))
+    c1 = int(math.floor((q + r - cells.lo[k]) / cells.cs))
+    return max(c0, 0), min(c1, cells.n[k] - 1)
 
 
 @njit(cache=True)
-def _interp_one(
-    q, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0, body
-):
+def _interp_one(q, vals, src, st, cells, order, rho0, body):
     """(value, colour) at point q (3,): MLS-corrected (order 1) or Shepard (order 0) sum of the
     particle values carried to q with the gradient ρ0 b (``body`` = 0: the values themselves),
 
         value_b = vals_b + ρ0 b·(q − r_b),
 
-    from the fluid particles within ``radius`` of q, weighted by the fluid's kernel W(·, h)
-    (the search radius does not change the kernel). Cells are searched out to ``reach`` >=
-    radius (radius + the distance particles may have moved since they were sorted)."""
+    from the fluid particles within ``st.radius`` of q (`Stencil`)."""
+    pos, vol, kind, h, dim = src.pos, src.vol, src.kind, st.h, st.dim
+    n, start = cells.n, cells.start
     m = dim + 1
-    x0, x1 = _range(q[0], reach, lo[0], cs, n[0])
-    y0, y1 = _range(q[1], reach, lo[1], cs, n[1])
-    z0, z1 = _range(q[2], reach, lo[2], cs, n[2])
+    x0, x1 = cell_range(q[0], st.reach, cells, 0)
+    y0, y1 = cell_range(q[1], st.reach, cells, 1)
+    z0, z1 = cell_range(q[2], st.reach, cells, 2)
     mat = np.zeros((m, m))
     rhs = np.zeros(m)
     vec = np.empty(m)
     num = 0.0
     den = 0.0
     nf = 0
-    r2 = radius * radius
+    r2 = st.radius * st.radius
     for z in range(z0, z1 + 1):
         for y in range(y0, y1 + 1):
             row = n[0] * (y + n[1] * z)
@@ -72,7 +93,7 @@ def _interp_one(
                 d2 = dx * dx + dy * dy + dz * dz
                 if d2 >= r2:
                     continue
-                w = kernel_w(kid, math.sqrt(d2), h, dim) * vol[b]
+                w = kernel_w(st.kid, math.sqrt(d2), h, dim) * vol[b]
                 val = vals[b] + rho0 * (body[0] * dx + body[1] * dy + body[2] * dz)
                 nf += 1
                 num += val * w
@@ -100,10 +121,7 @@ def _interp_one(
 
 
 @njit(cache=True, parallel=True)
-def interpolate(
-    points, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0, body,
-    out,
-):  # fmt: skip
+def interpolate(points, vals, src, st, cells, order, rho0, body, out):
     """out[k] = interpolated ``vals`` at points[k] (see module docstring and `_interp_one`).
 
     ``order`` 0 with ``body`` = g plus the excitation's body force (the tank frame) is the
@@ -113,26 +131,24 @@ def interpolate(
 
     exact for a liquid at rest in the (uniformly accelerated) tank, and an average rather than
     an extrapolation where the kernel support is cut by a wall (the MLS-corrected sample
-    amplifies the particle noise there); 0 where no fluid particle is within ``radius``."""
+    amplifies the particle noise there); 0 where no fluid particle is within ``st.radius``."""
     for k in prange(points.shape[0]):
-        out[k] = _interp_one(
-            points[k], radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order,
-            rho0, body,
-        )[0]  # fmt: skip
+        out[k] = _interp_one(points[k], vals, src, st, cells, order, rho0, body)[0]
 
 
 @njit(cache=True)
-def colour_column(x, y, ztop, dzs, radius, reach, h, pos, vol, kind, start, lo, cs, n, kid, dim):
+def colour_column(x, y, ztop, dzs, src, st, cells):
     """c(z_s) = Σ_b V_b W(|(x, y, z_s) − r_b|, h) at z_s = s·dzs, 0 <= z_s <= ztop, fluid b
     only.
 
-    Each particle within ``radius`` of the vertical line adds to the samples within its reach
-    (a scatter: O(particles near the line × radius/dzs), not O(samples × cells))."""
+    Each particle within ``st.radius`` of the vertical line adds to the samples within its
+    reach (a scatter: O(particles near the line × radius/dzs), not O(samples × cells))."""
+    pos, vol, kind, n, start = src.pos, src.vol, src.kind, cells.n, cells.start
     ns = int(ztop / dzs) + 2
     c = np.zeros(ns)
-    r2 = radius * radius
-    x0, x1 = _range(x, reach, lo[0], cs, n[0])
-    y0, y1 = _range(y, reach, lo[1], cs, n[1])
+    r2 = st.radius * st.radius
+    x0, x1 = cell_range(x, st.reach, cells, 0)
+    y0, y1 = cell_range(y, st.reach, cells, 1)
     for z in range(n[2]):
         for yy in range(y0, y1 + 1):
             row = n[0] * (yy + n[1] * z)
@@ -150,20 +166,15 @@ def colour_column(x, y, ztop, dzs, radius, reach, h, pos, vol, kind, start, lo, 
                 s1 = min(int(math.floor((zb + half) / dzs)), ns - 1)
                 for k in range(s0, s1 + 1):
                     dz = k * dzs - zb
-                    c[k] += vol[b] * kernel_w(kid, math.sqrt(dh2 + dz * dz), h, dim)
+                    c[k] += vol[b] * kernel_w(st.kid, math.sqrt(dh2 + dz * dz), st.h, st.dim)
     return c
 
 
 @njit(cache=True, parallel=True)
-def surface_elevation(
-    gauges, ztop, dzs, radius, reach, h, pos, vol, kind, start, lo, cs, n, kid, dim, out
-):
+def surface_elevation(gauges, ztop, dzs, src, st, cells, out):
     """out[k] = free-surface z on the vertical line gauges[k] = (x, y) (colour function ½ max)."""
     for k in prange(gauges.shape[0]):
-        c = colour_column(
-            gauges[k, 0], gauges[k, 1], ztop, dzs, radius, reach, h, pos, vol, kind, start, lo,
-            cs, n, kid, dim,
-        )  # fmt: skip
+        c = colour_column(gauges[k, 0], gauges[k, 1], ztop, dzs, src, st, cells)
         ns = c.shape[0]
         cmax = c.max()
         if cmax <= 0.0:

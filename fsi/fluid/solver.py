@@ -39,10 +39,10 @@ from .equations import (
 )
 from .integrators import corrector, predictor, time_step
 from .kernels import SUPPORT, get_kernel, kernel_w_array
-from .mdbc import ghost_density, interface_geometry
+from .mdbc import Faces, ghost_density, interface_geometry
 from .neighbours import NeighbourSearch, make_grid, max_displacement
 from .particles import fluid_block, make_lattice, surface_function
-from .probes import interpolate, surface_elevation
+from .probes import Sources, Stencil, interpolate, surface_elevation
 from .reinit import REINIT, mls_density, shepard_density
 from .shifting import shift
 
@@ -89,6 +89,7 @@ class FluidSolver:
         self.h, self.c0, self.B = d.h, d.c0, d.B
         depth = tank.fill_depth
         self.gamma = scales.GAMMA
+        self.tait = eos.Tait(self.rho0, self.B, self.gamma)
         self.kernel = get_kernel(num.kernel)
         if num.viscosity not in VISCOSITY:
             raise ValueError(f"unknown viscosity {num.viscosity!r}; choose from {list(VISCOSITY)}")
@@ -254,12 +255,14 @@ class FluidSolver:
 
     def _wall_density(self) -> None:
         """mDBC: every boundary particle's density from its ghost node (`mdbc.ghost_density`)."""
-        g = self.grid
         self.n_mdbc_fallback += ghost_density(
-            self.pos, self.rho, self.mass, self.kind, self.wnormal, self.wdist, self.search.start,
-            g.lo, g.cs, g.n, self.radius, self._reach(self.radius), self.kernel.id, self.dim,
-            self.rho0, self.B, self.gamma, self._body(self.time),
+            self.rho, self.mass, self.pos, self.kind, Faces(self.wnormal, self.wdist),
+            self._stencil(self.radius), self.search.cells, self.tait, self._body(self.time),
         )  # fmt: skip
+
+    def _stencil(self, radius: float) -> Stencil:
+        """The kernel sum over the particles within ``radius`` (`probes.Stencil`)."""
+        return Stencil(self.h, radius, self._reach(radius), self.kernel.id, self.dim)
 
     def _rates(self) -> None:
         if self.mdbc:
@@ -388,13 +391,11 @@ class FluidSolver:
         return p
 
     def _surface(self, gauges: np.ndarray) -> np.ndarray:
-        g = self.grid
         out = np.empty(len(gauges))
-        vol = self.mass / self.rho
+        src = Sources(self.pos, self.mass / self.rho, self.kind)
         surface_elevation(
             np.ascontiguousarray(gauges, dtype=np.float64), self.ztop, 0.25 * self.lattice.dz,
-            self.radius, self._reach(self.radius), self.h, self.pos, vol, self.kind,
-            self.search.start, g.lo, g.cs, g.n, self.kernel.id, self.dim, out,
+            src, self._stencil(self.radius), self.search.cells, out,
         )  # fmt: skip
         return out
 
@@ -409,16 +410,14 @@ class FluidSolver:
         if self.dim == 2:
             pts = pts.copy()
             pts[:, 1] = 0.0
-        g = self.grid
         out = np.empty(len(pts))
-        r = float(radius or self.radius)
-        common = (pts, r, self._reach(r), self.h, self.pos, self.pressure(), self.mass / self.rho)
-        common += (self.kind, self.search.start, g.lo, g.cs, g.n, self.kernel.id, self.dim)
+        src = Sources(self.pos, self.mass / self.rho, self.kind)
+        common = (pts, self.pressure(), src, self._stencil(float(radius or self.radius)))
         if order == 2:
-            interpolate(*common, 0, self.rho0, self._body(self.time), out)
+            interpolate(*common, self.search.cells, 0, self.rho0, self._body(self.time), out)
         else:
             order = self.probe_order if order is None else order
-            interpolate(*common, order, 0.0, np.zeros(3), out)
+            interpolate(*common, self.search.cells, order, 0.0, np.zeros(3), out)
         return out
 
     def probe_values(self) -> dict[str, float]:
