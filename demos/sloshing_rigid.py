@@ -26,10 +26,11 @@ import argparse
 import os
 import time
 
-from fsi.fluid.cases import LINEAR_SLOSHING, fit_period, sloshing_scene
+from fsi.fluid.cases import LINEAR_SLOSHING, fit_period
 from fsi.fluid.linear_theory import sloshing_frequency
 from fsi.fluid.oscillation import fit_damped_oscillation, modal_amplitude
 from fsi.fluid.solver import FluidSolver
+from fsi.scene.cases import sloshing_scene
 
 ap = argparse.ArgumentParser(description=__doc__)
 ap.add_argument("--quick", action="store_true", default=os.environ.get("FSI_QUICK") == "1")

@@ -1,16 +1,16 @@
-"""Scenes of the fluid validation cases, built with `fsi.scene.from_dict` (tests, studies, demos).
+"""Numerics and observables of the fluid validation cases (tests, studies, demos); the cases'
+scenes are built by `fsi.scene.cases` (the fluid package does not import the scene).
 
-- `hydrostatic_scene`: liquid at rest in a rigid tank, pressure probes at 0.1 H and 0.5 H.
-- `sloshing_scene`: free oscillation of the first mode, 0.8 m x 0.3 m (paper), cosine surface.
-- `dam_break_scene`: water column a x 2a on a dry bed (Martin & Moyce 1952), the column given
-  by `tank.column_length = a`.
+- `LINEAR_SLOSHING`: the numerics for small-amplitude sloshing;
+- `zero_crossing_period`, `fit_period`: the period of a gauge signal;
+- `front_position`: the surge front of a dam break.
 """
 
 from __future__ import annotations
 
-from fsi import scene as scenes
+import numpy as np
 
-# Numerics for small-amplitude (linear) sloshing, chosen from the measurements of issue 12
+# Numerics for small-amplitude (linear) sloshing, chosen from measurements
 # (`fsi study sloshing_refinement`, `fsi study wall_lattice`, 2D 0.8 m x 0.3 m tank):
 # - h = 3 dx: the wall particles' lattice sum Σ_b V_b ∇W_ab ripples as the liquid slides along
 #   the walls and the bottom, and times the hydrostatic pressure it acts as a spring (h = 2 dx,
@@ -31,75 +31,6 @@ LINEAR_SLOSHING = {
 }
 
 
-def _numerics(spacing, **kw) -> dict:
-    return {"spacing": spacing, **kw}
-
-
-def hydrostatic_scene(
-    dim=2, length=0.2, width=0.2, depth=0.2, spacing=0.01, duration=2.0, **numerics
-) -> scenes.Scene:
-    """Still liquid of depth ``depth`` in a rigid tank; pressure probes at 0.1 H and 0.5 H."""
-    xc, yc = 0.5 * length, 0.5 * width if dim == 3 else 0.0
-    data = {
-        "scene": {"name": f"hydrostatic-{dim}d", "dimension": dim, "duration": duration},
-        "tank": {"length": length, "width": width, "height": 1.5 * depth, "fill_depth": depth},
-        "fluid": {"numerics": _numerics(spacing, **numerics)},
-        "probe": [
-            {"name": "p_0.1H", "kind": "pressure", "position": [xc, yc, 0.1 * depth]},
-            {"name": "p_0.5H", "kind": "pressure", "position": [xc, yc, 0.5 * depth]},
-            {"name": "eta_mid", "kind": "elevation", "position": [xc, yc, 0.0]},
-        ],
-    }
-    return scenes.from_dict(data)
-
-
-def sloshing_scene(
-    spacing=0.01, duration=3.0, amplitude=0.002, length=0.8, depth=0.3, dim=2, width=0.1,
-    excitation: dict | None = None, height=None, **numerics,
-) -> scenes.Scene:  # fmt: skip
-    """First-mode free sloshing (cosine surface of ``amplitude``) in the paper's tank, gauges at
-    both walls (x = 0, x = L) and the centre."""
-    yc = 0.5 * width if dim == 3 else 0.0
-    data = {
-        "scene": {"name": f"sloshing-{dim}d", "dimension": dim, "duration": duration},
-        "tank": {
-            "length": length,
-            "width": width,
-            "height": height or 2.0 * depth,
-            "fill_depth": depth,
-            "initial_surface": "cosine" if amplitude > 0 else "flat",
-            "initial_amplitude": amplitude,
-        },
-        "fluid": {"numerics": _numerics(spacing, **numerics)},
-        "probe": [
-            {"name": "eta_left", "kind": "elevation", "position": [0.0, yc, 0.0]},
-            {"name": "eta_right", "kind": "elevation", "position": [length, yc, 0.0]},
-            {"name": "p_bottom_right", "kind": "pressure", "position": [length, yc, 0.0]},
-        ],
-    }
-    if excitation:
-        data["excitation"] = excitation
-    return scenes.from_dict(data)
-
-
-def dam_break_scene(a=0.1, spacing=0.01, duration=None, tank_length=None, **numerics):
-    """Column a wide, 2a high at the left wall of a tank 5a long (dry bed beyond)."""
-    g = 9.81
-    if duration is None:  # T = t sqrt(2g/a) up to 3.5
-        duration = 3.5 / (2 * g / a) ** 0.5
-    data = {
-        "scene": {"name": "dam-break-2d", "dimension": 2, "duration": duration},
-        "tank": {
-            "length": tank_length or 5 * a,
-            "height": 3 * a,
-            "fill_depth": 2 * a,
-            "column_length": a,
-        },
-        "fluid": {"numerics": _numerics(spacing, **numerics)},
-    }
-    return scenes.from_dict(data)
-
-
 # --------------------------------------------------------------------------------------------
 # Observables of the cases
 
@@ -110,8 +41,6 @@ def zero_crossing_period(t, y) -> tuple[float, int]:
     Successive crossings (both directions) are half a period apart; returns (period, number of
     half periods used). The mean is taken over whole half-periods between the first and last
     crossing of the raw mean, so a slow drift does not bias it."""
-    import numpy as np
-
     t, y = np.asarray(t, float), np.asarray(y, float)
     y = y - y.mean()
     s = np.signbit(y)
@@ -126,8 +55,6 @@ def zero_crossing_period(t, y) -> tuple[float, int]:
 def front_position(solver) -> float:
     """Surge-front position z of a dam break: largest x of the fluid particles that are still
     part of the flow (an x gap wider than 2h from the rest of the fluid marks spray)."""
-    import numpy as np
-
     fl = solver.kind == 0
     x = np.sort(solver.pos[fl, 0])
     gaps = np.flatnonzero(np.diff(x) > 2.0 * solver.h)
@@ -139,7 +66,6 @@ def fit_period(t, y, f_guess: float) -> tuple[float, float]:
     y ≈ c0 + c1 t + c2 t² + A e^(−λ t) cos(ω t + φ), started from ω = 2π f_guess; returns
     (period, amplitude A). Robust where zero crossings are not (the mean level of a coarse
     SPH run drifts while the particles settle)."""
-    import numpy as np
     from scipy.optimize import least_squares
 
     t, y = np.asarray(t, float), np.asarray(y, float)

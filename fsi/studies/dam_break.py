@@ -49,8 +49,9 @@ KOSHIZUKA_OKA = np.array(
 
 def simulate(a=0.1, ratio=20, t_end=3.5, kernel="cubic", threads=None, **numerics):
     """Run the SPH dam break with spacing a/ratio up to T = t_end; returns (T, Z, solver)."""
-    from fsi.fluid.cases import dam_break_scene, front_position
+    from fsi.fluid.cases import front_position
     from fsi.fluid.solver import FluidSolver
+    from fsi.scene.cases import dam_break_scene
 
     g = 9.81
     tscale = math.sqrt(2 * g / a)

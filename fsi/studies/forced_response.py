@@ -74,10 +74,10 @@ def run_case(ratio, spacing, duration, peak, settle=0.5, workdir=Path("."), rela
     symmetrically); the gauge zeros are their mean readings over the last 0.2 s of it, and
     the forcing starts from rest then (theory time t − settle)."""
     from fsi.fluid import linear_theory as lt
-    from fsi.fluid.cases import sloshing_scene
     from fsi.fluid.equations import FLUID
     from fsi.fluid.oscillation import modal_amplitude
     from fsi.fluid.solver import FluidSolver
+    from fsi.scene.cases import sloshing_scene
 
     w = ratio * lt.frequency(1, L, H, G)
     a0 = a0_for_peak(ratio, peak, duration)

@@ -37,9 +37,9 @@ from fsi.studies import numerics
 
 
 def run_ratio(ratio, a0, spacing, duration, dim, width, numerics: dict) -> dict:
-    from fsi.fluid.cases import sloshing_scene
     from fsi.fluid.linear_theory import sloshing_frequency
     from fsi.fluid.solver import FluidSolver
+    from fsi.scene.cases import sloshing_scene
 
     f = ratio * sloshing_frequency(0.8, 0.3)  # the paper's tank of sloshing_scene
     exc = {"kind": "harmonic", "amplitude": a0, "frequency": f, "direction": "x"}

@@ -43,10 +43,10 @@ def run_one(spacing: float, duration: float, amplitude: float = 0.002, dim=2, wi
             **numerics) -> dict:  # fmt: skip
     """One free-sloshing run: period error, damping and timing (see the module docstring)."""
     from fsi.fluid import linear_theory as lt
-    from fsi.fluid.cases import sloshing_scene
     from fsi.fluid.oscillation import fit_damped_oscillation, modal_amplitude
     from fsi.fluid.scales import scheme_viscosity
     from fsi.fluid.solver import FluidSolver
+    from fsi.scene.cases import sloshing_scene
 
     t0 = time.perf_counter()
     scene = sloshing_scene(spacing=spacing, duration=duration, amplitude=amplitude, dim=dim,

@@ -241,7 +241,7 @@ def measure_flow(n_fluid: float, threads: int, steps: int, out_dir: Path) -> dic
 
 
 def _scene(dim: int, n_target: float, h_ratio: float = 1.5):
-    from fsi.fluid.cases import hydrostatic_scene
+    from fsi.scene.cases import hydrostatic_scene
 
     dx = 0.01
     if dim == 2:  # tank 2H x H

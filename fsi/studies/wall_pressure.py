@@ -25,8 +25,8 @@ RHO0, G = 1000.0, 9.81
 
 
 def run_case(wall: str, delta: float, spacing: float, duration: float, h_ratio: float) -> dict:
-    from fsi.fluid.cases import hydrostatic_scene
     from fsi.fluid.solver import FluidSolver
+    from fsi.scene.cases import hydrostatic_scene
 
     layers = layers_needed(wall, h_ratio)
     scene = hydrostatic_scene(dim=2, spacing=spacing, duration=duration, kernel="wendland",

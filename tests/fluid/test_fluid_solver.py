@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from fsi.fluid.cases import hydrostatic_scene, sloshing_scene
 from fsi.fluid.solver import FluidSolver
+from fsi.scene.cases import hydrostatic_scene, sloshing_scene
 
 
 @pytest.fixture(scope="module")

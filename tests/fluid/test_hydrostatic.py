@@ -16,8 +16,8 @@ import math
 import numpy as np
 import pytest
 
-from fsi.fluid.cases import hydrostatic_scene
 from fsi.fluid.solver import FluidSolver
+from fsi.scene.cases import hydrostatic_scene
 
 G, RHO0 = 9.81, 1000.0
 

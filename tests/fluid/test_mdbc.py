@@ -11,10 +11,10 @@ import pytest
 
 from fsi.fluid import eos
 from fsi.fluid.boundaries import tank_boundary
-from fsi.fluid.cases import hydrostatic_scene
 from fsi.fluid.mdbc import interface_geometry
 from fsi.fluid.particles import make_lattice
 from fsi.fluid.solver import FluidSolver
+from fsi.scene.cases import hydrostatic_scene
 
 
 def test_ghost_nodes_mirror_into_the_fluid():

@@ -12,9 +12,9 @@ import math
 
 import numpy as np
 
-from fsi.fluid.cases import sloshing_scene
 from fsi.fluid.linear_theory import sloshing_frequency
 from fsi.fluid.solver import FluidSolver
+from fsi.scene.cases import sloshing_scene
 
 
 def test_moving_walls_equal_body_force():

@@ -8,8 +8,8 @@ as before issue 11, a 3h search gave a different kernel and a 0.1-0.3 % differen
 import numpy as np
 import pytest
 
-from fsi.fluid.cases import hydrostatic_scene
 from fsi.fluid.solver import FluidSolver
+from fsi.scene.cases import hydrostatic_scene
 
 
 @pytest.mark.parametrize("order", [0, 1, 2])

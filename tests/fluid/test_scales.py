@@ -11,8 +11,8 @@ import math
 import pytest
 
 from fsi import scene as scenes
-from fsi.fluid.cases import hydrostatic_scene
 from fsi.fluid.solver import FluidSolver
+from fsi.scene.cases import hydrostatic_scene
 
 
 def _no_gravity(**numerics):
