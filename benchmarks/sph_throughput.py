@@ -1,4 +1,5 @@
-"""SPH throughput benchmark (issue 3, item 7): the same as `fsi bench sph`.
+"""SPH throughput benchmark (particles, neighbours, ms per step, interactions per second): the
+same as `fsi bench sph`.
 
 python benchmarks/sph_throughput.py --out runs/bench-sph [--quick]
 """

@@ -8,7 +8,7 @@
 # water's laminar viscosity (Lo & Shao 2002), the Tait equation (6) with c0 = 10 √(g H), δ-SPH
 # density diffusion (δ = 0.1), dynamic boundary particles, predictor–corrector time stepping
 # with Δt = 0.3 min(Δt_f, Δt_cv) (12); Wendland C2 kernel with h = 3 dx. These are the
-# numerics `fsi.fluid.cases.LINEAR_SLOSHING` chosen in issue 12: at the scene default h = 1.5
+# numerics `fsi.fluid.cases.LINEAR_SLOSHING`, chosen because at the scene default h = 1.5
 # dx (or 2 dx) the wall particles' lattice acts as a spring on the liquid sliding along the
 # walls (`fsi study wall_lattice`) and the tank sloshes 1.3-1.7 % fast at this spacing.
 #

@@ -75,7 +75,7 @@ def test_existing_output_needs_force(tmp_path, rigid_2d):
     scene = scenes.from_dict(rigid_2d)
     (tmp_path / "run").mkdir()
     (tmp_path / "run" / "keep.txt").write_text("results")
-    for force in (False, True):  # not written by fsi: refused, --force or not (issue 9)
+    for force in (False, True):  # not written by fsi: refused, --force or not
         with pytest.raises(OutputError, match="not written by fsi"):
             RunOutput(tmp_path / "run", scene, force=force)
     assert (tmp_path / "run" / "keep.txt").exists()

@@ -118,7 +118,7 @@ def test_quick_variant_is_coarser_and_shorter(rigid_2d):
 def test_plate_scene_runs_fem_only_and_matches_navier(root, tmp_path):
     # Navier's double sine series for a simply supported plate under uniform q (Timoshenko &
     # Woinowsky-Krieger 1959, §30, eq. 131; fsi.structure.analytic.navier_ss, checked against
-    # their Table 8 in tests/structure/test_plate_statics.py). Tolerance 0.5 % (issue 4, item 1).
+    # their Table 8 in tests/structure/test_plate_statics.py). Tolerance 0.5 %.
     scene = scenes.load(root / "scenes/plate_navier.toml")
     sh = scene.shells[0]
     E, nu, t, q = sh.material.E, sh.material.nu, sh.thickness, scene.shells[0].loads[0].pressure

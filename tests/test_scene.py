@@ -26,8 +26,8 @@ def test_paper_scenes_give_the_linear_sloshing_frequencies(root):
 
 
 def test_linear_sloshing_seed_carries_the_chosen_numerics(root):
-    # scenes/sloshing_linear.toml is the user's copy of fsi.fluid.cases.LINEAR_SLOSHING (issue
-    # 12); the two must not drift apart
+    # scenes/sloshing_linear.toml is the user's copy of fsi.fluid.cases.LINEAR_SLOSHING; the
+    # two must not drift apart
     from fsi.fluid.boundaries import layers_needed
     from fsi.fluid.cases import LINEAR_SLOSHING
 

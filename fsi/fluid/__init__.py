@@ -1,4 +1,4 @@
-"""Weakly-compressible SPH for liquids in tanks (issue 3).
+"""Weakly-compressible SPH for liquids in tanks (the paper's section 2, eqs. 4–12).
 
 Modules, one concept each: `kernels` (cubic spline, Wendland C2, registry), `eos` (Tait),
 `equations` (continuity, momentum, viscosity, δ-SPH, energy; the pair loop), `reinit` (MLS and

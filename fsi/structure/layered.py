@@ -21,8 +21,8 @@ error over κ/κ_y ∈ [1, 20] (``fsi study plastic_section``, 400 curvature ste
 3 points 33 %, 5: 8.6 %, 7: 3.9 %, 9: 2.2 %, 11: 1.4 %, 13: 1.0 %, 15: 0.77 %, 21: 0.39 %,
 31: 0.17 %; composite Simpson 5: 9.1 %, 9: 2.2 %, 15: 0.76 %, 21: 0.36 %. The commercial
 default of 5 points is 9 % off in a hinge. ``DEFAULT_POINTS = 15`` keeps the hinge moment within
-1 % (the issue's tolerance) at every curvature; the cost is linear in n_z and small against
-the assembly.
+1 % of the exact moment–curvature curve at every curvature; the cost is linear in n_z and
+small against the assembly.
 
 History: plastic strain εp (3) and equivalent plastic strain ε̄p at every in-plane quadrature
 point and every thickness point, committed arrays (the last converged state) and trial arrays

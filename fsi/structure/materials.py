@@ -13,7 +13,8 @@ stabilises the in-plane rotation (Hughes–Brezzi-type drilling strain, see
 :func:`fsi.structure.kinematics.drilling_strain`).
 
 A material is an object with ``membrane(ε)``, ``bending(κ)``, ``shear(γ)``, ``drilling(ε_d)``
-returning UFL expressions, so a plastic or nonlinear law can replace it (later issue).
+returning UFL expressions, so a plastic or nonlinear law can replace it
+(`fsi.structure.plastic_shell` does).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The SPH–shell coupling (issue 7): transfer, hydrostatic plate, stiff walls, restart.
+"""The SPH–shell coupling: transfer, hydrostatic plate, stiff walls, restart.
 
 References, each stated where it is used: hydrostatics ρ0 g (H − z); the clamped–clamped
 Timoshenko strip under water plus self-weight (Fourey et al. 2017 / shared/reference/
@@ -62,7 +62,7 @@ def test_participants_implement_the_interface():
 
 @pytest.mark.parametrize("dim", [2, 3])
 def test_hydrostatic_transfer(dim):
-    """Item 1, transfer alone (no time stepping): the fluid at rest against a wall. The pressure
+    """The transfer alone (no time stepping): the fluid at rest against a wall. The pressure
     the wall receives against ρ0 g (H − z) per height band (the band mean's error as a fraction
     of the bottom pressure ρ0 g H), the resultant of the nodal forces
     against ρ0 g H²/2 per unit width (2D) or ρ0 g H² W/2 (3D), both within 2 %; the nodal sum
@@ -121,8 +121,9 @@ def test_fluid_force_on_the_wall_converges_to_the_transferred_force():
 
 @pytest.mark.parametrize("dx", [0.05, pytest.param(0.025, marks=pytest.mark.slow)])
 def test_hydrostatic_column_on_elastic_plate(dx, tmp_path):
-    """Item 2: the mid-span deflection, averaged over the last 0.15 s (the column's acoustic
-    period 4H/c0 = 0.18 s), within 3 % of the Timoshenko value; stable (no growth)."""
+    """A water column on an elastic plate: the mid-span deflection, averaged over the last
+    0.15 s (the column's acoustic period 4H/c0 = 0.18 s), within 3 % of the Timoshenko value;
+    stable (no growth)."""
     w_eb, w_timo = fourey_reference()
     scene = fourey_scene(dx, 0.3)
     m = CoupledModel(scene)
@@ -173,7 +174,7 @@ def test_stiff_walls_give_the_rigid_tank(tmp_path):
 
 
 def test_restart_is_bitwise(tmp_path):
-    """Item 7: a coupled run stopped and restarted from its checkpoint file (fsi.io.checkpoint,
+    """A coupled run stopped and restarted from its checkpoint file (fsi.io.checkpoint,
     both sides and the coupling) in a fresh model continues exactly as the uninterrupted run
     (probe values bitwise equal)."""
     from fsi.io import checkpoint
@@ -205,7 +206,7 @@ def test_restart_is_bitwise(tmp_path):
 
 
 def test_paper_tank_static_state_matches_the_structure_alone():
-    """Item 3, the initial state: the coupled paper tank's static wall deflection under the SPH
+    """The initial state: the coupled paper tank's static wall deflection under the SPH
     pressure at t = 0 (sampled at the wet face, P1 on the wall) against the structure alone
     under the analytical hydrostatic load ρ g (4 − z), within 3 % (the maximum outward
     deflection and where it is; fluid at dx = 0.4 m to stay small). Whether the dynamic run
@@ -269,7 +270,8 @@ def test_particle_forces_do_the_work_of_the_particles(dim):
 
 
 def test_particle_force_load_on_the_elastic_plate(tmp_path):
-    """Item 2 with load = "particle_force": the same plate within 3 % of the Timoshenko value."""
+    """The water column on the plate with load = "particle_force": within 3 % of the Timoshenko
+    value too."""
     import dataclasses
 
     _, w_timo = fourey_reference()

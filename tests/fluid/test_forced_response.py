@@ -1,15 +1,15 @@
-"""Forced sloshing from rest against linear potential theory (issue 12, item 3), small size.
+"""Forced sloshing from rest against linear potential theory, small size.
 
 Reference: the modal solution of `fsi.fluid.linear_theory` (undamped, 200 odd modes) for the
 2D tank 0.8 m x 0.3 m under a0 sin(ωt), ω = 0.5 ω1, a0 such that the linear peak run-up at the
-right wall is 1 % of H (3 mm; second-order terms O(k1 ζ) = 1.2 %). The criterion is the issue's:
+right wall is 1 % of H (3 mm; second-order terms O(k1 ζ) = 1.2 %). The criterion:
 peak run-up within 3 % and RMS difference within 5 % of the peak over the record, for the
 antisymmetric part of the two wall gauges (the odd modes; see `fsi.studies.forced_response`)
 and for the particles' modal wall elevation over the odd modes 1-9 (against the theory's same
 nine modes).
 Numerics: `fsi.fluid.cases.LINEAR_SLOSHING` (h = 3 dx, laminar viscosity, δ-SPH), the
 study's default. With the scene defaults (h = 1.5 dx, α = 0.01, MLS) the peak was 14 % high
-and the RMS difference 18 % of the peak at dx = 0.02 (issue 12, before the change).
+and the RMS difference 18 % of the peak at dx = 0.02.
 """
 
 import pytest

@@ -1,4 +1,4 @@
-"""Hydrostatic tank at rest, 2D and 3D, 2 s (issue 3, item 3).
+"""Hydrostatic tank at rest, 2D and 3D, 2 s.
 
 Reference: p = ρ0 g (H − z) (hydrostatics); tolerance 2 % at 0.1 H and 0.5 H above the bottom,
 mean over the last second. No fluid particle may cross the first layer of boundary particles
@@ -69,7 +69,7 @@ def test_hydrostatic_2d_and_noise_of_the_three_density_treatments():
         out, vmax, inside = check(scene, s, rows, f"2D {label}")
         noise[label] = out[0.1][1]
         assert np.isfinite(rows).all()
-        if label == "MLS":  # the default treatment must meet every criterion of item 3
+        if label == "MLS":  # the default treatment must meet every criterion above
             assert abs(out[0.1][0]) < 0.02, f"p(0.1H) off by {out[0.1][0]:+.2%} (limit 2 %)"
             assert abs(out[0.5][0]) < 0.02, f"p(0.5H) off by {out[0.5][0]:+.2%} (limit 2 %)"
             assert vmax < 0.01, f"peak speed {vmax:.2%} of sqrt(gH) (limit 1 %)"
@@ -80,9 +80,9 @@ def test_hydrostatic_2d_and_noise_of_the_three_density_treatments():
 
 @pytest.mark.slow
 def test_hydrostatic_2d_default_cubic_kernel_is_noisier():
-    # The scene defaults (cubic spline, MLS): recorded, not held to item 3. The square lattice
-    # rearranges under the cubic spline (peak speed ~10 % of sqrt(gH) at 0.25 s, 1-2 % at 2 s;
-    # pressures within about 2 %); see the report. Only sanity is asserted here.
+    # The scene defaults (cubic spline, MLS): recorded, not held to the criteria above. The
+    # square lattice rearranges under the cubic spline (peak speed ~10 % of sqrt(gH) at
+    # 0.25 s, 1-2 % at 2 s; pressures within about 2 %). Only sanity is asserted here.
     scene = hydrostatic_scene(dim=2, spacing=0.01)
     s, rows = run_at_rest(scene)
     out, vmax, inside = check(scene, s, rows, "2D cubic MLS")

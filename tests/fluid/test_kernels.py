@@ -1,4 +1,4 @@
-"""Kernel moment identities on a lattice (issue 3, item 1) and the kernels against NumPy."""
+"""Kernel moment identities on a lattice and the kernels against NumPy."""
 
 import numpy as np
 import pytest
@@ -25,7 +25,7 @@ def lattice_moments(kernel, dim, ratio, x0=(0.23, 0.41, 0.17)):
 @pytest.mark.parametrize("dim", [2, 3])
 def test_moment_identities(name, dim):
     # ∫W = 1, ∫∇W = 0, ∫ r ⊗ ∇W = −I (integration by parts); lattice sums with h = 3 dx
-    # approximate the integrals to better than 1e-3 (issue 3, item 1).
+    # approximate the integrals to better than 1e-3 (the smooth kernel's lattice error).
     s0, s1, s2 = lattice_moments(get_kernel(name), dim, ratio=3.0)
     assert abs(s0 - 1.0) < 1e-3, f"{name} {dim}D: sum of V W = {s0}, not 1"
     assert np.abs(s1).max() < 1e-3, f"{name} {dim}D: sum of V grad W = {s1}, not 0"

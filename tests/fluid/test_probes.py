@@ -1,8 +1,8 @@
 """A probe's kernel is the fluid's W(·, h); its search radius only bounds the particles read.
 
 Reference: W(r, h) = 0 for r >= 2h (compact support, `kernels`), so searching beyond 2h adds
-only zero weights and must give the same pressure to round-off (with h taken from the radius,
-as before issue 11, a 3h search gave a different kernel and a 0.1-0.3 % different value).
+only zero weights and must give the same pressure to round-off (were h taken from the radius,
+a 3h search would give a different kernel and a 0.1-0.3 % different value).
 """
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""MLS density re-initialisation (eqs. 7–10) and Shepard (issue 3, item 2)."""
+"""MLS density re-initialisation (eqs. 7–10) and Shepard."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,5 @@
-"""The wall-lattice spring of `fsi.studies.wall_lattice` (issue 12's cause of the fast sloshing).
+"""The wall-lattice spring of `fsi.studies.wall_lattice` (the cause of the fast
+sloshing at h = 1.5-2 dx).
 
 References: (1) the production pair loop `compute_rates` itself, evaluated on a fluid particle
 beside a lattice of boundary particles at one uniform pressure, whose tangential acceleration

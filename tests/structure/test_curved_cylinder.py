@@ -1,5 +1,6 @@
-"""Curved shells, linear (issue 8 items 3 and 8 at small size): quadratic cells with the director
-from the geometry (fsi.structure.kinematics.curved_frame_functions)."""
+"""Curved shells, linear (pressurised cylinders and hemisphere, a tank wall, at small size):
+quadratic cells with the director from the geometry
+(fsi.structure.kinematics.curved_frame_functions)."""
 
 from __future__ import annotations
 
@@ -97,7 +98,7 @@ def test_ovalisation_converges_on_curved_cells_and_the_full_membrane_rule_locks(
 
 
 def test_tank_wall_hydrostatic_hoop_stress_and_base_moment():
-    # issue 8 item 8 at small height: steel wall R = 5 m, t = 10 mm, water to d = 1.6 m
+    # a cylindrical tank wall at small height: steel wall R = 5 m, t = 10 mm, water to d = 1.6 m
     # (H = 2 m), clamped base, free top. Membrane: N_θ = ρ g (d - z) R away from the base;
     # base moment of the beam on elastic foundation (Timoshenko & Woinowsky-Krieger §117):
     # M0 = (1 - 1/(βd)) ρ g d/(2β²)

@@ -1,4 +1,4 @@
-"""A folded plate: two square panels meeting at 90° (an L-section of tank wall), issue 4 item 4.
+"""A folded plate: two square panels meeting at 90° (an L-section of tank wall).
 
 Pressure Q0 on the inside of the L, all outer edges hard simply supported. The L is symmetric
 about the bisector plane of the fold; the rotation about the fold line is an axial vector along

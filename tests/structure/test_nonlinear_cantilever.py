@@ -1,5 +1,5 @@
-"""Large displacements of cantilever strips: issue 8 items 1 (roll-up under an end moment) and
-2 (dead end shear against the elastica), for the geometrically exact beam and for the
+"""Large displacements of cantilever strips: the roll-up under an end moment and the dead
+end shear against the elastica, for the geometrically exact beam and for the
 total-Lagrangian Naghdi shell (a strip of quadratic cells, ν = 0 so the strip is a beam)."""
 
 from __future__ import annotations
@@ -20,13 +20,13 @@ EI = E * T**3 / 12 * B
 
 
 def test_elastica_reference_reproduces_the_published_values():
-    # Mattiasson 1981 (issue 8 item 2): at P L²/EI = 4, -u = 3.2894, w = 6.6996 for L = 10
+    # Mattiasson 1981, Table 1: at P L²/EI = 4, -u = 3.2894, w = 6.6996 for L = 10
     mu, w = elastica_tip(10.0, EI, 4.0)
     assert abs(mu - 3.2894) < 1e-4 and abs(w - 6.6996) < 1e-4, (mu, w)
 
 
 def _tip_error(got, exact) -> float:
-    """|tip position error| / |exact tip displacement| (the '1 %' of the issue)."""
+    """|tip position error| / |exact tip displacement| (the tests hold it to 1 %)."""
     return float(np.hypot(got[0] - exact[0], got[1] - exact[1]) / np.hypot(*exact))
 
 
@@ -60,7 +60,7 @@ def _run(model, L, lam_targets, increment, load=None, point_loads=()):
 
 @pytest.mark.parametrize("kind", ["beam", "shell"])
 def test_end_moment_rolls_the_strip_into_a_circle(kind):
-    # exact: -u = L - sin θ/κ, w = (1 - cos θ)/κ, θ = 2π M/M_max, κ = θ/L (issue 8 item 1)
+    # exact: -u = L - sin θ/κ, w = (1 - cos θ)/κ, θ = 2π M/M_max, κ = θ/L (a circle arc)
     L = 12.0
     Mmax = 2 * np.pi * EI / L
     if kind == "beam":
@@ -86,7 +86,7 @@ def test_end_moment_rolls_the_strip_into_a_circle(kind):
 @pytest.mark.parametrize("kind", ["beam", "shell"])
 def test_dead_end_shear_follows_the_elastica(kind):
     # reference: the inextensible elastica, solved in fsi.structure.analytic_nonlinear; the
-    # model is extensible and shear-deformable, but P/EA ~ 3e-5: within 1 % (issue 8 item 2)
+    # model is extensible and shear-deformable, but P/EA ~ 3e-5: within 1 %
     L, P = 10.0, 4.0
     if kind == "beam":
         m = _beam(L, 10)

@@ -1,5 +1,5 @@
 """Newton–Newmark with the nonlinear internal force: energy in large-amplitude free vibration
-(issue 8 item 6, first half) and a nonlinear tank wall through the ShellSolver coupling
+and a nonlinear tank wall through the ShellSolver coupling
 interface (save/restore exact, Newton iterations a step)."""
 
 from __future__ import annotations
@@ -106,7 +106,7 @@ def test_nonlinear_wall_steps_and_save_restore_are_exact(walls):
     for _ in range(2):
         s.advance(0.005)
         its.append(s.parts[0].integrator.last_iterations)
-    assert max(its) <= 4, its  # issue 8 item 7: ≤ 4 Newton iterations a step at wall loads
+    assert max(its) <= 4, its  # quadratic convergence: ≤ 4 Newton iterations a step
     state = s.save_state()
     s.advance(0.005)
     a = s.wall_state()

@@ -1,4 +1,4 @@
-"""Return mapping of the plane-stress Hill material (fsi.structure.plasticity), issue 8 item 4.
+"""Return mapping of the plane-stress Hill material (fsi.structure.plasticity).
 
 References are closed forms of the model itself (eqs. 19, 21, 22 of the paper; derivations in
 the comments): for linear isotropic hardening and a proportional (radial) stress path the normal

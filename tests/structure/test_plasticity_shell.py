@@ -1,5 +1,5 @@
 """The plastic shell and beam models (fsi.structure.plastic_shell) solved by the static Newton
-solver (fsi.structure.newton): issue 8 item 5 at small size."""
+solver (fsi.structure.newton): the collapse of a plate at small size."""
 
 import numpy as np
 import pytest
@@ -63,7 +63,7 @@ def test_simply_supported_plate_collapse_load_coarse():
     plastic, uniform pressure: the load–deflection curve flattens at the collapse load, compared
     with the yield-line value p_u = 24 m_p/a², m_p = σ_y t²/4 (Johansen's square yield
     criterion; under von Mises the measured collapse load lies a few per cent above it:
-    ``fsi study plastic_plate``), within 6 % (the issue's tolerance).
+    ``fsi study plastic_plate``), within 6 %.
     Coarse 4 x 4 Q2 mesh, centre deflection driven to 10 x the elastic deflection at p_u."""
     a = 1.0
     mp = SY * T**2 / 4

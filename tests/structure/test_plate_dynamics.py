@@ -1,4 +1,4 @@
-"""Modes and Newmark dynamics of the simply supported plate (issue 4, items 5 and 6).
+"""Modes and Newmark dynamics of the simply supported plate.
 
 Reference: f_mn = (π/2)(m²/a² + n²/b²) √(D/(ρ t)) (Kirchhoff plate, Leissa, *Vibration of
 Plates*, NASA SP-160, eq. 4.26), computed here. Newmark average acceleration conserves the
@@ -31,7 +31,7 @@ def model(n=8, by=BY):
 
 
 def test_first_four_frequencies():
-    """Item 5: first four natural frequencies within 1 % of f_mn."""
+    """First four natural frequencies within 1 % of f_mn."""
     freqs, modes = natural_modes(model(8), 4)
     pairs = sorted(((m, n) for m in range(1, 5) for n in range(1, 5)), key=lambda p: f_mn(*p))
     ref = np.array([f_mn(*p) for p in pairs[:4]])
@@ -46,7 +46,7 @@ def _centre_dof(m):
 
 
 def test_free_vibration_period_and_energy():
-    """Item 6a/b: released from its static shape, period of f_11 within 1 %; undamped energy
+    """Released from its static shape, period of f_11 within 1 %; undamped energy
     drift < 1e-6 (relative) over 100 periods."""
     m = model(4)
     f11 = f_mn(1, 1)
@@ -87,7 +87,7 @@ def test_free_vibration_period_and_energy():
 
 
 def test_step_load_dynamic_amplification():
-    """Item 6c: suddenly applied uniform pressure from rest: peak / static = 2 within 2 %.
+    """Suddenly applied uniform pressure from rest: peak / static = 2 within 2 %.
 
     Square plate: there every odd-odd mode is at its maximum at t = T₁₁/2 (see module doc), so
     the peak at the centre is 2, at T₁₁/2, for the sum of modes, not only for the first one.

@@ -1,4 +1,5 @@
-"""Verification of the shell statics against plate theory (issue 4, items 1-3).
+"""Verification of the shell statics against plate theory: Navier and Timoshenko plates, no shear
+locking.
 
 References (:mod:`fsi.structure.analytic`, each series checked against its source's table):
 - Navier double-sine series of a simply supported rectangular plate (Timoshenko &
@@ -53,7 +54,7 @@ def solve(n, t, supports, cell="quadrilateral", element="reduced", p=None):
 
 
 def test_simply_supported_uniform_navier_and_rate():
-    """Item 1: t/a = 0.01, centre deflection within 0.5 %, moment within 2 %, rate fitted."""
+    """Thin plate t/a = 0.01, centre deflection within 0.5 %, moment within 2 %, rate fitted."""
     t = 0.01 * A
     w_ref, m_ref = navier(t, A / 2, A / 2)
     hs, errs = [], []
@@ -81,7 +82,7 @@ def test_simply_supported_uniform_navier_and_rate():
 
 
 def test_simply_supported_hydrostatic():
-    """Item 2a: triangular pressure Q0 (1 - x/a) (hydrostatic, level = a along x): 1 %."""
+    """Triangular pressure Q0 (1 - x/a) (hydrostatic, level = a along x): 1 %."""
     t = 0.01 * A
     model, w = solve(
         8, t, SS, p=lambda m: loads.hydrostatic_pressure(m, Q0 / 9.81 / A, 9.81, A, "x")
@@ -94,7 +95,7 @@ def test_simply_supported_hydrostatic():
 
 
 def test_clamped_uniform_timoshenko():
-    """Item 2b: clamped square plate, w_c = 0.00126 q a⁴/D (T&WK Table 35) within 1 %.
+    """Clamped square plate, w_c = 0.00126 q a⁴/D (T&WK Table 35) within 1 %.
 
     T&WK give three digits, so 1 % is also about what their table can resolve. The precise
     value 0.00126532 q a⁴/D (Taylor & Govindjee, Commun. Numer. Meth. Engng 20 (2004) 757,
@@ -115,7 +116,8 @@ def test_clamped_uniform_timoshenko():
     [("quadrilateral", "reduced", 2), ("quadrilateral", "mitc", 2), ("triangle", "reduced", 3)],
 )
 def test_thickness_sweep_no_locking(cell, element, degree):
-    """Item 3: t/a = 1e-1..1e-4 on a fixed 8x8 mesh: w/w_Kirchhoff within 1 % of Mindlin's."""
+    """No shear locking: t/a = 1e-1..1e-4 on a fixed 8x8 mesh, w/w_Kirchhoff within 1 % of
+    Mindlin's."""
     sm = meshing.rectangle(A, A, 8, 8, cell)
     model = ShellModel(sm, E, NU, 7800.0, 0.1, degree, element=element, supports=SS)
     L = loads.pressure_form(model, Q0)
