@@ -18,6 +18,8 @@ TOML layout (each section optional unless the scene needs it)::
     [[load]]              a load on a shell (shell = its name when there are several)
     [structure.numerics]  degree, geometry, analysis, Newmark β γ, damping, Newton tolerances,
                           load_steps and thickness_points (plastic statics)
+    [coupling]            scheme, tolerance, max_iterations, relaxation, pressure, load,
+                          initial_state
     [[probe]]             name, kind (elevation|pressure|displacement|force), position
     [output]              directory, interval, probe_interval, fields
 
@@ -28,7 +30,8 @@ The package, one concern a module: :mod:`~fsi.scene.schema` (the dataclasses, th
 ranges, the dependent defaults), :mod:`~fsi.scene.validation` (field and cross-field checks),
 :mod:`~fsi.scene.reading` (:func:`load`, :func:`from_dict`), :mod:`~fsi.scene.derived` (values
 computed once and kept on the scene), :mod:`~fsi.scene.overrides` (the dotted ``--set`` keys),
-:mod:`~fsi.scene.serialise` (:func:`to_dict`, the resolved scene).
+:mod:`~fsi.scene.serialise` (:func:`to_dict`, the resolved scene); :mod:`~fsi.scene.cases`
+builds the fluid validation cases' scenes in code.
 """
 
 from __future__ import annotations

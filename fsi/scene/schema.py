@@ -338,6 +338,10 @@ class Probe:
     shell: str | None = _meta("str", None)  # shell name or wall side of a displacement probe
 
 
+#: the fields a snapshot may hold
+FIELDS = ("position", "velocity", "density", "pressure", "displacement", "rotation", "stress")
+
+
 @dataclass(frozen=True, kw_only=True)
 class Output:
     directory: Path | None = _meta("path", None)
@@ -345,19 +349,8 @@ class Output:
     probe_interval: float = _num(0.0, ge=0.0, unit="s")  # 0: every step
     # full state to OUT/checkpoint every so many minutes of wall time (0: only at a stop)
     checkpoint_interval: float = _num(10.0, ge=0.0, unit="min")
-    fields: tuple = _meta(
-        "strings",
-        ("position", "velocity", "density", "pressure"),
-        options=(
-            "position",
-            "velocity",
-            "density",
-            "pressure",
-            "displacement",
-            "rotation",
-            "stress",
-        ),
-    )
+    # default: the particle fields (the first four)
+    fields: tuple = _meta("strings", FIELDS[:4], options=FIELDS)
 
 
 @dataclass(frozen=True, kw_only=True)
