@@ -9,10 +9,13 @@ gives its probe values, writes its snapshots and, at the end, its summary and pl
                      fluid sub-cycling inside it
 
 `drive` runs the loop: probe rows every ``output.probe_interval`` of simulated time (0: every
-step), snapshots every ``output.interval``, a progress bar, and Ctrl-C stops it cleanly with
-whatever was computed written whole. With a :class:`fsi.control.LoopControl` (``run_model``
-gives one) it also guards against divergence, stops on SIGINT/SIGTERM between two steps,
-flushes the probe rows every second and writes checkpoints (``fsi run --resume``).
+step), snapshots every ``output.interval``, a progress bar, the observers of `fsi.observers`
+after every step (what a study measures; one of them may end the run), and Ctrl-C stops it
+cleanly with whatever was computed written whole. Without an output (``out=None``) it only
+steps and observes: a study's measurement that needs no run folder. With a
+:class:`fsi.control.LoopControl` (``run_model`` gives one) it also guards against divergence,
+stops on SIGINT/SIGTERM between two steps, flushes the probe rows every second and writes
+checkpoints (``fsi run --resume``).
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ class FluidModel:
     """The SPH fluid of a rigid tank."""
 
     kind = "fluid"
+    stopped_by: str | None = None  # the observer that ended the loop (drive)
 
     def __init__(self, scene, fluid=None):
         from fsi.fluid.solver import FluidSolver
@@ -88,6 +92,7 @@ class StructureModel:
     """The shells and walls of a scene in Newmark dynamics."""
 
     kind = "structure"
+    stopped_by: str | None = None  # the observer that ended the loop (drive)
 
     def __init__(self, scene, structure=None, initial=None):
         """``initial(structure)`` sets the initial state instead of `setup_dynamics` (the
@@ -165,6 +170,7 @@ class CoupledModel:
     """The fluid and the deformable walls of a tank, coupled (`fsi.coupling.scheme`)."""
 
     kind = "coupled"
+    stopped_by: str | None = None  # the observer that ended the loop (drive)
 
     def __init__(self, scene):
         from fsi.coupling.scheme import CoupledScheme
@@ -299,10 +305,13 @@ def model_for(scene):
     return StructureModel(scene)
 
 
-def drive(model, scene, out, progress=None, control=None, loop=None) -> str:
+def drive(model, scene, out, progress=None, control=None, loop=None, observers=()) -> str:
     """The time loop (module docstring); returns "complete", "interrupted" or "diverged".
 
     ``loop``: the next probe and snapshot times of a resumed run (from its checkpoint).
+    ``observers``: `fsi.observers.Observer`s, started here and called after every step; one
+    that returns True ends the run there ("complete": the study has what it asked for, its
+    name in ``model.stopped_by``). Their results: `observed`.
     """
     from contextlib import nullcontext
 
@@ -310,8 +319,15 @@ def drive(model, scene, out, progress=None, control=None, loop=None) -> str:
 
     every, snap_every = scene.output.probe_interval, scene.output.interval
     next_probe, next_snap = (loop["next_probe"], loop["next_snap"]) if loop else (0.0, 0.0)
+    if out is None:  # no run folder: no probe rows, no snapshots
+        next_probe = next_snap = float("inf")
     eps = 1e-9 * scene.duration
     status = "complete"
+    names = [o.name for o in observers]
+    if len(set(names)) != len(names):
+        raise ValueError(f"observers {names}: each needs its own name (summary['observers'])")
+    for o in observers:
+        o.start(model, scene, out)
     try:
         with signals.polling() if control is not None else nullcontext():
             while True:
@@ -327,7 +343,7 @@ def drive(model, scene, out, progress=None, control=None, loop=None) -> str:
                         next_snap += snap_every
                 if control is not None:
                     control.tick(snapped)
-                if t >= scene.duration - eps:
+                if t >= scene.duration - eps or model.stopped_by is not None:
                     break
                 if control is not None:
                     control.before_step(model)
@@ -340,7 +356,12 @@ def drive(model, scene, out, progress=None, control=None, loop=None) -> str:
                     raise failure from None
                 if progress is not None:
                     progress(model.time, model.steps)
-                state = {"next_probe": next_probe, "next_snap": next_snap}
+                for o in observers:
+                    if o.after_step(model) and model.stopped_by is None:
+                        model.stopped_by = o.name
+                        log.info("stopped by the observer %r at t = %.6g s", o.name, model.time)
+                # a checkpoint keeps the observers with what they measured (fsi.observers)
+                state = {"next_probe": next_probe, "next_snap": next_snap, "observers": observers}
                 if control is not None and control.after_step(model, state):
                     status = "interrupted"
                     break
@@ -355,6 +376,11 @@ def drive(model, scene, out, progress=None, control=None, loop=None) -> str:
     return status
 
 
+def observed(observers, model) -> dict:
+    """What each observer measured (its ``finish``), by name: summary.json["observers"]."""
+    return {o.name: o.finish(model) for o in observers}
+
+
 def with_amplitudes(stats: dict, scene: scenes.Scene) -> dict:
     """A_max: the highest level at each elevation gauge above the still-water level."""
     for p in scene.probes:
@@ -363,20 +389,26 @@ def with_amplitudes(stats: dict, scene: scenes.Scene) -> dict:
     return stats
 
 
-def run_model(model, scene, out, progress=None, setup_s: float = 0.0, loop=None) -> dict:
-    """Drive a model (guarded, see fsi.control) and write its summary and plots."""
+def run_model(
+    model, scene, out, progress=None, setup_s: float = 0.0, loop=None, observers=()
+) -> dict:
+    """Drive a model (guarded, see fsi.control) and write its summary and plots. A resumed run
+    (``loop`` from its checkpoint) goes on with the observers saved there."""
     from fsi import signals
     from fsi.control import LoopControl
 
+    if loop and loop.get("observers"):
+        observers = loop["observers"]
+
     control = LoopControl(model, scene, out)
     t_loop = time.perf_counter()
-    status = drive(model, scene, out, progress, control, loop)
+    status = drive(model, scene, out, progress, control, loop, observers)
     loop_s = time.perf_counter() - t_loop
     with signals.deferred():  # a further signal now: noted, the summary is still written
-        return _finish(model, scene, out, status, control, setup_s, loop_s)
+        return _finish(model, scene, out, status, control, setup_s, loop_s, observers)
 
 
-def _finish(model, scene, out, status, control, setup_s, loop_s) -> dict:
+def _finish(model, scene, out, status, control, setup_s, loop_s, observers=()) -> dict:
     level = scene.tank.fill_depth if scene.has_fluid else None
     plots = probe_plots(out.rows, scene.probes, out.plots_dir, level)
     plots += model.plots(out)
@@ -393,4 +425,8 @@ def _finish(model, scene, out, status, control, setup_s, loop_s) -> dict:
         extra["derived"] = scenes.derived_dict(scene)
     extra.update(control.summary(), directory=str(out.directory))
     extra["probes"] = with_amplitudes(out.probe_stats(), scene)
+    if observers:
+        extra["observers"] = observed(observers, model)
+        if model.stopped_by is not None:
+            extra["stopped_by"] = model.stopped_by
     return out.finish(extra)

@@ -87,15 +87,22 @@ def run(
     force: bool = False,
     progress: bool = False,
     pictures: bool = True,
+    observers=(),
 ) -> dict:
     """Run a scene; returns the summary that is also written to OUT/summary.json
-    (``pictures``: then make the renders, the animation and report.html).
+    (``pictures``: then make the renders, the animation and report.html; ``observers``:
+    `fsi.observers` the loop calls after every step, their results in summary["observers"]).
 
     The output is written beside OUT until the model is built (``RunOutput.start``), so a run
     that fails during set-up leaves an earlier run in OUT as it was.
     """
     with RunOutput(out_dir or default_output(scene), scene, force=force) as out:
         if not scene.has_fluid and scene.structure.analysis != "dynamic":
+            if observers:
+                raise scenes.SceneError(
+                    f"{scene.name}: observers watch a time loop; structure.numerics.analysis = "
+                    f"{scene.structure.analysis!r} has none (use 'dynamic')"
+                )
             return _pictures(_run_structure_analysis(scene, out), out)
         t0 = time.perf_counter()
         model = driver.model_for(scene)
@@ -106,7 +113,7 @@ def run(
             out.start()
             bar = Progress(scene.duration, progress)
             try:
-                summary = driver.run_model(model, scene, out, bar, setup_s)
+                summary = driver.run_model(model, scene, out, bar, setup_s, observers=observers)
             finally:
                 bar.close()
         return _pictures(summary, out) if pictures else summary
