@@ -7,6 +7,8 @@
     fsi render OUT [--time T] [--field F] [--camera C] [--size WxH] [--png FILE]
                                          one picture of a finished run at another time
     fsi study NAME [ARGS ...]            a refinement or validation study (fsi/studies/NAME.py)
+    fsi sweep SCENE --grid KEY=V1,V2,... --out DIR
+                                         the product of grids, one run per case, on Dask
     fsi bench sph [ARGS ...]             throughput figures as JSON
 
 Only the standard library is imported before :func:`main` has installed its signal handlers
@@ -33,6 +35,7 @@ EXIT = {
     "complete": 0,
     "error": 1,  # an internal error (a bug): the traceback is printed, please report it
     "refused": 2,  # bad scene, bad arguments, output folder refused or not writable, no memory
+    "incomplete": 3,  # fsi sweep: some cases failed, diverged or stopped (OUT/sweep.csv)
     "nonfinite": 4,  # diverged: NaN or infinity in the state
     "left_domain": 5,  # diverged: more fluid particles left the tank than tolerated
     "dt_collapse": 6,  # diverged: the time step fell below its floor
@@ -46,6 +49,7 @@ EXIT_HELP = """exit codes:
   1    internal error (a bug: the traceback is printed; please report it)
   2    refused: bad scene or arguments, an output folder that is refused or not
        writable, a full disk, not enough memory for the scene
+  3    fsi sweep: some cases failed, diverged or were stopped (OUT/sweep.csv says which)
   4-7  the run diverged and was stopped (4: NaN/infinity in the state, 5: fluid
        particles left the tank, 6: the time step collapsed, 7: a Newton solve failed);
        OUT/summary.json says what, where and when, and the last good snapshot is kept
@@ -165,6 +169,13 @@ def _parser() -> argparse.ArgumentParser:
     )
     s.add_argument("name", help=f"one of: {', '.join(names) or '(none installed)'}")
     s.add_argument("args", nargs=argparse.REMAINDER)
+
+    from fsi.sweep import command as sweep
+
+    w = sub.add_parser(
+        "sweep", help="a scene over grids of its fields, on Dask", description=sweep.DESCRIPTION
+    )
+    sweep.add_arguments(w, SET_HELP)
 
     b = sub.add_parser("bench", help="speed figures", add_help=False)
     b.add_argument("name", choices=sorted(BENCHES))
@@ -477,6 +488,10 @@ def _main(argv: list[str] | None) -> int:
             return _render(args)
         if args.command == "study":
             return _study(args.name, args.args)
+        if args.command == "sweep":
+            from fsi.sweep import command as sweep
+
+            return sweep.main(args, quiet=args.quiet)
         return _module_main(BENCHES[args.name], args.args)
     except (scenes.SceneError, OutputError, resources.NotEnoughMemoryError) as err:
         print(f"fsi: error: {err}", file=sys.stderr)
