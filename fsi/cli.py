@@ -74,9 +74,17 @@ FORCE_HELP = (
 
 
 def _study_names() -> list[str]:
+    """The modules of fsi/studies that are studies (a top-level ``main``), found by reading
+    their source: importing 20 modules to print a help line would cost seconds; the others
+    (the numerics options, the shared cases) are their helpers."""
     from fsi import studies
 
-    return sorted(m.name for m in pkgutil.iter_modules(studies.__path__))
+    folder = Path(studies.__path__[0])
+    return sorted(
+        m.name
+        for m in pkgutil.iter_modules(studies.__path__)
+        if "\ndef main(" in (folder / f"{m.name}.py").read_text(encoding="utf-8")
+    )
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -399,6 +407,10 @@ def _render(args) -> int:
 
 def _study(name: str, argv: list[str]) -> int:
     """A study, then its report.html when it was given an --out folder."""
+    names = _study_names()
+    if name not in names:
+        print(f"fsi: no study {name!r}; available: {', '.join(names)}", file=sys.stderr)
+        return EXIT["refused"]
     code = _module_main(name, argv)
     out = next((Path(a.split("=", 1)[1]) for a in argv if a.startswith("--out=")), None)
     if "--out" in argv[:-1]:

@@ -17,11 +17,13 @@ an observer records is such a dataclass too, called with the model (`Probe`,
     Recorder             a quantity every N steps (from a time on, and where a phase ends)
     StopWhenBeyond       stop when a quantity leaves a bound or turns non-finite
     VelocityRelaxation   damp the fluid velocities until a time (a tank settling at rest)
+    StepTimer            the wall time of every step (the cost of a model's step)
 """
 
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -69,6 +71,9 @@ class ModalElevation:
     width: float = 0.0
     wall: bool = False
 
+    def __post_init__(self):
+        self.modes = tuple(int(n) for n in self.modes)
+
     def __call__(self, model):
         from fsi.fluid.equations import FLUID
         from fsi.fluid.oscillation import modal_amplitude
@@ -76,7 +81,7 @@ class ModalElevation:
         s = fluid_of(model)
         fl = s.kind == FLUID
         eta = [
-            float(modal_amplitude(s.pos, s.mass, s.rho, fl, self.length, int(n), self.width))
+            float(modal_amplitude(s.pos, s.mass, s.rho, fl, self.length, n, self.width))
             for n in self.modes
         ]
         if self.wall:
@@ -188,3 +193,23 @@ class VelocityRelaxation:
 
     def finish(self, model) -> dict:
         return {"until": self.until, "tau": self.tau}
+
+
+@dataclass
+class StepTimer:
+    """The wall time [s] of every step, from the end of the one before (the observers' own
+    time included; the first from the start). finish: {"seconds": [...]}."""
+
+    name: str = "step_time"
+    seconds: list = field(default_factory=list)
+
+    def start(self, model, scene, out) -> None:
+        self._last = time.perf_counter()
+
+    def after_step(self, model) -> None:
+        now = time.perf_counter()
+        self.seconds.append(now - self._last)
+        self._last = now
+
+    def finish(self, model) -> dict:
+        return {"seconds": self.seconds}

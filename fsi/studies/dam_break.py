@@ -1,5 +1,5 @@
 """Dam break on a dry bed: surge-front position Z(T) against Martin & Moyce (1952) and
-Koshizuka & Oka (1996) (issue 3, item 4).
+Koshizuka & Oka (1996).
 
 A water column a wide and 2a high stands at the left wall of a tank 5a long and is released at
 t = 0. Non-dimensional front Z = z/a (z from the back wall) against T = t √(2g/a).
@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -47,23 +48,35 @@ KOSHIZUKA_OKA = np.array(
 )  # fmt: skip
 
 
+@dataclass
+class Front:
+    """The surge front Z = z/a (`fsi.fluid.cases.front_position`), a quantity to record."""
+
+    a: float
+
+    def __call__(self, model) -> float:
+        from fsi.fluid.cases import front_position
+        from fsi.observers import fluid_of
+
+        return front_position(fluid_of(model)) / self.a
+
+
 def simulate(a=0.1, ratio=20, t_end=3.5, kernel="cubic", threads=None, **numerics):
     """Run the SPH dam break with spacing a/ratio up to T = t_end; returns (T, Z, solver)."""
-    from fsi.fluid.cases import dam_break_scene, front_position
-    from fsi.fluid.solver import FluidSolver
+    from fsi.driver import drive, model_for
+    from fsi.fluid.cases import dam_break_scene
+    from fsi.observers import Recorder
 
     g = 9.81
     tscale = math.sqrt(2 * g / a)
+    if threads is not None:
+        numerics["threads"] = threads
     scene = dam_break_scene(a=a, spacing=a / ratio, duration=t_end / tscale, kernel=kernel,
                             **numerics)  # fmt: skip
-    s = FluidSolver(scene, threads=threads)
-    ts, zs = [0.0], [front_position(s) / a]
-    while s.time < scene.duration:
-        s.step()
-        if s.n_steps % 5 == 0:
-            ts.append(s.time * tscale)
-            zs.append(front_position(s) / a)
-    return np.array(ts), np.array(zs), s
+    model = model_for(scene)
+    front = Recorder("front", Front(a), every=5, initial=True)
+    drive(model, scene, None, observers=[front])
+    return np.array(front.t) * tscale, np.array(front.values), model.fluid
 
 
 def compare(T, Z, ref, t_range=(1.0, 3.0)):

@@ -31,15 +31,16 @@ override (`fsi.studies.numerics`).
 from __future__ import annotations
 
 import argparse
-import math
-import time
+import functools
 from pathlib import Path
 
 import numpy as np
 
+from fsi import sweep
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
 from fsi.studies import numerics
+from fsi.studies.common import run_cases, summaries
 
 L, H, G = 0.8, 0.3, 9.81
 MODES = 5  # odd modes 1 … 9 of the particles' modal wall elevation (and of its theory)
@@ -63,59 +64,58 @@ def delayed_sine(path: Path, a0: float, omega: float, settle: float, duration: f
     return path
 
 
-def run_case(ratio, spacing, duration, peak, settle=0.5, workdir=Path("."), relax=0.05,
-             **numerics) -> dict:  # fmt: skip
-    """One SPH run against theory: summary figures and the two time series.
+def case(ratio, spacing, duration, peak, settle=0.5, workdir=Path("."), relax=0.05,
+         **numerics):  # fmt: skip
+    """One SPH run: the tank settles for ``settle`` seconds at rest, then the forcing starts
+    from rest (theory time t − settle).
 
-    The particle tank first settles for ``settle`` seconds at rest, its velocities damped by
-    v ← v e^(−Δt/τ), τ = ``relax`` s (0: undamped), so that the lattice relaxes into its
-    discrete equilibrium instead of leaving a free oscillation of the surface (undamped, the
-    level on the wall lines moves by 1-2 mm, a third of the response, and keeps oscillating
-    symmetrically); the gauge zeros are their mean readings over the last 0.2 s of it, and
-    the forcing starts from rest then (theory time t − settle)."""
+    While it settles its velocities are damped by v ← v e^(−Δt/τ), τ = ``relax`` s (0:
+    undamped), so that the lattice relaxes into its discrete equilibrium instead of leaving a
+    free oscillation of the surface (undamped, the level on the wall lines moves by 1-2 mm, a
+    third of the response, and keeps oscillating symmetrically). The two wall gauges and the
+    particles' modal wall elevation are recorded every 5 steps and where the settling ends."""
     from fsi.fluid import linear_theory as lt
     from fsi.fluid.cases import sloshing_scene
-    from fsi.fluid.equations import FLUID
-    from fsi.fluid.oscillation import modal_amplitude
-    from fsi.fluid.solver import FluidSolver
+    from fsi.sweep import Case
 
     w = ratio * lt.frequency(1, L, H, G)
     a0 = a0_for_peak(ratio, peak, duration)
     workdir.mkdir(parents=True, exist_ok=True)
     rec = delayed_sine(workdir / f"accel_{ratio}_{spacing}.csv", a0, w, settle, duration)
-    exc = {"kind": "record", "record": str(rec), "direction": "x"}
+    exc = {"kind": "record", "record": str(rec.resolve()), "direction": "x"}
     scene = sloshing_scene(spacing=spacing, duration=settle + duration, amplitude=0.0,
                            excitation=exc, **({"kernel": "wendland"} | numerics))  # fmt: skip
-    s = FluidSolver(scene)
+    scene = scene.with_overrides({"output.interval": settle + duration})
+    make = functools.partial(observers, settle, relax)
+    return Case(f"ratio{ratio}-dx{spacing:g}", scene, make)
 
-    modes = lt.odd_modes(MODES)
 
-    def gauges():
-        """The two wall gauges, then the particles' modal wall elevation −Σ η_n (n odd)."""
-        v = s.probe_values()
-        fl = s.kind == FLUID
-        eta_n = [modal_amplitude(s.pos, s.mass, s.rho, fl, L, int(n)) for n in modes]
-        return v["eta_left"], v["eta_right"], -sum(eta_n)
+def observers(settle: float, relax: float) -> list:
+    """The gauges η(0), η(L) and −Σ η_n (n odd, 1 … 9), and the settling's relaxation."""
+    from fsi.fluid import linear_theory as lt
+    from fsi.observers import ModalElevation, Probe, Recorder, Several, VelocityRelaxation
 
-    zero = []
-    t0 = time.perf_counter()
-    while s.time < settle - 1e-12:
-        t_before = s.time
-        s.step()
-        if relax > 0.0:
-            s.vel *= math.exp(-(s.time - t_before) / relax)
-        if s.time > settle - 0.2 and s.n_steps % 5 == 0:
-            zero.append(gauges())
-    eta0 = np.mean(zero, axis=0)
-    ts, gs = [0.0], [np.subtract(gauges(), eta0)]
-    every = 5
-    while s.time < settle + duration - 1e-12:
-        s.step()
-        if s.n_steps % every == 0:
-            ts.append(s.time - settle)
-            gs.append(np.subtract(gauges(), eta0))
-    wall = time.perf_counter() - t0
-    ts, gs = np.array(ts), np.array(gs)
+    gauges = Several((Probe(("eta_left", "eta_right")),
+                      ModalElevation(L, lt.odd_modes(MODES), wall=True)))  # fmt: skip
+    return [VelocityRelaxation(settle, relax), Recorder("gauges", gauges, every=5, at=[settle])]
+
+
+def result(ratio, spacing, duration, peak, settle, summary: dict) -> dict:
+    """A case against theory: summary figures and the two time series.
+
+    The gauge zeros are their mean readings over the last 0.2 s of the settling; the record
+    starts (t = 0) at the state where the settling ends."""
+    from fsi.fluid import linear_theory as lt
+
+    w = ratio * lt.frequency(1, L, H, G)
+    a0 = a0_for_peak(ratio, peak, duration)
+    rec = summary["observers"]["gauges"]
+    t, step, g = np.array(rec["t"]), np.array(rec["step"]), np.array(rec["values"])
+    end = int(np.flatnonzero(t >= settle - 1e-12)[0])  # the step that ends the settling
+    zero_rows = (t[: end + 1] > settle - 0.2) & (step[: end + 1] % 5 == 0)
+    eta0 = g[: end + 1][zero_rows].mean(axis=0)
+    ts = np.concatenate([[0.0], t[end + 1 :] - settle])
+    gs = g[end:] - eta0
     ys = 0.5 * (gs[:, 1] - gs[:, 0])  # antisymmetric part: the odd modes
     raw = gs[:, 1]
     modal = gs[:, 2]
@@ -137,14 +137,22 @@ def run_case(ratio, spacing, duration, peak, settle=0.5, workdir=Path("."), rela
         "raw_rms_error": float(np.sqrt(np.mean((raw - ref) ** 2)) / pk),
         "symmetric_rms_m": float(np.sqrt(np.mean((0.5 * (gs[:, 1] + gs[:, 0])) ** 2))),
         "zeta_over_H": pk / H,
-        "wall_time_s": wall,
-        "steps": s.n_steps,
-        "particles": s.n_fluid + s.n_boundary,
+        "wall_time_s": summary["loop_time_s"],
+        "steps": summary["steps"],
+        "particles": summary["particles"],
         "_t": ts,
         "_sph": ys,
         "_theory": ref,
         "_modal": modal,
     }
+
+
+def run_case(ratio, spacing, duration, peak, settle=0.5, workdir=Path("."), relax=0.05,
+             **numerics) -> dict:  # fmt: skip
+    """One case (`case`) run into ``workdir`` and compared with theory (`result`)."""
+    c = case(ratio, spacing, duration, peak, settle, workdir, relax, **numerics)
+    (summary,) = summaries(run_cases([c], workdir))
+    return result(ratio, spacing, duration, peak, settle, summary)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -157,6 +165,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration", type=float, default=None, help="default 10 s")
     ap.add_argument("--peak", type=float, default=0.01 * H, help="linear peak run-up [m]")
     numerics.add_arguments(ap)
+    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     spacings = [0.04, 0.02] if args.quick else [0.04, 0.02, 0.01]
     if args.spacings:
@@ -170,17 +179,19 @@ def main(argv: list[str] | None = None) -> int:
             "mode rms", "raw peak", "raw rms", "sym rms", "wall [s]")  # fmt: skip
     widths = (5, 6, 7) + (8,) * (len(head) - 3)
     print(" ".join(f"{c:>{n}}" for c, n in zip(head, widths, strict=True)))
+    runs = [(r, dx) for r in ratios for dx in spacings]
+    cases = [case(r, dx, duration, args.peak, workdir=args.out, **num) for r, dx in runs]
+    done = summaries(run_cases(cases, args.out, args))
     rows = []
-    for r in ratios:
-        for dx in spacings:
-            row = run_case(r, dx, duration, args.peak, workdir=args.out, **num)
-            rows.append(row)
-            print(f"{r:5.2f} {dx:6.3f} {row['a0_m_s2']:7.4f} {1e3 * row['peak_theory_m']:8.2f} "
-                  f"{1e3 * row['peak_sph_m']:8.2f} {row['peak_error']:+8.2%} "
-                  f"{row['rms_error']:8.2%} {row['modal_peak_error']:+8.2%} "
-                  f"{row['modal_rms_error']:8.2%} {row['raw_peak_error']:+8.2%} "
-                  f"{row['raw_rms_error']:8.2%} {1e3 * row['symmetric_rms_m']:6.2f}mm "
-                  f"{row['wall_time_s']:8.1f}", flush=True)  # fmt: skip
+    for (r, dx), summary in zip(runs, done, strict=True):
+        row = result(r, dx, duration, args.peak, 0.5, summary)
+        rows.append(row)
+        print(f"{r:5.2f} {dx:6.3f} {row['a0_m_s2']:7.4f} {1e3 * row['peak_theory_m']:8.2f} "
+              f"{1e3 * row['peak_sph_m']:8.2f} {row['peak_error']:+8.2%} "
+              f"{row['rms_error']:8.2%} {row['modal_peak_error']:+8.2%} "
+              f"{row['modal_rms_error']:8.2%} {row['raw_peak_error']:+8.2%} "
+              f"{row['raw_rms_error']:8.2%} {1e3 * row['symmetric_rms_m']:6.2f}mm "
+              f"{row['wall_time_s']:8.1f}", flush=True)  # fmt: skip
     args.out.mkdir(parents=True, exist_ok=True)
     plain = [{k: v for k, v in row.items() if not k.startswith("_")} for row in rows]
     series = [{"ratio": r["ratio"], "spacing": r["spacing"], "t": r["_t"], "sph": r["_sph"],

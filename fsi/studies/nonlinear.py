@@ -1,4 +1,4 @@
-"""`fsi study nonlinear`: large displacements of the structure (issue 8 items 1, 2, 6, 7).
+"""`fsi study nonlinear`: large displacements of the structure.
 
 1. Cantilever strip (E = 1.2e6, ν = 0, L = 12, b = 1, t = 0.1) rolled up by an end moment
    M = λ M_max, M_max = 2π EI/L: tip (−u, w) against L − sin θ/κ, (1 − cos θ)/κ at
@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -139,43 +140,55 @@ def item_6(periods: int, per_period: int):
     return out
 
 
+@dataclass
+class NewtonIterations:
+    """The Newton iterations of the first part's last structure step (a quantity to record)."""
+
+    def __call__(self, model) -> int:
+        return int(model.structure.parts[0].integrator.last_iterations)
+
+
 def item_7(steps: int):
     import fsi.scene as scenes
+    from fsi.driver import StructureModel, drive
+    from fsi.observers import Recorder, StepTimer
     from fsi.structure.solver import ShellSolver
 
     mat = {"E": 5.0e9, "nu": 0.3, "density": 7860.0}
     sup = {"bottom": "clamped", "left": "clamped", "right": "clamped", "top": "free"}
+    dt = 0.005
     out = {}
     for geometry in ("linear", "nonlinear", "nonlinear_trapezoidal"):
         sc = scenes.from_dict(
-            {"scene": {"name": "wall", "dimension": 3, "duration": 1.0},
+            {"scene": {"name": "wall", "dimension": 3, "duration": steps * dt},
              "tank": {"length": 5.0, "width": 5.5, "height": 8.0, "fill_depth": 4.0},
              "fluid": {"density": 1000.0, "viscosity": 1e-6, "gravity": 9.81,
                        "numerics": {"spacing": 0.2}},
              "wall": [{"side": "x+", "thickness": 0.11034, "material": mat, "elements": 160,
                        "supports": sup}],
-             "structure": {"numerics": {"analysis": "dynamic", "time_step": 0.005,
+             "structure": {"numerics": {"analysis": "dynamic", "time_step": dt,
                                         "geometry": geometry.split("_")[0]}}}
         )  # fmt: skip
+
+        def loaded(s, geometry=geometry):
+            """At rest under 4 m of water, then the liquid 0.5 m higher (a sloshing-size load)."""
+            s.setup_dynamics()
+            if geometry == "nonlinear_trapezoidal":  # the plain Newmark force (1 tangent a step)
+                s.parts[0].integrator.conserving = False
+            s.apply_pressure(lambda x: 1000 * 9.81 * np.maximum(4.5 - x[2], 0))
+
         t0 = time.perf_counter()
-        s = ShellSolver(sc)
-        s.setup_dynamics()
+        model = StructureModel(sc, ShellSolver(sc), initial=loaded)
         setup = time.perf_counter() - t0
-        if geometry == "nonlinear_trapezoidal":  # the plain Newmark force (1 tangent a step)
-            s.parts[0].integrator.conserving = False
-        s.apply_pressure(lambda x: 1000 * 9.81 * np.maximum(4.5 - x[2], 0))
-        times, its = [], []
-        for _ in range(steps):
-            t1 = time.perf_counter()
-            s.advance(0.005)
-            times.append(time.perf_counter() - t1)
-            its.append(s.parts[0].integrator.last_iterations)
+        timer, its = StepTimer(), Recorder("newton", NewtonIterations())
+        drive(model, sc, None, observers=[timer, its])
+        s = model.structure
         u = s.wall_state()[0] - s.wall_points()
         out[geometry] = {
             "dofs": s.num_dofs(),
             "setup_s": setup,
-            "step_time_s": float(np.median(times)),
-            "newton_per_step": its,
+            "step_time_s": float(np.median(timer.seconds)),
+            "newton_per_step": its.values,
             "max_u_x_m": float(np.abs(u[:, 0]).max()),
         }
     out["nonlinear_over_linear_step_time"] = (

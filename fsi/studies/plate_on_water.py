@@ -1,4 +1,4 @@
-"""Hydrostatic water column on an elastic plate (issue 7, item 2; Fourey et al. 2017).
+"""Hydrostatic water column on an elastic plate (Fourey et al. 2017).
 
 The clamped–clamped aluminium strip of `fsi.coupling.cases` as the deformable bottom of a 2D
 tank with 2 m of water, coupled from the hydrostatic initial state, at two particle spacings
@@ -13,40 +13,51 @@ the time history plate_on_water.png.
 from __future__ import annotations
 
 import argparse
-import time
 from pathlib import Path
 
 import numpy as np
 
+from fsi import sweep
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.studies.common import run_cases, summaries
 
 
-def run_one(spacing: float, duration: float) -> dict:
-    from fsi.coupling.cases import fourey_reference, fourey_scene
-    from fsi.driver import CoupledModel
+def case(spacing: float, duration: float):
+    """The column on the plate, coupled from the hydrostatic initial state; the mid-span
+    deflection after every structure step (and at the start)."""
+    from fsi.coupling.cases import fourey_scene
+    from fsi.sweep import Case
+
+    scene = fourey_scene(spacing, duration).with_overrides({"output.interval": duration})
+    return Case(f"dx{spacing:g}", scene, deflection_observers)
+
+
+def deflection_observers() -> list:
+    from fsi.observers import Probe, Recorder
+
+    return [Recorder("w", Probe("w"), initial=True)]
+
+
+def result(spacing: float, duration: float, summary: dict) -> dict:
+    """The deflection's mean over the second half against the references, its oscillation."""
+    from fsi.coupling.cases import fourey_reference
 
     w_eb, w_timo = fourey_reference()
-    t0 = time.perf_counter()
-    m = CoupledModel(fourey_scene(spacing, duration))
-    ts, ws = [0.0], [-m.structure.probe_values()["w"]]
-    while m.time < duration - 1e-12:
-        m.step()
-        ts.append(m.time)
-        ws.append(-m.structure.probe_values()["w"])
-    ts, ws = np.array(ts), np.array(ws)
+    rec = summary["observers"]["w"]
+    ts, ws = np.array(rec["t"]), -np.array(rec["values"])
     late = ts >= duration / 2
     mean = float(ws[late].mean())
     return {
         "spacing": spacing,
         "H_over_dx": 2.0 / spacing,
-        "particles": m.fluid.fluid.n_fluid + m.fluid.fluid.n_boundary,
+        "particles": summary["particles"],
         "w_mean_m": mean,
         "error_vs_timoshenko": mean / w_timo - 1,
         "error_vs_euler_bernoulli": mean / w_eb - 1,
         "half_ptp_over_mean": float(np.ptp(ws[late]) / 2 / mean),
-        "wall_time_s": time.perf_counter() - t0,
-        "sph_steps": m.fluid.fluid.n_steps,
+        "wall_time_s": summary["setup_time_s"] + summary["loop_time_s"],
+        "sph_steps": summary["sph_steps"],
         "t": ts.tolist(),
         "w": ws.tolist(),
     }
@@ -59,6 +70,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="dx = 0.1, 0.05 over 0.2 s")
     ap.add_argument("--spacing", type=float, default=None, help="coarser spacing [m]")
     ap.add_argument("--duration", type=float, default=None)
+    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     from fsi.coupling.cases import fourey_reference
 
@@ -68,9 +80,12 @@ def main(argv: list[str] | None = None) -> int:
     print(f"plate on a 2 m water column: Timoshenko {w_timo:.4e} m, Euler-Bernoulli {w_eb:.4e} m")
     print(f"{'dx':>6} {'H/dx':>5} {'particles':>9} {'w_mid [m]':>10} {'vs Timo':>8} {'vs EB':>7} "
           f"{'±osc':>6} {'wall [s]':>8}")  # fmt: skip
+    spacings = [dx0, dx0 / 2]
+    cases = [case(dx, duration) for dx in spacings]
+    done = summaries(run_cases(cases, args.out, args))
     rows = []
-    for k in range(2):
-        r = run_one(dx0 / 2**k, duration)
+    for dx, summary in zip(spacings, done, strict=True):
+        r = result(dx, duration, summary)
         rows.append(r)
         print(f"{r['spacing']:6.4f} {r['H_over_dx']:5.0f} {r['particles']:9d} "
               f"{r['w_mean_m']:10.4e} {r['error_vs_timoshenko']:+8.2%} "

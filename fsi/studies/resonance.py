@@ -24,47 +24,56 @@ continues. Long: about 2 × 5-10 min a ratio for 10 s on a 2-core machine.
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import time
 from pathlib import Path
 
 import numpy as np
 
+from fsi import sweep
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
 from fsi.studies import numerics
+from fsi.studies.common import run_cases, summaries
+from fsi.sweep import Case
 
 
-def run_ratio(ratio, a0, spacing, duration, dim, width, numerics: dict) -> dict:
+def ratio_case(ratio, a0, spacing, duration, dim, width, numerics: dict):
+    """The small tank under a0 sin(ω_f t), ω_f = ratio ω1; the right-wall gauge every 10 steps
+    (and at t = 0: its initial level)."""
     from fsi.fluid.cases import sloshing_scene
     from fsi.fluid.linear_theory import sloshing_frequency
-    from fsi.fluid.solver import FluidSolver
+    from fsi.sweep import Case
 
     f = ratio * sloshing_frequency(0.8, 0.3)  # the paper's tank of sloshing_scene
     exc = {"kind": "harmonic", "amplitude": a0, "frequency": f, "direction": "x"}
     scene = sloshing_scene(spacing=spacing, duration=duration, amplitude=0.0, dim=dim,
                            width=width, excitation=exc, height=0.7, **numerics)  # fmt: skip
-    t0 = time.perf_counter()
-    s = FluidSolver(scene)
-    eta0 = s.probe_values()["eta_right"]  # initial level as read by the gauge (≈ H)
-    amax, tmax = -np.inf, 0.0
-    while s.time < duration:
-        s.step()
-        if s.n_steps % 10 == 0:
-            rise = s.probe_values()["eta_right"] - eta0
-            if rise > amax:
-                amax, tmax = rise, s.time
+    scene = scene.with_overrides({"output.interval": duration})
+    return Case(f"ratio{ratio:.3f}", scene, gauge_observers)
+
+
+def gauge_observers() -> list:
+    from fsi.observers import Probe, Recorder
+
+    return [Recorder("gauge", Probe("eta_right"), every=10, initial=True)]
+
+
+def ratio_result(ratio, scene, summary: dict) -> dict:
+    """A_max: the highest rise of the gauge over its initial level (≈ H); at its first time."""
+    rec = summary["observers"]["gauge"]
+    rise = np.array(rec["values"][1:]) - rec["values"][0]
+    k = int(np.argmax(rise))
+    f, a0 = scene.excitation.frequency, scene.excitation.amplitude
     w = a0 / (2 * math.pi * f) ** 2
     return {
         "ratio": ratio,
         "frequency_hz": f,
-        "A_max_m": amax,
+        "A_max_m": float(rise[k]),
         "w_m": w,
-        "A_max_over_w": amax / w,
-        "t_max_s": tmax,
-        "wall_time_s": time.perf_counter() - t0,
-        "particles": s.n_fluid + s.n_boundary,
+        "A_max_over_w": float(rise[k]) / w,
+        "t_max_s": rec["t"][k + 1],
+        "wall_time_s": summary["setup_time_s"] + summary["loop_time_s"],
+        "particles": summary["particles"],
     }
 
 
@@ -73,9 +82,9 @@ def paper_scene(ratio: float, duration: float, deformable: bool, spacing=None, t
     (the rigid twin); elevations every 0.02 s."""
     import dataclasses
 
-    from fsi import scene as scenes
+    from fsi.studies.common import paper_tank
 
-    base = scenes.load(Path(__file__).resolve().parents[2] / "scenes" / "deformable_tank.toml")
+    base = paper_tank()
     over = {
         "scene.duration": duration,
         "excitation.frequency": ratio * base.derived.f1,
@@ -92,20 +101,11 @@ def paper_scene(ratio: float, duration: float, deformable: bool, spacing=None, t
     return scene
 
 
-def run_paper_ratio(ratio, duration, deformable, out: Path, spacing=None, threads=None) -> dict:
-    """One run of the paper's tank (`paper_scene`) into ``out`` (an ordinary run folder: probes,
-    snapshots, summary); a complete (or diverged) run already there is read, not repeated.
-    A_max: the highest rise of the right-wall gauge over its level at t = 0, up to the end of
-    the run (a diverged run says so in ``status`` and ``t_end_s``)."""
-    from fsi.run import run
-
-    scene = paper_scene(ratio, duration, deformable, spacing, threads)
-    summary_path = out / "summary.json"
-    done = summary_path.is_file() and json.loads(summary_path.read_text()).get("status")
-    if done not in ("complete", "diverged"):  # a diverged run is a result: it is not repeated
-        run(scene, out, force=out.exists(), pictures=False)
-    summary = json.loads(summary_path.read_text())
-    probes = np.genfromtxt(out / "probes.csv", delimiter=",", names=True)
+def paper_result(ratio, deformable, scene, folder: Path, summary: dict) -> dict:
+    """A_max of one run of the paper's tank (`paper_scene`, an ordinary run folder: probes,
+    snapshots, summary): the highest rise of the right-wall gauge over its level at t = 0, up
+    to the end of the run (a diverged run says so in ``status`` and ``t_end_s``)."""
+    probes = np.genfromtxt(folder / "probes.csv", delimiter=",", names=True)
     rise = probes["gauge_right"] - probes["gauge_right"][0]
     k = int(np.argmax(rise))
     f = scene.excitation.frequency
@@ -120,7 +120,7 @@ def run_paper_ratio(ratio, duration, deformable, out: Path, spacing=None, thread
         "A_max_over_w": float(rise[k]) / w,
         "wall_time_s": summary.get("loop_time_s", math.nan) + summary.get("setup_time_s", 0.0),
         "particles": summary.get("particles"),
-        "run": out.name,
+        "run": folder.name,
         "status": summary.get("status"),
         "t_end_s": summary.get("time"),
         "diverged": summary.get("diverged", {}).get("message", ""),
@@ -180,23 +180,26 @@ def main_paper(args) -> int:
     print(f"paper's tank, rigid and deformable, {duration} s, ratios {ratios}")
     print(f"{'w_f/w1':>7} {'walls':>10} {'A_max [m]':>9} {'t_max':>6} {'A_max/w':>8} {'wall':>6}")
     args.out.mkdir(parents=True, exist_ok=True)
+    runs = [(r, deformable) for r in ratios for deformable in (False, True)]
+    cases = [
+        Case(f"ratio{r:.3f}-{'deformable' if d else 'rigid'}",
+             paper_scene(r, duration, d, args.spacing, args.threads))
+        for r, d in runs
+    ]  # fmt: skip
+    done = summaries(run_cases(cases, args.out, args))
     rows = []
-    for r in ratios:
-        for deformable in (False, True):
-            kind = "deformable" if deformable else "rigid"
-            run_dir = args.out / f"ratio{r:.3f}-{kind}"
-            row = run_paper_ratio(r, duration, deformable, run_dir, args.spacing, args.threads)
-            rows.append(row)
-            ended = (
-                ""
-                if row["status"] == "complete"
-                else f"  {row['status']} at {row['t_end_s']:.3f} s"
-            )
-            print(f"{r:7.3f} {kind:>10} {row['A_max_m']:9.4f} {row['t_at_max_s']:6.2f} "
-                  f"{row['A_max_over_w']:8.3f} {row['wall_time_s']:6.0f}{ended}",
-                  flush=True)  # fmt: skip
-            write_json(args.out / "resonance_paper.json", {"rows": rows, "duration": duration})
-            write_csv(args.out / "resonance_paper.csv", rows)
+    for (r, deformable), c, summary in zip(runs, cases, done, strict=True):
+        kind = "deformable" if deformable else "rigid"
+        row = paper_result(r, deformable, c.scene, args.out / c.name, summary)
+        rows.append(row)
+        ended = (
+            "" if row["status"] == "complete" else f"  {row['status']} at {row['t_end_s']:.3f} s"
+        )
+        print(f"{r:7.3f} {kind:>10} {row['A_max_m']:9.4f} {row['t_at_max_s']:6.2f} "
+              f"{row['A_max_over_w']:8.3f} {row['wall_time_s']:6.0f}{ended}",
+              flush=True)  # fmt: skip
+    write_json(args.out / "resonance_paper.json", {"rows": rows, "duration": duration})
+    write_csv(args.out / "resonance_paper.csv", rows)
     fig, ax = pyplot().subplots(figsize=(5, 3.5))
     for deformable, style in ((False, "o-"), (True, "s--")):
         sel = sorted((r for r in rows if r["deformable"] == deformable), key=lambda r: r["ratio"])
@@ -235,6 +238,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="small: the 0.8 m rigid tank; paper: the deformable tank and its "
                     "rigid twin")  # fmt: skip
     numerics.add_arguments(ap, preset="scene")  # its --threads serves --tank paper too
+    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     if args.tank == "paper":
         given = numerics.overrides(args) + (["--preset"] if args.preset != "scene" else [])
@@ -255,9 +259,11 @@ def main(argv: list[str] | None = None) -> int:
         f"{'w_f/w1':>7} {'f [Hz]':>7} {'A_max [mm]':>10} {'t_max':>6} {'w [mm]':>8} {'A_max/w':>8}"
         f" {'wall':>6}"
     )
+    cases = [ratio_case(r, args.a0, dx, duration, args.dim, args.width, num) for r in ratios]
+    done = summaries(run_cases(cases, args.out, args))
     rows = []
-    for r in ratios:
-        row = run_ratio(r, args.a0, dx, duration, args.dim, args.width, num)
+    for r, c, summary in zip(ratios, cases, done, strict=True):
+        row = ratio_result(r, c.scene, summary)
         rows.append(row)
         print(f"{r:7.2f} {row['frequency_hz']:7.3f} {1e3 * row['A_max_m']:10.2f} "
               f"{row['t_max_s']:6.2f} {1e3 * row['w_m']:8.3f} {row['A_max_over_w']:8.2f} "

@@ -1,4 +1,4 @@
-"""Refinement study of free first-mode sloshing (issues 3 and 12): period and damping.
+"""Refinement study of free first-mode sloshing: period and damping.
 
 The 0.8 m x 0.3 m tank of the paper, initial cosine surface of 2 mm, at rest. The spacing is
 halved twice; for each run and wall treatment (DBC and mDBC side by side) the first mode is
@@ -25,68 +25,109 @@ the liquid's laminar viscosity, δ-SPH) or the scene defaults (``--preset scene`
 from __future__ import annotations
 
 import argparse
+import functools
 import math
-import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from fsi import sweep
 from fsi.fluid.linear_theory import sloshing_frequency
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
 from fsi.studies import numerics
+from fsi.studies.common import run_cases, summaries
 
 L, H, G = 0.8, 0.3, 9.81
 
 
-def run_one(spacing: float, duration: float, amplitude: float = 0.002, dim=2, width=0.5,
-            **numerics) -> dict:  # fmt: skip
-    """One free-sloshing run: period error, damping and timing (see the module docstring)."""
-    from fsi.fluid import linear_theory as lt
-    from fsi.fluid.cases import sloshing_scene
-    from fsi.fluid.oscillation import fit_damped_oscillation, modal_amplitude
-    from fsi.fluid.scales import scheme_viscosity
-    from fsi.fluid.solver import FluidSolver
+@dataclass
+class TankState:
+    """The particle tank's geometry at the end of the run: the first fluid column's distance
+    from the wall (median over mid-depth; dx/2 on the initial lattice), the still-water depth
+    Σ V / L, and the kinematic viscosity of the scheme (`fsi.fluid.scales.scheme_viscosity`)."""
 
-    t0 = time.perf_counter()
+    spacing: float
+    across: float
+    name: str = "tank"
+
+    def start(self, model, scene, out) -> None:
+        self.scene = scene
+
+    def after_step(self, model) -> None:
+        pass
+
+    def finish(self, model) -> dict:
+        from fsi.fluid.scales import scheme_viscosity
+        from fsi.observers import fluid_of
+
+        s, sc = fluid_of(model), self.scene
+        fl = s.kind == 0
+        x, z = s.pos[fl, 0], s.pos[fl, 2]
+        near = (x < self.spacing) & (z > 0.2 * H) & (z < 0.8 * H)
+        num = sc.fluid.numerics
+        nu = scheme_viscosity(num.viscosity, sc.fluid.viscosity, num.alpha, s.h, s.c0, sc.dimension)
+        return {
+            "wall_gap_over_dx": float(np.median(x[near])) / self.spacing,
+            "depth_m": float(np.sum(s.mass[fl] / s.rho[fl])) / (L * (self.across or 1.0)),
+            "nu_scheme": nu,
+            "c0": s.c0,
+        }
+
+
+def observers(spacing: float, across: float) -> list:
+    """The right-wall gauge and the first modal amplitude every 5 steps, the final tank."""
+    from fsi.observers import ModalElevation, Probe, Recorder, Several
+
+    mode = ModalElevation(L, (1,), width=across)
+    return [Recorder("sloshing", Several((Probe("eta_right"), mode)), every=5),
+            TankState(spacing, across)]  # fmt: skip
+
+
+def case(spacing: float, duration: float, amplitude: float = 0.002, dim=2, width=0.5,
+         **numerics):  # fmt: skip
+    """One free-sloshing run (snapshots only at the start and the end)."""
+    from fsi.fluid.cases import sloshing_scene
+    from fsi.sweep import Case
+
     scene = sloshing_scene(spacing=spacing, duration=duration, amplitude=amplitude, dim=dim,
                            width=width, **numerics)  # fmt: skip
+    scene = scene.with_overrides({"output.interval": duration})
     across = width if dim == 3 else 0.0  # the tank's width in 3D (the mode is uniform along y)
-    s = FluidSolver(scene)
-    ts, gauge, mode = [], [], []
-    t1 = time.perf_counter()
-    while s.time < duration:
-        s.step()
-        if s.n_steps % 5 == 0:
-            ts.append(s.time)
-            gauge.append(s.probe_values()["eta_right"])
-            mode.append(modal_amplitude(s.pos, s.mass, s.rho, s.kind == 0, L, width=across))
-    wall = time.perf_counter() - t1
-    # the particle tank's geometry at the end: the first fluid column's distance from the wall
-    # (median over mid-depth, dx/2 on the initial lattice) and the still-water depth Σ V / L
-    fl = s.kind == 0
-    x, z = s.pos[fl, 0], s.pos[fl, 2]
-    near = (x < spacing) & (z > 0.2 * H) & (z < 0.8 * H)
-    num = scene.fluid.numerics
-    nu = scheme_viscosity(num.viscosity, scene.fluid.viscosity, num.alpha, s.h, s.c0, dim)
+    name = f"{scene.fluid.numerics.wall}-dx{spacing:g}"
+    return Case(name, scene, functools.partial(observers, spacing, across))
+
+
+def result(scene, summary: dict) -> dict:
+    """A case's period error, damping and timing (see the module docstring)."""
+    from fsi.fluid import linear_theory as lt
+    from fsi.fluid.oscillation import fit_damped_oscillation
+
+    rec, tank = summary["observers"]["sloshing"], summary["observers"]["tank"]
+    ts = rec["t"]
+    gauge = [v[0] for v in rec["values"]]
+    mode = [v[1] for v in rec["values"]]
+    num, spacing = scene.fluid.numerics, scene.fluid.numerics.spacing
     f1 = sloshing_frequency(L, H, G)
-    fc = lt.compressible_frequency(1, L, H, s.c0) / (2 * math.pi)
+    fc = lt.compressible_frequency(1, L, H, tank["c0"]) / (2 * math.pi)
     fm = fit_damped_oscillation(ts, mode, f1)
     fg = fit_damped_oscillation(ts, gauge, f1)
+    nu = tank["nu_scheme"]
     return {
         "spacing": spacing,
         "H_over_dx": H / spacing,
-        "wall": scene.fluid.numerics.wall,
-        "kernel": scene.fluid.numerics.kernel,
-        "h_ratio": scene.fluid.numerics.h_ratio,
-        "viscosity": scene.fluid.numerics.viscosity,
-        "alpha": scene.fluid.numerics.alpha,
-        "wall_viscosity": scene.fluid.numerics.wall_viscosity,
-        "delta": scene.fluid.numerics.density_diffusion,
-        "reinit": scene.fluid.numerics.reinit,
-        "shifting": scene.fluid.numerics.shifting,
-        "particles": s.n_fluid + s.n_boundary,
-        "steps": s.n_steps,
+        "wall": num.wall,
+        "kernel": num.kernel,
+        "h_ratio": num.h_ratio,
+        "viscosity": num.viscosity,
+        "alpha": num.alpha,
+        "wall_viscosity": num.wall_viscosity,
+        "delta": num.density_diffusion,
+        "reinit": num.reinit,
+        "shifting": num.shifting,
+        "particles": summary["particles"],
+        "steps": summary["steps"],
         "period_s": fm["period"],
         "period_theory_s": 1 / f1,
         "error": fm["period"] * f1 - 1,
@@ -99,13 +140,13 @@ def run_one(spacing: float, duration: float, amplitude: float = 0.002, dim=2, wi
         "zeta_scheme": lt.stokes_layer_damping(1, L, H, nu),
         "amplitude_m": fm["amplitude"],
         "gauge_bias": fg["amplitude"] / fm["amplitude"] - 1,
-        "wall_gap_over_dx": float(np.median(x[near])) / spacing,
-        "depth_m": float(np.sum(s.mass[fl] / s.rho[fl])) / (L * (across or 1.0)),
-        "dim": dim,
+        "wall_gap_over_dx": tank["wall_gap_over_dx"],
+        "depth_m": tank["depth_m"],
+        "dim": scene.dimension,
         "still_level_m": float(np.mean(gauge)),
-        "wall_time_s": wall,
-        "setup_time_s": t1 - t0,
-        "ms_per_step": 1e3 * wall / s.n_steps,
+        "wall_time_s": summary["loop_time_s"],
+        "setup_time_s": summary["setup_time_s"],
+        "ms_per_step": 1e3 * summary["loop_time_s"] / summary["steps"],
     }
 
 
@@ -130,6 +171,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dim", type=int, default=2, choices=[2, 3])
     ap.add_argument("--width", type=float, default=0.5, help="tank width in 3D [m] (paper: 0.5)")
     numerics.add_arguments(ap)
+    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     levels = args.levels or (2 if args.quick else 3)
     duration = args.duration or (3.0 if args.quick else 6.0)
@@ -139,16 +181,18 @@ def main(argv: list[str] | None = None) -> int:
           f"{numerics.from_args(args)}")  # fmt: skip
     print(f"{'wall':>5} {'dx [m]':>7} {'H/dx':>5} {'period':>8} {'error':>8} {'vs comp':>8} "
           f"{'gauge':>8} {'zeta':>7} {'wall [s]':>8} {'ms/step':>8}")  # fmt: skip
+    cases = [case(args.spacing / 2**k, duration, dim=args.dim, width=args.width,
+                  **numerics.from_args(args, wall=wall))
+             for wall in walls for k in range(levels)]  # fmt: skip
+    done = summaries(run_cases(cases, args.out, args))
     rows = []
-    for wall in walls:
-        num = numerics.from_args(args, wall=wall)
-        for k in range(levels):
-            r = run_one(args.spacing / 2**k, duration, dim=args.dim, width=args.width, **num)
-            rows.append(r)
-            print(f"{wall:>5} {r['spacing']:7.4f} {r['H_over_dx']:5.0f} {r['period_s']:8.4f} "
-                  f"{r['error']:+8.2%} {r['error_vs_compressible']:+8.2%} "
-                  f"{r['error_gauge']:+8.2%} {r['zeta']:7.3%} {r['wall_time_s']:8.1f} "
-                  f"{r['ms_per_step']:8.2f}", flush=True)  # fmt: skip
+    for c, summary in zip(cases, done, strict=True):
+        r = result(c.scene, summary)
+        rows.append(r)
+        print(f"{r['wall']:>5} {r['spacing']:7.4f} {r['H_over_dx']:5.0f} {r['period_s']:8.4f} "
+              f"{r['error']:+8.2%} {r['error_vs_compressible']:+8.2%} "
+              f"{r['error_gauge']:+8.2%} {r['zeta']:7.3%} {r['wall_time_s']:8.1f} "
+              f"{r['ms_per_step']:8.2f}", flush=True)  # fmt: skip
     rates = {w: rate([r for r in rows if r["wall"] == w]) for w in walls}
     print("fitted rate of |error| in dx: " + ", ".join(f"{w} {v:.2f}" for w, v in rates.items()))
     scheme = ", ".join(f"{r['spacing']}: {r['zeta_scheme']:.3%}" for r in rows

@@ -1,13 +1,13 @@
-"""The wet breathing frequency of the paper's walls from the coupled run (issue 7, item 4).
+"""The wet breathing frequency of the paper's walls from the coupled run.
 
-The paper's deformable tank (scenes/deformable_tank.toml) without excitation, started with its
-walls undeformed at rest under the liquid at rest (``coupling.initial_state = "undeformed"``:
-the liquid's weight applied suddenly), so both walls vibrate freely about their static
-deflection, in phase opposition (the breathing mode). The difference u_x(x+) − u_x(x−) at
-(y, z) = (2.75, 3.0) m, where that mode is largest, is fitted by a damped cosine plus a
-constant; the frequency is printed beside the dry one (``fsi study wall``) and is to be read
-against the potential-flow reference of ``fsi study wet_wall`` (with the SPH sound speed:
-2.48 Hz; incompressible 2.69 Hz). Writes wet_frequency.json/.csv and the time history PNG.
+The paper's deformable tank (`fsi.studies.common.paper_tank`, scenes/deformable_tank.toml) without
+excitation, started with its walls undeformed at rest under the liquid at rest
+(``coupling.initial_state = "undeformed"``: the liquid's weight applied suddenly), so both walls
+vibrate freely about their static deflection, in phase opposition (the breathing mode). The
+difference u_x(x+) − u_x(x−) at (y, z) = (2.75, 3.0) m, where that mode is largest, is fitted by a
+damped cosine plus a constant; the frequency is printed beside the dry one (``fsi study wall``) and
+is to be read against the potential-flow reference of ``fsi study wet_wall`` (with the SPH sound
+speed: 2.48 Hz; incompressible 2.69 Hz). Writes wet_frequency.json/.csv and the time history PNG.
 
     fsi study wet_frequency --out runs/wet-frequency [--duration 4] [--spacing 0.2]
 """
@@ -29,14 +29,15 @@ def run(duration: float, spacing: float | None) -> dict:
     from scipy.optimize import curve_fit
 
     from fsi import scene as scenes
-    from fsi.driver import CoupledModel
+    from fsi.driver import drive, model_for
+    from fsi.observers import Probe, Recorder
+    from fsi.studies.common import paper_tank
 
-    path = Path(__file__).resolve().parents[2] / "scenes" / "deformable_tank.toml"
     over = {"scene.duration": duration, "excitation.kind": "none",
             "coupling.initial_state": "undeformed"}  # fmt: skip
     if spacing:
         over["fluid.numerics.spacing"] = spacing
-    scene = scenes.load(path).with_overrides(over)
+    scene = paper_tank(over)
     x = {w.side: (-0.5 if w.side == "x-" else 0.5) * w.thickness for w in scene.walls}
     probes = tuple(
         scenes.Probe(name=f"u_{side}", kind="displacement", shell=side, component="x",
@@ -45,14 +46,11 @@ def run(duration: float, spacing: float | None) -> dict:
     )  # fmt: skip
     scene = dataclasses.replace(scene, probes=probes)
     t0 = time.perf_counter()
-    m = CoupledModel(scene)
-    ts, br = [], []
-    while m.time < duration - 1e-9:
-        m.step()
-        v = m.structure.probe_values()
-        ts.append(m.time)
-        br.append(v["u_x+"] - v["u_x-"])
-    ts, br = np.array(ts), np.array(br)
+    model = model_for(scene)
+    walls = Recorder("walls", Probe(("u_x-", "u_x+")))
+    drive(model, scene, None, observers=[walls])
+    ts = np.array(walls.t)
+    br = np.array([right - left for left, right in walls.values])
 
     def mode(t, a, f, p, z, c):
         return a * np.exp(-z * 2 * np.pi * f * t) * np.cos(2 * np.pi * f * t + p) + c

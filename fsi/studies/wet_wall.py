@@ -1,6 +1,6 @@
 """`fsi study wet_wall`: wet natural frequencies of the deformable tank's walls (potential flow).
 
-The reference for the coupled SPH–shell run's free vibration (issue 7, item 4), computed
+The reference for the coupled SPH–shell run's free vibration (`fsi study wet_frequency`), computed
 independently of the coupling with :mod:`fsi.coupling.added_mass`: the dry modes of the two
 flexible walls (x = 0 and x = L; the landed shell model), the added mass of the water on them
 from the potential problem in the box (φ = 0 on the free surface), and the wet modes of both
@@ -15,7 +15,7 @@ drives), u_x at the top centre of each wall with the mode scaled to max |u_x| = 
 walls; convergence in k, in the fluid mesh, in the series terms and in the wall mesh. Writes
 wet_wall.json, wet_wall.csv (the table) and wet_wall.png (wet mode shapes) into ``--out``.
 
-    fsi study wet_wall --out runs/wet-wall [--quick] [--scene scenes/deformable_tank.toml]
+    fsi study wet_wall --out runs/wet-wall [--quick] [--scene SCENE.toml]
 """
 
 from __future__ import annotations
@@ -29,25 +29,22 @@ import numpy as np
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
 
-SCENE = Path(__file__).resolve().parents[2] / "scenes" / "deformable_tank.toml"
 N_WET = 4  # wet modes reported
 PROBE_Z = (2.0, 3.0, 3.5, 4.0, 6.0, 8.0)  # heights [m] of the centre-line u_x reported
 
 
 class Tank:
-    """The box and its flexible walls (x- and x+) as read from a scene."""
+    """The box and its flexible walls (x- and x+) of a scene."""
 
-    def __init__(self, path: Path):
-        from fsi import scene as scenes
+    def __init__(self, s):
         from fsi.coupling.added_mass import WALL_X
 
-        s = scenes.load(path)
         self.L, self.B = s.tank.length, s.tank.width
         self.height, self.H = s.tank.height, s.tank.fill_depth
         self.rho, self.g, self.c0 = s.fluid.density, s.fluid.gravity, s.derived.c0
         bad = [w.side for w in s.walls if w.side not in WALL_X]
         if bad or not s.walls:
-            raise ValueError(f"{path}: the study needs flexible walls x- and/or x+, got {bad}")
+            raise ValueError(f"{s.name}: the study needs flexible walls x- and/or x+, got {bad}")
         self.walls = sorted(s.walls, key=lambda w: WALL_X[w.side])  # x- first
 
     def dry(self, k: int, refine: int = 1):
@@ -123,13 +120,17 @@ def main(argv: list[str] | None = None) -> int:
 
     ap = argparse.ArgumentParser(prog="fsi study wet_wall", description=__doc__.split("\n")[0])
     ap.add_argument("--out", type=Path, default=Path("runs/wet-wall"))
-    ap.add_argument("--scene", type=Path, default=SCENE)
+    ap.add_argument("--scene", type=Path, default=None,
+                    help="a scene file (default: the paper's deformable tank)")  # fmt: skip
     ap.add_argument(
         "--quick", action="store_true", help="one coarse fluid mesh, k up to 4, no wall refinement"
     )
     args = ap.parse_args(argv)
     t_start = time.perf_counter()
-    tank = Tank(args.scene)
+    from fsi import scene as scenes
+    from fsi.studies.common import paper_tank
+
+    tank = Tank(scenes.load(args.scene) if args.scene else paper_tank())
     ks = [1, 2, 4] if args.quick else [1, 2, 4, 6, 8, 12, 16, 24]
     kmax = ks[-1]
     if args.quick:
@@ -142,7 +143,12 @@ def main(argv: list[str] | None = None) -> int:
     walls = tank.dry(kmax)
     w2 = _omega2(walls)
     f_dry = walls[0].freqs
-    res = {"scene": str(args.scene), "c0": tank.c0, "dry_hz": f_dry.tolist(), "k": kmax}
+    res = {
+        "scene": str(args.scene or "the paper's deformable tank"),
+        "c0": tank.c0,
+        "dry_hz": f_dry.tolist(),
+        "k": kmax,
+    }
 
     # fluid reference: the series at its finest terms, every k
     series = {}

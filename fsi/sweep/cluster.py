@@ -146,6 +146,22 @@ def local_cluster(workers: int | None):
     )
 
 
+def _main_thread_imports():
+    """A distributed.WorkerPlugin that imports gmsh on the worker's main thread when the worker
+    starts: gmsh installs a SIGINT handler on import, which Python allows only there, and a
+    case runs on a worker's task thread (a shell or a coupled tank would fail at its first
+    import)."""
+    from distributed import WorkerPlugin
+
+    class MainThreadImports(WorkerPlugin):
+        name = "fsi-main-thread-imports"
+
+        def setup(self, worker) -> None:
+            import dolfinx.io.gmshio  # noqa: F401  (imports gmsh)
+
+    return MainThreadImports()
+
+
 @contextlib.contextmanager
 def connect(spec: ClusterSpec, cases: int) -> Iterator:
     """A distributed.Client on the cluster of ``spec``, closed (and a cluster it started shut
@@ -154,6 +170,7 @@ def connect(spec: ClusterSpec, cases: int) -> Iterator:
 
     if spec.scheduler is not None:
         with Client(spec.scheduler) as client:
+            client.register_plugin(_main_thread_imports())
             yield client
         return
     if spec.kind == "local":
@@ -162,4 +179,5 @@ def connect(spec: ClusterSpec, cases: int) -> Iterator:
         cluster = batch_cluster(spec)
         cluster.scale(n=spec.workers or cases)
     with cluster, Client(cluster) as client:
+        client.register_plugin(_main_thread_imports())
         yield client

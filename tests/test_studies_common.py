@@ -1,0 +1,41 @@
+"""What the studies share (`fsi.studies.common`) and how `fsi study` finds them."""
+
+import importlib
+import pickle
+from pathlib import Path
+
+from fsi import scene as scenes
+from fsi.cli import _study_names
+from fsi.studies import common
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_the_paper_tank_is_the_seed_scene():
+    # the package builds it from a dict (it works installed anywhere); the repository's
+    # scenes/deformable_tank.toml is the same scene, field for field
+    assert common.paper_tank() == scenes.load(ROOT / "scenes" / "deformable_tank.toml")
+    over = common.paper_tank({"scene.duration": 1.0})
+    assert over.duration == 1.0 and over.walls == common.paper_tank().walls
+
+
+def test_fsi_study_lists_the_studies_only():
+    names = _study_names()
+    assert "numerics" not in names and "common" not in names
+    assert {"resonance", "sloshing_refinement", "wet_wall"} <= set(names)
+    for name in names:
+        assert callable(importlib.import_module(f"fsi.studies.{name}").main), name
+
+
+def test_the_cases_of_a_study_travel_to_a_worker():
+    # a sweep pickles each case (its scene and the function that builds its observers)
+    from fsi.studies import coupling_stability, forced_response, sloshing_refinement
+
+    cases = [
+        sloshing_refinement.case(0.04, 1.0, wall="dbc"),
+        coupling_stability.case(0.1, 0.01, 10.0, 5e-4, "staggered"),
+    ]
+    for c in cases:
+        back = pickle.loads(pickle.dumps(c))
+        assert back.scene == c.scene and back.observers() == c.observers()
+    assert forced_response.observers(0.5, 0.05) == forced_response.observers(0.5, 0.05)
