@@ -12,9 +12,12 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_the_paper_tank_is_the_seed_scene():
-    # the package builds it from a dict (it works installed anywhere); the repository's
-    # scenes/deformable_tank.toml is the same scene, field for field
-    assert common.paper_tank() == scenes.load(ROOT / "scenes" / "deformable_tank.toml")
+    # the package ships its own copy (it works installed anywhere): the same file as the
+    # repository's scenes/deformable_tank.toml, and so the same scene
+    seed = ROOT / "scenes" / "deformable_tank.toml"
+    shipped = Path(common.__file__).with_name("deformable_tank.toml")
+    assert shipped.read_bytes() == seed.read_bytes()
+    assert common.paper_tank() == scenes.load(seed)
     over = common.paper_tank({"scene.duration": 1.0})
     assert over.duration == 1.0 and over.walls == common.paper_tank().walls
 

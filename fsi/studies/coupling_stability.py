@@ -28,8 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from fsi import sweep
-from fsi.io.atomic import write_csv, write_json
-from fsi.studies.common import run_cases
+from fsi.studies.common import run_cases, write_tables
 
 
 def case(spacing, duration, factor, time_step, scheme, initial="undeformed"):
@@ -134,9 +133,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['status']:>22} {r['t_end']:6.3f} {r['w_mean_over_static']:7.3f} "
               f"{r['ptp_over_static']:6.3f} {its:>9} {r['wall_time_s']:6.1f}",
               flush=True)  # fmt: skip
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_json(args.out / "coupling_stability.json", {"rows": rows})
-    write_csv(args.out / "coupling_stability.csv", rows)
+    write_tables(args.out, "coupling_stability", {"rows": rows}, rows)
     return 0
 
 

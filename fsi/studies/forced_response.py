@@ -1,4 +1,4 @@
-"""Forced sloshing from rest against linear potential theory (issue 12, item 3).
+"""Forced sloshing from rest against linear potential theory.
 
 The 2D tank 0.8 m x 0.3 m (the paper's), at rest at t = 0, under the base acceleration
 a0 sin(ωt) along x at ω/ω1 = 0.5, 0.8, 0.9; a0 is set so that the linear peak run-up at the
@@ -22,7 +22,8 @@ Linearity: the second-order (Stokes) corrections of a standing wave are of relat
 O(k1 ζ), 1.2 % at ζ = 1 % of H = 3 mm (k1 = π/L).
 
 The fluid numerics: `fsi.fluid.cases.LINEAR_SLOSHING` unless ``--preset scene`` or an
-override (`fsi.studies.numerics`).
+override (`fsi.studies.numerics`). Each run is a case of `fsi.sweep.run_cases`, an ordinary run
+folder OUT/ratio<r>-dx<dx> beside its accelerogram.
 
     fsi study forced_response --out runs/forced [--quick] [--spacings 0.02,0.01] [--wall mdbc]
         [--ratios 0.5,0.8,0.9] [--duration 10] [--preset scene] [--h-ratio 2] ...

@@ -5,7 +5,7 @@ tank with 2 m of water, coupled from the hydrostatic initial state, at two parti
 (H/dx = 40 and 80 by default). Prints the mid-span deflection averaged over the second half of
 the run against the Timoshenko strip (the model's exact answer) and the Euler–Bernoulli value
 6.86e-5 m usually quoted, its oscillation, and the cost; writes plate_on_water.json/.csv and
-the time history plate_on_water.png.
+the time history plate_on_water.png; each run is a case of `fsi.sweep.run_cases` (OUT/dx<dx>).
 
     fsi study plate_on_water --out runs/plate-on-water [--quick] [--duration 0.5]
 """
@@ -18,9 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from fsi import sweep
-from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
-from fsi.studies.common import run_cases, summaries
+from fsi.studies.common import run_cases, summaries, write_tables
 
 
 def case(spacing: float, duration: float):
@@ -91,10 +90,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['w_mean_m']:10.4e} {r['error_vs_timoshenko']:+8.2%} "
               f"{r['error_vs_euler_bernoulli']:+7.2%} {r['half_ptp_over_mean']:6.2%} "
               f"{r['wall_time_s']:8.1f}", flush=True)  # fmt: skip
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_json(args.out / "plate_on_water.json", {"rows": rows, "timoshenko_m": w_timo})
-    write_csv(args.out / "plate_on_water.csv",
-              [{k: v for k, v in r.items() if k not in ("t", "w")} for r in rows])  # fmt: skip
+    table = [{k: v for k, v in r.items() if k not in ("t", "w")} for r in rows]
+    write_tables(args.out, "plate_on_water", {"rows": rows, "timoshenko_m": w_timo}, table)
     fig, ax = pyplot().subplots(figsize=(6, 3.6))
     for r in rows:
         ax.plot(

@@ -1,5 +1,5 @@
-"""Resonance sweep of the rigid tank (issue 3, item 6; the paper's Fig. 10) and of the paper's
-deformable tank beside its rigid twin (issue 7, item 3; the paper's Fig. 15).
+"""Resonance sweep of the rigid tank (the paper's Fig. 10) and of the paper's deformable tank
+beside its rigid twin (the paper's Fig. 15).
 
 Harmonic base acceleration a_g = a0 sin(ω_f t) along x (body force in the tank frame) at
 ω_f/ω1 = 0.8 … 1.2; for each run A_max, the highest level at the right-wall gauge above the
@@ -10,13 +10,17 @@ the 3D tank (width --width) at the coarser --spacing.
 
     fsi study resonance --out runs/resonance [--quick] [--dim 3] [--spacing 0.02]
 
-``--tank paper`` sweeps scenes/deformable_tank.toml (5.0 × 5.5 × 8.0 m, 4 m of water, the two
-Table 1 walls, f1 = 0.393 Hz) and the same tank with rigid walls (its [[wall]]s removed) at
+``--tank paper`` sweeps the paper's deformable tank (`fsi.studies.common.paper_tank`, as
+scenes/deformable_tank.toml: 5.0 × 5.5 × 8.0 m, 4 m of water, the two Table 1 walls,
+f1 = 0.393 Hz) and the same tank with rigid walls (its [[wall]]s removed) at
 each ratio (ω_f/ω1 = 0.9 … 1.1): A_max at the right-wall gauge over w, both curves on one plot,
 and at each ratio the two tanks side by side at the time of the deformable tank's largest
-run-up (the paper's Figs. 17-18). Each run is an ordinary run folder under OUT (probes,
-snapshots, summary); a complete one is read again instead of repeated, so a stopped sweep
-continues. Long: about 2 × 5-10 min a ratio for 10 s on a 2-core machine.
+run-up (the paper's Figs. 17-18). Long: about 2 × 5-10 min a ratio for 10 s on a 2-core machine.
+
+Each run of either sweep is a case of `fsi.sweep.run_cases` (a Dask cluster, one
+single-threaded worker per case: ``--workers``, ``--scheduler``, ``--cluster slurm`` …), an
+ordinary run folder OUT/ratio<r>[-rigid|-deformable] (probes, snapshots, summary); a complete one
+is read again instead of repeated, and ``--resume`` continues a stopped one.
 
     fsi study resonance --tank paper --out runs/resonance-paper [--duration 10] [--ratios ...]
 """
@@ -30,10 +34,9 @@ from pathlib import Path
 import numpy as np
 
 from fsi import sweep
-from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
 from fsi.studies import numerics
-from fsi.studies.common import run_cases, summaries
+from fsi.studies.common import run_cases, summaries, write_tables
 from fsi.sweep import Case
 
 
@@ -198,8 +201,7 @@ def main_paper(args) -> int:
         print(f"{r:7.3f} {kind:>10} {row['A_max_m']:9.4f} {row['t_at_max_s']:6.2f} "
               f"{row['A_max_over_w']:8.3f} {row['wall_time_s']:6.0f}{ended}",
               flush=True)  # fmt: skip
-    write_json(args.out / "resonance_paper.json", {"rows": rows, "duration": duration})
-    write_csv(args.out / "resonance_paper.csv", rows)
+    write_tables(args.out, "resonance_paper", {"rows": rows, "duration": duration}, rows)
     fig, ax = pyplot().subplots(figsize=(5, 3.5))
     for deformable, style in ((False, "o-"), (True, "s--")):
         sel = sorted((r for r in rows if r["deformable"] == deformable), key=lambda r: r["ratio"])
@@ -268,10 +270,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{r:7.2f} {row['frequency_hz']:7.3f} {1e3 * row['A_max_m']:10.2f} "
               f"{row['t_max_s']:6.2f} {1e3 * row['w_m']:8.3f} {row['A_max_over_w']:8.2f} "
               f"{row['wall_time_s']:6.1f}", flush=True)  # fmt: skip
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_json(args.out / "resonance.json", {"rows": rows, "dim": args.dim, "spacing": dx,
-                                             "numerics": num})  # fmt: skip
-    write_csv(args.out / "resonance.csv", rows)
+    data = {"rows": rows, "dim": args.dim, "spacing": dx, "numerics": num}
+    write_tables(args.out, "resonance", data, rows)
     fig, ax = pyplot().subplots(figsize=(5, 3.5))
     ax.plot([r["ratio"] for r in rows], [r["A_max_over_w"] for r in rows], "o-")
     ax.set(xlabel="ω_f / ω1", ylabel="A_max / w", title=f"{args.dim}D, dx = {dx} m")

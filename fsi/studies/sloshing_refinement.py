@@ -9,7 +9,8 @@ each. Reported: the period error against linear theory ω² = g k tanh(k H), k =
 (`linear_theory.compressible_frequency`, 0.25 % slower at c0 = 10 √(gH)), the damping ratio
 and logarithmic decrement against the laminar Stokes-layer estimate
 (`linear_theory.stokes_layer_damping`, 0.043 % for water), the fitted convergence rate of
-|error| and the wall time. Writes sloshing_refinement.json/.csv/.png into --out.
+|error| and the wall time. Writes sloshing_refinement.json/.csv/.png into --out; each run is a
+case of `fsi.sweep.run_cases`, an ordinary run folder OUT/<wall>-dx<dx>.
 
 ``--dim 3`` runs the paper's 3D tank (width ``--width``, 0.5 m; the mode is uniform across
 it, the Stokes-layer estimate leaves out the two side walls y = 0, W).
@@ -34,10 +35,9 @@ import numpy as np
 
 from fsi import sweep
 from fsi.fluid.linear_theory import sloshing_frequency
-from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
 from fsi.studies import numerics
-from fsi.studies.common import run_cases, summaries
+from fsi.studies.common import run_cases, summaries, write_tables
 
 L, H, G = 0.8, 0.3, 9.81
 
@@ -199,9 +199,7 @@ def main(argv: list[str] | None = None) -> int:
                        if r["wall"] == walls[0])  # fmt: skip
     print(f"viscous (Stokes-layer) damping of water: zeta = {rows[0]['zeta_viscous']:.3%}; of "
           f"the scheme's viscosity: {scheme}")  # fmt: skip
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_json(args.out / "sloshing_refinement.json", {"rows": rows, "rates": rates})
-    write_csv(args.out / "sloshing_refinement.csv", rows)
+    write_tables(args.out, "sloshing_refinement", {"rows": rows, "rates": rates}, rows)
     fig, (ax, bx) = pyplot().subplots(1, 2, figsize=(9, 3.6))
     for w in walls:
         mine = [r for r in rows if r["wall"] == w]

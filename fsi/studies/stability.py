@@ -1,4 +1,4 @@
-"""Numerical stability on hard cases (issue 9, item 7): each stable, or stopped with a reason.
+"""Numerical stability on hard cases: each stable, or stopped with a reason.
 
     fsi study stability --out runs/stability [--quick] [--cases quiet,thin_plate,...]
 
@@ -18,7 +18,8 @@ Cases (2D fluid, small sizes; ``--quick`` shorter and coarser):
 
 For each: status (complete / diverged and why), fluid particles in the walls and beyond them
 (the maxima over the run, must be 0), energy drift (E_end − E_0)/E_0 with E = Σ m (|v|²/2 +
-g z) of the fluid at the first and last snapshot, and the wall time. Table, JSON and CSV.
+g z) of the fluid at the first and last snapshot, and the wall time. Table, JSON and CSV; each
+case is an ordinary run folder OUT/<case> (run on the sweep, `fsi.sweep.run_cases`).
 """
 
 from __future__ import annotations
@@ -27,12 +28,12 @@ import argparse
 import copy
 import logging
 import math
-import time
 from pathlib import Path
 
 import numpy as np
 
-from fsi.io.atomic import write_csv, write_json
+from fsi import sweep
+from fsi.studies.common import run_cases, summaries, write_tables
 
 log = logging.getLogger("fsi")
 
@@ -89,69 +90,64 @@ def _energy(path: Path, mass: float, g: float) -> tuple[float, float]:
     return out[0], out[-1]
 
 
-def run_fluid_case(name: str, data: dict, out: Path) -> dict:
-    from fsi import scene as scenes
-    from fsi.run import run
-
-    scene = scenes.from_dict(data)
-    t0 = time.perf_counter()
-    s = run(scene, out / name, force=True)
-    wall = time.perf_counter() - t0
-    e0, e1 = _energy(out / name, scene.derived.mass, scene.fluid.gravity)
-    g = s.get("guard", {})
+def fluid_result(name: str, scene, folder: Path, summary: dict) -> dict:
+    e0, e1 = _energy(folder, scene.derived.mass, scene.fluid.gravity)
+    g = summary.get("guard", {})
     return {
         "case": name,
-        "status": s["status"],
-        "reason": s.get("diverged", {}).get("reason", ""),
-        "t_end": s["time"],
-        "particles": s["particles"],
+        "status": summary["status"],
+        "reason": summary.get("diverged", {}).get("reason", ""),
+        "t_end": summary["time"],
+        "particles": summary["particles"],
         "in_walls": g.get("max_particles_in_walls"),
         "beyond_walls": g.get("max_particles_outside"),
         "energy_drift": (e1 - e0) / e0,
-        "wall_s": wall,
+        "wall_s": summary["setup_time_s"] + summary["loop_time_s"],
     }
 
 
-def run_thin_plate(out: Path, quick: bool) -> dict:
-    from fsi import scene as scenes
-    from fsi.run import run
-    from fsi.structure.analytic import navier_ss
+PLATE = {"t": 1e-4, "q": 1e-3, "E": 2.1e11, "nu": 0.3}
 
-    t, q, E, nu = 1e-4, 1e-3, 2.1e11, 0.3
+
+def thin_plate(quick: bool) -> dict:
+    p = PLATE
     n = 8 if quick else 16
-    data = {
+    return {
         "scene": {"name": "stability", "dimension": 3},
         "shell": [
             {
                 "name": "plate",
                 "lx": 1.0,
                 "ly": 1.0,
-                "thickness": t,
+                "thickness": p["t"],
                 "nx": n,
                 "ny": n,
-                "material": {"E": E, "nu": nu, "density": 7850.0},
+                "material": {"E": p["E"], "nu": p["nu"], "density": 7850.0},
             }
         ],
-        "load": [{"kind": "uniform", "pressure": q}],
+        "load": [{"kind": "uniform", "pressure": p["q"]}],
         "probe": [{"name": "w", "kind": "displacement", "position": [0.5, 0.5, 0.0]}],
         "structure": {"numerics": {"shear_integration": "mitc"}},
     }
-    t0 = time.perf_counter()
-    s = run(scenes.from_dict(data), out / "thin_plate", force=True)
-    wall = time.perf_counter() - t0
-    w = abs(s["probes"]["w"]["final"])
-    ref, _, _ = navier_ss(E, nu, t, 1.0, 1.0, q, 0.5, 0.5)
+
+
+def thin_plate_result(summary: dict) -> dict:
+    from fsi.structure.analytic import navier_ss
+
+    p = PLATE
+    w = abs(summary["probes"]["w"]["final"])
+    ref, _, _ = navier_ss(p["E"], p["nu"], p["t"], 1.0, 1.0, p["q"], 0.5, 0.5)
     err = abs(w - ref) / ref
     return {
         "case": "thin_plate",
-        "status": s["status"] if math.isfinite(w) and err < 0.02 else "wrong",
+        "status": summary["status"] if math.isfinite(w) and err < 0.02 else "wrong",
         "reason": f"w/wN-1 {w / ref - 1:+.1e}",
         "t_end": 0.0,
         "particles": 0,
         "in_walls": None,
         "beyond_walls": None,
         "energy_drift": None,
-        "wall_s": wall,
+        "wall_s": summary["setup_time_s"],
     }
 
 
@@ -161,19 +157,26 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="shorter, coarser cases")
     names = [*fluid_cases(True), "thin_plate"]
     ap.add_argument("--cases", default=",".join(names), help=f"comma-separated: {names}")
+    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     wanted = [c.strip() for c in args.cases.split(",") if c.strip()]
     bad = [c for c in wanted if c not in names]
     if bad:
         ap.error(f"unknown case(s) {bad}; choose from {names}")
-    args.out.mkdir(parents=True, exist_ok=True)
-    cases = fluid_cases(args.quick)
+    from fsi import scene as scenes
+    from fsi.sweep import Case
+
+    data = {**fluid_cases(args.quick), "thin_plate": thin_plate(args.quick)}
+    cases = [Case(name, scenes.from_dict(data[name])) for name in wanted]
+    done = summaries(run_cases(cases, args.out, args))
     rows = []
     head = f"{'case':18s} {'status':10s} {'reason':16s} {'t_end':>7s} {'N':>6s} {'in walls':>8s}"
     print(head + f" {'beyond':>6s} {'ΔE/E0':>10s} {'wall s':>7s}")
-    for name in wanted:
-        r = run_thin_plate(args.out, args.quick) if name == "thin_plate" else None
-        r = r or run_fluid_case(name, cases[name], args.out)
+    for c, summary in zip(cases, done, strict=True):
+        if c.name == "thin_plate":
+            r = thin_plate_result(summary)
+        else:
+            r = fluid_result(c.name, c.scene, args.out / c.name, summary)
         rows.append(r)
         drift = "-" if r["energy_drift"] is None else f"{r['energy_drift']:+.3e}"
         print(
@@ -182,6 +185,5 @@ def main(argv: list[str] | None = None) -> int:
             f" {drift:>10s} {r['wall_s']:7.1f}",
             flush=True,
         )
-    write_json(args.out / "stability.json", {"quick": args.quick, "rows": rows})
-    write_csv(args.out / "stability.csv", rows)
+    write_tables(args.out, "stability", {"quick": args.quick, "rows": rows}, rows)
     return 0

@@ -5,7 +5,7 @@ half of the run, the pressure of the first layer of boundary particles of the le
 (x = −dx/2) and of a probe on the wall line (x = 0, MLS-corrected, `FluidSolver.sample_pressure`)
 at 0.1 H and 0.5 H are compared with ρ0 g (H − z) (hydrostatics): the mean bias and the noise
 (standard deviation over particles and time), as fractions of ρ0 g H. Writes wall_pressure.json
-and .csv into --out.
+and .csv into --out; each run is a case of `fsi.sweep.run_cases` (OUT/<wall>-delta<δ>).
 
     fsi study wall_pressure --out runs/wall-pressure [--spacing 0.01] [--duration 2]
 """
@@ -21,8 +21,7 @@ import numpy as np
 
 from fsi import sweep
 from fsi.fluid.boundaries import layers_needed
-from fsi.io.atomic import write_csv, write_json
-from fsi.studies.common import run_cases, summaries
+from fsi.studies.common import run_cases, summaries, write_tables
 
 RHO0, G = 1000.0, 9.81
 
@@ -116,9 +115,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['wall_particles_noise']:7.3%} {r['probe_0.1H_bias']:+10.3%} "
               f"{r['probe_0.1H_noise']:7.3%} {r['probe_0.5H_bias']:+10.3%} "
               f"{r['probe_0.5H_noise']:7.3%}", flush=True)  # fmt: skip
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_json(args.out / "wall_pressure.json", {"rows": rows})
-    write_csv(args.out / "wall_pressure.csv", rows)
+    write_tables(args.out, "wall_pressure", {"rows": rows}, rows)
     return 0
 
 

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.studies.common import paper_tank, write_tables
 
 
 def run(duration: float, spacing: float | None) -> dict:
@@ -31,7 +31,6 @@ def run(duration: float, spacing: float | None) -> dict:
     from fsi import scene as scenes
     from fsi.driver import drive, model_for
     from fsi.observers import Probe, Recorder
-    from fsi.studies.common import paper_tank
 
     over = {"scene.duration": duration, "excitation.kind": "none",
             "coupling.initial_state": "undeformed"}  # fmt: skip
@@ -87,10 +86,8 @@ def main(argv: list[str] | None = None) -> int:
           f"ζ = {r['damping_ratio']:.4f}, about a mean u(x+) − u(x−) = {r['mean_m']:.4f} m; "
           f"wall time {r['wall_time_s']:.0f} s")  # fmt: skip
     print("compare: dry 3.207 Hz (fsi study wall); potential flow (fsi study wet_wall)")
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_json(args.out / "wet_frequency.json", r)
     rows = [{"t": t, "breathing_m": b} for t, b in zip(r["t"], r["breathing_m"], strict=True)]
-    write_csv(args.out / "wet_frequency.csv", rows)
+    write_tables(args.out, "wet_frequency", r, rows)
     fig, ax = pyplot().subplots(figsize=(6, 3.4))
     ax.plot(r["t"], np.array(r["breathing_m"]) * 1e3, lw=1)
     ax.axhline(r["mean_m"] * 1e3, color="k", ls="--", lw=0.8, label="fitted mean")

@@ -26,8 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.studies.common import paper_tank, write_tables
 
 N_WET = 4  # wet modes reported
 PROBE_Z = (2.0, 3.0, 3.5, 4.0, 6.0, 8.0)  # heights [m] of the centre-line u_x reported
@@ -128,7 +128,6 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     t_start = time.perf_counter()
     from fsi import scene as scenes
-    from fsi.studies.common import paper_tank
 
     tank = Tank(scenes.load(args.scene) if args.scene else paper_tank())
     ks = [1, 2, 4] if args.quick else [1, 2, 4, 6, 8, 12, 16, 24]
@@ -256,9 +255,7 @@ def main(argv: list[str] | None = None) -> int:
     ]
     res["time_s"] = time.perf_counter() - t_start
     _print(res, tank)
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_json(args.out / "wet_wall.json", res)
-    write_csv(args.out / "wet_wall.csv", rows)
+    write_tables(args.out, "wet_wall", res, rows)
     _plot(modes, sd, tank, f_inc, comp.freqs, f_dry[0], args.out / "wet_wall.png")
     print(f"wrote {args.out}/wet_wall.{{json,csv,png}} in {res['time_s']:.0f} s")
     return 0
