@@ -20,6 +20,7 @@ checkpoints (``fsi run --resume``).
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
 
@@ -328,6 +329,11 @@ def drive(model, scene, out, progress=None, control=None, loop=None, observers=(
         raise ValueError(f"observers {names}: each needs its own name (summary['observers'])")
     for o in observers:
         o.start(model, scene, out)
+    # a checkpoint rebuilds the dataclasses of fsi modules only (fsi.io.checkpoint): other
+    # observers start afresh on a resumed run
+    storable = all(dataclasses.is_dataclass(o) and type(o).__module__.startswith("fsi.")
+                   for o in observers)  # fmt: skip
+    kept = list(observers) if storable else []
     try:
         with signals.polling() if control is not None else nullcontext():
             while True:
@@ -361,7 +367,7 @@ def drive(model, scene, out, progress=None, control=None, loop=None, observers=(
                         model.stopped_by = o.name
                         log.info("stopped by the observer %r at t = %.6g s", o.name, model.time)
                 # a checkpoint keeps the observers with what they measured (fsi.observers)
-                state = {"next_probe": next_probe, "next_snap": next_snap, "observers": observers}
+                state = {"next_probe": next_probe, "next_snap": next_snap, "observers": kept}
                 if control is not None and control.after_step(model, state):
                     status = "interrupted"
                     break

@@ -18,6 +18,7 @@ an observer records is such a dataclass too, called with the model (`Probe`,
     StopWhenBeyond       stop when a quantity leaves a bound or turns non-finite
     VelocityRelaxation   damp the fluid velocities until a time (a tank settling at rest)
     StepTimer            the wall time of every step (the cost of a model's step)
+    AtEnd                a quantity of the final state
 """
 
 from __future__ import annotations
@@ -213,3 +214,20 @@ class StepTimer:
 
     def finish(self, model) -> dict:
         return {"seconds": self.seconds}
+
+
+@dataclass
+class AtEnd:
+    """``quantity(model)`` of the state the run ends in. finish: {"value": ...}."""
+
+    name: str
+    quantity: object
+
+    def start(self, model, scene, out) -> None:
+        pass
+
+    def after_step(self, model) -> None:
+        pass
+
+    def finish(self, model) -> dict:
+        return {"value": self.quantity(model)}

@@ -1,7 +1,6 @@
 """What the studies share (`fsi.studies.common`) and how `fsi study` finds them."""
 
 import importlib
-import pickle
 from pathlib import Path
 
 from fsi import scene as scenes
@@ -30,8 +29,11 @@ def test_fsi_study_lists_the_studies_only():
         assert callable(importlib.import_module(f"fsi.studies.{name}").main), name
 
 
-def test_the_cases_of_a_study_travel_to_a_worker():
-    # a sweep pickles each case (its scene and the function that builds its observers)
+def test_the_cases_of_a_study_travel_to_a_worker(tmp_path):
+    # a sweep pickles each case with cloudpickle (its scene and the function that builds
+    # its observers, a closure over plain numbers)
+    import cloudpickle
+
     from fsi.studies import coupling_stability, forced_response, sloshing_refinement
 
     cases = [
@@ -39,6 +41,7 @@ def test_the_cases_of_a_study_travel_to_a_worker():
         coupling_stability.case(0.1, 0.01, 10.0, 5e-4, "staggered"),
     ]
     for c in cases:
-        back = pickle.loads(pickle.dumps(c))
+        back = cloudpickle.loads(cloudpickle.dumps(c))
         assert back.scene == c.scene and back.observers() == c.observers()
-    assert forced_response.observers(0.5, 0.05) == forced_response.observers(0.5, 0.05)
+    c = forced_response.case(0.5, 0.04, 1.0, 0.003, workdir=tmp_path)
+    assert cloudpickle.loads(cloudpickle.dumps(c)).observers() == c.observers()

@@ -29,16 +29,28 @@ def paper_tank(overrides: dict | None = None) -> scenes.Scene:
     return scene.with_overrides(overrides) if overrides else scene
 
 
-def run_cases(cases, out_dir: Path, args=None) -> list:
+def case(name: str, scene: scenes.Scene, observers=None):
+    """A study's case (`fsi.sweep.Case`): its particle snapshots only at the start and the end
+    (the study measures with its observers), ``observers()`` building them on the worker."""
+    from fsi.sweep import Case
+
+    return Case(name, scene.with_overrides({"output.interval": scene.duration}), observers)
+
+
+def run_cases(cases, args) -> list:
     """Run a study's cases on the sweep (`fsi.sweep.run_cases`: a Dask cluster, one
-    single-threaded worker per case; the cluster and --resume from the study's options
-    `fsi.sweep.add_cluster_arguments`); each an ordinary run folder OUT/<name>, a complete one
-    read again instead of repeated. Returns their `fsi.sweep.CaseResult`s."""
+    single-threaded worker per case, as the study's cluster options and --resume say), each an
+    ordinary run folder OUT/<name>; a complete one is read again instead of repeated. Returns
+    their `fsi.sweep.CaseResult`s."""
     from fsi import sweep
 
-    cluster = sweep.cluster_from_args(args) if args is not None else None
-    resume = bool(getattr(args, "resume", False))
-    return sweep.run_cases(cases, out_dir, cluster=cluster, resume=resume, progress=False)
+    cluster = sweep.cluster_from_args(args)
+    return sweep.run_cases(cases, args.out, cluster=cluster, resume=args.resume, progress=False)
+
+
+def run(cases, args) -> list[dict]:
+    """The summaries of the cases (`run_cases`, `summaries`)."""
+    return summaries(run_cases(cases, args))
 
 
 def summaries(results) -> list[dict]:
@@ -57,3 +69,23 @@ def write_tables(out: Path, name: str, data: dict, rows: list) -> None:
 
     write_json(Path(out) / f"{name}.json", data)
     write_csv(Path(out) / f"{name}.csv", rows)
+
+
+def study_parser(module: str, quick: str | None = None, out: str | None = None, cases=False):
+    """The options every study has: ``fsi study NAME`` with the first line of its docstring,
+    ``--out`` (default runs/<name>, or ``out``), given its help ``--quick``, and for a study
+    that runs cases on the sweep its cluster options (`fsi.sweep.add_cluster_arguments`)."""
+    import argparse
+    import sys
+
+    name = module.rsplit(".", 1)[-1]
+    doc = sys.modules[module].__doc__ or name
+    ap = argparse.ArgumentParser(prog=f"fsi study {name}", description=doc.split("\n")[0])
+    ap.add_argument("--out", type=Path, default=Path(out or "runs/" + name.replace("_", "-")))
+    if quick is not None:
+        ap.add_argument("--quick", action="store_true", help=quick)
+    if cases:
+        from fsi import sweep
+
+        sweep.add_cluster_arguments(ap)
+    return ap

@@ -20,36 +20,27 @@ row (``shared/reference/added_mass.md``).
 
 from __future__ import annotations
 
-import argparse
-import functools
 import math
-from pathlib import Path
 
 import numpy as np
 
-from fsi import sweep
-from fsi.studies.common import run_cases, write_tables
+from fsi.studies import common
+from fsi.studies.common import study_parser, write_tables
 
 
 def case(spacing, duration, factor, time_step, scheme, initial="undeformed"):
     """The plate of mass ρs·t / ``factor`` under the column, released flat; its mid-span
     deflection after every structure step, the run stopped at |w| > 20 × the static value."""
     from fsi.coupling.cases import PLATE, fourey_reference, fourey_scene
-    from fsi.sweep import Case
+    from fsi.observers import Probe, Recorder, StopWhenBeyond
 
     rho = PLATE["rho"] / factor
     scene = fourey_scene(spacing, duration, plate_density=rho, time_step=time_step,
                          scheme=scheme, initial_state=initial)  # fmt: skip
-    scene = scene.with_overrides({"output.interval": duration})
-    w_ref = fourey_reference(rho)[1]
-    make = functools.partial(observers, 20 * w_ref)
-    return Case(f"mass{1 / factor:g}-{scheme}-dt{time_step:g}", scene, make)
-
-
-def observers(bound: float) -> list:
-    from fsi.observers import Probe, Recorder, StopWhenBeyond
-
-    return [Recorder("w", Probe("w")), StopWhenBeyond("bound", Probe("w"), bound)]
+    bound = 20 * fourey_reference(rho)[1]
+    return common.case(f"mass{1 / factor:g}-{scheme}-dt{time_step:g}", scene,
+                       lambda: [Recorder("w", Probe("w")),
+                                StopWhenBeyond("bound", Probe("w"), bound)])  # fmt: skip
 
 
 def result(factor, time_step, scheme, scene, res) -> dict:
@@ -93,17 +84,13 @@ def result(factor, time_step, scheme, scene, res) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study coupling_stability",
-                                 description=__doc__.split("\n")[0])  # fmt: skip
-    ap.add_argument("--out", type=Path, default=Path("runs/coupling-stability"))
-    ap.add_argument("--quick", action="store_true", help="factors 1 and 10000, 0.1 s")
+    ap = study_parser(__name__, "factors 1 and 10000, 0.1 s", cases=True)
     ap.add_argument("--spacing", type=float, default=0.05)
     ap.add_argument("--duration", type=float, default=None)
     ap.add_argument("--time-step", type=float, default=5e-4)
     ap.add_argument(
         "--factors", default=None, help="comma list of ρs·t divisors (default 1,10,100)"
     )
-    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     duration = args.duration or (0.1 if args.quick else 1.0)
     factors = (1, 10000) if args.quick else (1, 10, 100, 1000, 3000, 10000)
@@ -125,7 +112,7 @@ def main(argv: list[str] | None = None) -> int:
     ]
     cases = [case(args.spacing, duration, f, dt, scheme) for f, scheme, dt in runs]
     rows = []
-    for (f, scheme, dt), c, res in zip(runs, cases, run_cases(cases, args.out, args), strict=True):
+    for (f, scheme, dt), c, res in zip(runs, cases, common.run_cases(cases, args), strict=True):
         r = result(f, dt, scheme, c.scene, res)
         rows.append(r)
         its = f"{r['iterations_mean']:.1f}/{r['iterations_max']}" if r["iterations_max"] else "-"

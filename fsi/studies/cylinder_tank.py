@@ -19,14 +19,13 @@ convergence of M₀ and of the hoop stress. Writes cylinder_tank.json and cylind
 
 from __future__ import annotations
 
-import argparse
 import time
-from pathlib import Path
 
 import numpy as np
 
 from fsi.io.atomic import write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.studies.common import study_parser
 
 R, H, T, D, E, NU, RHO_G = 5.0, 10.0, 0.01, 8.0, 2.1e11, 0.3, 1000.0 * 9.81
 
@@ -90,9 +89,7 @@ def analyse(nx: int, ny: int, grading: float) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study cylinder_tank", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=Path("runs/cylinder-tank"))
-    ap.add_argument("--quick", action="store_true", help="the two coarser meshes only")
+    ap = study_parser(__name__, "the two coarser meshes only")
     args = ap.parse_args(argv)
     meshes = [(16, 15, 40.0), (32, 30, 40.0), (32, 60, 40.0)]
     if args.quick:

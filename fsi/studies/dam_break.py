@@ -12,16 +12,15 @@ and a PNG into --out.
 
 from __future__ import annotations
 
-import argparse
 import math
 import time
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.studies.common import study_parser
 
 # Martin, J. C. & Moyce, W. J. (1952), Phil. Trans. R. Soc. A 244:312–324, Fig. 3, column
 # a = 2.25 in (digitised; ../shared/reference/dam_break.md). Columns: T, Z.
@@ -90,9 +89,7 @@ def compare(T, Z, ref, t_range=(1.0, 3.0)):
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study dam_break", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=Path("runs/dam-break"))
-    ap.add_argument("--quick", action="store_true", help="coarse: a/dx = 20")
+    ap = study_parser(__name__, "coarse: a/dx = 20")
     ap.add_argument("--spacing-ratio", type=int, default=None, help="a/dx (default 40)")
     ap.add_argument("--kernel", default="cubic", choices=["cubic", "wendland"])
     ap.add_argument("--alpha", type=float, default=0.1, help="Monaghan α (DualSPHysics: 0.1)")

@@ -31,17 +31,14 @@ folder OUT/ratio<r>-dx<dx> beside its accelerogram.
 
 from __future__ import annotations
 
-import argparse
-import functools
 from pathlib import Path
 
 import numpy as np
 
-from fsi import sweep
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
-from fsi.studies import numerics
-from fsi.studies.common import run_cases, summaries
+from fsi.studies import common, numerics
+from fsi.studies.common import study_parser
 
 L, H, G = 0.8, 0.3, 9.81
 MODES = 5  # odd modes 1 … 9 of the particles' modal wall elevation (and of its theory)
@@ -73,32 +70,24 @@ def case(ratio, spacing, duration, peak, settle=0.5, workdir=Path("."), relax=0.
     While it settles its velocities are damped by v ← v e^(−Δt/τ), τ = ``relax`` s (0:
     undamped), so that the lattice relaxes into its discrete equilibrium instead of leaving a
     free oscillation of the surface (undamped, the level on the wall lines moves by 1-2 mm, a
-    third of the response, and keeps oscillating symmetrically). The two wall gauges and the
-    particles' modal wall elevation are recorded every 5 steps and where the settling ends."""
+    third of the response, and keeps oscillating symmetrically). The two wall gauges η(0),
+    η(L) and the particles' modal wall elevation −Σ η_n (n odd, 1 … 9) are recorded every 5
+    steps and where the settling ends."""
     from fsi.fluid import linear_theory as lt
     from fsi.fluid.cases import sloshing_scene
-    from fsi.sweep import Case
+    from fsi.observers import ModalElevation, Probe, Recorder, Several, VelocityRelaxation
 
     w = ratio * lt.frequency(1, L, H, G)
     a0 = a0_for_peak(ratio, peak, duration)
-    workdir.mkdir(parents=True, exist_ok=True)
     rec = delayed_sine(workdir / f"accel_{ratio}_{spacing}.csv", a0, w, settle, duration)
     exc = {"kind": "record", "record": str(rec.resolve()), "direction": "x"}
     scene = sloshing_scene(spacing=spacing, duration=settle + duration, amplitude=0.0,
                            excitation=exc, **({"kernel": "wendland"} | numerics))  # fmt: skip
-    scene = scene.with_overrides({"output.interval": settle + duration})
-    make = functools.partial(observers, settle, relax)
-    return Case(f"ratio{ratio}-dx{spacing:g}", scene, make)
-
-
-def observers(settle: float, relax: float) -> list:
-    """The gauges η(0), η(L) and −Σ η_n (n odd, 1 … 9), and the settling's relaxation."""
-    from fsi.fluid import linear_theory as lt
-    from fsi.observers import ModalElevation, Probe, Recorder, Several, VelocityRelaxation
-
     gauges = Several((Probe(("eta_left", "eta_right")),
                       ModalElevation(L, lt.odd_modes(MODES), wall=True)))  # fmt: skip
-    return [VelocityRelaxation(settle, relax), Recorder("gauges", gauges, every=5, at=[settle])]
+    return common.case(f"ratio{ratio}-dx{spacing:g}", scene,
+                       lambda: [VelocityRelaxation(settle, relax),
+                                Recorder("gauges", gauges, every=5, at=[settle])])  # fmt: skip
 
 
 def result(ratio, spacing, duration, peak, settle, summary: dict) -> dict:
@@ -152,21 +141,19 @@ def run_case(ratio, spacing, duration, peak, settle=0.5, workdir=Path("."), rela
              **numerics) -> dict:  # fmt: skip
     """One case (`case`) run into ``workdir`` and compared with theory (`result`)."""
     c = case(ratio, spacing, duration, peak, settle, workdir, relax, **numerics)
-    (summary,) = summaries(run_cases([c], workdir))
+    from fsi import sweep
+
+    (summary,) = common.summaries(sweep.run_cases([c], workdir, progress=False))
     return result(ratio, spacing, duration, peak, settle, summary)
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study forced_response",
-                                 description=__doc__.split("\n")[0])  # fmt: skip
-    ap.add_argument("--out", type=Path, default=Path("runs/forced-response"))
-    ap.add_argument("--quick", action="store_true", help="dx = 0.04, 0.02 over 4 s")
+    ap = study_parser(__name__, "dx = 0.04, 0.02 over 4 s", cases=True)
     ap.add_argument("--spacings", default=None, help="comma list [m] (default 0.04,0.02,0.01)")
     ap.add_argument("--ratios", default="0.5,0.8,0.9", help="comma list of ω/ω1")
     ap.add_argument("--duration", type=float, default=None, help="default 10 s")
     ap.add_argument("--peak", type=float, default=0.01 * H, help="linear peak run-up [m]")
     numerics.add_arguments(ap)
-    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     spacings = [0.04, 0.02] if args.quick else [0.04, 0.02, 0.01]
     if args.spacings:
@@ -182,7 +169,7 @@ def main(argv: list[str] | None = None) -> int:
     print(" ".join(f"{c:>{n}}" for c, n in zip(head, widths, strict=True)))
     runs = [(r, dx) for r in ratios for dx in spacings]
     cases = [case(r, dx, duration, args.peak, workdir=args.out, **num) for r, dx in runs]
-    done = summaries(run_cases(cases, args.out, args))
+    done = common.run(cases, args)
     rows = []
     for (r, dx), summary in zip(runs, done, strict=True):
         row = result(r, dx, duration, args.peak, 0.5, summary)

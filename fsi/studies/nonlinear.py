@@ -22,15 +22,14 @@ Writes nonlinear.json and nonlinear.png into ``--out``.
 
 from __future__ import annotations
 
-import argparse
 import time
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from fsi.io.atomic import write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.studies.common import study_parser
 
 E, T, B = 1.2e6, 0.1, 1.0
 EI = E * T**3 / 12 * B
@@ -198,9 +197,7 @@ def item_7(steps: int):
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study nonlinear", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=Path("runs/nonlinear"))
-    ap.add_argument("--quick", action="store_true", help="10 periods, 3 wall steps")
+    ap = study_parser(__name__, "10 periods, 3 wall steps")
     args = ap.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     res = items_1_2()

@@ -20,14 +20,13 @@ mesh and the time; writes plastic_plate.json, plastic_plate.csv and plastic_plat
 
 from __future__ import annotations
 
-import argparse
 import time
-from pathlib import Path
 
 import numpy as np
 
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.studies.common import study_parser
 
 A, T, E, NU, SY = 1.0, 0.01, 200e9, 0.3, 250e6
 MP = SY * T**2 / 4
@@ -94,9 +93,7 @@ def collapse(n: int, nz: int, stretch: float) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study plastic_plate", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=Path("runs/plastic-plate"))
-    ap.add_argument("--quick", action="store_true", help="meshes 4 and 8 only")
+    ap = study_parser(__name__, "meshes 4 and 8 only")
     ap.add_argument("--nz", type=int, default=15, help="Gauss–Lobatto thickness points")
     ap.add_argument("--stretch", type=float, default=20.0, help="last w / w_el(p_u)")
     args = ap.parse_args(argv)

@@ -15,14 +15,13 @@ Writes plastic_section.json, plastic_section.csv and plastic_section.png (error 
 
 from __future__ import annotations
 
-import argparse
 import time
-from pathlib import Path
 
 import numpy as np
 
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.studies.common import study_parser
 
 E, SY, T = 200e9, 250e6, 0.01
 KY, MY = 2 * SY / (E * T), SY * T**2 / 6
@@ -51,11 +50,7 @@ def moment_curvature(n_z: int, rule: str, mode: str, ratios, nu: float = 0.3) ->
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(
-        prog="fsi study plastic_section", description=__doc__.split("\n")[0]
-    )
-    ap.add_argument("--out", type=Path, default=Path("runs/plastic-section"))
-    ap.add_argument("--quick", action="store_true", help="fewer n_z")
+    ap = study_parser(__name__, "fewer n_z")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     ratios = np.linspace(0.05, 20.0, 400)

@@ -12,14 +12,13 @@ and plate_study.png (error against time and against dofs, log–log) into ``--ou
 
 from __future__ import annotations
 
-import argparse
 import time
-from pathlib import Path
 
 import numpy as np
 
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.studies.common import study_parser
 
 E, NU, A, Q0 = 210e9, 0.3, 1.0, 1.0e3
 
@@ -66,9 +65,7 @@ def solve_once(cell, element, degree, n, t):
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study plate", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=Path("runs/plate-study"))
-    ap.add_argument("--quick", action="store_true", help="three coarse meshes per element")
+    ap = study_parser(__name__, "three coarse meshes per element", out="runs/plate-study")
     ap.add_argument("--thickness", type=float, default=0.01, help="t/a (default 0.01)")
     ap.add_argument("--elements", nargs="*", default=list(CHOICES), choices=list(CHOICES))
     ap.add_argument("--repeat", type=int, default=3, help="timings: best of N (default 3)")

@@ -12,30 +12,21 @@ the time history plate_on_water.png; each run is a case of `fsi.sweep.run_cases`
 
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
-
 import numpy as np
 
-from fsi import sweep
 from fsi.io.plots import pyplot, save_figure
-from fsi.studies.common import run_cases, summaries, write_tables
+from fsi.studies import common
+from fsi.studies.common import study_parser, write_tables
 
 
 def case(spacing: float, duration: float):
     """The column on the plate, coupled from the hydrostatic initial state; the mid-span
     deflection after every structure step (and at the start)."""
     from fsi.coupling.cases import fourey_scene
-    from fsi.sweep import Case
-
-    scene = fourey_scene(spacing, duration).with_overrides({"output.interval": duration})
-    return Case(f"dx{spacing:g}", scene, deflection_observers)
-
-
-def deflection_observers() -> list:
     from fsi.observers import Probe, Recorder
 
-    return [Recorder("w", Probe("w"), initial=True)]
+    return common.case(f"dx{spacing:g}", fourey_scene(spacing, duration),
+                       lambda: [Recorder("w", Probe("w"), initial=True)])  # fmt: skip
 
 
 def result(spacing: float, duration: float, summary: dict) -> dict:
@@ -63,13 +54,9 @@ def result(spacing: float, duration: float, summary: dict) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study plate_on_water",
-                                 description=__doc__.split("\n")[0])  # fmt: skip
-    ap.add_argument("--out", type=Path, default=Path("runs/plate-on-water"))
-    ap.add_argument("--quick", action="store_true", help="dx = 0.1, 0.05 over 0.2 s")
+    ap = study_parser(__name__, "dx = 0.1, 0.05 over 0.2 s", cases=True)
     ap.add_argument("--spacing", type=float, default=None, help="coarser spacing [m]")
     ap.add_argument("--duration", type=float, default=None)
-    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     from fsi.coupling.cases import fourey_reference
 
@@ -81,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{'±osc':>6} {'wall [s]':>8}")  # fmt: skip
     spacings = [dx0, dx0 / 2]
     cases = [case(dx, duration) for dx in spacings]
-    done = summaries(run_cases(cases, args.out, args))
+    done = common.run(cases, args)
     rows = []
     for dx, summary in zip(spacings, done, strict=True):
         r = result(dx, duration, summary)

@@ -27,16 +27,14 @@ is read again instead of repeated, and ``--resume`` continues a stopped one.
 
 from __future__ import annotations
 
-import argparse
 import math
 from pathlib import Path
 
 import numpy as np
 
-from fsi import sweep
 from fsi.io.plots import pyplot, save_figure
-from fsi.studies import numerics
-from fsi.studies.common import run_cases, summaries, write_tables
+from fsi.studies import common, numerics
+from fsi.studies.common import study_parser, write_tables
 from fsi.sweep import Case
 
 
@@ -45,20 +43,17 @@ def ratio_case(ratio, a0, spacing, duration, dim, width, numerics: dict):
     (and at t = 0: its initial level)."""
     from fsi.fluid.cases import sloshing_scene
     from fsi.fluid.linear_theory import sloshing_frequency
-    from fsi.sweep import Case
+    from fsi.observers import Probe, Recorder
 
     f = ratio * sloshing_frequency(0.8, 0.3)  # the paper's tank of sloshing_scene
     exc = {"kind": "harmonic", "amplitude": a0, "frequency": f, "direction": "x"}
     scene = sloshing_scene(spacing=spacing, duration=duration, amplitude=0.0, dim=dim,
                            width=width, excitation=exc, height=0.7, **numerics)  # fmt: skip
-    scene = scene.with_overrides({"output.interval": duration})
-    return Case(f"ratio{ratio:.3f}", scene, gauge_observers)
-
-
-def gauge_observers() -> list:
-    from fsi.observers import Probe, Recorder
-
-    return [Recorder("gauge", Probe("eta_right"), every=10, initial=True)]
+    return common.case(
+        f"ratio{ratio:.3f}",
+        scene,
+        lambda: [Recorder("gauge", Probe("eta_right"), every=10, initial=True)],
+    )
 
 
 def ratio_result(ratio, scene, summary: dict) -> dict:
@@ -189,7 +184,7 @@ def main_paper(args) -> int:
              paper_scene(r, duration, d, args.spacing, args.threads))
         for r, d in runs
     ]  # fmt: skip
-    done = summaries(run_cases(cases, args.out, args))
+    done = common.run(cases, args)
     rows = []
     for (r, deformable), c, summary in zip(runs, cases, done, strict=True):
         kind = "deformable" if deformable else "rigid"
@@ -222,9 +217,7 @@ def main_paper(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study resonance", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=Path("runs/resonance"))
-    ap.add_argument("--quick", action="store_true", help="3 ratios, 2 s, dx = 0.04")
+    ap = study_parser(__name__, "3 ratios, 2 s, dx = 0.04", cases=True)
     ap.add_argument("--dim", type=int, default=2, choices=[2, 3])
     ap.add_argument("--spacing", type=float, default=None, help="default 0.02 (2D), 0.03 (3D)")
     ap.add_argument("--width", type=float, default=0.5, help="tank width in 3D [m] (paper: 0.5)")
@@ -240,7 +233,6 @@ def main(argv: list[str] | None = None) -> int:
                     help="small: the 0.8 m rigid tank; paper: the deformable tank and its "
                     "rigid twin")  # fmt: skip
     numerics.add_arguments(ap, preset="scene")  # its --threads serves --tank paper too
-    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     if args.tank == "paper":
         given = numerics.overrides(args) + (["--preset"] if args.preset != "scene" else [])
@@ -262,7 +254,7 @@ def main(argv: list[str] | None = None) -> int:
         f" {'wall':>6}"
     )
     cases = [ratio_case(r, args.a0, dx, duration, args.dim, args.width, num) for r in ratios]
-    done = summaries(run_cases(cases, args.out, args))
+    done = common.run(cases, args)
     rows = []
     for r, c, summary in zip(ratios, cases, done, strict=True):
         row = ratio_result(r, c.scene, summary)

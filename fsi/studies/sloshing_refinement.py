@@ -25,95 +25,72 @@ the liquid's laminar viscosity, δ-SPH) or the scene defaults (``--preset scene`
 
 from __future__ import annotations
 
-import argparse
-import functools
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from fsi import sweep
 from fsi.fluid.linear_theory import sloshing_frequency
 from fsi.io.plots import pyplot, save_figure
-from fsi.studies import numerics
-from fsi.studies.common import run_cases, summaries, write_tables
+from fsi.studies import common, numerics
+from fsi.studies.common import study_parser, write_tables
 
 L, H, G = 0.8, 0.3, 9.81
 
 
 @dataclass
-class TankState:
-    """The particle tank's geometry at the end of the run: the first fluid column's distance
-    from the wall (median over mid-depth; dx/2 on the initial lattice), the still-water depth
-    Σ V / L, and the kinematic viscosity of the scheme (`fsi.fluid.scales.scheme_viscosity`)."""
+class TankGeometry:
+    """The particle tank's geometry: the first fluid column's distance from the wall over dx
+    (median over mid-depth; 1/2 on the initial lattice) and the still-water depth Σ V / L."""
 
     spacing: float
-    across: float
-    name: str = "tank"
+    across: float  # the tank's width in 3D (the mode is uniform along y), else 0
 
-    def start(self, model, scene, out) -> None:
-        self.scene = scene
-
-    def after_step(self, model) -> None:
-        pass
-
-    def finish(self, model) -> dict:
-        from fsi.fluid.scales import scheme_viscosity
+    def __call__(self, model) -> list[float]:
         from fsi.observers import fluid_of
 
-        s, sc = fluid_of(model), self.scene
+        s = fluid_of(model)
         fl = s.kind == 0
         x, z = s.pos[fl, 0], s.pos[fl, 2]
         near = (x < self.spacing) & (z > 0.2 * H) & (z < 0.8 * H)
-        num = sc.fluid.numerics
-        nu = scheme_viscosity(num.viscosity, sc.fluid.viscosity, num.alpha, s.h, s.c0, sc.dimension)
-        return {
-            "wall_gap_over_dx": float(np.median(x[near])) / self.spacing,
-            "depth_m": float(np.sum(s.mass[fl] / s.rho[fl])) / (L * (self.across or 1.0)),
-            "nu_scheme": nu,
-            "c0": s.c0,
-        }
-
-
-def observers(spacing: float, across: float) -> list:
-    """The right-wall gauge and the first modal amplitude every 5 steps, the final tank."""
-    from fsi.observers import ModalElevation, Probe, Recorder, Several
-
-    mode = ModalElevation(L, (1,), width=across)
-    return [Recorder("sloshing", Several((Probe("eta_right"), mode)), every=5),
-            TankState(spacing, across)]  # fmt: skip
+        depth = float(np.sum(s.mass[fl] / s.rho[fl])) / (L * (self.across or 1.0))
+        return [float(np.median(x[near])) / self.spacing, depth]
 
 
 def case(spacing: float, duration: float, amplitude: float = 0.002, dim=2, width=0.5,
          **numerics):  # fmt: skip
-    """One free-sloshing run (snapshots only at the start and the end)."""
+    """One free-sloshing run (snapshots only at the start and the end): the right-wall gauge
+    and the first modal amplitude every 5 steps, the tank's geometry at the end."""
     from fsi.fluid.cases import sloshing_scene
-    from fsi.sweep import Case
+    from fsi.observers import AtEnd, ModalElevation, Probe, Recorder, Several
 
     scene = sloshing_scene(spacing=spacing, duration=duration, amplitude=amplitude, dim=dim,
                            width=width, **numerics)  # fmt: skip
-    scene = scene.with_overrides({"output.interval": duration})
-    across = width if dim == 3 else 0.0  # the tank's width in 3D (the mode is uniform along y)
-    name = f"{scene.fluid.numerics.wall}-dx{spacing:g}"
-    return Case(name, scene, functools.partial(observers, spacing, across))
+    across = width if dim == 3 else 0.0
+    gauges = Several((Probe("eta_right"), ModalElevation(L, (1,), width=across)))
+    return common.case(f"{scene.fluid.numerics.wall}-dx{spacing:g}", scene,
+                       lambda: [Recorder("sloshing", gauges, every=5),
+                                AtEnd("tank", TankGeometry(spacing, across))])  # fmt: skip
 
 
 def result(scene, summary: dict) -> dict:
     """A case's period error, damping and timing (see the module docstring)."""
     from fsi.fluid import linear_theory as lt
     from fsi.fluid.oscillation import fit_damped_oscillation
+    from fsi.fluid.scales import scheme_viscosity
 
-    rec, tank = summary["observers"]["sloshing"], summary["observers"]["tank"]
+    rec = summary["observers"]["sloshing"]
+    wall_gap, depth = summary["observers"]["tank"]["value"]
     ts = rec["t"]
     gauge = [v[0] for v in rec["values"]]
     mode = [v[1] for v in rec["values"]]
     num, spacing = scene.fluid.numerics, scene.fluid.numerics.spacing
     f1 = sloshing_frequency(L, H, G)
-    fc = lt.compressible_frequency(1, L, H, tank["c0"]) / (2 * math.pi)
+    fc = lt.compressible_frequency(1, L, H, summary["c0"]) / (2 * math.pi)
     fm = fit_damped_oscillation(ts, mode, f1)
     fg = fit_damped_oscillation(ts, gauge, f1)
-    nu = tank["nu_scheme"]
+    nu = scheme_viscosity(num.viscosity, scene.fluid.viscosity, num.alpha, summary["h"],
+                          summary["c0"], scene.dimension)  # fmt: skip
     return {
         "spacing": spacing,
         "H_over_dx": H / spacing,
@@ -140,8 +117,8 @@ def result(scene, summary: dict) -> dict:
         "zeta_scheme": lt.stokes_layer_damping(1, L, H, nu),
         "amplitude_m": fm["amplitude"],
         "gauge_bias": fg["amplitude"] / fm["amplitude"] - 1,
-        "wall_gap_over_dx": tank["wall_gap_over_dx"],
-        "depth_m": tank["depth_m"],
+        "wall_gap_over_dx": wall_gap,
+        "depth_m": depth,
         "dim": scene.dimension,
         "still_level_m": float(np.mean(gauge)),
         "wall_time_s": summary["loop_time_s"],
@@ -160,10 +137,7 @@ def rate(rows) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study sloshing_refinement",
-                                 description=__doc__.split("\n")[0])  # fmt: skip
-    ap.add_argument("--out", type=Path, default=Path("runs/sloshing-refinement"))
-    ap.add_argument("--quick", action="store_true", help="dx = 0.04, 0.02 over 3 s")
+    ap = study_parser(__name__, "dx = 0.04, 0.02 over 3 s", cases=True)
     ap.add_argument("--spacing", type=float, default=0.04, help="coarsest spacing [m]")
     ap.add_argument("--levels", type=int, default=None, help="number of spacings (default 3)")
     ap.add_argument("--duration", type=float, default=None, help="default 6 s (5.4 periods)")
@@ -171,7 +145,6 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dim", type=int, default=2, choices=[2, 3])
     ap.add_argument("--width", type=float, default=0.5, help="tank width in 3D [m] (paper: 0.5)")
     numerics.add_arguments(ap)
-    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     levels = args.levels or (2 if args.quick else 3)
     duration = args.duration or (3.0 if args.quick else 6.0)
@@ -184,7 +157,7 @@ def main(argv: list[str] | None = None) -> int:
     cases = [case(args.spacing / 2**k, duration, dim=args.dim, width=args.width,
                   **numerics.from_args(args, wall=wall))
              for wall in walls for k in range(levels)]  # fmt: skip
-    done = summaries(run_cases(cases, args.out, args))
+    done = common.run(cases, args)
     rows = []
     for c, summary in zip(cases, done, strict=True):
         r = result(c.scene, summary)

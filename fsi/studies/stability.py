@@ -24,7 +24,6 @@ case is an ordinary run folder OUT/<case> (run on the sweep, `fsi.sweep.run_case
 
 from __future__ import annotations
 
-import argparse
 import copy
 import logging
 import math
@@ -32,8 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fsi import sweep
-from fsi.studies.common import run_cases, summaries, write_tables
+from fsi.studies import common
+from fsi.studies.common import study_parser, write_tables
 
 log = logging.getLogger("fsi")
 
@@ -152,12 +151,9 @@ def thin_plate_result(summary: dict) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study stability", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=Path("runs/stability"))
-    ap.add_argument("--quick", action="store_true", help="shorter, coarser cases")
+    ap = study_parser(__name__, "shorter, coarser cases", cases=True)
     names = [*fluid_cases(True), "thin_plate"]
     ap.add_argument("--cases", default=",".join(names), help=f"comma-separated: {names}")
-    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     wanted = [c.strip() for c in args.cases.split(",") if c.strip()]
     bad = [c for c in wanted if c not in names]
@@ -168,7 +164,7 @@ def main(argv: list[str] | None = None) -> int:
 
     data = {**fluid_cases(args.quick), "thin_plate": thin_plate(args.quick)}
     cases = [Case(name, scenes.from_dict(data[name])) for name in wanted]
-    done = summaries(run_cases(cases, args.out, args))
+    done = common.run(cases, args)
     rows = []
     head = f"{'case':18s} {'status':10s} {'reason':16s} {'t_end':>7s} {'N':>6s} {'in walls':>8s}"
     print(head + f" {'beyond':>6s} {'ΔE/E0':>10s} {'wall s':>7s}")

@@ -15,14 +15,13 @@ wall_study.png (centre-line profiles and the deflection field) and wall_160.xdmf
 
 from __future__ import annotations
 
-import argparse
 import time
-from pathlib import Path
 
 import numpy as np
 
 from fsi.io.atomic import write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.studies.common import study_parser
 
 LENGTH, WIDTH, HEIGHT, FILL = 5.0, 5.5, 8.0, 4.0
 E, NU, RHO, T = 5.0e9, 0.3, 7860.0, 0.11034
@@ -76,9 +75,7 @@ def analyse(counts, modes=3, cell="quadrilateral", out=None):
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study wall", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=Path("runs/wall-study"))
-    ap.add_argument("--quick", action="store_true", help="160 and 640 elements only")
+    ap = study_parser(__name__, "160 and 640 elements only", out="runs/wall-study")
     args = ap.parse_args(argv)
     meshes = [(10, 16), (20, 32)] if args.quick else [(10, 16), (20, 32), (40, 64)]
     args.out.mkdir(parents=True, exist_ok=True)

@@ -31,15 +31,14 @@ fades as t → 0. Writes wall_lattice.json into --out.
 
 from __future__ import annotations
 
-import argparse
 import math
-from pathlib import Path
 
 import numpy as np
 
 from fsi.fluid.kernels import SUPPORT, get_kernel, kernel_fac
 from fsi.fluid.linear_theory import frequency
 from fsi.io.atomic import write_json
+from fsi.studies.common import study_parser
 
 L, H, G = 0.8, 0.3, 9.81
 
@@ -73,9 +72,7 @@ def ripple_slope(kernel: str, h_ratio: float, column: int, tangential: float = 1
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study wall_lattice",
-                                 description=__doc__.split("\n")[0])  # fmt: skip
-    ap.add_argument("--out", type=Path, default=Path("runs/wall-lattice"))
+    ap = study_parser(__name__)
     ap.add_argument("--spacings", default="0.02,0.01,0.005")
     ap.add_argument("--ratios", default="1.5,2.0,2.5,3.0", help="h/dx values")
     ap.add_argument("--tangential", type=float, default=1.0, help="wall spacing along the wall")

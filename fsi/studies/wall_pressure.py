@@ -12,16 +12,13 @@ and .csv into --out; each run is a case of `fsi.sweep.run_cases` (OUT/<wall>-del
 
 from __future__ import annotations
 
-import argparse
-import functools
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from fsi import sweep
 from fsi.fluid.boundaries import layers_needed
-from fsi.studies.common import run_cases, summaries, write_tables
+from fsi.studies import common
+from fsi.studies.common import study_parser, write_tables
 
 RHO0, G = 1000.0, 9.81
 
@@ -52,22 +49,19 @@ class WallPressure:
 def case(wall: str, delta: float, spacing: float, duration: float, h_ratio: float):
     """Still water; the residuals every 10 steps over the second half of the run."""
     from fsi.fluid.cases import hydrostatic_scene
-    from fsi.sweep import Case
+    from fsi.observers import Recorder
 
     layers = layers_needed(wall, h_ratio)
     scene = hydrostatic_scene(dim=2, spacing=spacing, duration=duration, kernel="wendland",
                               wall=wall, density_diffusion=delta, h_ratio=h_ratio,
                               boundary_layers=layers,
                               reinit="mls" if delta == 0 else "none")  # fmt: skip
-    scene = scene.with_overrides({"output.interval": duration})
-    make = functools.partial(observers, spacing, scene.tank.fill_depth, duration)
-    return Case(f"{wall}-delta{delta:g}", scene, make)
-
-
-def observers(spacing: float, depth: float, duration: float) -> list:
-    from fsi.observers import Recorder
-
-    return [Recorder("wall", WallPressure(spacing, depth), every=10, since=0.5 * duration)]
+    residuals = WallPressure(spacing, scene.tank.fill_depth)
+    return common.case(
+        f"{wall}-delta{delta:g}",
+        scene,
+        lambda: [Recorder("wall", residuals, every=10, since=0.5 * duration)],
+    )
 
 
 def result(wall: str, delta: float, scene, summary: dict) -> dict:
@@ -92,13 +86,10 @@ def result(wall: str, delta: float, scene, summary: dict) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study wall_pressure",
-                                 description=__doc__.split("\n")[0])  # fmt: skip
-    ap.add_argument("--out", type=Path, default=Path("runs/wall-pressure"))
+    ap = study_parser(__name__, cases=True)
     ap.add_argument("--spacing", type=float, default=0.01)
     ap.add_argument("--duration", type=float, default=2.0)
     ap.add_argument("--h-ratio", type=float, default=1.5)
-    sweep.add_cluster_arguments(ap)
     args = ap.parse_args(argv)
     print(f"hydrostatic wall pressure, 2D, H = 0.2 m, dx = {args.spacing} m, "
           f"h = {args.h_ratio} dx, {args.duration} s; fractions of rho0 g H")  # fmt: skip
@@ -106,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{'noise':>7} {'probe 0.5H':>10} {'noise':>7}")  # fmt: skip
     runs = [(wall, delta) for wall in ("dbc", "mdbc") for delta in (0.0, 0.1)]
     cases = [case(w, d, args.spacing, args.duration, args.h_ratio) for w, d in runs]
-    done = summaries(run_cases(cases, args.out, args))
+    done = common.run(cases, args)
     rows = []
     for (wall, delta), c, summary in zip(runs, cases, done, strict=True):
         r = result(wall, delta, c.scene, summary)

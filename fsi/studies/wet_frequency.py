@@ -14,15 +14,13 @@ speed: 2.48 Hz; incompressible 2.69 Hz). Writes wet_frequency.json/.csv and the 
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import time
-from pathlib import Path
 
 import numpy as np
 
 from fsi.io.plots import pyplot, save_figure
-from fsi.studies.common import paper_tank, write_tables
+from fsi.studies.common import paper_tank, study_parser, write_tables
 
 
 def run(duration: float, spacing: float | None) -> dict:
@@ -72,10 +70,7 @@ def run(duration: float, spacing: float | None) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study wet_frequency",
-                                 description=__doc__.split("\n")[0])  # fmt: skip
-    ap.add_argument("--out", type=Path, default=Path("runs/wet-frequency"))
-    ap.add_argument("--quick", action="store_true", help="1.5 s at dx = 0.4 m")
+    ap = study_parser(__name__, "1.5 s at dx = 0.4 m")
     ap.add_argument("--duration", type=float, default=None, help="default 4 s")
     ap.add_argument("--spacing", type=float, default=None, help="default the scene's 0.2 m")
     args = ap.parse_args(argv)

@@ -20,14 +20,13 @@ wet_wall.json, wet_wall.csv (the table) and wet_wall.png (wet mode shapes) into 
 
 from __future__ import annotations
 
-import argparse
 import time
 from pathlib import Path
 
 import numpy as np
 
 from fsi.io.plots import pyplot, save_figure
-from fsi.studies.common import paper_tank, write_tables
+from fsi.studies.common import paper_tank, study_parser, write_tables
 
 N_WET = 4  # wet modes reported
 PROBE_Z = (2.0, 3.0, 3.5, 4.0, 6.0, 8.0)  # heights [m] of the centre-line u_x reported
@@ -118,8 +117,7 @@ def shapes(tank, walls, q, ny=23, nz=33):
 def main(argv: list[str] | None = None) -> int:
     from fsi.coupling import added_mass as am
 
-    ap = argparse.ArgumentParser(prog="fsi study wet_wall", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=Path("runs/wet-wall"))
+    ap = study_parser(__name__)
     ap.add_argument("--scene", type=Path, default=None,
                     help="a scene file (default: the paper's deformable tank)")  # fmt: skip
     ap.add_argument(
