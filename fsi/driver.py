@@ -329,11 +329,10 @@ def drive(model, scene, out, progress=None, control=None, loop=None, observers=(
         raise ValueError(f"observers {names}: each needs its own name (summary['observers'])")
     for o in observers:
         o.start(model, scene, out)
-    # a checkpoint rebuilds the dataclasses of fsi modules only (fsi.io.checkpoint): other
-    # observers start afresh on a resumed run
-    storable = all(dataclasses.is_dataclass(o) and type(o).__module__.startswith("fsi.")
-                   for o in observers)  # fmt: skip
-    kept = list(observers) if storable else []
+    # a checkpoint rebuilds the dataclasses of fsi modules only (fsi.io.checkpoint): the
+    # others are not in it, and a resumed run goes on without them
+    kept = [o for o in observers
+            if dataclasses.is_dataclass(o) and type(o).__module__.startswith("fsi.")]  # fmt: skip
     try:
         with signals.polling() if control is not None else nullcontext():
             while True:

@@ -3,7 +3,9 @@ the run itself writes (probes.csv is the reference), a stop criterion ends the r
 says, and an observer survives a checkpoint and a pickle (a sweep's worker) whole."""
 
 import csv
+import os
 import pickle
+import signal
 
 import numpy as np
 import pytest
@@ -115,3 +117,53 @@ def test_structure_steps_are_timed():
     timer = StepTimer()
     driver.drive(model, sc, None, observers=[timer])
     assert model.steps == 3 and len(timer.seconds) == 3 and np.all(np.array(timer.seconds) > 0)
+
+
+class Interrupt:
+    """Sends SIGTERM after ``step`` steps: the run writes its checkpoint and stops there."""
+
+    name = "interrupt"
+
+    def __init__(self, step):
+        self.step = step
+
+    def start(self, model, scene, out):
+        pass
+
+    def after_step(self, model):
+        if model.steps == self.step:
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    def finish(self, model):
+        return {}
+
+
+def test_a_resumed_run_ends_with_the_whole_record(tmp_path):
+    # the reference: the same run without a stop; the resumed one repeats it bit for bit
+    # (fsi.io.checkpoint), so the records must be equal, including the part before the stop
+    from fsi import signals
+
+    before = {s: signal.getsignal(s) for s in signals.SIGNALS}
+    signals.install()  # as the CLI does: a signal inside the loop asks it to stop
+    try:
+        _stop_and_resume(tmp_path)
+    finally:
+        for s, handler in before.items():
+            signal.signal(s, handler)
+
+
+def _stop_and_resume(tmp_path):
+    from fsi import signals
+    from fsi.run import resume
+
+    scene = tiny(0.03)
+    whole = run(scene, tmp_path / "whole", pictures=False,
+                observers=[Recorder("p", Probe("p_0.1H"), every=2)])  # fmt: skip
+    first = run(scene, tmp_path / "stopped", pictures=False,
+                observers=[Recorder("p", Probe("p_0.1H"), every=2), Interrupt(7)])  # fmt: skip
+    assert first["status"] == "interrupted" and first["steps"] == 7
+    assert "interrupt" not in checkpoint.load(tmp_path / "stopped")["loop"]["observers"]
+    signals.install()  # a new process, as `fsi run --resume` is: no stop requested
+    second = resume(tmp_path / "stopped")
+    assert second["status"] == "complete"
+    assert second["observers"]["p"] == whole["observers"]["p"]
