@@ -56,23 +56,22 @@ def ratio_case(ratio, a0, spacing, duration, dim, width, numerics: dict):
     )
 
 
-def ratio_result(ratio, scene, summary: dict) -> dict:
-    """A_max: the highest rise of the gauge over its initial level (≈ H); at its first time."""
-    rec = summary["observers"]["gauge"]
-    rise = np.array(rec["values"][1:]) - rec["values"][0]
+def a_max(ratio, scene, t, gauge) -> dict:
+    """A_max: the highest rise of the gauge over its first reading (at its first time), and
+    over the base displacement amplitude w = a0/ω_f²."""
+    rise = np.asarray(gauge[1:]) - gauge[0]
     k = int(np.argmax(rise))
     f, a0 = scene.excitation.frequency, scene.excitation.amplitude
     w = a0 / (2 * math.pi * f) ** 2
-    return {
-        "ratio": ratio,
-        "frequency_hz": f,
-        "A_max_m": float(rise[k]),
-        "w_m": w,
-        "A_max_over_w": float(rise[k]) / w,
-        "t_max_s": rec["t"][k + 1],
-        "wall_time_s": summary["setup_time_s"] + summary["loop_time_s"],
-        "particles": summary["particles"],
-    }
+    return {"ratio": ratio, "frequency_hz": f, "A_max_m": float(rise[k]), "w_m": w,
+            "A_max_over_w": float(rise[k]) / w, "t_max_s": t[k + 1]}  # fmt: skip
+
+
+def ratio_result(ratio, scene, summary: dict) -> dict:
+    rec = summary["observers"]["gauge"]
+    return {**a_max(ratio, scene, rec["t"], rec["values"]),
+            "wall_time_s": summary["setup_time_s"] + summary["loop_time_s"],
+            "particles": summary["particles"]}  # fmt: skip
 
 
 def paper_scene(ratio: float, duration: float, deformable: bool, spacing=None, threads=None):
@@ -104,25 +103,16 @@ def paper_result(ratio, deformable, scene, folder: Path, summary: dict) -> dict:
     snapshots, summary): the highest rise of the right-wall gauge over its level at t = 0, up
     to the end of the run (a diverged run says so in ``status`` and ``t_end_s``)."""
     probes = np.genfromtxt(folder / "probes.csv", delimiter=",", names=True)
-    rise = probes["gauge_right"] - probes["gauge_right"][0]
-    k = int(np.argmax(rise))
-    f = scene.excitation.frequency
-    w = scene.excitation.amplitude / (2 * math.pi * f) ** 2
-    row = {
-        "ratio": ratio,
-        "deformable": deformable,
-        "frequency_hz": f,
-        "A_max_m": float(rise[k]),
-        "t_at_max_s": float(probes["t"][k]),
-        "w_m": w,
-        "A_max_over_w": float(rise[k]) / w,
-        "wall_time_s": summary.get("loop_time_s", math.nan) + summary.get("setup_time_s", 0.0),
-        "particles": summary.get("particles"),
-        "run": folder.name,
-        "status": summary.get("status"),
-        "t_end_s": summary.get("time"),
-        "diverged": summary.get("diverged", {}).get("message", ""),
-    }
+    gauge = probes["gauge_right"]
+    # the paper's sweep counts the first row too (a rise of 0 there)
+    row = a_max(ratio, scene, [0.0, *probes["t"]], [gauge[0], *gauge])
+    row = {"ratio": ratio, "deformable": deformable, "frequency_hz": row["frequency_hz"],
+           "A_max_m": row["A_max_m"], "t_at_max_s": float(row["t_max_s"]), "w_m": row["w_m"],
+           "A_max_over_w": row["A_max_over_w"],
+           "wall_time_s": summary.get("loop_time_s", math.nan) + summary.get("setup_time_s", 0.0),
+           "particles": summary.get("particles"), "run": folder.name,
+           "status": summary.get("status"), "t_end_s": summary.get("time"),
+           "diverged": summary.get("diverged", {}).get("message", "")}  # fmt: skip
     top = probes["wall_top_centre"] if deformable else np.full(1, math.nan)  # Fig. 16
     row.update(wall_top_mean_m=top.mean(), wall_top_min_m=top.min(), wall_top_max_m=top.max())
     return row

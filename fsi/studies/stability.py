@@ -105,37 +105,27 @@ def fluid_result(name: str, scene, folder: Path, summary: dict) -> dict:
     }
 
 
-PLATE = {"t": 1e-4, "q": 1e-3, "E": 2.1e11, "nu": 0.3}
+T, Q, E, NU = 1e-4, 1e-3, 2.1e11, 0.3  # the thin plate: t/a = 1e-4 under q [Pa]
 
 
 def thin_plate(quick: bool) -> dict:
-    p = PLATE
     n = 8 if quick else 16
+    material = {"E": E, "nu": NU, "density": 7850.0}
     return {
         "scene": {"name": "stability", "dimension": 3},
-        "shell": [
-            {
-                "name": "plate",
-                "lx": 1.0,
-                "ly": 1.0,
-                "thickness": p["t"],
-                "nx": n,
-                "ny": n,
-                "material": {"E": p["E"], "nu": p["nu"], "density": 7850.0},
-            }
-        ],
-        "load": [{"kind": "uniform", "pressure": p["q"]}],
+        "shell": [{"name": "plate", "lx": 1.0, "ly": 1.0, "thickness": T, "nx": n, "ny": n,
+                   "material": material}],
+        "load": [{"kind": "uniform", "pressure": Q}],
         "probe": [{"name": "w", "kind": "displacement", "position": [0.5, 0.5, 0.0]}],
         "structure": {"numerics": {"shear_integration": "mitc"}},
-    }
+    }  # fmt: skip
 
 
 def thin_plate_result(summary: dict) -> dict:
     from fsi.structure.analytic import navier_ss
 
-    p = PLATE
     w = abs(summary["probes"]["w"]["final"])
-    ref, _, _ = navier_ss(p["E"], p["nu"], p["t"], 1.0, 1.0, p["q"], 0.5, 0.5)
+    ref, _, _ = navier_ss(E, NU, T, 1.0, 1.0, Q, 0.5, 0.5)
     err = abs(w - ref) / ref
     return {
         "case": "thin_plate",
