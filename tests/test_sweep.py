@@ -205,3 +205,16 @@ def test_fsi_sweep_gathers_one_table(tmp_path, capsys):
         assert entry["wall_time_s"] == summary["wall_time_s"]
     page = (out / "report.html").read_text()
     assert "sweep.png" in page and "data:image/png;base64" in page
+
+
+def test_dry_run_lists_the_cases_and_the_job_script(tmp_path, capsys):
+    path = _file(tmp_path, _tiny())
+    argv = ["sweep", str(path), "--out", str(tmp_path / "s"), "--dry-run"]
+    argv += ["--grid", "excitation.frequency_ratio=0.8,1.2", "--grid", "excitation.amplitude=0.3"]
+    assert cli.main(argv + ["--cluster", "pbs", "--cores", "2", "--memory", "4GB"]) == 0
+    out = capsys.readouterr().out
+    assert str(tmp_path / "s" / "frequency_ratio-1.2__amplitude-0.3") in out
+    assert "#PBS" in out and "--nthreads 1" in out
+    assert not (tmp_path / "s").exists()  # nothing run, nothing written
+    assert cli.main(argv + ["--cluster", "slurm"]) == 2  # no --memory: refused, named
+    assert "--memory" in capsys.readouterr().err

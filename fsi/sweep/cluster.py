@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import logging
+import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -125,8 +126,30 @@ def batch_cluster(spec: ClusterSpec):
         account=spec.account,
         job_script_prologue=prologue,
         silence_logs="error",
-        dashboard_address=None,
+        dashboard_address=":0",
     )
+
+
+@contextlib.contextmanager
+def _script_not_rerun() -> Iterator[None]:
+    """Hide the path of the ``__main__`` script while worker processes start.
+
+    The workers are started by multiprocessing's spawn method, which runs the parent's main
+    script again in each child (as ``__mp_main__``); a script without an ``if __name__ ==
+    "__main__"`` guard, such as a literate demo, would then run itself once more in every
+    worker. A worker needs nothing from that script (the case function is
+    fsi.sweep.execution.execute; functions of the script travel by value, cloudpickle), and
+    without ``__main__.__file__`` spawn does not re-run it."""
+    main = sys.modules.get("__main__")
+    path = getattr(main, "__file__", None)
+    if path is None or getattr(main, "__spec__", None) is not None:
+        yield  # an interactive session, or ``python -m module``: re-imported by name, guarded
+        return
+    del main.__file__
+    try:
+        yield
+    finally:
+        main.__file__ = path
 
 
 def local_cluster(workers: int | None):
@@ -135,15 +158,16 @@ def local_cluster(workers: int | None):
 
     from fsi.threads import usable_cores
 
-    return LocalCluster(
-        n_workers=workers or usable_cores(),
-        threads_per_worker=1,
-        processes=True,
-        env=WORKER_ENV,
-        scheduler_port=0,
-        dashboard_address=None,  # several sweeps on one machine: no fixed port to clash on
-        silence_logs=logging.ERROR,
-    )
+    with _script_not_rerun():
+        return LocalCluster(
+            n_workers=workers or usable_cores(),
+            threads_per_worker=1,
+            processes=True,
+            env=WORKER_ENV,
+            scheduler_port=0,
+            dashboard_address=":0",  # any free port: several sweeps on one machine
+            silence_logs=logging.ERROR,
+        )
 
 
 @contextlib.contextmanager
