@@ -85,6 +85,15 @@ def test_cases_are_validated_before_anything_runs():
     assert cases[1].scene.excitation.frequency == pytest.approx(1.2 * f1)
     with pytest.raises(scenes.SceneError, match="case spacing--1.*fluid.numerics.spacing"):
         make_cases(_tiny(), [parse_grid("fluid.numerics.spacing=-1")])
+    # --set goes into every case with its grid values: valid together, not alone
+    at_rest = _tiny(excitation={"kind": "none"})
+    harmonic = {"excitation.kind": "harmonic", "excitation.amplitude": 0.1}
+    ratios = [parse_grid("excitation.frequency_ratio=0.8,1.2")]
+    cases, _ = make_cases(at_rest, ratios, fixed=harmonic)
+    assert [c.scene.excitation.amplitude for c in cases] == [0.1, 0.1]
+    assert cases[1].scene.excitation.frequency == pytest.approx(1.2 * f1)
+    with pytest.raises(scenes.SceneError, match="also a --grid key"):
+        make_cases(at_rest, ratios, fixed={**harmonic, "excitation.frequency_ratio": 1.0})
 
 
 def test_slurm_job_script():

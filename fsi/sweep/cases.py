@@ -111,15 +111,24 @@ def make_cases(
     scene: scenes.Scene,
     grids: list[tuple[str, list[Any]]],
     observers: Callable[[], list] | None = None,
+    fixed: dict[str, Any] | None = None,
 ) -> tuple[list[Case], list[dict[str, Any]]]:
     """The cases of the grids' product over ``scene`` and their grid values, every case's scene
-    validated here (a bad value is refused before anything runs, naming the case)."""
+    validated here (a bad value is refused before anything runs, naming the case).
+
+    ``fixed``: overrides of every case (``--set``), applied together with the case's grid
+    values, so that a --set may need the grid to be valid (a harmonic excitation set on a
+    scene without one, its frequency ratio from the grid)."""
+    fixed = fixed or {}
     points = grid_points(grids)
+    both = sorted(set(fixed) & {k for k, _ in grids})
+    if both:
+        raise scenes.SceneError(f"--set {both[0]!r} is also a --grid key: give it once")
     cases = []
     for point in points:
         name = case_name(point)
         try:
-            cases.append(Case(name, scene.with_overrides(point), observers))
+            cases.append(Case(name, scene.with_overrides({**fixed, **point}), observers))
         except scenes.SceneError as err:
             raise scenes.SceneError(f"case {name}: {err}") from None
     names = [c.name for c in cases]

@@ -126,7 +126,7 @@ def batch_cluster(spec: ClusterSpec):
         account=spec.account,
         job_script_prologue=prologue,
         silence_logs="error",
-        dashboard_address=":0",
+        scheduler_options={"dashboard_address": ":0"},  # any free port
     )
 
 

@@ -78,11 +78,9 @@ def main(args, quiet: bool = False) -> int:
     """The sweep; returns 0 when every case is complete, 3 when some are not (sweep.csv says
     which and why)."""
     scene = scenes.load(args.scene)
-    if args.set:
-        scene = scene.with_overrides(_overrides(args.set))
     grids = [parse_grid(g) for g in args.grid]
     limits = dict(ensemble.parse_limit(text) for text in args.limit)
-    cases, points = make_cases(scene, grids)
+    cases, points = make_cases(scene, grids, fixed=_overrides(args.set))
     spec = cluster_from_args(args)
     keys = [k for k, _ in grids]
     record = ensemble.record_key(keys)
@@ -115,13 +113,14 @@ def main(args, quiet: bool = False) -> int:
         ensemble.write(out, summary)
         shown = list(limits) or ([response] if response else [])
         ensemble.plot(summary, shown, limits, out / "ensemble.png")
-    page = gather.report(out, f"sweep {scene.name}")
+    name = cases[0].scene.name
+    page = gather.report(out, f"sweep {name}")
     counts: dict[str, int] = {}
     for row in table:
         counts[row["status"]] = counts.get(row["status"], 0) + 1
     skipped = sum(row["skipped"] for row in table)
     print(
-        f"\nsweep {scene.name}: {len(table)} cases, "
+        f"\nsweep {name}: {len(table)} cases, "
         + ", ".join(f"{n} {s}" for s, n in counts.items())
         + (f" ({skipped} done before, skipped)" if skipped else "")
     )
