@@ -173,14 +173,19 @@ def test_interrupted_case_is_resumed_to_the_uninterrupted_bytes(tmp_path, monkey
     monkeypatch.undo()
     assert stopped["status"] == "interrupted" and stopped["time"] < 0.05
 
-    (left,) = run_cases([Case("c", scene)], tmp_path / "out", cluster=TWO, progress=False)
-    assert left.status == "interrupted" and "--resume" in left.error
-    (done,) = run_cases(
-        [Case("c", scene)], tmp_path / "out", cluster=TWO, resume=True, progress=False
-    )
-    assert done.status == "complete" and done.summary["time"] == whole.summary["time"]
-    resumed = (tmp_path / "out/c/probes.csv").read_bytes()
-    assert resumed == (tmp_path / "ref/c/probes.csv").read_bytes()
+    # a case killed before its first checkpoint: an fsi run folder without a summary
+    run(scene, tmp_path / "out" / "k", pictures=False)
+    (tmp_path / "out/k/summary.json").unlink()
+
+    both = [Case("c", scene), Case("k", scene)]
+    left = run_cases(both, tmp_path / "out", cluster=TWO, progress=False)
+    assert [r.status for r in left] == ["interrupted"] * 2 and "--resume" in left[0].error
+    done = run_cases(both, tmp_path / "out", cluster=TWO, resume=True, progress=False)
+    assert [r.status for r in done] == ["complete"] * 2
+    assert done[0].summary["time"] == whole.summary["time"]
+    reference = (tmp_path / "ref/c/probes.csv").read_bytes()
+    assert (tmp_path / "out/c/probes.csv").read_bytes() == reference  # resumed
+    assert (tmp_path / "out/k/probes.csv").read_bytes() == reference  # run again
 
 
 def test_fsi_sweep_gathers_one_table(tmp_path, capsys):
