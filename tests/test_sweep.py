@@ -232,3 +232,5 @@ def test_dry_run_lists_the_cases_and_the_job_script(tmp_path, capsys):
     assert not (tmp_path / "s").exists()  # nothing run, nothing written
     assert cli.main(argv + ["--cluster", "slurm"]) == 2  # no --memory: refused, named
     assert "--memory" in capsys.readouterr().err
+    assert cli.main(argv + ["--plot", "gauge_right.maximum"]) == 2  # before anything runs
+    assert "not a response of this scene; one of gauge_right.max" in capsys.readouterr().err

@@ -74,6 +74,17 @@ def _overrides(pairs: list[str]) -> dict:
     return result
 
 
+def _check_columns(scene: scenes.Scene, plot: str | None, limits: dict) -> None:
+    """--plot and --limit name columns the table will have (checked before anything runs)."""
+    columns = [f"{p.name}.{stat}" for p in scene.probes for stat in gather.PROBE_STATS]
+    for option, name in [("--plot", plot)] + [("--limit", q) for q in limits]:
+        if name is not None and name not in columns + ["wall_time_s"]:
+            raise scenes.SceneError(
+                f"{option} {name!r}: not a response of this scene; one of "
+                f"{', '.join(c for c in columns if not c.endswith('t_at_max'))}"
+            )
+
+
 def main(args, quiet: bool = False) -> int:
     """The sweep; returns 0 when every case is complete, 3 when some are not (sweep.csv says
     which and why)."""
@@ -86,6 +97,7 @@ def main(args, quiet: bool = False) -> int:
     record = ensemble.record_key(keys)
     if limits and record is None:
         raise scenes.SceneError("--limit needs a grid over records (--grid excitation.record=...)")
+    _check_columns(cases[0].scene, args.plot, limits)
     if args.dry_run:
         for case in cases:
             print(f"{args.out / case.name}")
@@ -104,9 +116,7 @@ def main(args, quiet: bool = False) -> int:
     }
     gather.write_table(out, table, meta)
     response = args.plot or gather.default_response(table)
-    if response is not None and response not in table[0]:
-        raise scenes.SceneError(f"--plot {response!r}: not a column of {out}/sweep.csv")
-    if response is not None:
+    if response is not None and response in table[0]:
         gather.plot_response(table, keys, response, out / "sweep.png")
     if record is not None:
         summary = ensemble.summarise(table, keys, record, limits)
