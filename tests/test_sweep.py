@@ -85,6 +85,15 @@ def test_cases_are_validated_before_anything_runs():
     assert cases[1].scene.excitation.frequency == pytest.approx(1.2 * f1)
     with pytest.raises(scenes.SceneError, match="case spacing--1.*fluid.numerics.spacing"):
         make_cases(_tiny(), [parse_grid("fluid.numerics.spacing=-1")])
+    # --set goes into every case with its grid values: valid together, not alone
+    at_rest = _tiny(excitation={"kind": "none"})
+    harmonic = {"excitation.kind": "harmonic", "excitation.amplitude": 0.1}
+    ratios = [parse_grid("excitation.frequency_ratio=0.8,1.2")]
+    cases, _ = make_cases(at_rest, ratios, fixed=harmonic)
+    assert [c.scene.excitation.amplitude for c in cases] == [0.1, 0.1]
+    assert cases[1].scene.excitation.frequency == pytest.approx(1.2 * f1)
+    with pytest.raises(scenes.SceneError, match="also a --grid key"):
+        make_cases(at_rest, ratios, fixed={**harmonic, "excitation.frequency_ratio": 1.0})
 
 
 def test_slurm_job_script():
@@ -164,14 +173,19 @@ def test_interrupted_case_is_resumed_to_the_uninterrupted_bytes(tmp_path, monkey
     monkeypatch.undo()
     assert stopped["status"] == "interrupted" and stopped["time"] < 0.05
 
-    (left,) = run_cases([Case("c", scene)], tmp_path / "out", cluster=TWO, progress=False)
-    assert left.status == "interrupted" and "--resume" in left.error
-    (done,) = run_cases(
-        [Case("c", scene)], tmp_path / "out", cluster=TWO, resume=True, progress=False
-    )
-    assert done.status == "complete" and done.summary["time"] == whole.summary["time"]
-    resumed = (tmp_path / "out/c/probes.csv").read_bytes()
-    assert resumed == (tmp_path / "ref/c/probes.csv").read_bytes()
+    # a case killed before its first checkpoint: an fsi run folder without a summary
+    run(scene, tmp_path / "out" / "k", pictures=False)
+    (tmp_path / "out/k/summary.json").unlink()
+
+    both = [Case("c", scene), Case("k", scene)]
+    left = run_cases(both, tmp_path / "out", cluster=TWO, progress=False)
+    assert [r.status for r in left] == ["interrupted"] * 2 and "--resume" in left[0].error
+    done = run_cases(both, tmp_path / "out", cluster=TWO, resume=True, progress=False)
+    assert [r.status for r in done] == ["complete"] * 2
+    assert done[0].summary["time"] == whole.summary["time"]
+    reference = (tmp_path / "ref/c/probes.csv").read_bytes()
+    assert (tmp_path / "out/c/probes.csv").read_bytes() == reference  # resumed
+    assert (tmp_path / "out/k/probes.csv").read_bytes() == reference  # run again
 
 
 def test_fsi_sweep_gathers_one_table(tmp_path, capsys):
@@ -205,3 +219,18 @@ def test_fsi_sweep_gathers_one_table(tmp_path, capsys):
         assert entry["wall_time_s"] == summary["wall_time_s"]
     page = (out / "report.html").read_text()
     assert "sweep.png" in page and "data:image/png;base64" in page
+
+
+def test_dry_run_lists_the_cases_and_the_job_script(tmp_path, capsys):
+    path = _file(tmp_path, _tiny())
+    argv = ["sweep", str(path), "--out", str(tmp_path / "s"), "--dry-run"]
+    argv += ["--grid", "excitation.frequency_ratio=0.8,1.2", "--grid", "excitation.amplitude=0.3"]
+    assert cli.main(argv + ["--cluster", "pbs", "--cores", "2", "--memory", "4GB"]) == 0
+    out = capsys.readouterr().out
+    assert str(tmp_path / "s" / "frequency_ratio-1.2__amplitude-0.3") in out
+    assert "#PBS" in out and "--nthreads 1" in out
+    assert not (tmp_path / "s").exists()  # nothing run, nothing written
+    assert cli.main(argv + ["--cluster", "slurm"]) == 2  # no --memory: refused, named
+    assert "--memory" in capsys.readouterr().err
+    assert cli.main(argv + ["--plot", "gauge_right.maximum"]) == 2  # before anything runs
+    assert "not a response of this scene; one of gauge_right.max" in capsys.readouterr().err
