@@ -12,7 +12,8 @@ Observers are dataclasses of plain data: a sweep pickles them to its workers ins
 and a checkpoint (`fsi.io.checkpoint`, which rebuilds the dataclasses of ``fsi`` modules) keeps
 what they have measured so far, so that a resumed run ends with the whole record. A *quantity*
 an observer records is such a dataclass too, called with the model (`Probe`,
-`ModalElevation`, or one of a study's own module).
+`ModalElevation`, or one of a study's own module). Any other object with the three methods
+observes as well, but a checkpoint leaves it out: a resumed run goes on without it.
 
     Recorder             a quantity every N steps (from a time on, and where a phase ends)
     StopWhenBeyond       stop when a quantity leaves a bound or turns non-finite
