@@ -45,3 +45,24 @@ def test_the_cases_of_a_study_travel_to_a_worker(tmp_path):
         assert back.scene == c.scene and back.observers() == c.observers()
     c = forced_response.case(0.5, 0.04, 1.0, 0.003, workdir=tmp_path)
     assert cloudpickle.loads(cloudpickle.dumps(c)).observers() == c.observers()
+
+
+def test_a_study_reads_its_cases_back_from_the_sweep(tmp_path):
+    # wall_pressure at its coarsest (5 particles deep, 0.1 s): four cases on one worker, each a
+    # run folder whose observers' record the study turns into its table. Reference: the
+    # hydrostatic pressure ρ0 g (H − z); on so coarse a lattice within 10 % of ρ0 g H
+    import json
+
+    from fsi.studies import wall_pressure
+
+    argv = ["--spacing", "0.04", "--duration", "0.1", "--out", str(tmp_path), "--workers", "1"]
+    assert wall_pressure.main(argv) == 0
+    rows = json.loads((tmp_path / "wall_pressure.json").read_text())["rows"]
+    assert [(r["wall"], r["delta"]) for r in rows] == [
+        ("dbc", 0.0), ("dbc", 0.1), ("mdbc", 0.0), ("mdbc", 0.1)
+    ]  # fmt: skip
+    for r in rows:
+        for key in ("probe_0.1H_bias", "probe_0.5H_bias", "wall_particles_bias"):
+            assert abs(r[key]) < 0.10, (r["wall"], r["delta"], key, r[key])
+    summary = json.loads((tmp_path / "mdbc-delta0.1" / "summary.json").read_text())
+    assert summary["status"] == "complete" and len(summary["observers"]["wall"]["t"]) > 0
