@@ -1,5 +1,5 @@
-"""Resonance sweep of the rigid tank (issue 3, item 6; the paper's Fig. 10) and of the paper's
-deformable tank beside its rigid twin (issue 7, item 3; the paper's Fig. 15).
+"""Resonance sweep of the rigid tank (the paper's Fig. 10) and of the paper's deformable tank
+beside its rigid twin (the paper's Fig. 15).
 
 Harmonic base acceleration a_g = a0 sin(ω_f t) along x (body force in the tank frame) at
 ω_f/ω1 = 0.8 … 1.2; for each run A_max, the highest level at the right-wall gauge above the
@@ -10,62 +10,68 @@ the 3D tank (width --width) at the coarser --spacing.
 
     fsi study resonance --out runs/resonance [--quick] [--dim 3] [--spacing 0.02]
 
-``--tank paper`` sweeps scenes/deformable_tank.toml (5.0 × 5.5 × 8.0 m, 4 m of water, the two
-Table 1 walls, f1 = 0.393 Hz) and the same tank with rigid walls (its [[wall]]s removed) at
+``--tank paper`` sweeps the paper's deformable tank (`fsi.studies.common.paper_tank`, as
+scenes/deformable_tank.toml: 5.0 × 5.5 × 8.0 m, 4 m of water, the two Table 1 walls,
+f1 = 0.393 Hz) and the same tank with rigid walls (its [[wall]]s removed) at
 each ratio (ω_f/ω1 = 0.9 … 1.1): A_max at the right-wall gauge over w, both curves on one plot,
 and at each ratio the two tanks side by side at the time of the deformable tank's largest
-run-up (the paper's Figs. 17-18). Each run is an ordinary run folder under OUT (probes,
-snapshots, summary); a complete one is read again instead of repeated, so a stopped sweep
-continues. Long: about 2 × 5-10 min a ratio for 10 s on a 2-core machine.
+run-up (the paper's Figs. 17-18). Long: about 2 × 5-10 min a ratio for 10 s on a 2-core machine.
+
+Each run of either sweep is a case of `fsi.sweep.run_cases` (a Dask cluster, one
+single-threaded worker per case: ``--workers``, ``--scheduler``, ``--cluster slurm`` …), an
+ordinary run folder OUT/ratio<r>[-rigid|-deformable] (probes, snapshots, summary); a complete one
+is read again instead of repeated, and ``--resume`` continues a stopped one.
 
     fsi study resonance --tank paper --out runs/resonance-paper [--duration 10] [--ratios ...]
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
-import time
 from pathlib import Path
 
 import numpy as np
 
-from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
-from fsi.studies import numerics
+from fsi.studies import common, numerics
+from fsi.studies.common import study_parser, write_tables
+from fsi.sweep import Case
 
 
-def run_ratio(ratio, a0, spacing, duration, dim, width, numerics: dict) -> dict:
+def ratio_case(ratio, a0, spacing, duration, dim, width, numerics: dict):
+    """The small tank under a0 sin(ω_f t), ω_f = ratio ω1; the right-wall gauge every 10 steps
+    (and at t = 0: its initial level)."""
     from fsi.fluid.linear_theory import sloshing_frequency
-    from fsi.fluid.solver import FluidSolver
+    from fsi.observers import Probe, Recorder
     from fsi.scene.cases import sloshing_scene
 
     f = ratio * sloshing_frequency(0.8, 0.3)  # the paper's tank of sloshing_scene
     exc = {"kind": "harmonic", "amplitude": a0, "frequency": f, "direction": "x"}
     scene = sloshing_scene(spacing=spacing, duration=duration, amplitude=0.0, dim=dim,
                            width=width, excitation=exc, height=0.7, **numerics)  # fmt: skip
-    t0 = time.perf_counter()
-    s = FluidSolver(scene)
-    eta0 = s.probe_values()["eta_right"]  # initial level as read by the gauge (≈ H)
-    amax, tmax = -np.inf, 0.0
-    while s.time < duration:
-        s.step()
-        if s.n_steps % 10 == 0:
-            rise = s.probe_values()["eta_right"] - eta0
-            if rise > amax:
-                amax, tmax = rise, s.time
+    return common.case(
+        f"ratio{ratio:.3f}",
+        scene,
+        lambda: [Recorder("gauge", Probe("eta_right"), every=10, initial=True)],
+    )
+
+
+def a_max(ratio, scene, t, gauge) -> dict:
+    """A_max: the highest rise of the gauge over its first reading (at its first time), and
+    over the base displacement amplitude w = a0/ω_f²."""
+    rise = np.asarray(gauge[1:]) - gauge[0]
+    k = int(np.argmax(rise))
+    f, a0 = scene.excitation.frequency, scene.excitation.amplitude
     w = a0 / (2 * math.pi * f) ** 2
-    return {
-        "ratio": ratio,
-        "frequency_hz": f,
-        "A_max_m": amax,
-        "w_m": w,
-        "A_max_over_w": amax / w,
-        "t_max_s": tmax,
-        "wall_time_s": time.perf_counter() - t0,
-        "particles": s.n_fluid + s.n_boundary,
-    }
+    return {"ratio": ratio, "frequency_hz": f, "A_max_m": float(rise[k]), "w_m": w,
+            "A_max_over_w": float(rise[k]) / w, "t_max_s": t[k + 1]}  # fmt: skip
+
+
+def ratio_result(ratio, scene, summary: dict) -> dict:
+    rec = summary["observers"]["gauge"]
+    return {**a_max(ratio, scene, rec["t"], rec["values"]),
+            "wall_time_s": summary["setup_time_s"] + summary["loop_time_s"],
+            "particles": summary["particles"]}  # fmt: skip
 
 
 def paper_scene(ratio: float, duration: float, deformable: bool, spacing=None, threads=None):
@@ -73,9 +79,9 @@ def paper_scene(ratio: float, duration: float, deformable: bool, spacing=None, t
     (the rigid twin); elevations every 0.02 s."""
     import dataclasses
 
-    from fsi import scene as scenes
+    from fsi.studies.common import paper_tank
 
-    base = scenes.load(Path(__file__).resolve().parents[2] / "scenes" / "deformable_tank.toml")
+    base = paper_tank()
     over = {
         "scene.duration": duration,
         "excitation.frequency": ratio * base.derived.f1,
@@ -92,39 +98,21 @@ def paper_scene(ratio: float, duration: float, deformable: bool, spacing=None, t
     return scene
 
 
-def run_paper_ratio(ratio, duration, deformable, out: Path, spacing=None, threads=None) -> dict:
-    """One run of the paper's tank (`paper_scene`) into ``out`` (an ordinary run folder: probes,
-    snapshots, summary); a complete (or diverged) run already there is read, not repeated.
-    A_max: the highest rise of the right-wall gauge over its level at t = 0, up to the end of
-    the run (a diverged run says so in ``status`` and ``t_end_s``)."""
-    from fsi.run import run
-
-    scene = paper_scene(ratio, duration, deformable, spacing, threads)
-    summary_path = out / "summary.json"
-    done = summary_path.is_file() and json.loads(summary_path.read_text()).get("status")
-    if done not in ("complete", "diverged"):  # a diverged run is a result: it is not repeated
-        run(scene, out, force=out.exists(), pictures=False)
-    summary = json.loads(summary_path.read_text())
-    probes = np.genfromtxt(out / "probes.csv", delimiter=",", names=True)
-    rise = probes["gauge_right"] - probes["gauge_right"][0]
-    k = int(np.argmax(rise))
-    f = scene.excitation.frequency
-    w = scene.excitation.amplitude / (2 * math.pi * f) ** 2
-    row = {
-        "ratio": ratio,
-        "deformable": deformable,
-        "frequency_hz": f,
-        "A_max_m": float(rise[k]),
-        "t_at_max_s": float(probes["t"][k]),
-        "w_m": w,
-        "A_max_over_w": float(rise[k]) / w,
-        "wall_time_s": summary.get("loop_time_s", math.nan) + summary.get("setup_time_s", 0.0),
-        "particles": summary.get("particles"),
-        "run": out.name,
-        "status": summary.get("status"),
-        "t_end_s": summary.get("time"),
-        "diverged": summary.get("diverged", {}).get("message", ""),
-    }
+def paper_result(ratio, deformable, scene, folder: Path, summary: dict) -> dict:
+    """A_max of one run of the paper's tank (`paper_scene`, an ordinary run folder: probes,
+    snapshots, summary): the highest rise of the right-wall gauge over its level at t = 0, up
+    to the end of the run (a diverged run says so in ``status`` and ``t_end_s``)."""
+    probes = np.genfromtxt(folder / "probes.csv", delimiter=",", names=True)
+    gauge = probes["gauge_right"]
+    # the paper's sweep counts the first row too (a rise of 0 there)
+    row = a_max(ratio, scene, [0.0, *probes["t"]], [gauge[0], *gauge])
+    row = {"ratio": ratio, "deformable": deformable, "frequency_hz": row["frequency_hz"],
+           "A_max_m": row["A_max_m"], "t_at_max_s": float(row["t_max_s"]), "w_m": row["w_m"],
+           "A_max_over_w": row["A_max_over_w"],
+           "wall_time_s": summary.get("loop_time_s", math.nan) + summary.get("setup_time_s", 0.0),
+           "particles": summary.get("particles"), "run": folder.name,
+           "status": summary.get("status"), "t_end_s": summary.get("time"),
+           "diverged": summary.get("diverged", {}).get("message", "")}  # fmt: skip
     top = probes["wall_top_centre"] if deformable else np.full(1, math.nan)  # Fig. 16
     row.update(wall_top_mean_m=top.mean(), wall_top_min_m=top.min(), wall_top_max_m=top.max())
     return row
@@ -180,23 +168,25 @@ def main_paper(args) -> int:
     print(f"paper's tank, rigid and deformable, {duration} s, ratios {ratios}")
     print(f"{'w_f/w1':>7} {'walls':>10} {'A_max [m]':>9} {'t_max':>6} {'A_max/w':>8} {'wall':>6}")
     args.out.mkdir(parents=True, exist_ok=True)
+    runs = [(r, deformable) for r in ratios for deformable in (False, True)]
+    cases = [
+        Case(f"ratio{r:.3f}-{'deformable' if d else 'rigid'}",
+             paper_scene(r, duration, d, args.spacing, args.threads))
+        for r, d in runs
+    ]  # fmt: skip
+    done = common.run(cases, args)
     rows = []
-    for r in ratios:
-        for deformable in (False, True):
-            kind = "deformable" if deformable else "rigid"
-            run_dir = args.out / f"ratio{r:.3f}-{kind}"
-            row = run_paper_ratio(r, duration, deformable, run_dir, args.spacing, args.threads)
-            rows.append(row)
-            ended = (
-                ""
-                if row["status"] == "complete"
-                else f"  {row['status']} at {row['t_end_s']:.3f} s"
-            )
-            print(f"{r:7.3f} {kind:>10} {row['A_max_m']:9.4f} {row['t_at_max_s']:6.2f} "
-                  f"{row['A_max_over_w']:8.3f} {row['wall_time_s']:6.0f}{ended}",
-                  flush=True)  # fmt: skip
-            write_json(args.out / "resonance_paper.json", {"rows": rows, "duration": duration})
-            write_csv(args.out / "resonance_paper.csv", rows)
+    for (r, deformable), c, summary in zip(runs, cases, done, strict=True):
+        kind = "deformable" if deformable else "rigid"
+        row = paper_result(r, deformable, c.scene, args.out / c.name, summary)
+        rows.append(row)
+        ended = (
+            "" if row["status"] == "complete" else f"  {row['status']} at {row['t_end_s']:.3f} s"
+        )
+        print(f"{r:7.3f} {kind:>10} {row['A_max_m']:9.4f} {row['t_at_max_s']:6.2f} "
+              f"{row['A_max_over_w']:8.3f} {row['wall_time_s']:6.0f}{ended}",
+              flush=True)  # fmt: skip
+    write_tables(args.out, "resonance_paper", {"rows": rows, "duration": duration}, rows)
     fig, ax = pyplot().subplots(figsize=(5, 3.5))
     for deformable, style in ((False, "o-"), (True, "s--")):
         sel = sorted((r for r in rows if r["deformable"] == deformable), key=lambda r: r["ratio"])
@@ -217,9 +207,7 @@ def main_paper(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="fsi study resonance", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=Path("runs/resonance"))
-    ap.add_argument("--quick", action="store_true", help="3 ratios, 2 s, dx = 0.04")
+    ap = study_parser(__name__, "3 ratios, 2 s, dx = 0.04", cases=True)
     ap.add_argument("--dim", type=int, default=2, choices=[2, 3])
     ap.add_argument("--spacing", type=float, default=None, help="default 0.02 (2D), 0.03 (3D)")
     ap.add_argument("--width", type=float, default=0.5, help="tank width in 3D [m] (paper: 0.5)")
@@ -255,17 +243,17 @@ def main(argv: list[str] | None = None) -> int:
         f"{'w_f/w1':>7} {'f [Hz]':>7} {'A_max [mm]':>10} {'t_max':>6} {'w [mm]':>8} {'A_max/w':>8}"
         f" {'wall':>6}"
     )
+    cases = [ratio_case(r, args.a0, dx, duration, args.dim, args.width, num) for r in ratios]
+    done = common.run(cases, args)
     rows = []
-    for r in ratios:
-        row = run_ratio(r, args.a0, dx, duration, args.dim, args.width, num)
+    for r, c, summary in zip(ratios, cases, done, strict=True):
+        row = ratio_result(r, c.scene, summary)
         rows.append(row)
         print(f"{r:7.2f} {row['frequency_hz']:7.3f} {1e3 * row['A_max_m']:10.2f} "
               f"{row['t_max_s']:6.2f} {1e3 * row['w_m']:8.3f} {row['A_max_over_w']:8.2f} "
               f"{row['wall_time_s']:6.1f}", flush=True)  # fmt: skip
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_json(args.out / "resonance.json", {"rows": rows, "dim": args.dim, "spacing": dx,
-                                             "numerics": num})  # fmt: skip
-    write_csv(args.out / "resonance.csv", rows)
+    data = {"rows": rows, "dim": args.dim, "spacing": dx, "numerics": num}
+    write_tables(args.out, "resonance", data, rows)
     fig, ax = pyplot().subplots(figsize=(5, 3.5))
     ax.plot([r["ratio"] for r in rows], [r["A_max_over_w"] for r in rows], "o-")
     ax.set(xlabel="ω_f / ω1", ylabel="A_max / w", title=f"{args.dim}D, dx = {dx} m")

@@ -1,0 +1,91 @@
+"""What the studies share: the seed scenes they build on, running their cases, and reading a
+case's run folder back.
+
+A study is a set of cases (a name, a scene, the observers that measure it) run through
+`fsi.run.run`, i.e. through the one time loop `fsi.driver.drive`, each into an ordinary run
+folder OUT/<name> (scene.resolved.toml, probes.csv, summary.json with the observers' results),
+followed by the study's own arithmetic on what the cases measured.
+
+The studies' seed scene, the paper's deformable tank, is package data (fsi/studies/
+deformable_tank.toml, read with `fsi.scene.load`): the package finds it wherever it is
+installed, not by a path into the repository; tests/test_studies_common.py keeps it identical
+to scenes/deformable_tank.toml, the copy a user runs.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from fsi import scene as scenes
+
+
+def paper_tank(overrides: dict | None = None) -> scenes.Scene:
+    """The paper's deformable tank (5.0 × 5.5 × 8.0 m, 4 m of water, the two Table 1 walls),
+    with dotted ``overrides`` (`Scene.with_overrides`)."""
+    from importlib.resources import as_file, files
+
+    with as_file(files("fsi.studies") / "deformable_tank.toml") as path:
+        scene = scenes.load(path)
+    return scene.with_overrides(overrides) if overrides else scene
+
+
+def case(name: str, scene: scenes.Scene, observers=None):
+    """A study's case (`fsi.sweep.Case`): its particle snapshots only at the start and the end
+    (the study measures with its observers), ``observers()`` building them on the worker."""
+    from fsi.sweep import Case
+
+    return Case(name, scene.with_overrides({"output.interval": scene.duration}), observers)
+
+
+def run_cases(cases, args) -> list:
+    """Run a study's cases on the sweep (`fsi.sweep.run_cases`: a Dask cluster, one
+    single-threaded worker per case, as the study's cluster options and --resume say), each an
+    ordinary run folder OUT/<name>; a complete one is read again instead of repeated. Returns
+    their `fsi.sweep.CaseResult`s."""
+    from fsi import sweep
+
+    cluster = sweep.cluster_from_args(args)
+    return sweep.run_cases(cases, args.out, cluster=cluster, resume=args.resume, progress=False)
+
+
+def run(cases, args) -> list[dict]:
+    """The summaries of the cases (`run_cases`, `summaries`)."""
+    return summaries(run_cases(cases, args))
+
+
+def summaries(results) -> list[dict]:
+    """The summaries of cases that all ran to their end (complete, or diverged: a result);
+    a case that failed or was stopped is an error that names it and says why."""
+    bad = [r for r in results if r.status not in ("complete", "diverged", "skipped")]
+    if bad:
+        lines = "; ".join(f"{r.name}: {r.status} ({r.error})" for r in bad)
+        raise RuntimeError(f"{len(bad)} of {len(results)} cases did not finish: {lines}")
+    return [r.summary for r in results]
+
+
+def write_tables(out: Path, name: str, data: dict, rows: list) -> None:
+    """A study's results: OUT/<name>.json (everything) and OUT/<name>.csv (its table)."""
+    from fsi.io.atomic import write_csv, write_json
+
+    write_json(Path(out) / f"{name}.json", data)
+    write_csv(Path(out) / f"{name}.csv", rows)
+
+
+def study_parser(module: str, quick: str | None = None, out: str | None = None, cases=False):
+    """The options every study has: ``fsi study NAME`` with the first line of its docstring,
+    ``--out`` (default runs/<name>, or ``out``), given its help ``--quick``, and for a study
+    that runs cases on the sweep its cluster options (`fsi.sweep.add_cluster_arguments`)."""
+    import argparse
+    import sys
+
+    name = module.rsplit(".", 1)[-1]
+    doc = sys.modules[module].__doc__ or name
+    ap = argparse.ArgumentParser(prog=f"fsi study {name}", description=doc.split("\n")[0])
+    ap.add_argument("--out", type=Path, default=Path(out or "runs/" + name.replace("_", "-")))
+    if quick is not None:
+        ap.add_argument("--quick", action="store_true", help=quick)
+    if cases:
+        from fsi import sweep
+
+        sweep.add_cluster_arguments(ap)
+    return ap
