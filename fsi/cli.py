@@ -260,6 +260,11 @@ def _check(args) -> int:
             f"#   excitation               = {e.amplitude:.4g} m/s² at {e.frequency:.4g} Hz"
             f" along {e.direction}"
         )
+    if scene.excitation.kind == "spectrum" or scene.excitation.components:
+        from fsi.motion.ground import describe
+
+        for line in describe(scene.excitation.ground_motion(), scene.duration):
+            print(f"#   {line}")
     for sh in scene.shells:
         size = {
             "cylinder": f"R = {sh.radius} m, H = {sh.height} m",

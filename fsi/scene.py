@@ -148,19 +148,82 @@ class Fluid:
 
 
 @dataclass(frozen=True, kw_only=True)
+class RecordComponent:
+    """One component of a recorded ground motion: a file and the axis it acts along."""
+
+    file: str = _meta("record_path")  # a path, or "fsi:NAME" for a record shipped with fsi
+    direction: str = _choice(None, ("x", "y", "z"))  # z is the vertical
+    format: str = _choice("auto", ("auto", "at2", "v2", "csv"))  # auto: by the extension
+    units: str | None = _meta("units", None)  # g | m/s2 | cm/s2; required for CSV
+    column: int | str = _meta("column", 1)  # CSV: acceleration column (index from 0, or name)
+    time_column: int | str = _meta("column", 0)  # CSV: the time column
+    dt: float | None = _num(None, gt=0.0, unit="s")  # CSV without a time column: the step
+
+
+@dataclass(frozen=True, kw_only=True)
 class Excitation:
-    """Base acceleration a_g(t) of the tank, applied in the tank frame."""
+    """Base acceleration a_g(t) of the tank, applied in the tank frame (fsi.motion.ground).
 
-    kind: str = _choice("none", ("none", "harmonic", "record"))
-    amplitude: float = _num(0.0, ge=0.0, unit="m/s2")  # a0 of a0·sin(2πft + phase)
+    kind "harmonic": a0·sin(2πft + φ) along ``direction``; "record": the ``components`` read
+    from files (AT2, V2 or CSV), filtered, baseline-corrected and scaled as stated, or the
+    older one-column ``record`` CSV (t [s], a [m/s2]) along ``direction``; "spectrum": one
+    Eurocode 8 spectrum-compatible accelerogram per axis of ``directions``, a_g = amplitude.
+    """
+
+    kind: str = _choice("none", ("none", "harmonic", "record", "spectrum"))
+    amplitude: float = _num(0.0, ge=0.0, unit="m/s2")  # a0; for "spectrum" a_g (ground type A)
     frequency: float = _num(0.0, ge=0.0, unit="Hz")  # resolved from frequency_ratio·f1 if given
-    direction: str = _choice("x", ("x", "y"))
+    direction: str = _choice("x", ("x", "y", "z"))
     record: Path | None = _meta("path", None)  # CSV: t [s], a [m/s2]
-    record_scale: float = _num(1.0, unit="-")
+    record_scale: float = _num(1.0, unit="-")  # a plain factor on every recorded component
     phase: float = _num(0.0, unit="rad")
+    components: tuple = _meta("components", ())
+    baseline_order: int = _num(0, ge=0, le=6, integer=True)  # 0: none; n: t²…tⁿ of the disp.
+    filter_low: float | None = _num(None, gt=0.0, unit="Hz")  # Butterworth corners (zero phase)
+    filter_high: float | None = _num(None, gt=0.0, unit="Hz")
+    filter_order: int = _num(4, ge=1, le=8, integer=True)
+    scale_to: str = _choice("none", ("none", "pga", "sa"))
+    target_pga: float | None = _num(None, gt=0.0, unit="m/s2")  # or target_pga_g
+    target_sa: float | None = _num(None, gt=0.0, unit="m/s2")  # PSA(target_period); target_sa_g
+    target_period: float | None = _num(None, gt=0.0, le=10.0, unit="s")
+    damping: float = _num(5.0, ge=0.0, lt=100.0, unit="%")  # of the spectra (scaling, target)
+    spectrum_type: int = _choice(1, (1, 2))  # EN 1998-1 §3.2.2.2: 1 (M_s > 5.5) or 2
+    ground_type: str = _choice("A", ("A", "B", "C", "D", "E"))
+    directions: tuple = _meta("strings", ("x",), options=("x", "y", "z"))
+    seed: int = _num(0, ge=0, integer=True)
+    envelope: str = _choice("trapezoidal", ("trapezoidal", "saragoni_hart"))
+    rise_time: float = _num(2.0, gt=0.0, unit="s")
+    strong_duration: float = _num(
+        10.0, ge=10.0, unit="s", hint="EN 1998-1 §3.2.3.1.2(3): the stationary part >= 10 s"
+    )
+    decay_time: float = _num(5.0, gt=0.0, unit="s")
+    time_step: float = _num(0.01, gt=0.0, le=0.02, unit="s")  # of the generated accelerogram
+    fundamental_period: float | None = _num(None, gt=0.0, le=4.0, unit="s")  # T1: band 0.2–2 T1
+    period_min: float = _num(0.05, gt=0.0, unit="s")  # the band without T1
+    period_max: float = _num(4.0, gt=0.0, le=4.0, unit="s")
 
-    def acceleration(self, t: float) -> float:
-        """a_g(t): a0·sin(2πft + φ), or the record linearly interpolated (0 outside it)."""
+    def ground_motion(self):
+        """The per-axis accelerograms of a "record" with components or a "spectrum"."""
+        from fsi.motion import ground
+
+        return ground.build(self)
+
+    def acceleration_vector(self, t: float) -> tuple[float, float, float]:
+        """(a_x, a_y, a_z)(t) of the ground [m/s2] (z up)."""
+        if self.kind == "spectrum" or (self.kind == "record" and self.components):
+            return self.ground_motion().at(t)
+        out = [0.0, 0.0, 0.0]
+        out["xyz".index(self.direction)] = self.acceleration(t)
+        return out[0], out[1], out[2]
+
+    def acceleration(self, t: float, axis: str | None = None) -> float:
+        """a_g(t) along ``axis`` (default ``direction``): a0·sin(2πft + φ), or the record
+        linearly interpolated (0 outside it)."""
+        axis = axis or self.direction
+        if self.kind == "spectrum" or (self.kind == "record" and self.components):
+            return self.acceleration_vector(t)["xyz".index(axis)]
+        if axis != self.direction:
+            return 0.0
         if self.kind == "harmonic":
             return self.amplitude * math.sin(2.0 * math.pi * self.frequency * t + self.phase)
         if self.kind == "record":
@@ -168,10 +231,38 @@ class Excitation:
             return float(np.interp(t, ts, acc, left=0.0, right=0.0))
         return 0.0
 
+    @property
+    def axes(self) -> tuple[str, ...]:
+        """The axes along which the ground moves."""
+        if self.kind == "none":
+            return ()
+        if self.kind == "spectrum":
+            return tuple(self.directions)
+        if self.kind == "record" and self.components:
+            return tuple(c.direction for c in self.components)
+        return (self.direction,)
+
     def samples(self) -> tuple[np.ndarray, np.ndarray]:
         """The record as (t, a·record_scale) arrays, for kernels that interpolate it themselves."""
         ts, acc = _read_record(str(self.record))
         return ts, acc * self.record_scale
+
+
+#: the fields of [excitation] that each kind uses (any other, given, is refused)
+EXCITATION_FIELDS = {
+    "none": ("kind",),
+    "harmonic": ("kind", "amplitude", "frequency", "direction", "phase"),
+    "record": (
+        "kind", "direction", "record", "record_scale", "components", "baseline_order",
+        "filter_low", "filter_high", "filter_order", "scale_to", "target_pga", "target_sa",
+        "target_period", "damping",
+    ),
+    "spectrum": (
+        "kind", "amplitude", "directions", "spectrum_type", "ground_type", "damping", "seed",
+        "envelope", "rise_time", "strong_duration", "decay_time", "time_step",
+        "fundamental_period", "period_min", "period_max",
+    ),
+}  # fmt: skip
 
 
 @functools.lru_cache(maxsize=8)
@@ -454,7 +545,12 @@ class Scene:
         return from_dict(data, source=self.source)
 
 
-_PAIRS = {"amplitude": "amplitude_g", "frequency": "frequency_ratio"}
+_PAIRS = {
+    "amplitude": "amplitude_g",
+    "frequency": "frequency_ratio",
+    "target_pga": "target_pga_g",
+    "target_sa": "target_sa_g",
+}
 _PAIRS.update({v: k for k, v in _PAIRS.items()})
 
 
@@ -701,7 +797,11 @@ def _build_excitation(ctx: _Ctx, table: Any, derived: Derived, scene: Scene) -> 
                 f" = {t.fill_depth:g} m) gives no frequency: give excitation.frequency in Hz",
             )
         table["frequency"] = f
+    _in_g(ctx, table, scene, "target_pga")
+    _in_g(ctx, table, scene, "target_sa")
+    kind = table.get("kind", "none")
     exc = _build(ctx, Excitation, table, "excitation")
+    _unused_excitation_fields(ctx, table, exc)
     if exc.kind == "harmonic":
         if exc.frequency <= 0:
             raise ctx.fail(
@@ -711,11 +811,13 @@ def _build_excitation(ctx: _Ctx, table: Any, derived: Derived, scene: Scene) -> 
             raise ctx.fail(
                 "excitation.amplitude", exc.amplitude, "must be > 0 m/s2 for a harmonic excitation"
             )
-    if exc.kind == "record":
+    if exc.kind == "record" and not exc.components:
         if exc.record is None:
             raise ctx.fail(
-                "excitation.record", None, "a CSV file (t, a) is required for kind = 'record'"
-            )
+                "excitation.components", None,
+                "kind = 'record' needs components = [{file = ..., direction = ...}, ...] (or "
+                "the one-column CSV record = 't, a' in m/s2)",
+            )  # fmt: skip
         if not exc.record.is_file():
             raise ctx.fail("excitation.record", str(exc.record), "file not found")
         try:
@@ -724,11 +826,149 @@ def _build_excitation(ctx: _Ctx, table: Any, derived: Derived, scene: Scene) -> 
             raise ctx.fail(
                 "excitation.record", str(exc.record), f"unreadable accelerogram: {err}"
             ) from None
-    if scene.dimension == 2 and exc.direction != "x":
+    plane = ("x", "z") if scene.dimension == 2 else ("x", "y", "z")
+    if kind == "record" and exc.components:
+        if exc.record is not None:
+            raise ctx.fail("excitation.record", str(exc.record), "give record or components")
+        if "direction" in table:
+            raise ctx.fail(
+                "excitation.direction", table["direction"],
+                "components carry their own direction: give it in each component",
+            )  # fmt: skip
+        for i, c in enumerate(exc.components):
+            _check_component(ctx, i, c, plane)
+        axes = [c.direction for c in exc.components]
+        if len(set(axes)) != len(axes):
+            raise ctx.fail("excitation.components", axes, "each direction can be given once")
+    if exc.kind == "record":
+        _check_processing(ctx, exc)
+    if exc.kind == "spectrum":
+        _check_spectrum(ctx, exc, plane)
+    if exc.kind in ("harmonic", "record") and not exc.components and exc.direction not in plane:
         raise ctx.fail(
-            "excitation.direction", exc.direction, "a 2D scene lies in the x-z plane: only 'x'"
-        )
+            "excitation.direction", exc.direction, f"a {scene.dimension}D scene has the axes "
+            f"{list(plane)}" + (" (the x-z plane)" if scene.dimension == 2 else ""),
+        )  # fmt: skip
+    if exc.kind == "spectrum" or exc.components:
+        from fsi.motion import ground
+
+        try:
+            ground.build(exc)
+        except ground.MotionError as err:
+            raise ctx.fail(err.field, err.value, str(err)) from None
     return exc
+
+
+def _in_g(ctx: _Ctx, table: dict, scene: Scene, name: str) -> None:
+    """``NAME_g`` (in units of the standard gravity g0 = 9.80665 m/s2) → ``NAME`` in m/s2."""
+    from fsi.motion.records import G0
+
+    if f"{name}_g" not in table:
+        return
+    if name in table:
+        raise ctx.fail(f"excitation.{name}_g", table[f"{name}_g"], f"give {name} or {name}_g")
+    value = _as_float(ctx, table.pop(f"{name}_g"), f"excitation.{name}_g")
+    if value <= 0:
+        raise ctx.fail(f"excitation.{name}_g", value, "must be > 0 (in units of g)")
+    table[name] = value * G0
+
+
+def _unused_excitation_fields(ctx: _Ctx, table: dict, exc: Excitation) -> None:
+    """A field given that the kind does not use is refused (a default value is let pass, so
+    that a resolved scene of an older version still reads)."""
+    used = EXCITATION_FIELDS[exc.kind]
+    defaults = Excitation()
+    for key in table:
+        if key in used or getattr(exc, key) == getattr(defaults, key):
+            continue
+        users = [k for k, keys in EXCITATION_FIELDS.items() if key in keys]
+        raise ctx.fail(
+            f"excitation.{key}", table[key],
+            f"is not used by kind = {exc.kind!r} (it belongs to kind {' or '.join(users)})",
+        )  # fmt: skip
+
+
+def _check_component(ctx: _Ctx, i: int, c: RecordComponent, plane: tuple) -> None:
+    from fsi.motion import records
+
+    where = f"excitation.components[{i}]"
+    if c.direction not in plane:
+        raise ctx.fail(
+            f"{where}.direction", c.direction, f"this scene's axes are {list(plane)} (z is up)"
+        )
+    path = records.resolve(c.file)
+    if not path.is_file():
+        extra = f"; shipped with fsi: {records.packaged()}" if c.file.startswith("fsi:") else ""
+        raise ctx.fail(f"{where}.file", c.file, "file not found" + extra)
+    fmt = records.format_of(path, c.format)
+    if fmt == "csv" and c.units is None:
+        raise ctx.fail(f"{where}.units", None, f"a CSV file needs its units: {list(records.UNITS)}")
+    if fmt != "csv":
+        for key in ("column", "time_column", "dt"):
+            if getattr(c, key) != getattr(RecordComponent(file="", direction="x"), key):
+                raise ctx.fail(f"{where}.{key}", getattr(c, key), f"is for CSV files, not {fmt}")
+
+
+def _check_processing(ctx: _Ctx, exc: Excitation) -> None:
+    if exc.baseline_order == 1:
+        raise ctx.fail(
+            "excitation.baseline_order", 1,
+            "must be 0 (none) or 2 to 6: the polynomial t^2 ... t^n fitted to the displacement",
+        )  # fmt: skip
+    lo, hi = exc.filter_low, exc.filter_high
+    if lo is not None and hi is not None and lo >= hi:
+        raise ctx.fail("excitation.filter_low", lo, f"must be below filter_high = {hi} Hz")
+    if exc.scale_to == "pga" and exc.target_pga is None:
+        raise ctx.fail("excitation.target_pga", None, "scale_to = 'pga' needs target_pga (m/s2) "
+                       "or target_pga_g")  # fmt: skip
+    if exc.scale_to == "sa" and (exc.target_sa is None or exc.target_period is None):
+        raise ctx.fail(
+            "excitation.target_sa", exc.target_sa,
+            "scale_to = 'sa' needs target_sa (m/s2, or target_sa_g) and target_period (s)",
+        )  # fmt: skip
+    for key in ("target_pga", "target_sa", "target_period"):
+        needs = {"target_pga": ("pga",), "target_sa": ("sa",), "target_period": ("sa",)}[key]
+        if getattr(exc, key) is not None and exc.scale_to not in needs:
+            raise ctx.fail(f"excitation.{key}", getattr(exc, key), f"needs scale_to = {needs[0]!r}")
+    if (
+        exc.record is not None
+        and exc.scale_to != "none"
+        or (exc.record is not None and (lo or hi or exc.baseline_order))
+    ):
+        raise ctx.fail(
+            "excitation.record", str(exc.record),
+            "the one-column record takes no processing: give it as components = [{file = ..., "
+            "direction = ..., units = 'm/s2'}] to filter, correct or scale it",
+        )  # fmt: skip
+
+
+def _check_spectrum(ctx: _Ctx, exc: Excitation, plane: tuple) -> None:
+    if exc.amplitude <= 0:
+        raise ctx.fail(
+            "excitation.amplitude", exc.amplitude,
+            "the design ground acceleration a_g (EN 1998-1 §3.2.1) must be > 0 m/s2 (or give "
+            "amplitude_g)",
+        )  # fmt: skip
+    bad = [d for d in exc.directions if d not in plane]
+    if bad or not exc.directions or len(set(exc.directions)) != len(exc.directions):
+        raise ctx.fail(
+            "excitation.directions", list(exc.directions),
+            f"distinct axes of this scene, {list(plane)} (z: the vertical spectrum)",
+        )  # fmt: skip
+    if exc.fundamental_period is not None and (exc.period_min, exc.period_max) != (0.05, 4.0):
+        raise ctx.fail(
+            "excitation.fundamental_period", exc.fundamental_period,
+            "give fundamental_period (band 0.2–2 T1) or period_min/period_max, not both",
+        )  # fmt: skip
+    if exc.period_min >= exc.period_max:
+        raise ctx.fail(
+            "excitation.period_min", exc.period_min, f"must be below period_max = {exc.period_max}"
+        )
+    if exc.period_min < 4 * exc.time_step:
+        raise ctx.fail(
+            "excitation.period_min", exc.period_min,
+            f"must be >= 4 time_step = {4 * exc.time_step:g} s to be resolved by the samples",
+        )  # fmt: skip
 
 
 def _check_shell(ctx: _Ctx, i: int, sh: Shell, structure: StructureNumerics) -> None:
@@ -1051,6 +1291,40 @@ def _strings(ctx: _Ctx, meta, value: Any, path: str):
     return tuple(value)
 
 
+def _record_path(ctx: _Ctx, meta, value: Any, path: str):
+    """A record file: "fsi:NAME" (shipped with fsi) as written, else an absolute path."""
+    from fsi.motion import records
+
+    if not isinstance(value, str) or not value:
+        raise ctx.fail(path, value, "must be a file path (string) or 'fsi:NAME'")
+    if value.startswith(records.PACKAGED):
+        return value
+    p = Path(value)
+    return str(p if p.is_absolute() else (ctx.base / p).resolve())
+
+
+def _column(ctx: _Ctx, meta, value: Any, path: str):
+    if isinstance(value, bool) or not isinstance(value, int | str) or value == "":
+        raise ctx.fail(path, value, "must be a column index (from 0) or a header name")
+    if isinstance(value, int) and value < 0:
+        raise ctx.fail(path, value, "must be >= 0 (the first column is 0)")
+    return value
+
+
+def _units(ctx: _Ctx, meta, value: Any, path: str):
+    from fsi.motion import records
+
+    return _one_of(ctx, value, tuple(records.UNITS), path)
+
+
+def _components(ctx: _Ctx, meta, value: Any, path: str):
+    if isinstance(value, dict):
+        value = [value]
+    if not isinstance(value, list | tuple) or not value:
+        raise ctx.fail(path, value, "must be a list of tables {file = ..., direction = ...}")
+    return tuple(_build(ctx, RecordComponent, c, f"{path}[{i}]") for i, c in enumerate(value))
+
+
 #: kind of a field's declaration -> its conversion (value checked, normalised, or a ctx.fail)
 _CONVERSIONS = {
     "float": _number,
@@ -1065,6 +1339,10 @@ _CONVERSIONS = {
     "material": _material,
     "supports": _supports,
     "strings": _strings,
+    "record_path": _record_path,
+    "column": _column,
+    "units": _units,
+    "components": _components,
 }
 
 
@@ -1095,6 +1373,14 @@ def _plain(obj: Any) -> Any:
     return obj
 
 
+def _excitation_plain(exc: Excitation) -> dict:
+    """[excitation] with the fields of its kind only (a record of components: theirs)."""
+    used = set(EXCITATION_FIELDS[exc.kind])
+    if exc.components:
+        used -= {"direction", "record"}
+    return {k: v for k, v in _plain(exc).items() if k in used}
+
+
 def to_dict(s: Scene) -> dict:
     """The resolved scene as TOML-ready data: every default filled in, frequency in Hz."""
     data: dict[str, Any] = {"scene": _plain(s.scene)}
@@ -1102,7 +1388,7 @@ def to_dict(s: Scene) -> dict:
         data["tank"] = _plain(s.tank)
     if s.fluid is not None:
         data["fluid"] = _plain(s.fluid)
-    data["excitation"] = _plain(s.excitation)
+    data["excitation"] = _excitation_plain(s.excitation)
     if s.walls:
         data["wall"] = _plain(s.walls)
     if s.shells:

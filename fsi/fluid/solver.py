@@ -9,9 +9,10 @@ One step (all particle work in Numba, see the modules named):
 5. rates at t^{n+½}; corrector to t^{n+1}
 6. particles re-sorted by cell, neighbour list rebuilt for the next step       — `neighbours`
 
-Gravity is (0, 0, −g); a base excitation a_g(t) along x (or y) enters as the body force
-−a_g(t) in the tank frame. The arrays are structure-of-arrays, sorted by cell after every step;
-``pid`` keeps each particle's stable id (fluid ids first, then boundary ids), which is what
+Gravity is (0, 0, −g); a base excitation a_g(t) = (a_x, a_y, a_z)(t), any of its horizontal and
+vertical components, enters as the body force −a_g(t) in the tank frame. The arrays are
+structure-of-arrays, sorted by cell after every step; ``pid`` keeps each particle's stable id
+(fluid ids first, then boundary ids), which is what
 `wall_particles` returns and `set_wall_motion` takes.
 """
 
@@ -185,9 +186,8 @@ class FluidSolver:
         self.compile_time_s = 0.0
         exc = scene.excitation
         self._exc = exc if exc is not None and exc.kind != "none" else None
-        self._exc_axis = 0 if (exc is None or exc.direction == "x") else 1
-        if self._exc is not None and dim == 2 and self._exc_axis == 1:
-            raise ValueError("a 2D tank (x-z plane) can only be excited along x")
+        if self._exc is not None and dim == 2 and "y" in exc.axes:
+            raise ValueError("a 2D tank (x-z plane) can only be excited along x and z")
         self._probes = [p for p in scene.probes if p.kind in ("elevation", "pressure")]
         self._stale = True
         self._resort()
@@ -249,7 +249,7 @@ class FluidSolver:
     def _body(self, t: float) -> np.ndarray:
         body = np.array([0.0, 0.0, -self.g])
         if self._exc is not None:
-            body[self._exc_axis] -= self._exc.acceleration(t)
+            body -= self._exc.acceleration_vector(t)
         return body
 
     def _wall_density(self) -> None:

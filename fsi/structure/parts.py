@@ -46,7 +46,7 @@ class Part:
     _u_probe: tuple | None = None  # (collapsed displacement Function, dof map)
     _wall: tuple | None = None  # (points, dof maps per component, axis names)
     _f_loads: PETSc.Vec | None = None  # assembled scene loads
-    _ground: PETSc.Vec | None = None  # M r of the base excitation
+    _ground: dict | None = None  # axis -> M r of the base excitation along it
     _w0: fem.Function | None = None  # static initial state (kept alive for its vector)
     _pressure_form: fem.FormMetaClass | None = None
     _resultant_forms: list | None = None

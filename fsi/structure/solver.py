@@ -81,7 +81,7 @@ class ShellSolver:
             ]
             L, pts = loads_mod.load_terms(part.model, sel)
             part._f_loads = part.model.assemble_vector(L, pts)
-            part._ground = nm.ground_load(exc.direction) if ground else None
+            part._ground = {a: nm.ground_load(a) for a in exc.axes} if ground else None
             nm.initialise(d0=None if w0 is None else w0.vector, f0=self._force(part, 0.0))
         self.t = 0.0
 
@@ -93,7 +93,9 @@ class ShellSolver:
             f = part._f = part._f_loads.duplicate()
         part._f_loads.copy(f)
         if part._ground is not None:
-            f.axpy(-self.scene.excitation.acceleration(t), part._ground)
+            a_g = dict(zip("xyz", self.scene.excitation.acceleration_vector(t), strict=True))
+            for axis, load in part._ground.items():
+                f.axpy(-a_g[axis], load)
         if part.pressure is not None:
             f.axpy(1.0, self._pressure_vector(part, bcs=True))
         if part._point_forces is not None:
