@@ -11,8 +11,9 @@ TOML layout (each section optional unless the scene needs it)::
     [tank]                length (x), width (y), height (z), fill_depth, initial_surface, ...
     [fluid]               density, viscosity (kinematic), gravity
     [fluid.numerics]      spacing, h_ratio, kernel, viscosity, alpha, sound_speed, reinit, ...
-    [excitation]          kind = "harmonic" (amplitude | amplitude_g, frequency | frequency_ratio)
-                          or kind = "record" (record = CSV of t, a)
+    [excitation]          kind = "harmonic" (amplitude | amplitude_g, frequency | frequency_ratio),
+                          "record" (components = [{file, direction, ...}], filter, baseline,
+                          scaling) or "spectrum" (Eurocode 8; fsi.motion)
     [[wall]]              a deformable tank side: side, thickness, material, elements, supports
     [[shell]]             a plate or shell alone: kind, lx, ly, thickness, material, edges
     [[load]]              a load on a shell (shell = its name when there are several)

@@ -7,6 +7,8 @@
                                  snapshot before and after it, each displacement probe's peak,
                                  the final state (fsi.io.render.key_instants)
     OUT/animation.gif (+ .mp4)   every snapshot, at most MAX_FRAMES (fsi.io.animation)
+    OUT/ground_motion.png (.csv) a record's or a spectrum's input motion: a, v, d and its 5 %
+                                 response spectrum beside the target (fsi.io.ground_motion)
     OUT/report.html              one self-contained page (images embedded as base64): the
                                  summary of the run, the derived figures, every probe, every
                                  plot and render, the animation, the cost split, the resolved
@@ -54,7 +56,10 @@ PACKAGES = (
 
 
 #: the top-level entries of a run folder that `make_pictures` writes
-PICTURE_ENTRIES = ("renders", "animation.gif", "animation.mp4", "report.html")
+PICTURE_ENTRIES = (
+    "renders", "animation.gif", "animation.mp4", "ground_motion.png", "ground_motion.csv",
+    "report.html",
+)  # fmt: skip
 
 
 def make_pictures(
@@ -83,6 +88,7 @@ def make_pictures(
     run = load_run(out)
     result = _draw_in_child(out, size, colour, camera)
     t0 = time.perf_counter()
+    _ground_motion(out, result)
     result["report"] = "report.html"
     write_text(out / "report.html", run_report(run, result, result.get("captions", {})))
     result["time_s"]["report"] = time.perf_counter() - t0
@@ -99,6 +105,23 @@ def make_pictures(
             f" [{result['time_s']['total']:.1f} s]"
         )
     return result
+
+
+def _ground_motion(out: Path, result: dict) -> None:
+    """OUT/ground_motion.png and .csv for a run driven by a record or a spectrum."""
+    from fsi import scene as scenes
+
+    resolved = out / "scene.resolved.toml"
+    if not resolved.is_file():
+        return
+    try:
+        exc = scenes.load(resolved).excitation
+        if exc.kind == "spectrum" or exc.components:
+            from fsi.io import ground_motion
+
+            result["ground_motion"] = ground_motion.write(exc.ground_motion(), out)
+    except Exception as err:  # a picture must not cost the run its report
+        _failed(result, "ground motion", err)
 
 
 def _draw_in_child(out: Path, size: tuple[int, int], colour: str, camera: str) -> dict:
@@ -365,6 +388,10 @@ def run_report(run, pictures: dict, labels: dict[str, str]) -> str:
     header = ["probe", "kind", "position [m]", "min", "max", "t at max [s]", "final", "A_max [m]"]
     body.append(_table(header, rows) if rows else "<p>No probes.</p>")
 
+    motion = pictures.get("ground_motion")
+    if motion:
+        body += _ground_motion_section(motion, out)
+
     plots = sorted((out / "plots").glob("*.png"))
     if plots:
         body.append("<h2>Plots</h2>")
@@ -389,6 +416,31 @@ def run_report(run, pictures: dict, labels: dict[str, str]) -> str:
     everything = html.escape(json.dumps(s, indent=1))
     body.append(f"<details><summary>all of it</summary><pre>{everything}</pre></details>")
     return _page(f"fsi: {run.name}", body)
+
+
+def _ground_motion_section(m: dict, out: Path) -> list[str]:
+    g = 9.80665
+    part = ["<h2>Ground motion</h2>"]
+    lead = f"dt = {m['dt']:g} s, {m['duration']:.4g} s long"
+    if m.get("scale", 1.0) != 1.0:
+        lead += f", scaled by {m['scale']:.4g}"
+    part.append(f"<p>{html.escape(lead)}; the samples are in <code>{m['csv']}</code>.</p>")
+    ratio = m.get("min_ratio") or {}
+    rows = []
+    for axis, p in m["peaks"].items():
+        row = [axis, f"{p['pga']:.4g} ({p['pga'] / g:.3g} g)", p["pgv"], p["pgd"]]
+        rows.append(row + ([f"{100 * ratio[axis]:.1f} %"] if ratio else []))
+    head = ["axis", "PGA [m/s²]", "PGV [m/s]", "PGD [m]"]
+    head += ["lowest PSA / target in the band"] if ratio else []
+    part.append(_table(head, rows))
+    if m.get("band"):
+        part.append(
+            f"<p>EN 1998-1 §3.2.3.1.2: no 5 % ordinate below 90 % of the elastic spectrum "
+            f"between {m['band'][0]:g} and {m['band'][1]:g} s.</p>"
+        )
+    caption = "input acceleration, velocity, displacement and 5 % response spectrum"
+    part.append(_image(out / m["figure"], caption))
+    return part
 
 
 def study_report(out_dir: str | Path, title: str) -> Path:

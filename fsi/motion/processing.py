@@ -8,8 +8,9 @@ consequences", Soil Dyn. Earthq. Eng. 25, 93–115:
 - **baseline correction** (§4.1): a polynomial d_b(t) = Σ_{k=2}^{n} c_k t^k is fitted by least
   squares to the displacement and its second derivative subtracted from the acceleration,
   a ← a − d_b''(t); with no constant and linear terms the corrected motion still starts from
-  rest (d(0) = v(0) = 0). This removes the drift that a small offset of the acceleration
-  makes grow as t² in the displacement;
+  rest (d(0) = v(0) = 0); from the third order on, the fit is constrained to the end
+  displacement and velocity, so that the motion also ends at rest. This removes the drift
+  that a small offset of the acceleration makes grow as t² in the displacement;
 - **band-pass filter** (§4.2): a Butterworth filter of order N between the corners f_low and
   f_high [Hz], run forwards and backwards (scipy.signal.sosfiltfilt: zero phase, the gain
   squared, effective order 2N), on the record padded with zeros of length
@@ -40,19 +41,37 @@ def integrate(acc: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def baseline_correct(acc: np.ndarray, dt: float, order: int) -> np.ndarray:
-    """a − d_b'' with d_b = Σ_{k=2}^{order} c_k t^k the least-squares fit of the displacement."""
+    """a − d_b'' with d_b = Σ_{k=2}^{order} c_k t^k fitted to the displacement (module
+    docstring); for ``order`` ≥ 3 the fit also matches the end displacement and velocity
+    (a least-squares fit under two constraints), so the corrected motion ends at rest.
+
+    The fit is made on the discrete displacement of each term's sampled curvature
+    (:func:`integrate`), so the corrected record integrates to exactly what was fitted."""
     if order < 2:
         raise ValueError(f"baseline order {order} must be >= 2")
     acc = np.asarray(acc, float)
-    t = dt * np.arange(acc.size)
-    _, disp = integrate(acc, dt)
-    tn = t / t[-1]  # scaled time keeps the normal equations well conditioned
-    powers = np.arange(2, order + 1)
-    basis = tn[:, None] ** powers[None, :]
-    coef, *_ = np.linalg.lstsq(basis, disp, rcond=None)
-    # d_b''(t) = Σ c_k k (k−1) tn^{k−2} / t_end²
-    curvature = (coef * powers * (powers - 1))[None, :] * tn[:, None] ** (powers - 2)[None, :]
-    return acc - curvature.sum(axis=1) / t[-1] ** 2
+    t_end = dt * (acc.size - 1)
+    tn = np.arange(acc.size) / (acc.size - 1)  # t/t_end keeps the equations well conditioned
+    vel, disp = integrate(acc, dt)
+    k = np.arange(2, order + 1)
+    # d_b''(t) of each term t^k (in tn): k (k−1) tn^{k−2} / t_end², and what it integrates to
+    curv = (k * (k - 1))[None, :] * tn[:, None] ** (k - 2)[None, :] / t_end**2
+    terms = [integrate(curv[:, j], dt) for j in range(k.size)]
+    D = np.stack([d for _, d in terms], axis=1)
+    if order == 2:
+        coef, *_ = np.linalg.lstsq(D, disp, rcond=None)
+    else:
+        # minimise |D c − d|² subject to the end displacement and velocity: the KKT system
+        # [[2DᵀD, Cᵀ], [C, 0]] [c, λ] = [2Dᵀd, e]
+        C = np.stack([D[-1], [v[-1] for v, _ in terms]])
+        e = np.array([disp[-1], vel[-1]])
+        n = k.size
+        kkt = np.zeros((n + 2, n + 2))
+        kkt[:n, :n] = 2.0 * D.T @ D
+        kkt[:n, n:] = C.T
+        kkt[n:, :n] = C
+        coef = np.linalg.solve(kkt, np.concatenate([2.0 * D.T @ disp, e]))[:n]
+    return acc - curv @ coef
 
 
 def pad_length(low: float, order: int, dt: float) -> int:

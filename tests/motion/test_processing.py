@@ -31,8 +31,11 @@ def test_baseline_removes_a_polynomial_drift_exactly():
     _, d_raw = integrate(quake + drift, dt)
     _, d_fixed = integrate(baseline_correct(quake + drift, dt, 3), dt)
     assert abs(d_fixed[-1]) < 0.05 * abs(d_raw[-1]), "the end displacement drift is removed"
-    v, d = integrate(baseline_correct(quake, dt, 3), dt)
-    assert v[0] == 0 and d[0] == 0, "the corrected motion starts from rest"
+    for order in (3, 5):
+        v, d = integrate(baseline_correct(quake, dt, order), dt)
+        assert v[0] == 0 and d[0] == 0, "the corrected motion starts from rest"
+        scale_v, scale_d = np.abs(v).max(), np.abs(d).max()
+        assert abs(v[-1]) < 1e-9 * scale_v and abs(d[-1]) < 1e-9 * scale_d, "and ends at rest"
 
 
 @pytest.mark.parametrize("order", [2, 4])
