@@ -827,6 +827,12 @@ def _build_excitation(ctx: _Ctx, table: Any, derived: Derived, scene: Scene) -> 
             raise ctx.fail(
                 "excitation.record", str(exc.record), f"unreadable accelerogram: {err}"
             ) from None
+    if exc.kind != "none" and not scene.has_fluid and scene.structure.analysis != "dynamic":
+        raise ctx.fail(
+            "excitation.kind", exc.kind,
+            f"a {scene.structure.analysis} analysis takes no ground motion: give kind = 'none' "
+            "or structure.numerics.analysis = 'dynamic'",
+        )  # fmt: skip
     plane = ("x", "z") if scene.dimension == 2 else ("x", "y", "z")
     if kind == "record" and exc.components:
         if exc.record is not None:
