@@ -867,9 +867,8 @@ def _build_excitation(ctx: _Ctx, table: Any, derived: Derived, scene: Scene) -> 
 
 
 def _in_g(ctx: _Ctx, table: dict, scene: Scene, name: str) -> None:
-    """``NAME_g`` (in units of the standard gravity g0 = 9.80665 m/s2) → ``NAME`` in m/s2."""
-    from fsi.motion.records import G0
-
+    """``NAME_g`` in units of g → ``NAME`` in m/s2, with the g of ``amplitude_g`` (the scene's
+    fluid.gravity, 9.81 m/s2 without a fluid)."""
     if f"{name}_g" not in table:
         return
     if name in table:
@@ -877,7 +876,7 @@ def _in_g(ctx: _Ctx, table: dict, scene: Scene, name: str) -> None:
     value = _as_float(ctx, table.pop(f"{name}_g"), f"excitation.{name}_g")
     if value <= 0:
         raise ctx.fail(f"excitation.{name}_g", value, "must be > 0 (in units of g)")
-    table[name] = value * G0
+    table[name] = value * (scene.fluid.gravity if scene.fluid else 9.81)
 
 
 def _unused_excitation_fields(ctx: _Ctx, table: dict, exc: Excitation) -> None:

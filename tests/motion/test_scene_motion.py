@@ -26,9 +26,9 @@ def test_record_components_processed_in_the_stated_order(rigid_2d):
     motion = s.excitation.ground_motion()
     raw = records.read(ELC, units="g")
     want = processing.baseline_correct(processing.band_pass(raw.acc, raw.dt, 0.1, 20.0), 0.02, 3)
-    factor = 0.2 * records.G0 / np.abs(want).max()
+    factor = 0.2 * 9.81 / np.abs(want).max()  # target_pga_g in the scene's g
     np.testing.assert_allclose(motion.acc["x"], want * factor, rtol=1e-12)
-    assert motion.peak("x") == pytest.approx(0.2 * records.G0)
+    assert motion.peak("x") == pytest.approx(0.2 * 9.81)
     # the solvers' view: linear between samples, zero after the record
     t = 2.03
     assert s.excitation.acceleration_vector(t)[0] == pytest.approx(
@@ -41,7 +41,7 @@ def test_scaling_to_a_spectral_acceleration(rigid_2d):
     s = scenes.from_dict(_record(rigid_2d, scale_to="sa", target_sa_g=0.5, target_period=1.0))
     m = s.excitation.ground_motion()
     sa = spectra.spectral_acceleration(m.acc["x"], m.dt, 1.0, 0.05)
-    assert sa == pytest.approx(0.5 * records.G0, rel=1e-9)
+    assert sa == pytest.approx(0.5 * 9.81, rel=1e-9)
 
 
 def test_two_horizontal_and_the_vertical_from_csv_columns(tmp_path):
@@ -138,3 +138,17 @@ def test_spectrum_refusals(rigid_2d):
     rigid_2d["excitation"] = {"kind": "spectrum"}
     with pytest.raises(scenes.SceneError, match=r"excitation.amplitude.*a_g"):
         scenes.from_dict(rigid_2d)
+
+
+def test_seed_scene_runs_and_its_report_shows_the_motion(root, tmp_path):
+    from fsi.io import report
+    from fsi.run import run
+
+    s = scenes.load(root / "scenes/rigid_tank_elcentro.toml")
+    assert s.excitation.ground_motion().peak("x") == pytest.approx(0.1 * 9.81)
+    summary = run(s.with_overrides({"scene.duration": 0.05}), tmp_path / "o", pictures=False)
+    assert summary["status"] == "complete"
+    result = {"errors": []}
+    report._ground_motion(tmp_path / "o", result)
+    assert result["ground_motion"]["peaks"]["x"]["pga"] == pytest.approx(0.1 * 9.81)
+    assert (tmp_path / "o" / "ground_motion.png").is_file()

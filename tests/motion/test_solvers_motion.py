@@ -75,3 +75,33 @@ def test_structure_ground_load_sums_every_axis(tmp_path):
     # ρ t A for a unit translation (here the supported rows are zeroed, so it is less)
     total = nm.ground_load("z").array.sum()
     assert 0 < total <= 7800.0 * 0.01 * 1.0 * (1 + 1e-9)
+
+
+def test_vertical_ground_acceleration_scales_the_hydrostatic_pressure(tmp_path):
+    # In the tank frame a vertical ground acceleration a_z adds to gravity: a quasi-static
+    # a_z (a ramp over 0.5 s, far slower than the tank's acoustic period) gives
+    # p = ρ (g + a_z)(H − z) (hydrostatics in the accelerated frame). Checked as the ratio to
+    # the same tank at rest (the SPH's own bias cancels), mean over 1.0-1.5 s, within 2 %.
+    from fsi.fluid.cases import hydrostatic_scene
+    from fsi.fluid.solver import FluidSolver
+
+    t = 0.005 * np.arange(401)
+    az = 0.5 * np.where(t < 0.5, 0.5 * (1 - np.cos(np.pi * t / 0.5)), 1.0)  # in g
+    path = tmp_path / "up.csv"
+    np.savetxt(path, np.stack([t, az], axis=1), delimiter=",")
+    exc = scenes.Excitation(kind="record", components=(
+        scenes.RecordComponent(file=str(path), direction="z", units="g"),))  # fmt: skip
+    rest = hydrostatic_scene(dim=2, spacing=0.02, kernel="wendland", duration=1.5)
+    means = []
+    for sc in (rest, scenes.dataclasses.replace(rest, excitation=exc)):
+        s = FluidSolver(sc)
+        p = []
+        while s.time < sc.duration:
+            s.step()
+            if s.time >= 1.0 and s.n_steps % 5 == 0:
+                p.append(s.probe_values()["p_0.1H"])
+        means.append(np.mean(p))
+    g = rest.fluid.gravity
+    want = (g + 0.5 * 9.80665) / g
+    print(f"\np(0.1H) under a_z = 0.5 g / at rest = {means[1] / means[0]:.4f} (exact {want:.4f})")
+    assert means[1] / means[0] == pytest.approx(want, rel=0.02), (means, want)
