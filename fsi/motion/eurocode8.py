@@ -24,7 +24,9 @@ its amplitudes A_k corrected iteratively by the ratio of the target to the compu
 spectrum at ω_k until the code's condition holds: no ordinate of the spectrum below 90 % of
 the target between 0.2 T1 and 2 T1 (T1 the structure's fundamental period; without one a wide
 band such as 0.05–4 s), and its zero-period value (the PGA) not below a_g S (§3.2.3.1.2(4)).
-The stationary part lasts at least 10 s (§3.2.3.1.2(3)). Envelopes: trapezoidal (rise, strong
+The stationary part lasts at least 10 s (§3.2.3.1.2(3)). The code states the 90 % rule for the
+mean spectrum of a set of at least three accelerograms; here each accelerogram meets it on its
+own, which is stricter (a set of seeds then meets it too). Envelopes: trapezoidal (rise, strong
 part, linear decay) or Saragoni & Hart (1974), I(t) = a (t/t_n)^b exp(−c t/t_n) with
 b = −ε ln η_e / (1 + ε (ln ε − 1)), c = b/ε, a = (e/ε)^b: I = 1 at t = ε t_n and
 I = η_e at t = t_n (ε = 0.2, η_e = 0.05, as Boore 2003, Pure Appl. Geophys. 160, eq. 11).

@@ -24,7 +24,13 @@ def _at2(path, header4, values=VALUES, units="G"):
     return path
 
 
-@pytest.mark.parametrize("header", ["NPTS=   10, DT=   .0050 SEC", "   10    0.00500    NPTS, DT"])
+# the header styles of NGA-West2 ("NPTS=  16396, DT= 0.005 SEC", with or without the comma and
+# spaces) and of the older NGA flat files ("4096   0.0100   NPTS, DT")
+@pytest.mark.parametrize(
+    "header",
+    ["NPTS=   10, DT=   .0050 SEC", "NPTS=10, DT=0.0050 SEC", "NPTS=     10  DT=  0.0050 SEC,",
+     "   10    0.00500    NPTS, DT"],
+)  # fmt: skip
 def test_at2_both_header_styles(tmp_path, header):
     rec = read(_at2(tmp_path / "a.AT2", header))
     assert rec.dt == pytest.approx(0.005)

@@ -152,3 +152,18 @@ def test_seed_scene_runs_and_its_report_shows_the_motion(root, tmp_path):
     report._ground_motion(tmp_path / "o", result)
     assert result["ground_motion"]["peaks"]["x"]["pga"] == pytest.approx(0.1 * 9.81)
     assert (tmp_path / "o" / "ground_motion.png").is_file()
+
+
+def test_fsi_check_prints_the_motion_and_names_a_bad_field(root, tmp_path, capsys):
+    from fsi import cli
+
+    scene = str(root / "scenes/rigid_tank_elcentro.toml")
+    assert cli.main(["check", scene]) == 0
+    text = capsys.readouterr().out
+    assert "ground motion            = x: dt = 0.02 s, 31.18 s long" in text
+    assert "PGA along x" in text and "scale factor" in text
+    assert cli.main(["check", scene, "--set", "excitation.filter_high=40.0"]) == 2
+    err = capsys.readouterr().err
+    assert "excitation.filter_high" in err and "Nyquist" in err
+    assert cli.main(["check", scene, "--set", "excitation.components.0.direction=y"]) == 2
+    assert "excitation.components[0].direction" in capsys.readouterr().err
