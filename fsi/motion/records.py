@@ -7,9 +7,13 @@ by which agencies convert; it need not equal the scene's ``fluid.gravity``).
 - **AT2** (PEER NGA-West2 and the older NGA flat files): four header lines, the third naming the
   units ("... IN UNITS OF G"), the fourth the count and step, either ``NPTS=  4000, DT= .0100
   SEC`` or ``4000   .0100   NPTS, DT``; then the values, several to a line.
-- **V2** (CSMIP / CESMD processed Volume 2): text header, integer and real headers, then a block
-  headed ``N points of accel data equally spaced at DT sec, in cm/sec2. (8f10.5)``, the values
-  in the fixed-width Fortran format that line states (fields may touch: they are cut by width).
+- **V2**, processed Volume 2 files in either of the two layouts agencies write:
+  CSMIP/CESMD, whose acceleration block is headed ``N points of accel data equally spaced at DT
+  sec, in cm/sec2. (8f10.5)``; or COSMOS V1.20 (COSMOS Strong-Motion Data Format), whose block
+  is headed ``N acceleration pts, approx T secs, units=cm/sec2 (04), Format=(8F10.5)`` and whose
+  step is entry 34 of the real header (``100 Real-header values follow on 17 lines, Format=
+  (6F13.6)``). The values are read in the fixed-width Fortran format that the line states
+  (fields may touch: they are cut by width).
 - **CSV**: a time column and an acceleration column (by index from 0, or by header name), or
   only acceleration columns with the step given; lines starting with ``#`` are comments. The
   units are not in the file: the scene states them.
@@ -130,7 +134,7 @@ _UNITS_LINE = re.compile(r"UNITS\s+OF\s+([A-Z/0-9*]+)", re.IGNORECASE)
 
 
 def _units_word(word: str) -> str:
-    w = word.lower().replace("sec", "s").replace("*", "").replace("/s/s", "/s2")
+    w = word.lower().replace("sec", "s").replace("*", "").replace("^", "").replace("/s/s", "/s2")
     return {"g": "g", "cm/s2": "cm/s2", "m/s2": "m/s2", "gal": "cm/s2"}.get(w, w)
 
 
@@ -167,17 +171,49 @@ _V2_BLOCK = re.compile(
 def _v2(text: str, name: str) -> tuple[float, np.ndarray, str]:
     lines = text.splitlines()
     found = next(((k, m) for k, line in enumerate(lines) if (m := _V2_BLOCK.match(line))), None)
+    if found is not None:
+        k, m = found
+        npts, dt, units = int(m.group(1)), float(m.group(2)), _units_word(m.group(3))
+        return dt, _fixed(lines, k + 1, npts, int(m.group(4)), int(m.group(5)), name), units
+    found = next(((k, m) for k, line in enumerate(lines) if (m := _COSMOS_BLOCK.match(line))),
+                 None)  # fmt: skip
     if found is None:
         raise RecordError(
-            f"{name}: no line 'N points of accel data equally spaced at DT sec, in UNITS. "
-            "(8f10.5)' that starts the acceleration block of a V2 file"
+            f"{name}: no acceleration block: neither 'N points of accel data equally spaced at "
+            "DT sec, in UNITS. (8f10.5)' (CSMIP) nor 'N acceleration pts, approx T secs, "
+            "units=UNITS (04),Format=(8F10.5)' (COSMOS)"
         )
     k, m = found
-    npts, dt, units = int(m.group(1)), float(m.group(2)), _units_word(m.group(3))
-    per_line, width = int(m.group(4)), int(m.group(5))
+    npts, units = int(m.group(1)), _units_word(m.group(2))
+    real = next(((j, r) for j, line in enumerate(lines[:k]) if (r := _COSMOS_REAL.match(line))),
+                None)  # fmt: skip
+    if real is None:
+        raise RecordError(f"{name}: a COSMOS file needs its real header (entry 34: the step)")
+    j, r = real
+    header = _fixed(lines, j + 1, int(r.group(1)), int(r.group(3)), int(r.group(4)), name)
+    if header.size < 34:
+        raise RecordError(f"{name}: the real header has {header.size} entries, the step is #34")
+    values = _fixed(lines, k + 1, npts, int(m.group(3)), int(m.group(4)), name)
+    return float(header[33]), values, units
+
+
+_COSMOS_BLOCK = re.compile(
+    r"^\s*(\d+)\s+acceleration\s+pts\s*,.*units\s*=\s*([a-z/^0-9]+)[^,]*,\s*Format\s*="
+    r"\s*\(\s*(\d+)\s*[fFeE]\s*(\d+)\s*\.",
+    re.IGNORECASE,
+)
+_COSMOS_REAL = re.compile(
+    r"^\s*(\d+)\s+Real-header\s+values\s+follow\s+on\s+(\d+)\s+lines\s*,\s*Format\s*=\s*\("
+    r"\s*(\d+)\s*[fFeE]\s*(\d+)\s*\.",
+    re.IGNORECASE,
+)
+
+
+def _fixed(lines: list[str], start: int, count: int, per_line: int, width: int, name: str):
+    """``count`` numbers in Fortran fixed-width fields from line ``start`` (0-based) on."""
     values: list[float] = []
-    for number, line in enumerate(lines[k + 1 :], start=k + 2):
-        if len(values) >= npts:
+    for number, line in enumerate(lines[start:], start=start + 1):
+        if len(values) >= count:
             break
         for j in range(per_line):
             field = line[j * width : (j + 1) * width]
@@ -187,9 +223,9 @@ def _v2(text: str, name: str) -> tuple[float, np.ndarray, str]:
                 values.append(float(field))
             except ValueError:
                 raise RecordError(f"{name}: line {number}: {field!r} is not a number") from None
-    if len(values) < npts:
-        raise RecordError(f"{name}: the block states {npts} samples, the file has {len(values)}")
-    return dt, np.array(values[:npts]), units
+    if len(values) < count:
+        raise RecordError(f"{name}: the block states {count} values, the file has {len(values)}")
+    return np.array(values[:count])
 
 
 # ---- CSV ----------------------------------------------------------------------------------

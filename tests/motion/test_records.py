@@ -63,6 +63,30 @@ def test_v2_fixed_width_fields_that_touch(tmp_path):
     np.testing.assert_allclose(rec.acc, vals * 0.01, rtol=1e-12)
 
 
+def test_cosmos_step_from_real_header_entry_34(tmp_path):
+    # COSMOS V1.20: the block line gives only a rounded duration; the step is real-header
+    # entry 34 (1-based). Values in 10F8.5 touch each other when negative.
+    real = np.full(100, -999.0)
+    real[33] = 0.005
+    vals = np.array([-0.00003, -0.00004, 0.00001, 0.5, -1.25, 3.0, 0.0, -0.00002, 1.0, 2.0, -3.0])
+    lines = ["Corrected acceleration  (Format v01.20 with 13 text lines) Src: test"] + ["t"] * 12
+    lines.append(" 100 Integer-header values follow on 10 lines, Format= (10I8)")
+    lines += ["    -999" * 10] * 10
+    lines.append(" 100 Real-header values follow on 20 lines, Format= (5F15.6)")
+    lines += ["".join(f"{v:15.6f}" for v in real[i : i + 5]) for i in range(0, 100, 5)]
+    lines.append('   1 Comment line(s) follow, each starting with a "|":')
+    lines.append("| test")
+    lines.append("      11 acceleration pts, approx    0 secs, units=cm/sec2 (04),Format=(10F8.5)")
+    body = "".join(f"{v:8.5f}" for v in vals)
+    lines += [body[:80], body[80:]]
+    lines.append("End-of-data for Chan  1 acceleration")
+    path = tmp_path / "rec.v2"
+    path.write_text("\n".join(lines) + "\n")
+    rec = read(path)
+    assert rec.dt == 0.005
+    np.testing.assert_allclose(rec.acc, vals * 0.01, rtol=1e-12)
+
+
 def test_csv_columns_by_index_and_name_units_and_step(tmp_path):
     t = 0.02 * np.arange(10)
     path = tmp_path / "two.csv"
