@@ -156,8 +156,10 @@ def compatible_accelerogram(
     omega = 2.0 * np.pi * freqs
     periods = 1.0 / freqs
     phases = rng.uniform(0.0, 2.0 * np.pi, freqs.size)
-    # initial amplitudes from the stationary-response estimate PSA ≈ r A sqrt(π/(4ζ)) … kept
-    # simple: flat in A ∝ S_e(T) sqrt(Δω·ζ/ω) scaled afterwards; the iteration does the rest
+    # first amplitudes from the stationary estimate of a lightly damped oscillator's response,
+    # σ_u² ≈ π G(ω)/(4ζω³) (Vanmarcke 1976), PSA ≈ r ω² σ_u: with A_k² = 2 G(ω_k) Δω_k this is
+    # A_k ∝ S_e(T_k) sqrt(ζ Δω_k/ω_k) = S_e sqrt(ζ Δln ω); the peak factor r is left to the
+    # iteration
     zeta = damping / 100.0
     dlog = np.log(freqs[1] / freqs[0])
     amp = np.asarray(target(periods), float) * np.sqrt(zeta * dlog)
