@@ -1384,6 +1384,9 @@ def _excitation_plain(exc: Excitation) -> dict:
     used = set(EXCITATION_FIELDS[exc.kind])
     if exc.components:
         used -= {"direction", "record"}
+    elif exc.kind == "record":  # the one-file record takes no processing
+        used -= {"components", "baseline_order", "filter_low", "filter_high", "filter_order",
+                 "scale_to", "target_pga", "target_sa", "target_period"}  # fmt: skip
     return {k: v for k, v in _plain(exc).items() if k in used}
 
 

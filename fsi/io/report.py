@@ -116,7 +116,7 @@ def _ground_motion(out: Path, result: dict) -> None:
         return
     try:
         exc = scenes.load(resolved).excitation
-        if exc.kind == "spectrum" or exc.components:
+        if exc.kind in ("record", "spectrum"):
             from fsi.io import ground_motion
 
             result["ground_motion"] = ground_motion.write(exc.ground_motion(), out)

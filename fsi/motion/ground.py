@@ -82,7 +82,19 @@ def build(exc) -> GroundMotion:
     """The motion of an ``Excitation`` of kind "record" (with ``components``) or "spectrum"."""
     if exc.kind == "spectrum":
         return _spectrum(exc)
+    if not exc.components:
+        return _one_column(exc)
     return _record(exc)
+
+
+def _one_column(exc) -> GroundMotion:
+    """The older one-file record (t, a [m/s²]) along ``direction``, on its own step (its
+    times resampled linearly to their smallest step when they are not uniform)."""
+    ts, acc = exc.samples()
+    dt = float(np.min(np.diff(ts)))
+    grid = np.arange(0.0, ts[-1] + 0.5 * dt, dt)
+    a = np.interp(grid, ts, acc, left=0.0, right=0.0)
+    return GroundMotion(dt=dt, acc={exc.direction: a}, damping=exc.damping / 100.0)
 
 
 def _record(exc) -> GroundMotion:

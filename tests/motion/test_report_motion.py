@@ -4,6 +4,7 @@ scene, it holds the samples the solvers used and the spectrum beside the target.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from fsi import scene as scenes
 from fsi.io import report
@@ -41,3 +42,18 @@ def test_no_ground_motion_for_a_harmonic_run(rigid_2d, tmp_path):
     result = {"errors": []}
     report._ground_motion(tmp_path, result)
     assert "ground_motion" not in result and not (tmp_path / "ground_motion.png").exists()
+
+
+def test_one_column_record_is_shown_too(rigid_2d, tmp_path):
+    # the older form record = "t, a" (m/s2) along direction: its motion is in the report too
+    csv = tmp_path / "q.csv"
+    t = 0.01 * np.arange(200)
+    np.savetxt(csv, np.stack([t, np.sin(4 * t)], axis=1), delimiter=",")
+    rigid_2d["excitation"] = {"kind": "record", "record": str(csv)}
+    s = scenes.from_dict(rigid_2d)
+    (tmp_path / "scene.resolved.toml").write_text(dumps(scenes.to_dict(s)))
+    result = {"errors": []}
+    report._ground_motion(tmp_path, result)
+    assert not result["errors"], result["errors"]
+    pga = result["ground_motion"]["peaks"]["x"]["pga"]
+    assert pga == pytest.approx(np.abs(np.sin(4 * t)).max())
