@@ -8,11 +8,13 @@
 # and 16/84 % values across the records at each intensity, and the fraction of records whose
 # A_max exceeds a freeboard of 5 cm (an empirical fragility curve).
 #
-# **Records.** Three synthetic accelerograms made here, plain CSV files (t [s], a [m/s²]):
-# white noise of a fixed seed, band-passed to 0.4-2.5 Hz around the first sloshing frequency
-# f1 = 0.898 Hz (4th-order Butterworth, zero phase, scipy.signal), under a smooth envelope
-# (a 0.5 s cosine ramp at each end), scaled to PGA = 1 m/s². (A recorded motion works the
-# same way: `--grid excitation.record=a.csv,b.csv,c.csv`.)
+# **Records.** Three accelerograms, written here as plain CSV files (t [s], a [m/s²]) over the
+# run's duration and scaled to PGA = 1 m/s²: the first seconds of El Centro 1940 N-S as shipped
+# with fsi (`fsi.motion.records`, 0.02 s, its PGA of 0.319 g at 2.04 s inside the window), and
+# two synthetic motions: white noise of seeds 1 and 2, band-passed to 0.4-2.5 Hz around the
+# first sloshing frequency f1 = 0.898 Hz (4th-order Butterworth, zero phase, scipy.signal)
+# under a smooth envelope (0.5 s cosine ramps). (Any records work the same way:
+# `--grid excitation.record=a.csv,b.csv,c.csv`.)
 #
 # **Model.** `fsi sweep` runs the 9 cases, one run folder each, on a Dask LocalCluster of one
 # single-threaded worker process per core, and gathers them (`sweep.csv`, `ensemble.csv`,
@@ -52,6 +54,7 @@ from fsi.fluid.linear_theory import (
     wall_elevation,
 )
 from fsi.io import toml_writer
+from fsi.motion import records as records_io
 
 ap = argparse.ArgumentParser(description=__doc__)
 ap.add_argument("--quick", action="store_true", default=os.environ.get("FSI_QUICK") == "1")
@@ -71,20 +74,29 @@ freeboard = 0.05
 dt = 0.01
 print(f"f1 = {f1:.3f} Hz; records of {duration} s; scale factors {scales}; dx = {spacing} m")
 
-# Three records: band-passed noise of seeds 1, 2, 3 under a cosine-ramped envelope, PGA 1 m/s².
+# The three records.
 
 args.out.mkdir(parents=True, exist_ok=True)
+quake = records_io.read("fsi:elcentro_1940_ns.csv", units="g")
+t_eq = quake.times
+inside = t_eq <= duration + 1e-9
+motions = {"elcentro_1940_ns.csv": (t_eq[inside], quake.acc[inside])}
 t = np.arange(0.0, duration + dt / 2, dt)
 sos = signal.butter(4, [0.4, 2.5], btype="bandpass", fs=1 / dt, output="sos")
 ramp = np.clip(np.minimum(t, duration - t) / 0.5, 0.0, 1.0)
 envelope = 0.5 - 0.5 * np.cos(math.pi * ramp)
+for seed in (1, 2):
+    noise = np.random.default_rng(seed).standard_normal(t.size)
+    motions[f"noise_{seed}.csv"] = (t, signal.sosfiltfilt(sos, noise) * envelope)
 records = {}
-for seed in (1, 2, 3):
-    a = signal.sosfiltfilt(sos, np.random.default_rng(seed).standard_normal(t.size)) * envelope
-    a /= np.abs(a).max()  # PGA = 1 m/s2
-    path = args.out / f"noise_{seed}.csv"
-    np.savetxt(path, np.column_stack([t, a]), delimiter=",", header="t [s], a [m/s2]")
-    records[path.name] = a
+for name, (ts, a) in motions.items():
+    a = a / np.abs(a).max()  # PGA = 1 m/s2
+    np.savetxt(args.out / name, np.column_stack([ts, a]), delimiter=",", header="t [s], a [m/s2]")
+    records[name] = (ts, a)
+print(
+    "records: "
+    + ", ".join(f"{n} ({ts[-1]:.2f} s at {ts[1] - ts[0]:.3g} s)" for n, (ts, _) in records.items())
+)
 
 # The scene: the rigid tank in 2D with one record; the sweep replaces the record and its scale.
 
@@ -92,7 +104,7 @@ scene = {
     "scene": {"name": "tank_ensemble", "dimension": 2, "duration": duration},
     "tank": {"length": L, "height": 0.7, "fill_depth": H},
     "fluid": {"density": 1000.0, "viscosity": 1.0e-6, "numerics": {"spacing": spacing}},
-    "excitation": {"kind": "record", "record": "noise_1.csv", "record_scale": 1.0},
+    "excitation": {"kind": "record", "record": "elcentro_1940_ns.csv", "record_scale": 1.0},
     "probe": [{"name": "gauge_right", "kind": "elevation", "position": [L, 0.0, 0.0]}],
     "output": {"interval": 0.5},
 }
@@ -136,7 +148,7 @@ closed = wall_elevation(th, 0.5, 2 * math.pi * 0.8, L, H, g, n_modes=40, zeta=ze
 gap = np.abs(linear_wall_elevation(0.5 * np.sin(2 * math.pi * 0.8 * th), th, zeta) - closed).max()
 assert gap < 1e-3 * np.abs(closed).max(), f"modal integration off eq. (3) by {gap:.3g} m"
 linear = {
-    s: [linear_wall_elevation(s * a, t, zeta).max() for a in records.values()] for s in scales
+    s: [linear_wall_elevation(s * a, ts, zeta).max() for ts, a in records.values()] for s in scales
 }
 
 # The table: SPH median and 16-84 % band against the linear median, and the fraction of

@@ -48,6 +48,8 @@ def test_statistics_against_a_hand_computed_table():
     p84 at 2.68 -> 0.03 + 0.68 * 0.02 = 0.0436; n = 4 (1, 2, 3, 4): median 2.5, p16 at 1.48,
     p84 at 3.52."""
     assert ensemble.record_key(KEYS) == "excitation.record"
+    assert ensemble.record_key(["a.b", "excitation.components.1.file"]).endswith("1.file")
+    assert ensemble.record_key(["excitation.record_scale"]) is None
     out = ensemble.summarise(TABLE, KEYS, "excitation.record", {"gauge.A_max": 0.1})
     assert [e["intensity"] for e in out] == [{"excitation.record_scale": s} for s in (0.5, 1, 2)]
     by_hand = [  # n, median, p16, p84, records over 0.1

@@ -1,6 +1,7 @@
 """Ensembles: one scene under several ground-motion records at several intensities.
 
-A sweep whose grid has a record key (``excitation.record``) is an ensemble: its cases are
+A sweep whose grid has a record key (``excitation.record``, or a component's file
+``excitation.components.0.file``) is an ensemble: its cases are
 grouped by the values of the other grid keys (the intensity, e.g. ``excitation.record_scale``),
 and across the records of a group each response quantity of the table (a column of
 sweep.csv: ``gauge_right.A_max``, ``base_force.peak``, ...) is summarised by
@@ -34,9 +35,15 @@ RESPONSES = (".max", ".min", ".peak", ".A_max")
 
 
 def record_key(grid_keys: list[str]) -> str | None:
-    """The grid key that names the record of a case (its last part is ``record``)."""
-    found = [k for k in grid_keys if k.rsplit(".", 1)[-1] == "record"]
+    """The grid key that names the record of a case: ``excitation.record`` (one CSV column)
+    or the file of a component, ``excitation.components.0.file``."""
+    found = [k for k in grid_keys if k == "excitation.record" or _component_file(k)]
     return found[0] if found else None
+
+
+def _component_file(key: str) -> bool:
+    parts = key.split(".")
+    return len(parts) == 4 and parts[:2] == ["excitation", "components"] and parts[3] == "file"
 
 
 def quantiles(values: list[float]) -> dict[str, float | int]:
