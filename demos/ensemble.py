@@ -30,8 +30,8 @@
 #
 # **Claims checked at the end.** Every case completes; at the lowest intensity (A_max about
 # a tenth of the depth) the SPH median of A_max is within 25 % of the linear median (at the
-# higher ones the crests rise above linear theory, as second-order sloshing theory has them:
-# the table shows by how much); the median grows with the intensity; the fraction over the
+# higher ones the motion is no longer small and the crests may part from linear theory: the
+# table shows by how much); the median grows with the intensity; the fraction over the
 # freeboard never falls as the intensity rises. (`--quick`: two intensities, 2 s records,
 # dx = 0.025 m.)
 
