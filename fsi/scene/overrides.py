@@ -12,7 +12,12 @@ from typing import Any
 
 from .schema import SceneError
 
-_PAIRS = {"amplitude": "amplitude_g", "frequency": "frequency_ratio"}
+_PAIRS = {
+    "amplitude": "amplitude_g",
+    "frequency": "frequency_ratio",
+    "target_pga": "target_pga_g",
+    "target_sa": "target_sa_g",
+}
 _PAIRS.update({v: k for k, v in _PAIRS.items()})
 
 

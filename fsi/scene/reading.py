@@ -13,6 +13,7 @@ from typing import Any
 
 from .derived import Derived, derive, fill_implied
 from .schema import (
+    EXCITATION_FIELDS,
     Coupling,
     Excitation,
     Fluid,
@@ -20,6 +21,7 @@ from .schema import (
     Load,
     Output,
     Probe,
+    RecordComponent,
     Scene,
     SceneError,
     SceneInfo,
@@ -197,7 +199,11 @@ def _build_excitation(ctx: Ctx, table: Any, derived: Derived, scene: Scene) -> E
                 f" = {t.fill_depth:g} m) gives no frequency: give excitation.frequency in Hz",
             )
         table["frequency"] = f
+    _in_g(ctx, table, scene, "target_pga")
+    _in_g(ctx, table, scene, "target_sa")
+    kind = table.get("kind", "none")
     exc = build(ctx, Excitation, table, "excitation")
+    _unused_excitation_fields(ctx, table, exc)
     if exc.kind == "harmonic":
         if exc.frequency <= 0:
             raise ctx.fail(
@@ -207,11 +213,13 @@ def _build_excitation(ctx: Ctx, table: Any, derived: Derived, scene: Scene) -> E
             raise ctx.fail(
                 "excitation.amplitude", exc.amplitude, "must be > 0 m/s2 for a harmonic excitation"
             )
-    if exc.kind == "record":
+    if exc.kind == "record" and not exc.components:
         if exc.record is None:
             raise ctx.fail(
-                "excitation.record", None, "a CSV file (t, a) is required for kind = 'record'"
-            )
+                "excitation.components", None,
+                "kind = 'record' needs components = [{file = ..., direction = ...}, ...] (or "
+                "the one-column CSV record = 't, a' in m/s2)",
+            )  # fmt: skip
         if not exc.record.is_file():
             raise ctx.fail("excitation.record", str(exc.record), "file not found")
         try:
@@ -220,8 +228,151 @@ def _build_excitation(ctx: Ctx, table: Any, derived: Derived, scene: Scene) -> E
             raise ctx.fail(
                 "excitation.record", str(exc.record), f"unreadable accelerogram: {err}"
             ) from None
-    if scene.dimension == 2 and exc.direction != "x":
+    if exc.kind != "none" and not scene.has_fluid and scene.structure.analysis != "dynamic":
         raise ctx.fail(
-            "excitation.direction", exc.direction, "a 2D scene lies in the x-z plane: only 'x'"
-        )
+            "excitation.kind", exc.kind,
+            f"a {scene.structure.analysis} analysis takes no ground motion: give kind = 'none' "
+            "or structure.numerics.analysis = 'dynamic'",
+        )  # fmt: skip
+    plane = ("x", "z") if scene.dimension == 2 else ("x", "y", "z")
+    if kind == "record" and exc.components:
+        if exc.record is not None:
+            raise ctx.fail("excitation.record", str(exc.record), "give record or components")
+        if "direction" in table:
+            raise ctx.fail(
+                "excitation.direction", table["direction"],
+                "components carry their own direction: give it in each component",
+            )  # fmt: skip
+        for i, c in enumerate(exc.components):
+            _check_component(ctx, i, c, plane)
+        axes = [c.direction for c in exc.components]
+        if len(set(axes)) != len(axes):
+            raise ctx.fail("excitation.components", axes, "each direction can be given once")
+    if exc.kind == "record":
+        _check_processing(ctx, exc)
+    if exc.kind == "spectrum":
+        _check_spectrum(ctx, exc, plane)
+    if exc.kind in ("harmonic", "record") and not exc.components and exc.direction not in plane:
+        raise ctx.fail(
+            "excitation.direction", exc.direction, f"a {scene.dimension}D scene has the axes "
+            f"{list(plane)}" + (" (the x-z plane)" if scene.dimension == 2 else ""),
+        )  # fmt: skip
+    if exc.kind == "spectrum" or exc.components:
+        from fsi.motion import ground
+
+        try:
+            ground.build(exc)
+        except ground.MotionError as err:
+            raise ctx.fail(err.field, err.value, str(err)) from None
     return exc
+
+
+def _in_g(ctx: Ctx, table: dict, scene: Scene, name: str) -> None:
+    """``NAME_g`` in units of g → ``NAME`` in m/s2, with the g of ``amplitude_g`` (the scene's
+    fluid.gravity, 9.81 m/s2 without a fluid)."""
+    if f"{name}_g" not in table:
+        return
+    if name in table:
+        raise ctx.fail(f"excitation.{name}_g", table[f"{name}_g"], f"give {name} or {name}_g")
+    value = as_float(ctx, table.pop(f"{name}_g"), f"excitation.{name}_g")
+    if value <= 0:
+        raise ctx.fail(f"excitation.{name}_g", value, "must be > 0 (in units of g)")
+    table[name] = value * (scene.fluid.gravity if scene.fluid else 9.81)
+
+
+def _unused_excitation_fields(ctx: Ctx, table: dict, exc: Excitation) -> None:
+    """A field given that the kind does not use is refused (a default value is let pass, so
+    that a resolved scene of an older version still reads)."""
+    used = EXCITATION_FIELDS[exc.kind]
+    defaults = Excitation()
+    for key in table:
+        if key in used or getattr(exc, key) == getattr(defaults, key):
+            continue
+        users = [k for k, keys in EXCITATION_FIELDS.items() if key in keys]
+        raise ctx.fail(
+            f"excitation.{key}", table[key],
+            f"is not used by kind = {exc.kind!r} (it belongs to kind {' or '.join(users)})",
+        )  # fmt: skip
+
+
+def _check_component(ctx: Ctx, i: int, c: RecordComponent, plane: tuple) -> None:
+    from fsi.motion import records
+
+    where = f"excitation.components[{i}]"
+    if c.direction not in plane:
+        raise ctx.fail(
+            f"{where}.direction", c.direction, f"this scene's axes are {list(plane)} (z is up)"
+        )
+    path = records.resolve(c.file)
+    if not path.is_file():
+        extra = f"; shipped with fsi: {records.packaged()}" if c.file.startswith("fsi:") else ""
+        raise ctx.fail(f"{where}.file", c.file, "file not found" + extra)
+    fmt = records.format_of(path, c.format)
+    if fmt == "csv" and c.units is None:
+        raise ctx.fail(f"{where}.units", None, f"a CSV file needs its units: {list(records.UNITS)}")
+    if fmt != "csv":
+        for key in ("column", "time_column", "dt"):
+            if getattr(c, key) != getattr(RecordComponent(file="", direction="x"), key):
+                raise ctx.fail(f"{where}.{key}", getattr(c, key), f"is for CSV files, not {fmt}")
+
+
+def _check_processing(ctx: Ctx, exc: Excitation) -> None:
+    if exc.baseline_order == 1:
+        raise ctx.fail(
+            "excitation.baseline_order", 1,
+            "must be 0 (none) or 2 to 6: the polynomial t^2 ... t^n fitted to the displacement",
+        )  # fmt: skip
+    lo, hi = exc.filter_low, exc.filter_high
+    if lo is not None and hi is not None and lo >= hi:
+        raise ctx.fail("excitation.filter_low", lo, f"must be below filter_high = {hi} Hz")
+    if exc.scale_to == "pga" and exc.target_pga is None:
+        raise ctx.fail("excitation.target_pga", None, "scale_to = 'pga' needs target_pga (m/s2) "
+                       "or target_pga_g")  # fmt: skip
+    if exc.scale_to == "sa" and (exc.target_sa is None or exc.target_period is None):
+        raise ctx.fail(
+            "excitation.target_sa", exc.target_sa,
+            "scale_to = 'sa' needs target_sa (m/s2, or target_sa_g) and target_period (s)",
+        )  # fmt: skip
+    for key in ("target_pga", "target_sa", "target_period"):
+        needs = {"target_pga": ("pga",), "target_sa": ("sa",), "target_period": ("sa",)}[key]
+        if getattr(exc, key) is not None and exc.scale_to not in needs:
+            raise ctx.fail(f"excitation.{key}", getattr(exc, key), f"needs scale_to = {needs[0]!r}")
+    if (
+        exc.record is not None
+        and exc.scale_to != "none"
+        or (exc.record is not None and (lo or hi or exc.baseline_order))
+    ):
+        raise ctx.fail(
+            "excitation.record", str(exc.record),
+            "the one-column record takes no processing: give it as components = [{file = ..., "
+            "direction = ..., units = 'm/s2'}] to filter, correct or scale it",
+        )  # fmt: skip
+
+
+def _check_spectrum(ctx: Ctx, exc: Excitation, plane: tuple) -> None:
+    if exc.amplitude <= 0:
+        raise ctx.fail(
+            "excitation.amplitude", exc.amplitude,
+            "the design ground acceleration a_g (EN 1998-1 §3.2.1) must be > 0 m/s2 (or give "
+            "amplitude_g)",
+        )  # fmt: skip
+    bad = [d for d in exc.directions if d not in plane]
+    if bad or not exc.directions or len(set(exc.directions)) != len(exc.directions):
+        raise ctx.fail(
+            "excitation.directions", list(exc.directions),
+            f"distinct axes of this scene, {list(plane)} (z: the vertical spectrum)",
+        )  # fmt: skip
+    if exc.fundamental_period is not None and (exc.period_min, exc.period_max) != (0.05, 4.0):
+        raise ctx.fail(
+            "excitation.fundamental_period", exc.fundamental_period,
+            "give fundamental_period (band 0.2–2 T1) or period_min/period_max, not both",
+        )  # fmt: skip
+    if exc.period_min >= exc.period_max:
+        raise ctx.fail(
+            "excitation.period_min", exc.period_min, f"must be below period_max = {exc.period_max}"
+        )
+    if exc.period_min < 4 * exc.time_step:
+        raise ctx.fail(
+            "excitation.period_min", exc.period_min,
+            f"must be >= 4 time_step = {4 * exc.time_step:g} s to be resolved by the samples",
+        )  # fmt: skip

@@ -127,19 +127,82 @@ class Fluid:
 
 
 @dataclass(frozen=True, kw_only=True)
+class RecordComponent:
+    """One component of a recorded ground motion: a file and the axis it acts along."""
+
+    file: str = _meta("record_path")  # a path, or "fsi:NAME" for a record shipped with fsi
+    direction: str = _choice(None, ("x", "y", "z"))  # z is the vertical
+    format: str = _choice("auto", ("auto", "at2", "v2", "csv"))  # auto: by the extension
+    units: str | None = _meta("units", None)  # g | m/s2 | cm/s2; required for CSV
+    column: int | str = _meta("column", 1)  # CSV: acceleration column (index from 0, or name)
+    time_column: int | str = _meta("column", 0)  # CSV: the time column
+    dt: float | None = _num(None, gt=0.0, unit="s")  # CSV without a time column: the step
+
+
+@dataclass(frozen=True, kw_only=True)
 class Excitation:
-    """Base acceleration a_g(t) of the tank, applied in the tank frame."""
+    """Base acceleration a_g(t) of the tank, applied in the tank frame (fsi.motion.ground).
 
-    kind: str = _choice("none", ("none", "harmonic", "record"))
-    amplitude: float = _num(0.0, ge=0.0, unit="m/s2")  # a0 of a0·sin(2πft + phase)
+    kind "harmonic": a0·sin(2πft + φ) along ``direction``; "record": the ``components`` read
+    from files (AT2, V2 or CSV), filtered, baseline-corrected and scaled as stated, or the
+    older one-column ``record`` CSV (t [s], a [m/s2]) along ``direction``; "spectrum": one
+    Eurocode 8 spectrum-compatible accelerogram per axis of ``directions``, a_g = amplitude.
+    """
+
+    kind: str = _choice("none", ("none", "harmonic", "record", "spectrum"))
+    amplitude: float = _num(0.0, ge=0.0, unit="m/s2")  # a0; for "spectrum" a_g (ground type A)
     frequency: float = _num(0.0, ge=0.0, unit="Hz")  # resolved from frequency_ratio·f1 if given
-    direction: str = _choice("x", ("x", "y"))
+    direction: str = _choice("x", ("x", "y", "z"))
     record: Path | None = _meta("path", None)  # CSV: t [s], a [m/s2]
-    record_scale: float = _num(1.0, unit="-")
+    record_scale: float = _num(1.0, unit="-")  # a plain factor on every recorded component
     phase: float = _num(0.0, unit="rad")
+    components: tuple = _meta("components", ())
+    baseline_order: int = _num(0, ge=0, le=6, integer=True)  # 0: none; n: t²…tⁿ of the disp.
+    filter_low: float | None = _num(None, gt=0.0, unit="Hz")  # Butterworth corners (zero phase)
+    filter_high: float | None = _num(None, gt=0.0, unit="Hz")
+    filter_order: int = _num(4, ge=1, le=8, integer=True)
+    scale_to: str = _choice("none", ("none", "pga", "sa"))
+    target_pga: float | None = _num(None, gt=0.0, unit="m/s2")  # or target_pga_g
+    target_sa: float | None = _num(None, gt=0.0, unit="m/s2")  # PSA(target_period); target_sa_g
+    target_period: float | None = _num(None, gt=0.0, le=10.0, unit="s")
+    damping: float = _num(5.0, ge=0.0, lt=100.0, unit="%")  # of the spectra (scaling, target)
+    spectrum_type: int = _choice(1, (1, 2))  # EN 1998-1 §3.2.2.2: 1 (M_s > 5.5) or 2
+    ground_type: str = _choice("A", ("A", "B", "C", "D", "E"))
+    directions: tuple = _meta("strings", ("x",), options=("x", "y", "z"))
+    seed: int = _num(0, ge=0, integer=True)
+    envelope: str = _choice("trapezoidal", ("trapezoidal", "saragoni_hart"))
+    rise_time: float = _num(2.0, gt=0.0, unit="s")
+    strong_duration: float = _num(
+        10.0, ge=10.0, unit="s", hint="EN 1998-1 §3.2.3.1.2(3): the stationary part >= 10 s"
+    )
+    decay_time: float = _num(5.0, gt=0.0, unit="s")
+    time_step: float = _num(0.01, gt=0.0, le=0.02, unit="s")  # of the generated accelerogram
+    fundamental_period: float | None = _num(None, gt=0.0, le=4.0, unit="s")  # T1: band 0.2–2 T1
+    period_min: float = _num(0.05, gt=0.0, unit="s")  # the band without T1
+    period_max: float = _num(4.0, gt=0.0, le=4.0, unit="s")
 
-    def acceleration(self, t: float) -> float:
-        """a_g(t): a0·sin(2πft + φ), or the record linearly interpolated (0 outside it)."""
+    def ground_motion(self):
+        """The per-axis accelerograms of a "record" with components or a "spectrum"."""
+        from fsi.motion import ground
+
+        return ground.build(self)
+
+    def acceleration_vector(self, t: float) -> tuple[float, float, float]:
+        """(a_x, a_y, a_z)(t) of the ground [m/s2] (z up)."""
+        if self.kind == "spectrum" or (self.kind == "record" and self.components):
+            return self.ground_motion().at(t)
+        out = [0.0, 0.0, 0.0]
+        out["xyz".index(self.direction)] = self.acceleration(t)
+        return out[0], out[1], out[2]
+
+    def acceleration(self, t: float, axis: str | None = None) -> float:
+        """a_g(t) along ``axis`` (default ``direction``): a0·sin(2πft + φ), or the record
+        linearly interpolated (0 outside it)."""
+        axis = axis or self.direction
+        if self.kind == "spectrum" or (self.kind == "record" and self.components):
+            return self.acceleration_vector(t)["xyz".index(axis)]
+        if axis != self.direction:
+            return 0.0
         if self.kind == "harmonic":
             return self.amplitude * math.sin(2.0 * math.pi * self.frequency * t + self.phase)
         if self.kind == "record":
@@ -147,10 +210,38 @@ class Excitation:
             return float(np.interp(t, ts, acc, left=0.0, right=0.0))
         return 0.0
 
+    @property
+    def axes(self) -> tuple[str, ...]:
+        """The axes along which the ground moves."""
+        if self.kind == "none":
+            return ()
+        if self.kind == "spectrum":
+            return tuple(self.directions)
+        if self.kind == "record" and self.components:
+            return tuple(c.direction for c in self.components)
+        return (self.direction,)
+
     def samples(self) -> tuple[np.ndarray, np.ndarray]:
         """The record as (t, a·record_scale) arrays, for kernels that interpolate it themselves."""
         ts, acc = read_record(str(self.record))
         return ts, acc * self.record_scale
+
+
+#: the fields of [excitation] that each kind uses (any other, given, is refused)
+EXCITATION_FIELDS = {
+    "none": ("kind",),
+    "harmonic": ("kind", "amplitude", "frequency", "direction", "phase"),
+    "record": (
+        "kind", "direction", "record", "record_scale", "components", "baseline_order",
+        "filter_low", "filter_high", "filter_order", "scale_to", "target_pga", "target_sa",
+        "target_period", "damping",
+    ),
+    "spectrum": (
+        "kind", "amplitude", "directions", "spectrum_type", "ground_type", "damping", "seed",
+        "envelope", "rise_time", "strong_duration", "decay_time", "time_step",
+        "fundamental_period", "period_min", "period_max",
+    ),
+}  # fmt: skip
 
 
 @functools.lru_cache(maxsize=8)

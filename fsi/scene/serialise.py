@@ -9,6 +9,8 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
+from .schema import EXCITATION_FIELDS, Excitation
+
 
 def _plain(obj: Any) -> Any:
     if dataclasses.is_dataclass(obj):
@@ -29,6 +31,17 @@ def _plain(obj: Any) -> Any:
     return obj
 
 
+def _excitation_plain(exc: Excitation) -> dict:
+    """[excitation] with the fields of its kind only (a record of components: theirs)."""
+    used = set(EXCITATION_FIELDS[exc.kind])
+    if exc.components:
+        used -= {"direction", "record"}
+    elif exc.kind == "record":  # the one-file record takes no processing
+        used -= {"components", "baseline_order", "filter_low", "filter_high", "filter_order",
+                 "scale_to", "target_pga", "target_sa", "target_period"}  # fmt: skip
+    return {k: v for k, v in _plain(exc).items() if k in used}
+
+
 def to_dict(s) -> dict:
     """The resolved scene as TOML-ready data: every default filled in, frequency in Hz."""
     data: dict[str, Any] = {"scene": _plain(s.scene)}
@@ -36,7 +49,7 @@ def to_dict(s) -> dict:
         data["tank"] = _plain(s.tank)
     if s.fluid is not None:
         data["fluid"] = _plain(s.fluid)
-    data["excitation"] = _plain(s.excitation)
+    data["excitation"] = _excitation_plain(s.excitation)
     if s.walls:
         data["wall"] = _plain(s.walls)
     if s.shells:

@@ -23,6 +23,7 @@ from .schema import (
     WALL_SUPPORTS,
     Material,
     Probe,
+    RecordComponent,
     Scene,
     SceneError,
     Shell,
@@ -401,6 +402,40 @@ def _strings(ctx: Ctx, meta, value: Any, path: str):
     return tuple(value)
 
 
+def _record_path(ctx: Ctx, meta, value: Any, path: str):
+    """A record file: "fsi:NAME" (shipped with fsi) as written, else an absolute path."""
+    from fsi.motion import records
+
+    if not isinstance(value, str) or not value:
+        raise ctx.fail(path, value, "must be a file path (string) or 'fsi:NAME'")
+    if value.startswith(records.PACKAGED):
+        return value
+    p = Path(value)
+    return str(p if p.is_absolute() else (ctx.base / p).resolve())
+
+
+def _column(ctx: Ctx, meta, value: Any, path: str):
+    if isinstance(value, bool) or not isinstance(value, int | str) or value == "":
+        raise ctx.fail(path, value, "must be a column index (from 0) or a header name")
+    if isinstance(value, int) and value < 0:
+        raise ctx.fail(path, value, "must be >= 0 (the first column is 0)")
+    return value
+
+
+def _units(ctx: Ctx, meta, value: Any, path: str):
+    from fsi.motion import records
+
+    return _one_of(ctx, value, tuple(records.UNITS), path)
+
+
+def _components(ctx: Ctx, meta, value: Any, path: str):
+    if isinstance(value, dict):
+        value = [value]
+    if not isinstance(value, list | tuple) or not value:
+        raise ctx.fail(path, value, "must be a list of tables {file = ..., direction = ...}")
+    return tuple(build(ctx, RecordComponent, c, f"{path}[{i}]") for i, c in enumerate(value))
+
+
 #: kind of a field's declaration -> its conversion (value checked, normalised, or a ctx.fail)
 _CONVERSIONS = {
     "float": _number,
@@ -415,6 +450,10 @@ _CONVERSIONS = {
     "material": _material,
     "supports": _supports,
     "strings": _strings,
+    "record_path": _record_path,
+    "column": _column,
+    "units": _units,
+    "components": _components,
 }
 
 
