@@ -23,7 +23,7 @@ DESCRIPTION = (
     "case on a Dask cluster (a LocalCluster of one single-threaded worker process per core "
     "by default), and gather the cases into OUT/sweep.csv, sweep.json and report.html. "
     "Complete cases are skipped when the sweep is run again; --resume continues stopped ones. "
-    "A grid over excitation.record is an ensemble: the median and 16/84 %% values of each "
+    "A grid over excitation.record is an ensemble: the median and 16/84 % values of each "
     "response across the records at each intensity, and with --limit the fraction of records "
     "over a limit (OUT/ensemble.csv, ensemble.png)."
 )
