@@ -234,3 +234,20 @@ def test_dry_run_lists_the_cases_and_the_job_script(tmp_path, capsys):
     assert "--memory" in capsys.readouterr().err
     assert cli.main(argv + ["--plot", "gauge_right.maximum"]) == 2  # before anything runs
     assert "not a response of this scene; one of gauge_right.max" in capsys.readouterr().err
+
+
+def test_cases_through_a_running_scheduler(tmp_path):
+    """--scheduler ADDRESS: the sweep connects to a scheduler it did not start and leaves it
+    running (here one of a LocalCluster; benchmarks/sweep_scaling.py starts `dask scheduler`
+    and `dask worker` processes)."""
+    from distributed import Client
+
+    from fsi.sweep.cluster import local_cluster
+
+    cases, _ = make_cases(_tiny(duration=0.02), [parse_grid("excitation.amplitude=0.2")])
+    with local_cluster(1) as cluster:
+        spec = ClusterSpec(scheduler=cluster.scheduler_address)
+        (r,) = run_cases(cases, tmp_path / "out", cluster=spec, progress=False)
+        assert r.status == "complete" and r.summary["time"] == pytest.approx(0.02, abs=1e-3)
+        with Client(cluster.scheduler_address) as client:  # still there, its worker too
+            assert len(client.scheduler_info()["workers"]) == 1
