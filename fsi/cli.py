@@ -62,10 +62,11 @@ SET_HELP = (
 )
 
 FORCE_HELP = (
-    "replace an earlier fsi run in the output folder. Only a folder with the manifest.json "
-    "of an fsi run and nothing but the entries that manifest lists is replaced; any other "
-    "non-empty folder is refused, --force or not. The old run is removed only once the new "
-    "one has been set up (it is written beside it and swapped in)."
+    "with --resume: resume even from a checkpoint of another run, scene or fsi version (what "
+    "differs is logged). Otherwise: replace an earlier fsi run in the output folder. Only a "
+    "folder with the manifest.json of an fsi run and nothing but the entries that manifest "
+    "lists is replaced; any other non-empty folder is refused, --force or not. The old run is "
+    "removed only once the new one has been set up (it is written beside it and swapped in)."
 )
 
 
@@ -120,7 +121,17 @@ def _parser() -> argparse.ArgumentParser:
         type=Path,
         metavar="OUT",
         help="continue the stopped run in OUT from its checkpoint (OUT/checkpoint/state.npz, "
-        "written at a stop and every output.checkpoint_interval minutes); no SCENE then",
+        "written at a stop and every output.checkpoint_interval minutes); no SCENE then. "
+        "Refused (exit 2, the folder unchanged) for a run that completed or diverged, a "
+        "damaged checkpoint (checksum), and, unless --force, a checkpoint of another run, "
+        "another scene.resolved.toml or another fsi (version or source hash)",
+    )
+    r.add_argument(
+        "--checkpoint",
+        choices=("latest", "previous"),
+        default="latest",
+        help="with --resume: the checkpoint to resume from; 'previous' is the one before the "
+        "latest (OUT/checkpoint/state.prev.npz), kept for when the latest is damaged",
     )
     r.add_argument(
         "--out",
@@ -295,13 +306,17 @@ def _run(args) -> int:
     from fsi.run import default_output, quick_variant, resume, run
 
     if args.resume is not None:
-        if args.scene is not None or args.set or args.quick or args.out or args.force:
-            raise scenes.SceneError("--resume OUT takes no SCENE, --set, --quick, --out, --force")
-        summary = resume(args.resume, progress=not args.quiet)
+        if args.scene is not None or args.set or args.quick or args.out:
+            raise scenes.SceneError("--resume OUT takes no SCENE, --set, --quick, --out")
+        summary = resume(
+            args.resume, progress=not args.quiet, force=args.force, which=args.checkpoint
+        )
         print(f"\n{summary['scene']}: {summary['status']} (resumed) at t = {summary['time']:.6g} s")
         return exit_code(summary)
     if args.scene is None:
         raise scenes.SceneError("fsi run: give a SCENE file (or --resume OUT)")
+    if args.checkpoint != "latest":
+        raise scenes.SceneError("--checkpoint goes with --resume OUT")
     scene = _load(args)
     if args.quick:
         scene = quick_variant(scene)

@@ -9,7 +9,8 @@ divergence guard, stop signals, probe flushes and checkpoints (issue 9).
     diverged      put the last good state back and write it as the final snapshot
 
 The checkpoint holds ``model.save_state()``, the loop's next probe and snapshot times, the
-probe rows and the particle series so far (fsi.io.checkpoint).
+probe rows and the particle series so far, with the step, the time, the run's id and the hash
+of its scene.resolved.toml that it belongs to (fsi.io.checkpoint).
 """
 
 from __future__ import annotations
@@ -56,6 +57,7 @@ class LoopControl:
         self.checkpoints = 0
         self.last_snapshot = -float("inf")
         self.good_time = 0.0
+        self._scene_sha256: str | None = None
 
     # -- per step -------------------------------------------------------------------------------
     def tick(self, snapshot_time: float | None = None) -> None:
@@ -120,7 +122,16 @@ class LoopControl:
             "rows": self.out.rows,
             "pvd": self.out.pvd_entries(),
         }
-        checkpoint.save(self.out.directory, state)
+        if self._scene_sha256 is None:
+            self._scene_sha256 = checkpoint.scene_sha256(self.out.directory / "scene.resolved.toml")
+        checkpoint.save(
+            self.out.directory,
+            state,
+            step=model.steps,
+            time=model.time,
+            run_id=getattr(self.out, "run_id", None),
+            scene_sha256=self._scene_sha256,
+        )
         self.checkpoints += 1
 
     # -- a divergence ---------------------------------------------------------------------------

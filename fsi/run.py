@@ -120,30 +120,130 @@ def _pictures(summary: dict, out: RunOutput) -> dict:
     return {**summary, "pictures": make_pictures(out.directory, quiet=True)}
 
 
-def resume(out_dir: str | Path, progress: bool = False) -> dict:
-    """Continue a stopped run from OUT/checkpoint (fsi.io.checkpoint) to the scene's end."""
+def resume(
+    out_dir: str | Path, progress: bool = False, force: bool = False, which: str = "latest"
+) -> dict:
+    """Continue a stopped run from OUT/checkpoint (fsi.io.checkpoint) to the scene's end.
+
+    Refused, with the folder left exactly as it was (:class:`ResumeRefused`, exit 2): a folder
+    that is not a run, a run that completed or diverged (its summary.json says so), no
+    checkpoint, a damaged one (the message names it and offers the previous one), and, unless
+    ``force``, a checkpoint that another run, another scene (its scene.resolved.toml changed) or
+    another fsi (version or source) wrote; with ``force`` each difference is logged and the run
+    goes on. ``which``: "latest" or "previous" (the checkpoint before the latest)."""
     from fsi.io import checkpoint
 
     out_dir = Path(out_dir)
-    if not checkpoint.path_of(out_dir).is_file():
-        raise scenes.SceneError(
-            f"{out_dir}: no {checkpoint.FOLDER}/{checkpoint.FILE} to resume from (a run writes "
-            "it when stopped by a signal and every output.checkpoint_interval minutes)"
+    manifest = _resumable(out_dir)
+    path = checkpoint.path_of(out_dir, which)
+    try:
+        state, meta = checkpoint.read_verified(path)
+    except checkpoint.CheckpointError as err:
+        raise ResumeRefused(f"{err}{_offer_previous(out_dir, which)}") from None
+    scene_file = out_dir / "scene.resolved.toml"
+    scene = scenes.load(scene_file)
+    differs = _differences(meta, manifest, checkpoint.scene_sha256(scene_file))
+    if differs and not force:
+        raise ResumeRefused(
+            f"{path} does not belong to this run as it is now: {'; '.join(differs)}. "
+            f"Pass --force to resume anyway (fsi run --resume {out_dir} --force)"
         )
-    scene = scenes.load(out_dir / "scene.resolved.toml")
-    state = checkpoint.load(out_dir)
+    for what in differs:
+        log.warning("resuming anyway (--force): %s", what)
     out = RunOutput.resume(out_dir, scene, state["rows"], state["pvd"])
     t0 = time.perf_counter()
     model = driver.model_for(scene)
     model.restore_state(state["model"])
     setup_s = time.perf_counter() - t0
-    log.info("resumed %s at t = %.6g s (step %d)", scene.name, model.time, model.steps)
+    log.info(
+        "resumed %s at t = %.6g s (step %d) from %s", scene.name, model.time, model.steps, path
+    )
     bar = Progress(scene.duration, progress)
     try:
         summary = driver.run_model(model, scene, out, bar, setup_s, loop=state["loop"])
     finally:
         bar.close()
     return _pictures(summary, out)
+
+
+class ResumeRefused(scenes.SceneError):
+    """A resume that must not go on (exit 2); nothing in the run folder was changed."""
+
+
+def _resumable(out_dir: Path) -> dict:
+    """The manifest of a run folder that may be resumed, else :class:`ResumeRefused`."""
+    import json
+
+    from fsi.io import checkpoint
+    from fsi.io.output import MANIFEST, read_manifest
+
+    if not out_dir.exists():
+        raise ResumeRefused(f"{out_dir}: no such folder: nothing to resume")
+    if not out_dir.is_dir():
+        raise ResumeRefused(f"{out_dir} is not a folder: give the output folder of a run")
+    manifest = read_manifest(out_dir)
+    if manifest is None:
+        raise ResumeRefused(f"{out_dir}: not the folder of an fsi run (no {MANIFEST})")
+    try:
+        status = json.loads((out_dir / "summary.json").read_text()).get("status")
+    except (OSError, ValueError, AttributeError):
+        status = None  # killed before its summary (kill -9, power loss): resumable
+    if status in ("complete", "diverged"):
+        why = {
+            "complete": "it completed: there is nothing left to run",
+            "diverged": "it diverged: resuming would repeat the same steps",
+        }[status]
+        raise ResumeRefused(
+            f"{out_dir}: not resumed, {why} (summary.json: status {status!r}); the folder is "
+            "unchanged. Run the scene again (fsi run OUT/scene.resolved.toml --out NEW) instead"
+        )
+    if not any(checkpoint.path_of(out_dir, w).exists() for w in checkpoint.WHICH):
+        raise ResumeRefused(
+            f"{out_dir}: no {checkpoint.FOLDER}/{checkpoint.FILE} to resume from (a run writes "
+            "it when stopped by a signal and every output.checkpoint_interval minutes)"
+        )
+    return manifest
+
+
+def _offer_previous(out_dir: Path, which: str) -> str:
+    from fsi.io import checkpoint
+
+    if which == "previous":
+        return ""
+    prev = checkpoint.path_of(out_dir, "previous")
+    try:
+        meta = checkpoint.read_verified(prev)[1]
+    except checkpoint.CheckpointError:
+        return "; there is no whole previous checkpoint either" if prev.exists() else ""
+    return (
+        f". The previous checkpoint {prev} is whole (step {meta['step']}, t = "
+        f"{meta['time']:.6g} s): resume from it with fsi run --resume {out_dir} "
+        "--checkpoint previous"
+    )
+
+
+def _differences(meta: dict, manifest: dict, scene_hash: str) -> list[str]:
+    """What differs between a checkpoint's header and the run folder and code of now."""
+    from fsi.io import checkpoint
+
+    code = checkpoint.code_identity()
+    out = []
+    if meta.get("run_id") != manifest.get("run_id"):
+        out.append(
+            f"it was written by another run (run id {meta.get('run_id')}, this folder's is "
+            f"{manifest.get('run_id')})"
+        )
+    if meta.get("scene_sha256") != scene_hash:
+        out.append("scene.resolved.toml is not the scene it was written from (SHA-256 differs)")
+    if meta.get("fsi_version") != code["fsi_version"]:
+        version = meta.get("fsi_version")
+        out.append(f"it was written by fsi {version}, this is fsi {code['fsi_version']}")
+    elif meta.get("source_sha256") != code["source_sha256"]:
+        out.append(
+            f"it was written by another build of fsi {code['fsi_version']} (the SHA-256 of fsi's "
+            "source differs: the code was changed since)"
+        )
+    return out
 
 
 def _run_structure_analysis(scene: scenes.Scene, out: RunOutput) -> dict:

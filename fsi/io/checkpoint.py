@@ -1,4 +1,5 @@
-"""Checkpoint and resume: the full state of a run in one file, ``OUT/checkpoint/state.npz``.
+"""Checkpoint and resume: the full state of a run, ``OUT/checkpoint/state.npz``, and the one
+before it, ``OUT/checkpoint/state.prev.npz``.
 
 The state is what the driver's model gives (``model.save_state()``: the fluid's particle arrays
 in storage order with its neighbour table and counters, the structure's Newmark vectors, the
@@ -9,28 +10,81 @@ model is random, so there is no generator state to save.
 
 Format: every NumPy array of that nested state is an entry of the ``.npz``; the structure
 around them (dicts, lists, numbers, strings, dataclasses of ``fsi`` modules) is one JSON entry
-that names the arrays. No pickles: loading a checkpoint runs no code from the file. The file is
-written atomically (``fsi.io.atomic``), so a stop at any moment leaves the previous checkpoint
-or the new one, whole.
+that names the arrays. No pickles: loading a checkpoint runs no code from the file. A third
+entry, ``__meta__`` (JSON), says what the checkpoint belongs to:
+
+    step, time          the model's step count and simulated time of the state
+    run_id              the run folder's id (OUT/manifest.json): a checkpoint copied from
+                        another run is recognised
+    scene_sha256        SHA-256 of the bytes of OUT/scene.resolved.toml
+    fsi_version         fsi.__version__
+    source_sha256       SHA-256 of fsi's own source (:func:`code_identity`): an edited or
+                        another installed fsi is recognised even at the same version
+    sha256              SHA-256 of the rest of ``__meta__``, the JSON and every array (name,
+                        dtype, shape, bytes): a file damaged anywhere fails this check
+
+Trust (:func:`save`): the new checkpoint is written whole to a temporary name, flushed to the
+disk (``fsync``), read back and its checksum verified; only then is the current checkpoint
+kept as the previous one (a hard link, renamed over ``state.prev.npz``) and the new one
+renamed into place. At every instant ``state.npz`` is a whole, verified checkpoint (or absent
+before the first), and ``state.prev.npz`` the one before it. :func:`load` verifies the
+checksum and raises :class:`CheckpointError` (exit 2, with the file's name and what is
+wrong) for a file that is cut short, zeroed or changed; ``fsi run --resume OUT --checkpoint
+previous`` then resumes from the previous one.
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import functools
+import hashlib
 import importlib
 import json
+import os
+import tempfile
+import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
 
-from fsi.io.atomic import atomic_path
+from fsi.io.atomic import file_mode
 
 FOLDER = "checkpoint"
 FILE = "state.npz"
+PREVIOUS = "state.prev.npz"
+WHICH = {"latest": FILE, "previous": PREVIOUS}  # fsi run --resume OUT --checkpoint WHICH
+FORMAT = 2
+# what a damaged .npz raises while it is read (a short or zeroed zip, a bad CRC, a bad header)
+_READ_ERRORS = (OSError, EOFError, ValueError, KeyError, zipfile.BadZipFile, zlib.error)
 
 
-def path_of(out_dir: str | Path) -> Path:
-    return Path(out_dir) / FOLDER / FILE
+class CheckpointError(Exception):
+    """A checkpoint that is missing, damaged or not this run's; the message says which file."""
+
+
+def path_of(out_dir: str | Path, which: str = "latest") -> Path:
+    return Path(out_dir) / FOLDER / WHICH[which]
+
+
+@functools.cache
+def code_identity() -> dict:
+    """fsi's version and the SHA-256 of its source: every ``.py`` file of the package, in
+    sorted order of its path relative to the package, path and bytes."""
+    import fsi
+
+    root = Path(fsi.__file__).parent
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        h.update(str(path.relative_to(root)).encode() + b"\0")
+        h.update(path.read_bytes() + b"\0")
+    return {"fsi_version": fsi.__version__, "source_sha256": h.hexdigest()}
+
+
+def scene_sha256(path: str | Path) -> str:
+    """SHA-256 of a scene file's bytes (OUT/scene.resolved.toml)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def _flatten(obj, arrays: dict):
@@ -76,20 +130,114 @@ def _unflatten(node, arrays: dict):
     raise ValueError(f"checkpoint: unknown node {sorted(node)}")
 
 
-def save(out_dir: str | Path, state: dict) -> Path:
-    """Write ``state`` (nested dicts of arrays, numbers, dataclasses) atomically; its path."""
+def _digest(meta: dict, skeleton: str, arrays: dict) -> str:
+    h = hashlib.sha256()
+    body = {k: v for k, v in meta.items() if k != "sha256"}
+    h.update(json.dumps(body, sort_keys=True).encode() + b"\0")
+    h.update(skeleton.encode() + b"\0")
+    for key in sorted(arrays):
+        a = np.ascontiguousarray(arrays[key])
+        h.update(f"{key}:{a.dtype.str}:{a.shape}\0".encode())
+        h.update(a.data if a.size else b"")
+    return h.hexdigest()
+
+
+def _fsync_dir(path: Path) -> None:
+    with contextlib.suppress(OSError):  # not every file system lets a folder be fsync'ed
+        fd = os.open(path, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+def save(
+    out_dir: str | Path,
+    state: dict,
+    *,
+    step: int = 0,
+    time: float = 0.0,
+    run_id: str | None = None,
+    scene_sha256: str | None = None,
+) -> Path:
+    """Write ``state`` (nested dicts of arrays, numbers, dataclasses) as the new checkpoint,
+    verified before it replaces the current one, which becomes the previous (module
+    docstring); returns its path."""
     arrays: dict[str, np.ndarray] = {}
     skeleton = json.dumps(_flatten(state, arrays))
+    meta = {
+        "format": FORMAT,
+        "step": int(step),
+        "time": float(time),
+        "run_id": run_id,
+        "scene_sha256": scene_sha256,
+        **code_identity(),
+    }
+    meta["sha256"] = _digest(meta, skeleton, arrays)
     target = path_of(out_dir)
-    with atomic_path(target) as tmp:
-        with open(tmp, "wb") as f:
-            np.savez(f, __skeleton__=np.array(skeleton), **arrays)
+    folder = target.parent
+    folder.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{FILE}.", suffix=".part", dir=folder)
+    tmp = Path(tmp)
+    try:
+        os.fchmod(fd, file_mode())
+        with os.fdopen(fd, "wb") as f:
+            head = {"__meta__": np.array(json.dumps(meta)), "__skeleton__": np.array(skeleton)}
+            np.savez(f, **head, **arrays)
+            f.flush()
+            os.fsync(f.fileno())
+        read_verified(tmp)  # what is on the disk, not what was meant to be
+        if target.exists():  # keep the current one as the previous, then put the new one
+            link = folder / f".{PREVIOUS}.{os.getpid()}.part"
+            with contextlib.suppress(FileNotFoundError):
+                link.unlink()
+            os.link(target, link)
+            os.replace(link, folder / PREVIOUS)
+        os.replace(tmp, target)
+        _fsync_dir(folder)
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            tmp.unlink()
     return target
 
 
-def load(out_dir: str | Path) -> dict:
-    """The state saved by :func:`save` (arrays as NumPy arrays, no pickles)."""
-    with np.load(path_of(out_dir), allow_pickle=False) as z:
-        arrays = {k: z[k] for k in z.files}
-    skeleton = json.loads(str(arrays.pop("__skeleton__")))
-    return _unflatten(skeleton, arrays)
+def read_verified(path: str | Path) -> tuple[dict, dict]:
+    """(state, meta) of the checkpoint file ``path``, its checksum verified; a
+    :class:`CheckpointError` saying what is wrong otherwise (never a zip or NumPy error)."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"{path}: no such checkpoint")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except _READ_ERRORS as err:
+        size = path.stat().st_size
+        raise CheckpointError(
+            f"{path} is damaged ({size:,} bytes, not a whole checkpoint: "
+            f"{type(err).__name__}: {err})"
+        ) from None
+    if "__meta__" not in arrays or "__skeleton__" not in arrays:
+        raise CheckpointError(
+            f"{path} has no checksum (written by an fsi before checkpoint format {FORMAT}, "
+            "or not a checkpoint): it cannot be trusted"
+        )
+    try:
+        meta = json.loads(str(arrays.pop("__meta__")))
+        skeleton = str(arrays.pop("__skeleton__"))
+        ok = isinstance(meta, dict) and meta.get("sha256") == _digest(meta, skeleton, arrays)
+    except (ValueError, TypeError) as err:
+        raise CheckpointError(f"{path} is damaged (its header: {err})") from None
+    if not ok:
+        raise CheckpointError(
+            f"{path} is damaged: its SHA-256 does not match its content (changed after it "
+            "was written)"
+        )
+    try:
+        return _unflatten(json.loads(skeleton), arrays), meta
+    except (ValueError, TypeError, KeyError, AttributeError, ImportError) as err:
+        raise CheckpointError(f"{path} cannot be read by this fsi ({err})") from None
+
+
+def load(out_dir: str | Path, which: str = "latest") -> dict:
+    """The state saved by :func:`save`, its checksum verified (arrays as NumPy arrays)."""
+    return read_verified(path_of(out_dir, which))[0]

@@ -37,6 +37,7 @@ import os
 import shutil
 import tempfile
 import time
+import uuid
 from pathlib import Path
 
 import numpy as np
@@ -148,6 +149,7 @@ class RunOutput:
         self.scene = scene
         self.force = force
         self.started_output = False
+        self.run_id = uuid.uuid4().hex  # names this run's checkpoints (fsi.io.checkpoint)
         try:
             self.target.parent.mkdir(parents=True, exist_ok=True)
             _remove_stale_siblings(self.target)
@@ -180,6 +182,7 @@ class RunOutput:
             "version": fsi.__version__,
             "scene": self.scene.name,
             "pid": os.getpid(),
+            "run_id": self.run_id,
             "entries": self.entries,
         }
         write_json(self.directory / MANIFEST, manifest)
@@ -213,6 +216,7 @@ class RunOutput:
         for p in self.target.rglob(PART_GLOB):  # temporary files of a killed run
             p.unlink()
         self.scene, self.force, self.started_output = scene, False, True
+        self.run_id = manifest.get("run_id")
         self.started = time.perf_counter()
         self.probe_names = [p.name for p in scene.probes]
         self.rows = [list(r) for r in rows]
