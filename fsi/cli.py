@@ -45,7 +45,8 @@ EXIT_HELP = """exit codes:
   0    the run completed (check: the scene is valid)
   1    internal error (a bug: the traceback is printed; please report it)
   2    refused: bad scene or arguments, an output folder that is refused or not
-       writable, a full disk, not enough memory for the scene
+       writable, a full disk, not enough memory or disk for the scene, a resume that
+       does not fit (a completed run, a damaged checkpoint, another run's checkpoint)
   4-7  the run diverged and was stopped (4: NaN/infinity in the state, 5: fluid
        particles left the tank, 6: the time step collapsed, 7: a Newton solve failed);
        OUT/summary.json says what, where and when, and the last good snapshot is kept
@@ -146,6 +147,12 @@ def _parser() -> argparse.ArgumentParser:
         "--ignore-memory",
         action="store_true",
         help="run even when the memory estimate (fsi check) exceeds the memory available",
+    )
+    r.add_argument(
+        "--ignore-disk",
+        action="store_true",
+        help="run even when the estimate of what it writes (fsi check: snapshots, "
+        "checkpoints, probes.csv) exceeds the free space of the output folder's disk",
     )
 
     from fsi.io.render import CAMERAS, FIELDS
@@ -297,6 +304,18 @@ def _check(args) -> int:
         print(f"#     of which pair-loop buffers {buf:.3g} MB (threads x particles x 52 B)")
     if est["wall_time_s"] is not None:
         print(f"#   wall time                ≈ {resources.human_time(est['wall_time_s'])}")
+    d = est["disk"]
+    from fsi.run import default_output
+
+    out = default_output(scene)
+    free = resources.free_disk(out)
+    flag = "  EXCEEDS the free space: fsi run refuses it" if d["total_bytes"] > free else ""
+    print(
+        f"#   disk                     ≈ {resources.human_bytes(d['total_bytes'])} "
+        f"({d['snapshots']:,} snapshots x {resources.human_bytes(d['snapshot_bytes'])}, "
+        f"checkpoints {resources.human_bytes(d['checkpoint_bytes'])}; "
+        f"{resources.human_bytes(free)} free at {out}){flag}"
+    )
     return 0
 
 
@@ -324,6 +343,8 @@ def _run(args) -> int:
     if not args.ignore_memory:
         resources.check_memory(est)
     out = args.out or default_output(scene)
+    if not args.ignore_disk:
+        resources.check_disk(est, out)
     log.info("running %s -> %s", scene.name, out)
     summary = run(scene, out, force=args.force, progress=not args.quiet)
     out = Path(summary.get("directory", out))
@@ -493,7 +514,7 @@ def _main(argv: list[str] | None) -> int:
         if args.command == "study":
             return _study(args.name, args.args)
         return _module_main(BENCHES[args.name], args.args)
-    except (scenes.SceneError, OutputError, resources.NotEnoughMemoryError) as err:
+    except (scenes.SceneError, OutputError, resources.ResourceError) as err:
         print(f"fsi: error: {err}", file=sys.stderr)
         return EXIT["refused"]
     except OSError as err:

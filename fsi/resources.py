@@ -12,6 +12,21 @@ N; the wall time of 20 steps after 3 warm-up steps, one Numba thread) on spacing
 2-core development machine shared with other jobs (load ≈ 1). The constants below round
 those up; ``tests/test_reliability_resources.py`` checks b_dim against a fresh measurement.
 M_base is the interpreter with NumPy, Numba and DOLFINx loaded.
+
+Disk (what a run writes, :func:`disk_estimate`):
+
+    disk ≈ snapshots · (N · s_particle + dofs · s_dof) + 3 · N · s_checkpoint
+           + rows · 16 B · (1 + probes)
+
+snapshots = ⌊duration / output.interval⌋ + 1; s_particle = 93 B, the uncompressed particle
+.vtu (position, velocity 3 × 8 B each, density, pressure, id 8 B, kind 4 B, the vertex cell
+17 B; meshio's zlib makes it about half, measured 680 kB for 15,680 particles in motion);
+s_dof = 100 B, a shell snapshot in XDMF/HDF5 and VTU (displacement, rotation, the resultants
+and the frame: about 2 × 9 vectors of 3 × 8 B a vertex, 6 dofs a vertex); s_checkpoint =
+1200 B, a checkpoint (measured 17.9 MB for 15,680 particles: the particle arrays and the
+neighbour table), of which a run keeps two and writes a third before it replaces one; rows
+of probes.csv: one a step (or a probe_interval). :func:`check_disk` refuses a run whose
+estimate exceeds the free space of the output folder's file system.
 """
 
 from __future__ import annotations
@@ -23,6 +38,9 @@ BYTES_PER_PARTICLE = {2: 800.0, 3: 1500.0}
 SECONDS_PER_PARTICLE_STEP = {2: 1.0e-6, 3: 1.2e-6}
 BASE_MEMORY = 400e6  # B
 BYTES_PER_DOF = 2000.0  # sparse LU (MUMPS) of a shell: factors and workspace, generous
+SNAPSHOT_BYTES_PER_PARTICLE = 93.0
+SNAPSHOT_BYTES_PER_DOF = 100.0
+CHECKPOINT_BYTES_PER_PARTICLE = 1200.0
 
 
 def available_memory() -> tuple[float, float]:
@@ -61,7 +79,38 @@ def estimate(scene, dofs: int = 0, threads: int = 1) -> dict:
         "memory_bytes": float(memory),
         "rate_buffer_bytes": float(buffers),
         "wall_time_s": float(wall) if scene.has_fluid else None,
+        "disk": disk_estimate(scene, n, dofs, steps),
     }
+
+
+def disk_estimate(scene, particles: int, dofs: int, steps: int) -> dict:
+    """Bytes a run writes (module docstring): its snapshots, checkpoints and probes.csv."""
+    out = scene.output
+    dynamic = scene.has_fluid or scene.structure.analysis == "dynamic"
+    snapshots = math.floor(scene.duration / out.interval + 1e-9) + 1 if dynamic else 1
+    one = particles * SNAPSHOT_BYTES_PER_PARTICLE + dofs * SNAPSHOT_BYTES_PER_DOF
+    checkpoints = 3 * particles * CHECKPOINT_BYTES_PER_PARTICLE if dynamic else 0.0
+    rows = math.ceil(scene.duration / out.probe_interval) + 1 if out.probe_interval else steps
+    probes = 16.0 * (1 + len(scene.probes)) * rows
+    return {
+        "snapshots": snapshots,
+        "snapshot_bytes": float(one),
+        "checkpoint_bytes": float(checkpoints),
+        "probes_bytes": float(probes),
+        "total_bytes": float(snapshots * one + checkpoints + probes),
+    }
+
+
+def free_disk(directory) -> float:
+    """Free bytes (for this user) of the file system that will hold ``directory`` (its
+    nearest existing folder)."""
+    import shutil
+    from pathlib import Path
+
+    p = Path(os.path.abspath(directory))
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    return float(shutil.disk_usage(p).free)
 
 
 def human_bytes(b: float) -> str:
@@ -82,8 +131,31 @@ def human_time(s: float) -> str:
     return f"{s / 86400:.3g} days"
 
 
-class NotEnoughMemoryError(Exception):
+class ResourceError(Exception):
+    """A run that this machine cannot hold (memory, disk); the message says how to fit it."""
+
+
+class NotEnoughMemoryError(ResourceError):
     pass
+
+
+class NotEnoughDiskError(ResourceError):
+    pass
+
+
+def check_disk(est: dict, directory) -> None:
+    """Refuse a run whose output (:func:`disk_estimate`) exceeds the free space for it."""
+    d = est["disk"]
+    free = free_disk(directory)
+    if d["total_bytes"] > free:
+        raise NotEnoughDiskError(
+            f"the run writes about {human_bytes(d['total_bytes'])} to {directory} "
+            f"({d['snapshots']:,} snapshots x {human_bytes(d['snapshot_bytes'])}, checkpoints "
+            f"{human_bytes(d['checkpoint_bytes'])}, probes.csv "
+            f"{human_bytes(d['probes_bytes'])}) and its disk has {human_bytes(free)} free: "
+            "write fewer snapshots (a larger output.interval), a shorter scene.duration or a "
+            "coarser fluid.numerics.spacing, another --out, or pass --ignore-disk"
+        )
 
 
 def check_memory(est: dict) -> None:

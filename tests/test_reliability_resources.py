@@ -82,3 +82,49 @@ def test_wait_policy_passive_unless_set():
     ).stdout.strip()
     assert run(env) == "PASSIVE"
     assert run({**env, "OMP_WAIT_POLICY": "ACTIVE"}) == "ACTIVE"  # the user's choice wins
+
+
+def test_disk_estimate_bounds_what_a_run_writes(tmp_path):
+    """The disk estimate of fsi/resources.py covers the bytes a run leaves in OUT (snapshots,
+    checkpoints, probes.csv; the pictures are not counted) and is not above 4x of them.
+    Reference: the files themselves, measured after the run."""
+    from fsi import cli
+    from fsi.io import toml_writer
+
+    data = scenes.to_dict(_tank(2))
+    data["scene"]["duration"] = 0.1
+    data["output"] = {"interval": 0.02, "checkpoint_interval": 1e-9}
+    data["probe"] = [{"name": "p", "kind": "pressure", "position": [0.2, 0.0, 0.02]}]
+    path = tmp_path / "s.toml"
+    path.write_text(toml_writer.dumps(data))
+    out = tmp_path / "o"
+    assert cli.main(["-q", "run", str(path), "--out", str(out)]) == 0
+    scene = scenes.load(path)
+    est = resources.estimate(scene)["disk"]
+    written = (
+        sum(
+            p.stat().st_size
+            for sub in ("particles", "checkpoint")
+            for p in (out / sub).iterdir()
+            if p.is_file()
+        )
+        + (out / "probes.csv").stat().st_size
+    )
+    assert est["snapshots"] == len(list((out / "particles").glob("*.vtu")))
+    assert written <= est["total_bytes"] <= 4 * written, (written, est)
+
+
+def test_run_refuses_what_the_disk_cannot_hold(tmp_path, monkeypatch, capsys):
+    from fsi import cli
+    from fsi.io import toml_writer
+
+    path = tmp_path / "s.toml"
+    path.write_text(toml_writer.dumps(scenes.to_dict(_tank(2))))
+    monkeypatch.setattr(resources, "free_disk", lambda directory: 1000.0)
+    out = tmp_path / "o"
+    assert cli.main(["-q", "run", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "1 kB free" in err and "output.interval" in err and "--ignore-disk" in err
+    assert not out.exists() and not list(tmp_path.glob(".o.*"))
+    assert cli.main(["check", str(path)]) == 0
+    assert "EXCEEDS the free space" in capsys.readouterr().out
