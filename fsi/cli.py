@@ -304,6 +304,7 @@ def _check(args) -> int:
         print(f"#     of which pair-loop buffers {buf:.3g} MB (threads x particles x 52 B)")
     if est["wall_time_s"] is not None:
         print(f"#   wall time                ≈ {resources.human_time(est['wall_time_s'])}")
+    _first_yield(scene)
     d = est["disk"]
     from fsi.run import default_output
 
@@ -317,6 +318,33 @@ def _check(args) -> int:
         f"{resources.human_bytes(free)} free at {out}){flag}"
     )
     return 0
+
+
+def _first_yield(scene) -> None:
+    """Plastic walls: the elastic estimate of their peak stress under the liquid at rest
+    against the yield stress (fsi/structure/collapse.py); a warning when beyond it."""
+    if not (scene.is_coupled and any(w.material.yield_stress for w in scene.walls)):
+        return
+    from fsi.structure.collapse import first_yield
+
+    for r in first_yield(scene):
+        x = ", ".join(f"{v:.3g}" for v in r["position"])
+        ratio = r["peak_stress"] / r["yield_stress"]
+        print(
+            f"#   first yield, wall {r['wall']}    : elastic peak von Mises stress at rest "
+            f"{r['peak_stress'] / 1e6:.4g} MPa at ({x}) m = {ratio:.3g} x yield_stress "
+            f"{r['yield_stress'] / 1e6:.4g} MPa (σ = N/t ± 6M/t², fsi/structure/collapse.py)"
+        )
+        if ratio >= 1.0:
+            log.warning(
+                "wall %s: the hydrostatic initial state is beyond first yield (elastic estimate "
+                "%.3g MPa, %.3g x the yield stress %.3g MPa): the wall starts plastic and may "
+                "not carry the liquid (the run then ends diverged, exit 7)",
+                r["wall"],
+                r["peak_stress"] / 1e6,
+                ratio,
+                r["yield_stress"] / 1e6,
+            )
 
 
 def _run(args) -> int:

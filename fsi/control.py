@@ -138,6 +138,12 @@ class LoopControl:
     def diverged(self, model, err: guards.Diverged) -> None:
         """Record it; put the last good state back and write it as the final snapshot."""
         self.error = err
+        if err.reason == "newton" and self.structure is not None:  # where the walls yield
+            from fsi.structure.collapse import yielding
+
+            plastic = [p for p in self.structure.parts if p.plastic is not None]
+            if plastic:
+                err.diagnostics["yielding"] = {p.name: yielding(p) for p in plastic}
         log.error("diverged: %s", err.message)
         if self.guard is not None:
             self.guard.restore_good(self.fluid)

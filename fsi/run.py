@@ -14,7 +14,7 @@ import logging
 import time
 from pathlib import Path
 
-from fsi import driver, signals
+from fsi import driver, guard, signals
 from fsi import scene as scenes
 from fsi.io import RunOutput
 from fsi.io.report import PICTURE_ENTRIES, make_pictures
@@ -98,7 +98,11 @@ def run(
         if not scene.has_fluid and scene.structure.analysis != "dynamic":
             return _pictures(_run_structure_analysis(scene, out), out)
         t0 = time.perf_counter()
-        model = driver.model_for(scene)
+        try:
+            model = driver.model_for(scene)
+        except guard.Diverged as err:  # the walls cannot carry the liquid at rest
+            summary = _diverged_in_setup(scene, out, err, time.perf_counter() - t0)
+            return _pictures(summary, out) if pictures else summary
         setup_s = time.perf_counter() - t0
         # from the moment the run is in place a signal only asks the loop to stop (it then
         # writes the summary): raised there, it would leave a run folder without one
@@ -110,6 +114,37 @@ def run(
             finally:
                 bar.close()
         return _pictures(summary, out) if pictures else summary
+
+
+def _diverged_in_setup(scene, out: RunOutput, err: guard.Diverged, setup_s: float) -> dict:
+    """A run whose initial static state failed (fsi.structure.collapse): the folder put in
+    place with the last converged increment of the failing part as its shell snapshot at
+    t = 0 and a summary with status "diverged" (exit 7)."""
+    log.error("diverged: %s", err.message)
+    out.start()
+    part = getattr(err, "part", None)
+    w = getattr(getattr(part, "plastic", None), "w", None)
+    if w is not None:
+        from fsi.io.shell import ShellSeries
+
+        series = ShellSeries(part.model, out.shell_dir, f"{part.name}.xdmf")
+        try:
+            series.write(0.0, w)
+        finally:
+            series.close()
+    extra = {
+        "status": "diverged",
+        "time": 0.0,
+        "steps": 0,
+        "setup_time_s": setup_s,
+        "loop_time_s": 0.0,
+        "model": "coupled" if scene.is_coupled else "structure",
+        "diverged": err.as_dict(),
+        "checkpoints": 0,
+        "directory": str(out.directory),
+        "plots": [],
+    }
+    return out.finish(extra)
 
 
 def _pictures(summary: dict, out: RunOutput) -> dict:

@@ -164,11 +164,9 @@ def initial_state(part, scene):
         nz = np.flatnonzero(part._point_forces)
         pts = list(pts) + list(zip(nz.tolist(), part._point_forces[nz].tolist(), strict=True))
     if part.plastic is not None:  # the plastic static state, history committed
-        from .plastic_shell import solve_static
+        from .collapse import plastic_initial_state
 
-        lams = np.linspace(0.0, 1.0, scene.structure.load_steps + 1)[1:]
-        part._w0, _, solver = solve_static(m, part.plastic, L, lams, pts)
-        solver.destroy()
+        part._w0 = plastic_initial_state(part, scene, L, pts)  # StaticCollapse: not carried
     else:
         part._w0 = m.solve_static(L, pts)
     return part._w0
