@@ -330,10 +330,12 @@ def _first_yield(scene) -> None:
     for r in first_yield(scene):
         x = ", ".join(f"{v:.3g}" for v in r["position"])
         ratio = r["peak_stress"] / r["yield_stress"]
+        flag = "  BEYOND FIRST YIELD at rest" if ratio >= 1.0 else ""
         print(
             f"#   first yield, wall {r['wall']}    : elastic peak von Mises stress at rest "
             f"{r['peak_stress'] / 1e6:.4g} MPa at ({x}) m = {ratio:.3g} x yield_stress "
             f"{r['yield_stress'] / 1e6:.4g} MPa (σ = N/t ± 6M/t², fsi/structure/collapse.py)"
+            f"{flag}"
         )
         if ratio >= 1.0:
             log.warning(
