@@ -37,6 +37,14 @@ def fluid_solver(model):
     return f if hasattr(f, "pos") else None
 
 
+def shell_model(model):
+    """The driver's StructureModel inside a model (its shell output series), or None."""
+    if hasattr(model, "series_entries"):
+        return model
+    inner = getattr(model, "structure", None)
+    return inner if hasattr(inner, "series_entries") else None
+
+
 def structure_solver(model):
     s = getattr(model, "structure", None)
     s = getattr(s, "structure", s)  # CoupledModel.structure is a StructureModel
@@ -121,6 +129,7 @@ class LoopControl:
             "loop": loop,
             "rows": self.out.rows,
             "pvd": self.out.pvd_entries(),
+            "shell_pvd": shell_model(model).series_entries() if shell_model(model) else {},
         }
         if self._scene_sha256 is None:
             self._scene_sha256 = checkpoint.scene_sha256(self.out.directory / "scene.resolved.toml")

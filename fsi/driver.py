@@ -132,6 +132,21 @@ class StructureModel:
         for s in (self._series or {}).values():
             s.close()
 
+    def series_entries(self) -> dict:
+        """The (t, file) entries of each part's VTU series so far (for a checkpoint)."""
+        return {k: [list(e) for e in s.vtu.entries] for k, s in (self._series or {}).items()}
+
+    def resume_series(self, out, entries: dict) -> None:
+        """Continue the VTU series of a resumed run after ``entries`` (its checkpoint's); the
+        XDMF file holds the snapshots from the resume on."""
+        from fsi.io.shell import ShellSeries
+
+        self._series = {}
+        for p in self.structure.parts:
+            series = ShellSeries(p.model, out.shell_dir, f"{p.name}.xdmf")
+            series.vtu.entries = [(float(t), str(f)) for t, f in entries.get(p.name, [])]
+            self._series[p.name] = series
+
     def plots(self, out) -> list:
         return []
 

@@ -189,6 +189,10 @@ def resume(
     t0 = time.perf_counter()
     model = driver.model_for(scene)
     model.restore_state(state["model"])
+    from fsi.control import shell_model
+
+    if shell_model(model) is not None and state.get("shell_pvd"):
+        shell_model(model).resume_series(out, state["shell_pvd"])
     setup_s = time.perf_counter() - t0
     log.info(
         "resumed %s at t = %.6g s (step %d) from %s", scene.name, model.time, model.steps, path

@@ -215,6 +215,8 @@ class RunOutput:
             raise OutputError(f"{directory}: not the folder of an fsi run (no {MANIFEST})")
         for p in self.target.rglob(PART_GLOB):  # temporary files of a killed run
             p.unlink()
+        for p in self.target.glob("shell/.tmp-*"):  # a killed run's unfinished XDMF series
+            shutil.rmtree(p, ignore_errors=True)
         self.scene, self.force, self.started_output = scene, False, True
         self.run_id = manifest.get("run_id")
         self.started = time.perf_counter()
