@@ -251,7 +251,7 @@ def _offer_previous(out_dir: Path, which: str) -> str:
         return ""
     prev = checkpoint.path_of(out_dir, "previous")
     try:
-        meta = checkpoint.read_verified(prev)[1]
+        meta = checkpoint.read_verified(prev, keep=False)[1]
     except checkpoint.CheckpointError:
         return "; there is no whole previous checkpoint either" if prev.exists() else ""
     return (

@@ -130,7 +130,9 @@ def _unflatten(node, arrays: dict):
     raise ValueError(f"checkpoint: unknown node {sorted(node)}")
 
 
-def _digest(meta: dict, skeleton: str, arrays: dict) -> str:
+def _digest(meta: dict, skeleton: str, arrays) -> str:
+    """SHA-256 of the header (less its own checksum), the JSON and the arrays in name order;
+    ``arrays``: a mapping, read one entry at a time (an open .npz reads each on access)."""
     h = hashlib.sha256()
     body = {k: v for k, v in meta.items() if k != "sha256"}
     h.update(json.dumps(body, sort_keys=True).encode() + b"\0")
@@ -140,6 +142,20 @@ def _digest(meta: dict, skeleton: str, arrays: dict) -> str:
         h.update(f"{key}:{a.dtype.str}:{a.shape}\0".encode())
         h.update(a.data if a.size else b"")
     return h.hexdigest()
+
+
+class _Entries:
+    """The arrays of an open .npz but its two JSON entries, read when accessed."""
+
+    def __init__(self, z):
+        self.z = z
+        self.keys = [k for k in z.files if k not in ("__meta__", "__skeleton__")]
+
+    def __iter__(self):
+        return iter(self.keys)
+
+    def __getitem__(self, key):
+        return self.z[key]
 
 
 def _fsync_dir(path: Path) -> None:
@@ -186,7 +202,7 @@ def save(
             np.savez(f, **head, **arrays)
             f.flush()
             os.fsync(f.fileno())
-        read_verified(tmp)  # what is on the disk, not what was meant to be
+        read_verified(tmp, keep=False)  # what is on the disk, not what was meant to be
         if target.exists():  # keep the current one as the previous, then put the new one
             link = folder / f".{PREVIOUS}.{os.getpid()}.part"
             with contextlib.suppress(FileNotFoundError):
@@ -201,37 +217,38 @@ def save(
     return target
 
 
-def read_verified(path: str | Path) -> tuple[dict, dict]:
+def read_verified(path: str | Path, keep: bool = True) -> tuple[dict | None, dict]:
     """(state, meta) of the checkpoint file ``path``, its checksum verified; a
-    :class:`CheckpointError` saying what is wrong otherwise (never a zip or NumPy error)."""
+    :class:`CheckpointError` saying what is wrong otherwise (never a zip or NumPy error).
+    ``keep=False``: verify only (state None; one array in memory at a time)."""
     path = Path(path)
     if not path.is_file():
         raise CheckpointError(f"{path}: no such checkpoint")
     try:
         with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
-    except _READ_ERRORS as err:
+            if "__meta__" not in z.files or "__skeleton__" not in z.files:
+                raise CheckpointError(
+                    f"{path} has no checksum (written by an fsi before checkpoint format "
+                    f"{FORMAT}, or not a checkpoint): it cannot be trusted"
+                )
+            meta = json.loads(str(z["__meta__"]))
+            skeleton = str(z["__skeleton__"])
+            entries = _Entries(z)
+            arrays = {k: entries[k] for k in entries} if keep else entries
+            ok = isinstance(meta, dict) and meta.get("sha256") == _digest(meta, skeleton, arrays)
+    except _READ_ERRORS + (TypeError,) as err:
         size = path.stat().st_size
         raise CheckpointError(
             f"{path} is damaged ({size:,} bytes, not a whole checkpoint: "
             f"{type(err).__name__}: {err})"
         ) from None
-    if "__meta__" not in arrays or "__skeleton__" not in arrays:
-        raise CheckpointError(
-            f"{path} has no checksum (written by an fsi before checkpoint format {FORMAT}, "
-            "or not a checkpoint): it cannot be trusted"
-        )
-    try:
-        meta = json.loads(str(arrays.pop("__meta__")))
-        skeleton = str(arrays.pop("__skeleton__"))
-        ok = isinstance(meta, dict) and meta.get("sha256") == _digest(meta, skeleton, arrays)
-    except (ValueError, TypeError) as err:
-        raise CheckpointError(f"{path} is damaged (its header: {err})") from None
     if not ok:
         raise CheckpointError(
             f"{path} is damaged: its SHA-256 does not match its content (changed after it "
             "was written)"
         )
+    if not keep:
+        return None, meta
     try:
         return _unflatten(json.loads(skeleton), arrays), meta
     except (ValueError, TypeError, KeyError, AttributeError, ImportError) as err:
