@@ -127,7 +127,8 @@ class LoopControl:
         state = {
             "model": model.save_state(),
             "loop": loop,
-            "rows": self.out.rows,
+            # one float array, not JSON: a checkpoint's JSON stays small however long the run
+            "rows": np.array(self.out.rows, dtype=np.float64),
             "pvd": self.out.pvd_entries(),
             "shell_pvd": shell_model(model).series_entries() if shell_model(model) else {},
         }

@@ -221,7 +221,7 @@ class RunOutput:
         self.run_id = manifest.get("run_id")
         self.started = time.perf_counter()
         self.probe_names = [p.name for p in scene.probes]
-        self.rows = [list(r) for r in rows]
+        self.rows = [[float(v) for v in r] for r in rows]  # an array (n, 1 + probes) or lists
         self._flushed = -1
         self.entries = list(manifest.get("entries", []))
         self._particles = None
