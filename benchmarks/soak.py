@@ -82,7 +82,8 @@ def main(argv=None) -> int:
     cmd = [str(fsi), "-q", "run", args.scene, "--out", str(args.run_dir), "--force"]
     cmd += ["--set", f"fluid.numerics.spacing={args.spacing}", "--set", "fluid.numerics.threads=1"]
     cmd += ["--set", "scene.duration=100000.0", "--set", f"output.interval={args.interval}"]
-    cmd += ["--set", f"output.checkpoint_interval={args.checkpoint}", "--ignore-memory"]
+    cmd += ["--set", f"output.checkpoint_interval={args.checkpoint}"]
+    cmd += ["--ignore-memory", "--ignore-disk"]  # stopped after --minutes, long before either
     env = {**os.environ, "NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
     load0 = os.getloadavg()
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
