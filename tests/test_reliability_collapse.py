@@ -82,3 +82,30 @@ def test_newton_failure_during_the_run_says_where_it_yields(tmp_path, plate, mon
     assert s["status"] == "diverged" and s["diverged"]["reason"] == "newton"
     y = s["diverged"]["yielding"]["plate"]
     assert y["max_equivalent_plastic_strain"] >= 0 and len(y["position"]) == 3
+
+
+def test_first_yield_estimate_of_a_cantilever_wall():
+    """The 2D wall clamped at the bottom, free at the top, under 0.3 m of water: statically
+    determinate, M(z) = ρ g (H − z)³ / 6 per unit width, σ = 6 M / t² at the faces (the
+    Timoshenko beam has the same moment). The estimate is that stress at the midpoint of the
+    cell where it is largest (the first cell above the clamp), within 1 %."""
+    from fsi.structure.collapse import first_yield
+
+    wall = {"side": "x+", "thickness": 0.02, "elements": 12,
+            "material": {"E": 2.1e11, "nu": 0.3, "density": 7850.0, "yield_stress": 1e5},
+            "supports": {"bottom": "clamped", "top": "free"}}  # fmt: skip
+    scene = scenes.from_dict(
+        {
+            "scene": {"name": "c", "dimension": 2, "duration": 0.1},
+            "tank": {"length": 0.8, "height": 0.6, "fill_depth": 0.3},
+            "fluid": {"numerics": {"spacing": 0.05}},
+            "wall": [wall],
+            "structure": {"numerics": {"analysis": "dynamic", "time_step": 1e-3}},
+        }
+    )
+    (r,) = first_yield(scene)
+    z = r["position"][2]
+    assert z == pytest.approx(0.6 / 12 / 2)  # the first cell, at the clamp
+    exact = 1000.0 * 9.81 * (0.3 - z) ** 3 / 6 * 6 / 0.02**2
+    assert r["peak_stress"] == pytest.approx(exact, rel=0.01)
+    assert r["yield_stress"] == 1e5

@@ -20,7 +20,10 @@ of the liquid at rest (a linear static solve of the part as the run builds it, t
 pressure replaced by its value at rest), its peak von Mises stress at the two faces
 σ = N/t ± 6 M/t² (Kirchhoff's plate stresses from the resultants of each cell, e.g. Timoshenko
 & Woinowsky-Krieger, *Theory of Plates and Shells*, eq. 10.2), against the yield stress σ_y
-(the Hill coefficients are not used: the estimate is for isotropic yielding). A peak above
+(the Hill coefficients are not used: the estimate is for isotropic yielding). The resultants
+are the cells' (DG0, at the cell midpoints), so the peak at a clamped edge is that of the
+first cell's midpoint: an underestimate on a coarse wall mesh (a cantilever strip of 12 cells
+under 0.3 m of water: 0.78 of the stress at the clamp). A peak above
 σ_y means the hydrostatic initial state is beyond first yield: the wall starts plastic, and
 may not carry the liquid at all.
 """
