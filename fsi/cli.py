@@ -36,7 +36,7 @@ EXIT = {
     "nonfinite": 4,  # diverged: NaN or infinity in the state
     "left_domain": 5,  # diverged: more fluid particles left the tank than tolerated
     "dt_collapse": 6,  # diverged: the time step fell below its floor
-    "newton": 7,  # diverged: a Newton solve of the structure failed
+    "newton": 7,  # diverged: a Newton solve of the structure failed (or it cannot carry its load)
     "SIGINT": 130,
     "SIGTERM": 143,
 }
@@ -48,7 +48,8 @@ EXIT_HELP = """exit codes:
        writable, a full disk, not enough memory or disk for the scene, a resume that
        does not fit (a completed run, a damaged checkpoint, another run's checkpoint)
   4-7  the run diverged and was stopped (4: NaN/infinity in the state, 5: fluid
-       particles left the tank, 6: the time step collapsed, 7: a Newton solve failed);
+       particles left the tank, 6: the time step collapsed, 7: a Newton solve of the
+       structure failed, or the structure cannot carry its load);
        OUT/summary.json says what, where and when, and the last good snapshot is kept
   130  stopped by Ctrl-C (SIGINT), 143 stopped by SIGTERM: the files written are whole
        and OUT/summary.json says where the run stopped"""
