@@ -9,9 +9,9 @@ at every halving (:class:`~fsi.structure.newton.NewtonDivergence`), or λ stalls
 requested factor at the collapse plateau, the increments accepted getting ever smaller (the
 mechanism's load–deflection curve is flat there). The second is caught by a bound on the
 increments accepted in one requested step, ``STALL_INCREMENTS``: a load step of a structure
-that carries its load needs a few (cut back at most 8 times in a row). Either way
-:class:`StaticCollapse` is raised, a divergence of the run with the load factor reached, the
-part and where it yields (:func:`yielding`); the part's plastic section keeps the last
+that carries its load needs a few, at most about 17 after the 8 cuts in a row the solver
+allows. Either way :class:`StaticCollapse` is raised, a divergence of the run with the load
+factor reached, the part and where it yields (:func:`yielding`); the part's plastic section keeps the last
 converged increment (its Newton iterate ``plastic.w`` and the committed history), which the
 runner writes as the last good state.
 
@@ -34,7 +34,9 @@ import numpy as np
 
 from fsi.guard import Diverged
 
-STALL_INCREMENTS = 16  # accepted increments in one requested load step: beyond, λ stalls
+# accepted increments in one requested load step beyond which λ stalls: a step cut back 8 times
+# in a row is back at its nominal size after about 16 (the solver doubles it after two easy ones)
+STALL_INCREMENTS = 24
 
 
 class StaticCollapse(Diverged):
