@@ -187,7 +187,10 @@ def resume(
         log.warning("resuming anyway (--force): %s", what)
     out = RunOutput.resume(out_dir, scene, state["rows"], state["pvd"])
     t0 = time.perf_counter()
-    model = driver.model_for(scene)
+    try:
+        model = driver.model_for(scene)
+    except guard.Diverged as err:  # an edited scene (--force) whose walls cannot carry it
+        return _pictures(_diverged_in_setup(scene, out, err, time.perf_counter() - t0), out)
     model.restore_state(state["model"])
     from fsi.control import shell_model
 
