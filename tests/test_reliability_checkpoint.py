@@ -244,3 +244,18 @@ def test_resume_without_checkpoints(finished, tmp_path, capsys):
     shutil.rmtree(out / checkpoint.FOLDER)
     assert _resume(out) == cli.EXIT["refused"]
     assert "no checkpoint/state.npz to resume from" in capsys.readouterr().err
+
+
+def test_resume_whose_model_cannot_be_set_up_diverges(finished, tmp_path, monkeypatch):
+    """A resumed scene whose initial static state fails (fsi.structure.collapse raises a
+    Diverged while the model is built) ends as a divergence, exit 7, not a traceback."""
+    from fsi import driver, guard
+
+    def collapse(scene):
+        raise guard.Diverged("newton", "structure: the wall cannot carry the liquid", time=0.0)
+
+    out = _stopped(finished, tmp_path)
+    monkeypatch.setattr(driver, "model_for", collapse)
+    assert _resume(out) == cli.EXIT["newton"]
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "diverged" and s["diverged"]["reason"] == "newton"
