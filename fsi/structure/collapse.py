@@ -11,9 +11,9 @@ mechanism's load–deflection curve is flat there). The second is caught by a bo
 increments accepted in one requested step, ``STALL_INCREMENTS``: a load step of a structure
 that carries its load needs a few, at most about 17 after the 8 cuts in a row the solver
 allows. Either way :class:`StaticCollapse` is raised, a divergence of the run with the load
-factor reached, the part and where it yields (:func:`yielding`); the part's plastic section keeps the last
-converged increment (its Newton iterate ``plastic.w`` and the committed history), which the
-runner writes as the last good state.
+factor reached, the part and where it yields (:func:`yielding`); the part's plastic section
+keeps the last converged increment (its Newton iterate ``plastic.w`` and the committed
+history), which the runner writes as the last good state.
 
 First yield (:func:`first_yield`). The elastic wall under the hydrostatic pressure ρ g (H − z)
 of the liquid at rest (a linear static solve of the part as the run builds it, the fluid's
