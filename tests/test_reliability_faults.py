@@ -91,7 +91,7 @@ def _faults(root, tmp_path, scene, kills, seed):
 @pytest.mark.slow
 def test_2d_run_killed_and_resumed_is_identical(root, tmp_path):
     data = copy.deepcopy(RIGID_2D)
-    data["scene"]["duration"] = 1.5
+    data["scene"]["duration"] = 3.0  # long enough for three kills on a fast machine
     data["fluid"]["numerics"]["threads"] = 1
     data["output"] = {"interval": 0.1, "checkpoint_interval": INTERVAL_MIN}
     scene = tmp_path / "scene.toml"
