@@ -39,7 +39,7 @@ EXIT = {
     "nonfinite": 4,  # diverged: NaN or infinity in the state
     "left_domain": 5,  # diverged: more fluid particles left the tank than tolerated
     "dt_collapse": 6,  # diverged: the time step fell below its floor
-    "newton": 7,  # diverged: a Newton solve of the structure failed
+    "newton": 7,  # diverged: a Newton solve of the structure failed (or it cannot carry its load)
     "SIGINT": 130,
     "SIGTERM": 143,
 }
@@ -48,10 +48,12 @@ EXIT_HELP = """exit codes:
   0    the run completed (check: the scene is valid)
   1    internal error (a bug: the traceback is printed; please report it)
   2    refused: bad scene or arguments, an output folder that is refused or not
-       writable, a full disk, not enough memory for the scene
+       writable, a full disk, not enough memory or disk for the scene, a resume that
+       does not fit (a completed run, a damaged checkpoint, another run's checkpoint)
   3    fsi sweep: some cases failed, diverged or were stopped (OUT/sweep.csv says which)
   4-7  the run diverged and was stopped (4: NaN/infinity in the state, 5: fluid
-       particles left the tank, 6: the time step collapsed, 7: a Newton solve failed);
+       particles left the tank, 6: the time step collapsed, 7: a Newton solve of the
+       structure failed, or the structure cannot carry its load);
        OUT/summary.json says what, where and when, and the last good snapshot is kept
   130  stopped by Ctrl-C (SIGINT), 143 stopped by SIGTERM: the files written are whole
        and OUT/summary.json says where the run stopped"""
@@ -66,10 +68,11 @@ SET_HELP = (
 )
 
 FORCE_HELP = (
-    "replace an earlier fsi run in the output folder. Only a folder with the manifest.json "
-    "of an fsi run and nothing but the entries that manifest lists is replaced; any other "
-    "non-empty folder is refused, --force or not. The old run is removed only once the new "
-    "one has been set up (it is written beside it and swapped in)."
+    "with --resume: resume even from a checkpoint of another run, scene or fsi version (what "
+    "differs is logged). Otherwise: replace an earlier fsi run in the output folder. Only a "
+    "folder with the manifest.json of an fsi run and nothing but the entries that manifest "
+    "lists is replaced; any other non-empty folder is refused, --force or not. The old run is "
+    "removed only once the new one has been set up (it is written beside it and swapped in)."
 )
 
 
@@ -132,7 +135,17 @@ def _parser() -> argparse.ArgumentParser:
         type=Path,
         metavar="OUT",
         help="continue the stopped run in OUT from its checkpoint (OUT/checkpoint/state.npz, "
-        "written at a stop and every output.checkpoint_interval minutes); no SCENE then",
+        "written at a stop and every output.checkpoint_interval minutes); no SCENE then. "
+        "Refused (exit 2, the folder unchanged) for a run that completed or diverged, a "
+        "damaged checkpoint (checksum), and, unless --force, a checkpoint of another run, "
+        "another scene.resolved.toml or another fsi (version or source hash)",
+    )
+    r.add_argument(
+        "--checkpoint",
+        choices=("latest", "previous"),
+        default="latest",
+        help="with --resume: the checkpoint to resume from; 'previous' is the one before the "
+        "latest (OUT/checkpoint/state.prev.npz), kept for when the latest is damaged",
     )
     r.add_argument(
         "--out",
@@ -147,6 +160,12 @@ def _parser() -> argparse.ArgumentParser:
         "--ignore-memory",
         action="store_true",
         help="run even when the memory estimate (fsi check) exceeds the memory available",
+    )
+    r.add_argument(
+        "--ignore-disk",
+        action="store_true",
+        help="run even when the estimate of what it writes (fsi check: snapshots, "
+        "checkpoints, probes.csv) exceeds the free space of the output folder's disk",
     )
 
     from fsi.io.render import CAMERAS, FIELDS
@@ -310,7 +329,49 @@ def _check(args) -> int:
         print(f"#     of which pair-loop buffers {buf:.3g} MB (threads x particles x 52 B)")
     if est["wall_time_s"] is not None:
         print(f"#   wall time                ≈ {resources.human_time(est['wall_time_s'])}")
+    _first_yield(scene)
+    d = est["disk"]
+    from fsi.run import default_output
+
+    out = default_output(scene)
+    free = resources.free_disk(out)
+    flag = "  EXCEEDS the free space: fsi run refuses it" if d["total_bytes"] > free else ""
+    print(
+        f"#   disk                     ≈ {resources.human_bytes(d['total_bytes'])} "
+        f"({d['snapshots']:,} snapshots x {resources.human_bytes(d['snapshot_bytes'])}, "
+        f"checkpoints {resources.human_bytes(d['checkpoint_bytes'])}; "
+        f"{resources.human_bytes(free)} free at {out}){flag}"
+    )
     return 0
+
+
+def _first_yield(scene) -> None:
+    """Plastic walls: the elastic estimate of their peak stress under the liquid at rest
+    against the yield stress (fsi/structure/collapse.py); a warning when beyond it."""
+    if not (scene.is_coupled and any(w.material.yield_stress for w in scene.walls)):
+        return
+    from fsi.structure.collapse import first_yield
+
+    for r in first_yield(scene):
+        x = ", ".join(f"{v:.3g}" for v in r["position"])
+        ratio = r["peak_stress"] / r["yield_stress"]
+        flag = "  BEYOND FIRST YIELD at rest" if ratio >= 1.0 else ""
+        print(
+            f"#   first yield, wall {r['wall']}    : elastic peak von Mises stress at rest "
+            f"{r['peak_stress'] / 1e6:.4g} MPa at ({x}) m = {ratio:.3g} x yield_stress "
+            f"{r['yield_stress'] / 1e6:.4g} MPa (σ = N/t ± 6M/t², fsi/structure/collapse.py)"
+            f"{flag}"
+        )
+        if ratio >= 1.0:
+            log.warning(
+                "wall %s: the hydrostatic initial state is beyond first yield (elastic estimate "
+                "%.3g MPa, %.3g x the yield stress %.3g MPa): the wall starts plastic and may "
+                "not carry the liquid (the run then ends diverged, exit 7)",
+                r["wall"],
+                r["peak_stress"] / 1e6,
+                ratio,
+                r["yield_stress"] / 1e6,
+            )
 
 
 def _run(args) -> int:
@@ -319,13 +380,17 @@ def _run(args) -> int:
     from fsi.run import default_output, quick_variant, resume, run
 
     if args.resume is not None:
-        if args.scene is not None or args.set or args.quick or args.out or args.force:
-            raise scenes.SceneError("--resume OUT takes no SCENE, --set, --quick, --out, --force")
-        summary = resume(args.resume, progress=not args.quiet)
+        if args.scene is not None or args.set or args.quick or args.out:
+            raise scenes.SceneError("--resume OUT takes no SCENE, --set, --quick, --out")
+        summary = resume(
+            args.resume, progress=not args.quiet, force=args.force, which=args.checkpoint
+        )
         print(f"\n{summary['scene']}: {summary['status']} (resumed) at t = {summary['time']:.6g} s")
         return exit_code(summary)
     if args.scene is None:
         raise scenes.SceneError("fsi run: give a SCENE file (or --resume OUT)")
+    if args.checkpoint != "latest":
+        raise scenes.SceneError("--checkpoint goes with --resume OUT")
     scene = _load(args)
     if args.quick:
         scene = quick_variant(scene)
@@ -333,6 +398,8 @@ def _run(args) -> int:
     if not args.ignore_memory:
         resources.check_memory(est)
     out = args.out or default_output(scene)
+    if not args.ignore_disk:
+        resources.check_disk(est, out)
     log.info("running %s -> %s", scene.name, out)
     summary = run(scene, out, force=args.force, progress=not args.quiet)
     out = Path(summary.get("directory", out))
@@ -510,7 +577,7 @@ def _main(argv: list[str] | None) -> int:
 
             return sweep.main(args, quiet=args.quiet)
         return _module_main(BENCHES[args.name], args.args)
-    except (scenes.SceneError, OutputError, resources.NotEnoughMemoryError) as err:
+    except (scenes.SceneError, OutputError, resources.ResourceError) as err:
         print(f"fsi: error: {err}", file=sys.stderr)
         return EXIT["refused"]
     except OSError as err:

@@ -9,7 +9,8 @@ divergence guard, stop signals, probe flushes and checkpoints (issue 9).
     diverged      put the last good state back and write it as the final snapshot
 
 The checkpoint holds ``model.save_state()``, the loop's next probe and snapshot times, the
-probe rows and the particle series so far (fsi.io.checkpoint).
+probe rows and the particle series so far, with the step, the time, the run's id and the hash
+of its scene.resolved.toml that it belongs to (fsi.io.checkpoint).
 """
 
 from __future__ import annotations
@@ -36,6 +37,14 @@ def fluid_solver(model):
     return f if hasattr(f, "pos") else None
 
 
+def shell_model(model):
+    """The driver's StructureModel inside a model (its shell output series), or None."""
+    if hasattr(model, "series_entries"):
+        return model
+    inner = getattr(model, "structure", None)
+    return inner if hasattr(inner, "series_entries") else None
+
+
 def structure_solver(model):
     s = getattr(model, "structure", None)
     s = getattr(s, "structure", s)  # CoupledModel.structure is a StructureModel
@@ -56,6 +65,7 @@ class LoopControl:
         self.checkpoints = 0
         self.last_snapshot = -float("inf")
         self.good_time = 0.0
+        self._scene_sha256: str | None = None
 
     # -- per step -------------------------------------------------------------------------------
     def tick(self, snapshot_time: float | None = None) -> None:
@@ -117,16 +127,33 @@ class LoopControl:
         state = {
             "model": model.save_state(),
             "loop": loop,
-            "rows": self.out.rows,
+            # one float array, not JSON: a checkpoint's JSON stays small however long the run
+            "rows": np.array(self.out.rows, dtype=np.float64),
             "pvd": self.out.pvd_entries(),
+            "shell_pvd": shell_model(model).series_entries() if shell_model(model) else {},
         }
-        checkpoint.save(self.out.directory, state)
+        if self._scene_sha256 is None:
+            self._scene_sha256 = checkpoint.scene_sha256(self.out.directory / "scene.resolved.toml")
+        checkpoint.save(
+            self.out.directory,
+            state,
+            step=model.steps,
+            time=model.time,
+            run_id=getattr(self.out, "run_id", None),
+            scene_sha256=self._scene_sha256,
+        )
         self.checkpoints += 1
 
     # -- a divergence ---------------------------------------------------------------------------
     def diverged(self, model, err: guards.Diverged) -> None:
         """Record it; put the last good state back and write it as the final snapshot."""
         self.error = err
+        if err.reason == "newton" and self.structure is not None:  # where the walls yield
+            from fsi.structure.collapse import yielding
+
+            plastic = [p for p in self.structure.parts if p.plastic is not None]
+            if plastic:
+                err.diagnostics["yielding"] = {p.name: yielding(p) for p in plastic}
         log.error("diverged: %s", err.message)
         if self.guard is not None:
             self.guard.restore_good(self.fluid)
