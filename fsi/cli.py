@@ -283,7 +283,7 @@ def _check(args) -> int:
     print(f"{mem} ({resources.human_bytes(avail)} available){flag}")
     if est["rate_buffer_bytes"]:
         buf = est["rate_buffer_bytes"] / 1e6
-        print(f"#     of which pair-loop buffers {buf:.3g} MB (threads x particles x 52 B)")
+        print(f"#     of which pair-loop buffers {buf:.3g} MB (particles x 128 B)")
     if est["wall_time_s"] is not None:
         print(f"#   wall time                ≈ {resources.human_time(est['wall_time_s'])}")
     return 0

@@ -299,14 +299,20 @@ def model_for(scene):
     return StructureModel(scene)
 
 
-def drive(model, scene, out, progress=None, control=None, loop=None) -> str:
+def drive(model, scene, out, progress=None, control=None, loop=None, threads=None) -> str:
     """The time loop (module docstring); returns "complete", "interrupted" or "diverged".
 
     ``loop``: the next probe and snapshot times of a resumed run (from its checkpoint).
+    ``threads``: the `fsi.threads.ThreadPolicy` that sets the Numba thread count of every
+    step (default: the scene's ``fluid.numerics.threads``); the count before is given back.
     """
     from contextlib import nullcontext
 
     from fsi import guard, signals
+    from fsi import threads as thread_policy
+
+    policy = thread_policy.for_scene(scene) if threads is None else threads
+    policy.start()
 
     every, snap_every = scene.output.probe_interval, scene.output.interval
     next_probe, next_snap = (loop["next_probe"], loop["next_snap"]) if loop else (0.0, 0.0)
@@ -332,7 +338,7 @@ def drive(model, scene, out, progress=None, control=None, loop=None) -> str:
                 if control is not None:
                     control.before_step(model)
                 try:
-                    model.step()
+                    policy.step(model.step)
                 except RuntimeError as err:
                     failure = guard.newton_failure(err, model.time)
                     if failure is None or control is None:
@@ -351,6 +357,7 @@ def drive(model, scene, out, progress=None, control=None, loop=None) -> str:
         status = "interrupted"
         log.warning("interrupted at t = %.4f s: writing what was computed", model.time)
     finally:
+        policy.stop()
         model.close()
     return status
 
@@ -366,17 +373,19 @@ def with_amplitudes(stats: dict, scene: scenes.Scene) -> dict:
 def run_model(model, scene, out, progress=None, setup_s: float = 0.0, loop=None) -> dict:
     """Drive a model (guarded, see fsi.control) and write its summary and plots."""
     from fsi import signals
+    from fsi import threads as thread_policy
     from fsi.control import LoopControl
 
     control = LoopControl(model, scene, out)
+    policy = thread_policy.for_scene(scene)
     t_loop = time.perf_counter()
-    status = drive(model, scene, out, progress, control, loop)
+    status = drive(model, scene, out, progress, control, loop, threads=policy)
     loop_s = time.perf_counter() - t_loop
     with signals.deferred():  # a further signal now: noted, the summary is still written
-        return _finish(model, scene, out, status, control, setup_s, loop_s)
+        return _finish(model, scene, out, status, control, setup_s, loop_s, policy)
 
 
-def _finish(model, scene, out, status, control, setup_s, loop_s) -> dict:
+def _finish(model, scene, out, status, control, setup_s, loop_s, policy) -> dict:
     level = scene.tank.fill_depth if scene.has_fluid else None
     plots = probe_plots(out.rows, scene.probes, out.plots_dir, level)
     plots += model.plots(out)
@@ -387,6 +396,7 @@ def _finish(model, scene, out, status, control, setup_s, loop_s) -> dict:
         "setup_time_s": setup_s,
         "loop_time_s": loop_s,
         **model.summary(),
+        **policy.summary(),
         "plots": [str(p.relative_to(out.directory)) for p in plots],
     }
     if scene.has_fluid:

@@ -1,8 +1,8 @@
 """What a scene will cost before it runs: particles, degrees of freedom, steps, memory, time.
 
-    memory ≈ M_base + N · b_dim + N · 52 B · threads
+    memory ≈ M_base + N · b_dim + N · 128 B
                                            N = fluid + boundary particles; the last term is
-                                           the per-thread buffer of the symmetric pair loop
+                                           the accumulator of the symmetric pair loop
     wall   ≈ steps · N · c_dim / threads   steps ≈ duration / Δt_rest (a lower bound: Δt
                                            shrinks when the liquid moves, eq. 12)
 
@@ -48,10 +48,10 @@ def estimate(scene, dofs: int = 0, threads: int = 1) -> dict:
     if scene.has_structure and scene.structure.analysis == "dynamic" and not scene.has_fluid:
         steps = math.ceil(scene.duration / scene.structure.time_step)
     buffers = 0
-    if scene.has_fluid:  # the per-thread accumulators of the symmetric pair loop
+    if scene.has_fluid:  # the accumulator of the symmetric pair loop (any thread count)
         from fsi.fluid.equations import buffer_bytes
 
-        buffers = buffer_bytes(max(threads, 1), n)
+        buffers = buffer_bytes(n)
     memory = BASE_MEMORY + n * BYTES_PER_PARTICLE[dim] + buffers + dofs * BYTES_PER_DOF
     wall = steps * n * SECONDS_PER_PARTICLE_STEP[dim] / max(threads, 1)
     return {

@@ -1,37 +1,246 @@
-"""How many Numba threads ``fluid.numerics.threads = 0`` ("all cores") means on a busy machine.
+"""How many Numba threads a run uses (``fluid.numerics.threads``; 0 = auto).
 
-Two effects made two threads 10–40 times slower than one on a machine where another process
-held a core (issue 9): the OpenMP layer Numba uses here spin-waits between parallel regions
-(OMP_WAIT_POLICY=ACTIVE behaviour), burning the core another process needs, and a thread
-pinned behind a busy core stalls every parallel loop (a barrier waits for the slowest thread).
+The answer does not depend on it: every parallel loop of ``fsi.fluid`` writes each particle's
+result from sums taken in an order fixed by the particles and their neighbour list (the
+symmetric pair loop by fixed blocks, `equations.compute_rates_sym`; the others per particle),
+so 1, 2 or N threads give bitwise the same run. The thread count is therefore a matter of
+speed alone, and the auto setting picks it from the speed it measures.
 
-- ``fsi/__init__.py`` sets ``OMP_WAIT_POLICY=PASSIVE`` (unless the user set it) before Numba
-  can load its OpenMP layer, so idle threads sleep instead of spinning;
-- :func:`default_threads` counts the cores actually free: the cores this process may use
-  (``sched_getaffinity``) less the 1-minute load average of other work, at least one.
+`ThreadPolicy` is the runner's (``fsi.driver.drive``): a solver never sets the process-wide
+thread count. With a count > 0 it uses that many threads (at most ``NUMBA_NUM_THREADS``). With
+0 it starts from the cores idle *now* (`idle_cores`: two /proc/stat samples 0.1 s apart; the
+1-minute load average lags by a minute, so on a machine that has just become idle it still
+counts the finished work, and on one just become busy it does not yet count the new work)
+and then measures: a trial runs the next steps alternately on one thread and on every core
+(``trial_steps`` each, interleaved so that a change of load hits both alike) and keeps the
+count with the shorter median step, preferring fewer threads unless more are ``margin``
+faster. The trial is repeated every ``recheck_s`` seconds or ``recheck_steps`` steps, and at
+once when the steps become ``drift`` times slower than the trial measured (another process
+took a core). A run on a machine where another process holds a core therefore runs no slower
+than on one thread, and one that finds the machine idle uses every core.
 
-The measurement (both ways, small 2D scene, machine load stated) is in the report of the
-reliability branch and reproduced by ``benchmarks/threads_busy.py``.
+Two further effects made two threads 10–40 times slower than one on a machine where another
+process held a core: the OpenMP layer Numba uses here spin-waits between parallel regions,
+burning the core the other process needs, so ``fsi/__init__.py`` sets
+``OMP_WAIT_POLICY=PASSIVE`` (unless the user set it) before Numba loads it; and a thread
+behind a busy core stalls every parallel loop (a barrier waits for the slowest thread), which
+the measured choice avoids. ``benchmarks/threads_busy.py`` measures both ways.
 """
 
 from __future__ import annotations
 
 import os
+import time
+from collections import Counter, deque
+
+import numba
+import numpy as np
 
 
 def usable_cores() -> int:
+    """Cores this process may run on (its affinity set)."""
     try:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not Linux
         return os.cpu_count() or 1
 
 
-def default_threads(load: float | None = None) -> int:
-    """Cores free of other work: usable cores minus the load average (rounded), at least 1."""
-    cores = usable_cores()
-    if load is None:
+def max_threads() -> int:
+    """The most threads worth using: the usable cores, at most Numba's pool."""
+    return max(1, min(usable_cores(), numba.config.NUMBA_NUM_THREADS))
+
+
+def cpu_times(text: str | None = None) -> tuple[float, float] | None:
+    """(idle, total) jiffies of the cores of this process's affinity set, from /proc/stat
+    (``text``: its contents, for tests); None where there is no /proc/stat."""
+    if text is None:
         try:
-            load = os.getloadavg()[0]
+            with open("/proc/stat") as f:
+                text = f.read()
         except OSError:
-            load = 0.0
-    return max(1, min(cores, int(cores - load + 0.5)))
+            return None
+    try:
+        mine = os.sched_getaffinity(0)
+    except AttributeError:
+        mine = None
+    idle = total = 0.0
+    for line in text.splitlines():
+        name, *fields = line.split()
+        if not (name.startswith("cpu") and name[3:].isdigit()):
+            continue
+        if mine is not None and int(name[3:]) not in mine:
+            continue
+        v = [float(x) for x in fields[:8]]  # user nice system idle iowait irq softirq steal
+        idle += v[3] + v[4]
+        total += sum(v)
+    return (idle, total) if total > 0 else None
+
+
+def idle_cores(window: float = 0.1, sample=cpu_times, sleep=time.sleep) -> float | None:
+    """Cores idle now: the idle share of the usable cores over ``window`` seconds (two
+    /proc/stat samples; this process sleeps in between, so it counts other work only), times
+    their number. None where /proc/stat cannot be read."""
+    a = sample()
+    sleep(window)
+    b = sample()
+    if a is None or b is None or b[1] <= a[1]:
+        return None
+    return usable_cores() * (b[0] - a[0]) / (b[1] - a[1])
+
+
+def default_threads(idle: float | None = None) -> int:
+    """The first guess of the auto setting: the cores idle now (``idle``, else `idle_cores`),
+    rounded, within 1 .. `max_threads`; every core where the idle share cannot be read."""
+    most = max_threads()
+    if idle is None:
+        idle = idle_cores()
+        if idle is None:
+            return most
+    return max(1, min(most, int(idle + 0.5)))
+
+
+class ThreadPolicy:
+    """The thread count of a time loop: fixed (``requested`` > 0) or measured (0; see the
+    module docstring). The loop calls `start`, then `step(fn)` for each step, then `stop`;
+    `summary` says which counts ran how many steps and what the trials measured.
+
+    ``apply`` sets the count (numba.set_num_threads), ``clock`` reads the time: both are
+    parameters so that tests can drive the policy with simulated step times."""
+
+    def __init__(
+        self,
+        requested: int = 0,
+        *,
+        trial_steps: int = 5,
+        recheck_s: float = 60.0,
+        recheck_steps: int = 500,
+        margin: float = 0.05,
+        drift: float = 1.5,
+        most: int | None = None,
+        initial: int | None = None,
+        apply=numba.set_num_threads,
+        clock=time.perf_counter,
+    ):
+        if requested < 0:
+            raise ValueError(f"threads must be >= 0 (0 = auto), not {requested}")
+        self.most = max_threads() if most is None else most
+        self.auto = requested == 0 and self.most > 1
+        self.requested = requested
+        self.fixed = min(requested, self.most) if requested > 0 else 1
+        self.trial_steps = trial_steps
+        self.recheck_s = recheck_s
+        self.recheck_steps = recheck_steps
+        self.margin = margin
+        self.drift = drift
+        self._initial = initial
+        self._apply = apply
+        self._clock = clock
+        self.current = self.fixed
+        self.used: Counter = Counter()
+        self.trials: list[dict] = []
+        self._plan: list[int] = []
+        self._times: dict[int, list[float]] = {}
+        self._recent: deque = deque(maxlen=max(trial_steps, 3))
+        self._expect = 0.0
+        self._since_steps = 0
+        self._since_t = 0.0
+        self._previous = None
+
+    def start(self) -> int:
+        """Set the first count (the idle cores now, for auto) and plan a trial; returns it."""
+        self._previous = numba.get_num_threads()
+        if self.auto:
+            guess = default_threads() if self._initial is None else self._initial
+            self.current = max(1, min(self.most, guess))
+            self._plan_trial()
+        self._apply(self.current)
+        self._since_t = self._clock()
+        return self.current
+
+    def stop(self) -> None:
+        """Give the process its previous thread count back."""
+        if self._previous is not None:
+            self._apply(self._previous)
+            self._previous = None
+
+    def candidates(self) -> list[int]:
+        """The counts a trial compares: one thread, every core, and the idle cores now."""
+        return sorted({1, self.most, self.current})
+
+    def _plan_trial(self) -> None:
+        cands = self.candidates()
+        self._plan = [c for _ in range(self.trial_steps) for c in cands]
+        self._times = {c: [] for c in cands}
+
+    def step(self, fn):
+        """Run one step ``fn()`` on the count the policy chooses, timing it."""
+        n = self._plan[0] if self._plan else self.current
+        if n != self.current:
+            self._apply(n)
+        t0 = self._clock()
+        try:
+            return fn()
+        finally:
+            self._record(n, self._clock() - t0)
+
+    def _record(self, n: int, seconds: float) -> None:
+        self.used[n] += 1
+        if not self.auto:
+            return
+        if self._plan:
+            self._plan.pop(0)
+            self._times[n].append(seconds)
+            self.current = n
+            if not self._plan:
+                self._decide()
+            return
+        self._since_steps += 1
+        self._recent.append(seconds)
+        slower = (
+            self._expect > 0.0
+            and len(self._recent) == self._recent.maxlen
+            and float(np.median(self._recent)) > self.drift * self._expect
+        )
+        due = (
+            self._since_steps >= self.recheck_steps
+            or self._clock() - self._since_t >= self.recheck_s
+        )
+        if due or slower:
+            self._plan_trial()
+
+    def _decide(self) -> None:
+        med = {n: float(np.median(t)) for n, t in self._times.items()}
+        best = min(med.values())
+        # the fewest threads within the margin of the fastest
+        choice = min(n for n, m in med.items() if m <= (1.0 + self.margin) * best)
+        self.current = choice
+        self._apply(choice)
+        self._expect = med[choice]
+        self._recent.clear()
+        self._since_steps = 0
+        self._since_t = self._clock()
+        self.trials.append(
+            {"step": sum(self.used.values()), "ms_per_step": {str(n): 1e3 * m for n, m in
+                                                             med.items()}, "chosen": choice}
+        )  # fmt: skip
+
+    def summary(self) -> dict:
+        """The counts used (threads: steps), the policy and its trials (the last 20)."""
+        most_used = self.used.most_common(1)[0][0] if self.used else self.current
+        return {
+            "threads": most_used,
+            "threads_used": {str(n): k for n, k in sorted(self.used.items())},
+            "thread_policy": {
+                "mode": "auto" if self.auto else "fixed",
+                "requested": self.requested,
+                "cores": self.most,
+                "trials": len(self.trials),
+                "last_trials": self.trials[-20:],
+            },
+        }
+
+
+def for_scene(scene) -> ThreadPolicy:
+    """The policy of a scene's ``fluid.numerics.threads``; a structure alone, whose solvers
+    do not use Numba's pool, runs on one."""
+    return ThreadPolicy(scene.fluid.numerics.threads if scene.has_fluid else 1)

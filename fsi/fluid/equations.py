@@ -167,15 +167,80 @@ def scheme_constants(par):
     return dhc, hydro, eta2, r2max
 
 
-def rate_buffers(nchunk: int, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """The per-worker accumulators of `compute_rates_sym`: (nchunk, n, 6) float64 and
-    (nchunk, n) int32, allocated once per solver (`buffer_bytes` is their size)."""
-    return np.zeros((nchunk, n, 6)), np.zeros((nchunk, n), dtype=np.int32)
+class PairBlocks(NamedTuple):
+    """The fixed cut of the sorted particles into blocks for `compute_rates_sym` (a
+    Numba-typed record, from `pair_blocks`; it depends on the neighbour list only, never on the
+    thread count).
+
+    Block c owns the particles start[c] .. start[c+1]−1 and writes only their rows of the
+    accumulator; what its pairs give to particles start[c+1] .. top[c]−1 beyond it goes to
+    its own halo rows n + offset[c] .. n + offset[c+1]−1 (one per particle, in order)."""
+
+    start: np.ndarray  # (K + 1,) int64
+    top: np.ndarray  # (K,) int64: 1 + the highest neighbour index of the block (>= start[c+1])
+    offset: np.ndarray  # (K + 1,) int64
 
 
-def buffer_bytes(nchunk: int, n: int) -> int:
-    """Bytes of `rate_buffers` (nchunk, n): 52 per particle and worker thread."""
-    return nchunk * n * (6 * 8 + 4)
+RATE_COLUMNS = 8  # accumulator row: dv/dt (3), dρ/dt, de/dt, v_sig, pairs, padding (64 bytes)
+MIN_BLOCKS = 8
+MAX_BLOCKS = 64
+
+
+@njit(cache=True)
+def pair_blocks(nbr, count):
+    """`PairBlocks` of a neighbour list (ascending within each row, as `neighbours` builds it).
+
+    K = n / (widest index reach of a particle's list), kept within [8, 64] (and at most n/32):
+    enough blocks for the threads of a machine, while the halos, K times the reach, stay about
+    one row per particle. The cuts balance the list lengths (the cost of a particle), so that
+    K blocks dealt in equal numbers to the threads give each the same work."""
+    n = count.shape[0]
+    reach = 1
+    cost = np.zeros(n + 1, dtype=np.int64)
+    for a in range(n):
+        c = count[a]
+        if c > 0:
+            reach = max(reach, nbr[a, c - 1] - a)
+        cost[a + 1] = cost[a] + c + 1
+    k = min(max(n // reach, MIN_BLOCKS), MAX_BLOCKS, max(n // 32, 1))
+    start = np.empty(k + 1, dtype=np.int64)
+    start[0] = 0
+    start[k] = n
+    j = 0
+    for c in range(1, k):
+        target = cost[n] * c // k
+        while cost[j] < target:
+            j += 1
+        start[c] = j
+    top = np.empty(k, dtype=np.int64)
+    offset = np.zeros(k + 1, dtype=np.int64)
+    for c in range(k):
+        hi = start[c + 1]
+        t = hi
+        for a in range(start[c], hi):
+            m = count[a]
+            if m > 0:
+                t = max(t, nbr[a, m - 1] + 1)
+        top[c] = t
+        offset[c + 1] = offset[c] + t - hi
+    return PairBlocks(start, top, offset)
+
+
+def rate_rows(blocks: PairBlocks, n: int) -> int:
+    """Rows the accumulator of `compute_rates_sym` needs: n own rows and the halo rows."""
+    return n + int(blocks.offset[-1])
+
+
+def rate_buffer(blocks: PairBlocks, n: int, spare: float = 0.0) -> np.ndarray:
+    """An accumulator for `compute_rates_sym` (uninitialised: the loop zeroes what it uses),
+    with a ``spare`` fraction of rows beyond `rate_rows` for the lists to come."""
+    return np.empty((int((1.0 + spare) * rate_rows(blocks, n)), RATE_COLUMNS))
+
+
+def buffer_bytes(n: int) -> int:
+    """Bytes of `rate_buffer` for n particles, bounded by 2 n rows of 64 bytes (the halos
+    come to about one row per particle, `pair_blocks`)."""
+    return 2 * n * RATE_COLUMNS * 8
 
 
 @njit(cache=True, parallel=True, fastmath=True)
@@ -269,134 +334,142 @@ def compute_rates(pos, vel, rho, p, mass, kind, nbr, count, par, acc, drho, de, 
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, acc, drho, de, vsig, npair,
-                      buf, cnt):  # fmt: skip
-    """The same rates as `compute_rates`, each pair evaluated once (b > a) and given to both.
+def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, blocks, buf, acc, drho, de,
+                      vsig, npair):  # fmt: skip
+    """The same rates as `compute_rates`, each pair evaluated once (b > a) and given to both,
+    summed in an order fixed by the particles and their neighbour list alone, so that the
+    rates are bitwise the same on any number of threads.
 
     ∇_b W_ba = −∇_a W_ab and v_ba = −v_ab, so one kernel evaluation serves both particles:
     continuity m_b F v_ab·r_ab → a and m_a F v_ab·r_ab → b; momentum −m_b(...)F r_ab → a and
-    +m_a(...)F r_ab → b; δ-SPH and the laminar term change sign for b. The particles are cut
-    into blocks of 256 dealt round-robin to nchunk = buf.shape[0] workers (one per thread),
-    each accumulating into its own slice of ``buf`` (nchunk, >= n, 6) and ``cnt`` (nchunk,
-    >= n), from `rate_buffers` (no races, no atomics; zeroed here); they are summed at the end.
-    """
+    +m_a(...)F r_ab → b; δ-SPH and the laminar term change sign for b.
+
+    Order of the sums: the sorted particles are cut into the fixed blocks of ``blocks``
+    (`pair_blocks`), processed in parallel, each in particle order. A block owns its rows of
+    ``buf`` (from `rate_buffer`): a particle's row gets, in this order, the shares of the
+    pairs (a', a) of its block with a' < a, then those of its own pairs (a, b > a) in list
+    order (into the row, not registers: with sums in registers the loop spills and ran 13 %
+    slower); the shares its block's pairs give beyond the block go to the block's halo rows.
+    A second pass adds the halo rows of the earlier blocks to each row, block by block in
+    ascending order, and writes the rates. Which thread runs a block changes nothing (no per-thread
+    buffers, no atomics)."""
     dhc, hydro, eta2, r2max = scheme_constants(par)
     h, c0, alpha, beta, nu, wvisc = par.h, par.c0, par.alpha, par.beta, par.nu, par.wall_visc
     kid, dim, visc, energy = par.kernel, par.dim, par.visc, par.energy
     n = pos.shape[0]
-    nchunk = buf.shape[0]
+    start, top, offset = blocks.start, blocks.top, blocks.offset
+    nblk = start.shape[0] - 1
+    ncol = buf.shape[1]
     pr = pressure_over_rho2(p, rho)
-    block = 256
-    nblocks = (n + block - 1) // block
-    for c in prange(nchunk):
-        bc = buf[c]  # ax, ay, az, drho, de, vsig
-        nc = cnt[c]
-        for a in range(n):  # (a slice assignment here trips Numba 0.56's parfor pass)
-            for j in range(6):
-                bc[a, j] = 0.0
-            nc[a] = 0
-        for blk in range(c, nblocks, nchunk):  # blocks dealt round-robin: balanced load
-            for a in range(blk * block, min((blk + 1) * block, n)):
-                xa = pos[a, 0]
-                ya = pos[a, 1]
-                za = pos[a, 2]
-                ua = vel[a, 0]
-                va = vel[a, 1]
-                wa = vel[a, 2]
-                rho_a = rho[a]
-                m_a = mass[a]
-                fluid_a = kind[a] == FLUID
-                for k in range(count[a]):
-                    b = nbr[a, k]
-                    if b <= a:
-                        continue
-                    fluid_b = kind[b] == FLUID
-                    if not fluid_a and not fluid_b:
-                        continue
-                    dx = xa - pos[b, 0]
-                    dy = ya - pos[b, 1]
-                    dz = za - pos[b, 2]
-                    r2 = dx * dx + dy * dy + dz * dz
-                    if r2 >= r2max:
-                        continue
-                    nc[a] += 1
-                    nc[b] += 1
-                    fac = kernel_fac(kid, math.sqrt(r2), h, dim)
-                    dvx = ua - vel[b, 0]
-                    dvy = va - vel[b, 1]
-                    dvz = wa - vel[b, 2]
-                    vr = dvx * dx + dvy * dy + dvz * dz
-                    m_b = mass[b]
-                    bc[a, 3] += continuity_term(m_b, fac * vr)
-                    bc[b, 3] += continuity_term(m_a, fac * vr)
-                    rho_b = rho[b]
-                    inv = 1.0 / (r2 + eta2)
-                    mu = viscous_mu(h, vr, inv)
-                    pterm = pressure_term(pr[a], pr[b])
-                    pi_ab = 0.0
-                    if visc == VISC_ARTIFICIAL:
-                        if vr < 0.0:
-                            rhobar = 0.5 * (rho_a + rho_b)
-                            pi_ab = artificial_viscosity(mu, c0, rhobar, alpha, beta)
-                            if not (fluid_a and fluid_b):
-                                pi_ab *= wvisc
-                    else:
-                        sl = laminar_viscosity(nu, fac, r2, inv, rho_a, rho_b)
+    for c in prange(nblk):
+        lo = start[c]
+        hi = start[c + 1]
+        base = n + offset[c] - hi  # the halo row of a particle b >= hi is base + b
+        for i in range(lo, hi):
+            for j in range(ncol):
+                buf[i, j] = 0.0
+        for i in range(n + offset[c], n + offset[c + 1]):
+            for j in range(ncol):
+                buf[i, j] = 0.0
+        for a in range(lo, hi):
+            xa = pos[a, 0]
+            ya = pos[a, 1]
+            za = pos[a, 2]
+            ua = vel[a, 0]
+            va = vel[a, 1]
+            wa = vel[a, 2]
+            rho_a = rho[a]
+            m_a = mass[a]
+            pr_a = pr[a]
+            fluid_a = kind[a] == FLUID
+            for k in range(count[a]):
+                b = nbr[a, k]
+                if b <= a:
+                    continue
+                fluid_b = kind[b] == FLUID
+                if not fluid_a and not fluid_b:
+                    continue
+                dx = xa - pos[b, 0]
+                dy = ya - pos[b, 1]
+                dz = za - pos[b, 2]
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 >= r2max:
+                    continue
+                row = b if b < hi else base + b
+                buf[a, 6] += 1.0
+                buf[row, 6] += 1.0
+                fac = kernel_fac(kid, math.sqrt(r2), h, dim)
+                dvx = ua - vel[b, 0]
+                dvy = va - vel[b, 1]
+                dvz = wa - vel[b, 2]
+                vr = dvx * dx + dvy * dy + dvz * dz
+                m_b = mass[b]
+                buf[a, 3] += continuity_term(m_b, fac * vr)
+                buf[row, 3] += continuity_term(m_a, fac * vr)
+                rho_b = rho[b]
+                inv = 1.0 / (r2 + eta2)
+                mu = viscous_mu(h, vr, inv)
+                pterm = pressure_term(pr_a, pr[b])
+                pi_ab = 0.0
+                if visc == VISC_ARTIFICIAL:
+                    if vr < 0.0:
+                        rhobar = 0.5 * (rho_a + rho_b)
+                        pi_ab = artificial_viscosity(mu, c0, rhobar, alpha, beta)
                         if not (fluid_a and fluid_b):
-                            sl *= wvisc
-                        if fluid_a:
-                            bc[a, 0] += m_b * sl * dvx
-                            bc[a, 1] += m_b * sl * dvy
-                            bc[a, 2] += m_b * sl * dvz
-                        if fluid_b:
-                            bc[b, 0] -= m_a * sl * dvx
-                            bc[b, 1] -= m_a * sl * dvy
-                            bc[b, 2] -= m_a * sl * dvz
-                    f = momentum_term(pterm, pi_ab, fac)
-                    amu = abs(mu)
+                            pi_ab *= wvisc
+                else:
+                    sl = laminar_viscosity(nu, fac, r2, inv, rho_a, rho_b)
+                    if not (fluid_a and fluid_b):
+                        sl *= wvisc
                     if fluid_a:
-                        bc[a, 0] -= m_b * f * dx
-                        bc[a, 1] -= m_b * f * dy
-                        bc[a, 2] -= m_b * f * dz
-                        if energy:
-                            bc[a, 4] += energy_term(m_b, pterm, pi_ab, fac * vr)
-                        if amu > bc[a, 5]:
-                            bc[a, 5] = amu
+                        buf[a, 0] += m_b * sl * dvx
+                        buf[a, 1] += m_b * sl * dvy
+                        buf[a, 2] += m_b * sl * dvz
                     if fluid_b:
-                        bc[b, 0] += m_a * f * dx
-                        bc[b, 1] += m_a * f * dy
-                        bc[b, 2] += m_a * f * dz
-                        if energy:
-                            bc[b, 4] += energy_term(m_a, pterm, pi_ab, fac * vr)
-                        if amu > bc[b, 5]:
-                            bc[b, 5] = amu
-                    if dhc > 0.0 and fluid_a and fluid_b:
-                        d = density_diffusion(dhc, rho_a, rho_b, hydro * dz, fac, r2, inv)
-                        bc[a, 3] += d * (m_b / rho_b)
-                        bc[b, 3] -= d * (m_a / rho_a)
-    for a in prange(n):
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        s3 = 0.0
-        s4 = 0.0
-        s5 = 0.0
-        ni = 0
-        for c in range(nchunk):
-            s0 += buf[c, a, 0]
-            s1 += buf[c, a, 1]
-            s2 += buf[c, a, 2]
-            s3 += buf[c, a, 3]
-            s4 += buf[c, a, 4]
-            s5 = max(s5, buf[c, a, 5])
-            ni += cnt[c, a]
-        acc[a, 0] = s0
-        acc[a, 1] = s1
-        acc[a, 2] = s2
-        drho[a] = s3
-        de[a] = s4
-        vsig[a] = s5
-        npair[a] = ni
+                        buf[row, 0] -= m_a * sl * dvx
+                        buf[row, 1] -= m_a * sl * dvy
+                        buf[row, 2] -= m_a * sl * dvz
+                f = momentum_term(pterm, pi_ab, fac)
+                amu = abs(mu)
+                if fluid_a:
+                    buf[a, 0] -= m_b * f * dx
+                    buf[a, 1] -= m_b * f * dy
+                    buf[a, 2] -= m_b * f * dz
+                    if energy:
+                        buf[a, 4] += energy_term(m_b, pterm, pi_ab, fac * vr)
+                    if amu > buf[a, 5]:
+                        buf[a, 5] = amu
+                if fluid_b:
+                    buf[row, 0] += m_a * f * dx
+                    buf[row, 1] += m_a * f * dy
+                    buf[row, 2] += m_a * f * dz
+                    if energy:
+                        buf[row, 4] += energy_term(m_a, pterm, pi_ab, fac * vr)
+                    if amu > buf[row, 5]:
+                        buf[row, 5] = amu
+                if dhc > 0.0 and fluid_a and fluid_b:
+                    d = density_diffusion(dhc, rho_a, rho_b, hydro * dz, fac, r2, inv)
+                    buf[a, 3] += d * (m_b / rho_b)
+                    buf[row, 3] -= d * (m_a / rho_a)
+    for c in prange(nblk):
+        lo = start[c]
+        hi = start[c + 1]
+        for c2 in range(c):  # the halos of the earlier blocks that reach into this one
+            end = min(hi, top[c2])
+            base = n + offset[c2] - start[c2 + 1]
+            for x in range(lo, end):
+                for j in range(5):
+                    buf[x, j] += buf[base + x, j]
+                buf[x, 5] = max(buf[x, 5], buf[base + x, 5])
+                buf[x, 6] += buf[base + x, 6]
+        for x in range(lo, hi):
+            acc[x, 0] = buf[x, 0]
+            acc[x, 1] = buf[x, 1]
+            acc[x, 2] = buf[x, 2]
+            drho[x] = buf[x, 3]
+            de[x] = buf[x, 4]
+            vsig[x] = buf[x, 5]
+            npair[x] = int(buf[x, 6])
 
 
 @njit(cache=True)

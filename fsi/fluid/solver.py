@@ -21,10 +21,7 @@ import copy
 import math
 import time
 
-import numba
 import numpy as np
-
-from fsi.threads import default_threads
 
 from . import eos, scales
 from .boundaries import SIDES, tank_boundary
@@ -35,7 +32,9 @@ from .equations import (
     boundary_forces,
     compute_rates_sym,
     make_scheme,
-    rate_buffers,
+    pair_blocks,
+    rate_buffer,
+    rate_rows,
 )
 from .integrators import corrector, predictor, time_step
 from .kernels import SUPPORT, get_kernel, kernel_w_array
@@ -56,7 +55,9 @@ class FluidSolver:
       ddt_hydrostatic: hydrostatic correction of the δ-SPH term (see `equations`), default True
       probe_order: 1 = MLS-corrected pressure probe (default), 0 = plain Shepard
       skin: Verlet skin of the neighbour list as a fraction of 2h (0.1; 0 = rebuild every step)
-      threads: Numba threads (overrides fluid.numerics.threads; 0 = all)
+
+    The solver runs on whatever Numba thread count the caller set (``fsi.threads``: the
+    driver's policy); its results are bitwise the same on any.
     """
 
     def __init__(
@@ -66,7 +67,6 @@ class FluidSolver:
         ddt_hydrostatic: bool = True,
         probe_order: int = 1,
         skin: float = 0.1,
-        threads: int | None = None,
         warmup: bool = True,
     ):
         if not scene.has_fluid:
@@ -75,11 +75,6 @@ class FluidSolver:
         tank, fluid, num = scene.tank, scene.fluid, scene.fluid.numerics
         column_length = tank.column_length  # None: the liquid spans the tank (no dry bed)
         self.dim = dim = int(scene.dimension)
-        nthreads = num.threads if threads is None else threads
-        most = numba.config.NUMBA_NUM_THREADS
-        free = min(default_threads(), most)  # 0: the cores free of other work (fsi/threads.py)
-        numba.set_num_threads(min(int(nthreads), most) if nthreads and nthreads > 0 else free)
-        self.threads = numba.get_num_threads()
 
         dx = num.spacing
         self.rho0 = fluid.density
@@ -153,7 +148,8 @@ class FluidSolver:
         self.drho = np.zeros(n)
         self.de = np.zeros(n)
         self.vsig = np.zeros(n)
-        self._buffers = rate_buffers(0, 0)  # per-thread accumulators, sized by `_rate_buffers`
+        self._blocks = None  # the pair loop's fixed blocks (`pair_blocks`), from the list
+        self._buf = np.empty((0, 0))  # and its accumulator (`rate_buffer`), grown when short
         self.pos0 = np.empty_like(self.pos)
         self.vel0 = np.empty_like(self.vel)
         self.rho_n = np.empty(n)
@@ -238,6 +234,7 @@ class FluidSolver:
         self.n_rebuilds += 1
         self._stale = False
         self._slot = None
+        self._blocks = None
 
     def _moved(self) -> float:
         """How far any particle has moved since the last sort (bounds the cell-list error)."""
@@ -266,21 +263,23 @@ class FluidSolver:
             self._wall_density()
         eos.pressures(self.rho, self.kind, self.rho0, self.B, self.gamma, self.p)
         s = self.search
+        blocks, buf = self._pair_blocks()
         compute_rates_sym(
             self.pos, self.vel, self.rho, self.p, self.mass, self.kind, s.nbr, s.count, self.par,
-            self.acc, self.drho, self.de, self.vsig, self.npair, *self._rate_buffers(),
+            blocks, buf, self.acc, self.drho, self.de, self.vsig, self.npair,
         )  # fmt: skip
         if self.mdbc:  # the wall densities are set from the ghosts, not integrated
             self.drho[self.kind != FLUID] = 0.0
 
-    def _rate_buffers(self) -> tuple[np.ndarray, np.ndarray]:
-        """The per-thread accumulators of `compute_rates_sym`, (threads, n, 6) and (threads, n),
-        allocated once per solver and again only when the particles or the threads grow."""
-        buf, cnt = self._buffers
-        nchunk, n = numba.get_num_threads(), self.pos.shape[0]
-        if buf.shape[0] != nchunk or buf.shape[1] < n:
-            self._buffers = buf, cnt = rate_buffers(nchunk, n)
-        return buf, cnt
+    def _pair_blocks(self):
+        """(blocks, accumulator) of the symmetric pair loop: the fixed blocks of the current
+        neighbour list (made again after each rebuild) and a buffer large enough for them."""
+        if self._blocks is None:
+            s = self.search
+            self._blocks = pair_blocks(s.nbr, s.count)
+            if self._buf.shape[0] < rate_rows(self._blocks, self.pos.shape[0]):
+                self._buf = rate_buffer(self._blocks, self.pos.shape[0], spare=0.25)
+        return self._blocks, self._buf
 
     def _shift(self, dt: float) -> None:
         """Particle shifting after the corrector (`shifting`), into the predictor's scratch."""
@@ -479,7 +478,6 @@ class FluidSolver:
             "dt_min_s": self.min_dt if self.n_steps else 0.0,
             "ms_per_step": 1e3 * rt / self.n_steps if self.n_steps else 0.0,
             "interactions_per_s": self.interactions / rt if rt > 0 else 0.0,
-            "threads": self.threads,
             "h": self.h,
             "c0": self.c0,
             "kernel": self.kernel.name,
@@ -563,6 +561,7 @@ class FluidSolver:
             setattr(self, key, st[key])
         self.last_dt, self.min_dt = st["last_dt"], st["min_dt"]
         self._slot = None
+        self._blocks = None
         if "search" in st:
             for k, v in st["search"].items():
                 setattr(self.search, k, v.copy())

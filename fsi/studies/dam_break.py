@@ -47,7 +47,7 @@ KOSHIZUKA_OKA = np.array(
 )  # fmt: skip
 
 
-def simulate(a=0.1, ratio=20, t_end=3.5, kernel="cubic", threads=None, **numerics):
+def simulate(a=0.1, ratio=20, t_end=3.5, kernel="cubic", **numerics):
     """Run the SPH dam break with spacing a/ratio up to T = t_end; returns (T, Z, solver)."""
     from fsi.fluid.cases import dam_break_scene, front_position
     from fsi.fluid.solver import FluidSolver
@@ -56,7 +56,7 @@ def simulate(a=0.1, ratio=20, t_end=3.5, kernel="cubic", threads=None, **numeric
     tscale = math.sqrt(2 * g / a)
     scene = dam_break_scene(a=a, spacing=a / ratio, duration=t_end / tscale, kernel=kernel,
                             **numerics)  # fmt: skip
-    s = FluidSolver(scene, threads=threads)
+    s = FluidSolver(scene)
     ts, zs = [0.0], [front_position(s) / a]
     while s.time < scene.duration:
         s.step()

@@ -47,6 +47,7 @@ from fsi.fluid.equations import (
 from fsi.fluid.kernels import kernel_fac
 from fsi.io.atomic import write_json
 from fsi.io.plots import pyplot, save_figure
+from fsi.threads import ThreadPolicy
 
 
 @njit(cache=True)
@@ -199,7 +200,7 @@ def measure_flow(n_fluid: float, threads: int, steps: int, out_dir: Path) -> dic
 
     scene = dam_break_3d(n_fluid, steps)
     t0 = time.perf_counter()
-    s = FluidSolver(scene, threads=threads)
+    s = FluidSolver(scene)
     setup = time.perf_counter() - t0
     model = FluidModel(scene, fluid=s)
     clock, calls = dict.fromkeys(STAGES, 0.0), dict.fromkeys(STAGES, 0)
@@ -211,7 +212,7 @@ def measure_flow(n_fluid: float, threads: int, steps: int, out_dir: Path) -> dic
     with tempfile.TemporaryDirectory(dir=out_dir) as tmp:
         out = RunOutput(Path(tmp) / "run", scene, force=True)
         t1 = time.perf_counter()
-        drive(model, scene, out)
+        drive(model, scene, out, threads=ThreadPolicy(threads))
         wall = time.perf_counter() - t1
     summ = s.summary()
     n = max(s.n_steps, 1)
@@ -259,18 +260,23 @@ def measure(dim: int, n_target: float, threads: int, steps: int, baseline=True) 
     from fsi.fluid.solver import FluidSolver
 
     t0 = time.perf_counter()
-    s = FluidSolver(_scene(dim, n_target), threads=threads)
+    s = FluidSolver(_scene(dim, n_target))
     setup = time.perf_counter() - t0
-    s.step()  # not timed (first-touch of the arrays)
-    s.run_time_s, s.interactions, s.n_steps = 0.0, 0, 0
-    rebuilds0 = s.n_rebuilds
-    t1 = time.perf_counter()
-    for _ in range(steps):
-        s.step()
-    wall = time.perf_counter() - t1
+    policy = ThreadPolicy(threads)
+    policy.start()
+    try:
+        s.step()  # not timed (first-touch of the arrays)
+        s.run_time_s, s.interactions, s.n_steps = 0.0, 0, 0
+        rebuilds0 = s.n_rebuilds
+        t1 = time.perf_counter()
+        for _ in range(steps):
+            s.step()
+        wall = time.perf_counter() - t1
+        base = plain_baseline(s) if baseline else {"interactions_per_s": float("nan")}
+    finally:
+        policy.stop()
     summ = s.summary()
     rate = s.interactions / wall
-    base = plain_baseline(s) if baseline else {"interactions_per_s": float("nan")}
     return {
         "case": "at rest",
         "kernel": summ["kernel"],

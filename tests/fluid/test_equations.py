@@ -17,7 +17,8 @@ from fsi.fluid.equations import (
     compute_rates,
     compute_rates_sym,
     make_scheme,
-    rate_buffers,
+    pair_blocks,
+    rate_buffer,
 )
 from fsi.fluid.kernels import CUBIC, WENDLAND, cubic_fac, wendland_fac
 from fsi.fluid.neighbours import NeighbourSearch, make_grid
@@ -113,10 +114,10 @@ def test_artificial_viscosity_of_an_approaching_pair():
 
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("visc", [VISC_ARTIFICIAL, VISC_LAMINAR])
-@pytest.mark.parametrize("nchunk", [1, 3])
-def test_symmetric_loop_matches_the_full_loop(dim, visc, nchunk):
+@pytest.mark.parametrize("seed", [1, 3])
+def test_symmetric_loop_matches_the_full_loop(dim, visc, seed):
     # each pair once, given to both particles (compute_rates_sym) = every pair from both sides
-    rng = np.random.default_rng(3 + dim + 10 * visc + 100 * nchunk)
+    rng = np.random.default_rng(3 + dim + 10 * visc + 100 * seed)
     n, h = 700, 0.06
     pos = rng.uniform(0, 0.5, size=(n, 3))
     if dim == 2:
@@ -143,7 +144,10 @@ def test_symmetric_loop_matches_the_full_loop(dim, visc, nchunk):
         npair = np.zeros(n, dtype=np.int64)
         args = (pos, vel, rho, p, m, kind, ns.nbr, ns.count, par)
         if sym:
-            compute_rates_sym(*args, acc, drho, de, vs, npair, *rate_buffers(nchunk, n))
+            blocks = pair_blocks(ns.nbr, ns.count)
+            assert len(blocks.start) > 2  # several blocks, halos between them
+            buf = rate_buffer(blocks, n)
+            compute_rates_sym(*args, blocks, buf, acc, drho, de, vs, npair)
         else:
             compute_rates(*args, acc, drho, de, vs, npair)
         out.append((acc, drho, de, vs, npair))

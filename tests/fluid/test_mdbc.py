@@ -40,7 +40,7 @@ def test_wall_density_is_hydrostatic_below_still_water():
     # exact; carrying the pressure over 2d with ∇P = ρ_g g instead of ρ0 g adds
     # (ρ_g − ρ0) g 2d / c0² (0.02 kg/m3 for the deepest layer), the bound used below
     s = FluidSolver(hydrostatic_scene(dim=2, spacing=0.01, wall="mdbc", kernel="wendland",
-                                      boundary_layers=3), threads=1, warmup=False)  # fmt: skip
+                                      boundary_layers=3), warmup=False)  # fmt: skip
     H = 0.2
     f = s.kind == 0
     s.rho[f] = eos.hydrostatic_density(H - s.pos[f, 2], s.rho0, s.g, s.B)
@@ -59,7 +59,7 @@ def test_wall_density_is_hydrostatic_below_still_water():
 def wall_pressure(wall, delta):
     sc = hydrostatic_scene(dim=2, spacing=0.01, duration=1.0, kernel="wendland", wall=wall,
                            density_diffusion=delta, boundary_layers=3)  # fmt: skip
-    s = FluidSolver(sc, threads=1)
+    s = FluidSolver(sc)
     H, rg = sc.tank.fill_depth, 1000.0 * 9.81
     errs = []
     while s.time < 1.0:
@@ -85,7 +85,7 @@ def test_hydrostatic_wall_pressure_dbc_and_mdbc():
 def test_shifting_moves_a_displaced_particle_back():
     from fsi.fluid.shifting import shift
 
-    s = FluidSolver(hydrostatic_scene(dim=2, spacing=0.01, kernel="wendland"), threads=1,
+    s = FluidSolver(hydrostatic_scene(dim=2, spacing=0.01, kernel="wendland"),
                     warmup=False)  # fmt: skip
     f = np.flatnonzero(s.kind == 0)
     a = f[np.argmin(np.abs(s.pos[f, 0] - 0.105) + np.abs(s.pos[f, 2] - 0.055))]
@@ -114,7 +114,7 @@ def test_mdbc_needs_layers_covering_the_support():
 
 def test_set_wall_motion_takes_new_normals():
     s = FluidSolver(hydrostatic_scene(dim=2, spacing=0.02, wall="mdbc", kernel="wendland",
-                                      boundary_layers=3), threads=1, warmup=False)  # fmt: skip
+                                      boundary_layers=3), warmup=False)  # fmt: skip
     ids = s.wall_particles("x+")
     pos, vel = s.wall_positions(ids)
     tilt = np.tile([-2.0, 0.0, 0.2], (len(ids), 1))  # not unit length: normalised on the way in

@@ -14,7 +14,7 @@ from fsi.fluid.solver import FluidSolver
 
 @pytest.mark.parametrize("order", [0, 1, 2])
 def test_search_radius_does_not_change_the_kernel(order):
-    s = FluidSolver(hydrostatic_scene(dim=2, length=0.2, depth=0.1, spacing=0.01), threads=1)
+    s = FluidSolver(hydrostatic_scene(dim=2, length=0.2, depth=0.1, spacing=0.01))
     for _ in range(5):
         s.step()
     pts = np.array([[0.1, 0.0, 0.02], [0.005, 0.0, 0.05], [0.15, 0.0, 0.09]])
