@@ -1,5 +1,5 @@
-"""Numba threads on a busy machine (issue 9): ms per step of a small 2D scene, 1, 2 and 0 (fsi's
-default: the cores free of other work, fsi/threads.py) threads,
+"""Numba threads on a busy machine: ms per step of a small 2D scene, 1, 2 and 0 (fsi's
+default: the count measured by fsi/threads.py's ThreadPolicy) threads,
 with OMP_WAIT_POLICY ACTIVE / PASSIVE and the workqueue layer, while a busy process holds one
 core. Run: python benchmarks/threads_busy.py [--steps 200] (prints a table and the load).
 
@@ -20,19 +20,23 @@ CHILD = r"""
 import json, sys, time
 from fsi import scene as scenes
 from fsi.fluid.solver import FluidSolver
+from fsi.threads import ThreadPolicy
 import numba
 s = scenes.from_dict({"scene": {"name": "t", "dimension": 2, "duration": 1.0},
     "tank": {"length": 0.8, "height": 0.6, "fill_depth": 0.3},
     "fluid": {"numerics": {"spacing": 0.01, "threads": int(sys.argv[1])}},
     "excitation": {"kind": "harmonic", "amplitude_g": 0.05, "frequency_ratio": 1.0}})
 sol = FluidSolver(s)
+policy = ThreadPolicy(int(sys.argv[1]))  # as the driver runs it: 0 = measured
+policy.start()
 for _ in range(10):
-    sol.step()
+    policy.step(sol.step)
 n = int(sys.argv[2]); t = time.perf_counter()
 for _ in range(n):
-    sol.step()
+    policy.step(sol.step)
 ms = 1e3 * (time.perf_counter() - t) / n
-print(json.dumps({"ms_per_step": ms, "threads": sol.threads, "layer": numba.threading_layer(),
+print(json.dumps({"ms_per_step": ms, "threads": policy.summary()["threads_used"],
+    "layer": numba.threading_layer(),
     "particles": sol.n_fluid + sol.n_boundary}))
 """
 

@@ -126,7 +126,8 @@ class ThreadPolicy:
         self.most = max_threads() if most is None else most
         self.auto = requested == 0 and self.most > 1
         self.requested = requested
-        self.fixed = min(requested, self.most) if requested > 0 else 1
+        # an explicit count is the user's (at most Numba's pool, even beyond the cores)
+        self.fixed = min(requested, numba.config.NUMBA_NUM_THREADS) if requested > 0 else 1
         self.trial_steps = trial_steps
         self.recheck_s = recheck_s
         self.recheck_steps = recheck_steps

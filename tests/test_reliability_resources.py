@@ -11,7 +11,7 @@ import tracemalloc
 
 import pytest
 
-from fsi import resources, threads
+from fsi import resources
 from fsi import scene as scenes
 
 
@@ -53,24 +53,6 @@ def test_steps_estimate_and_memory_refusal():
     with pytest.raises(resources.NotEnoughMemoryError, match="--ignore-memory"):
         resources.check_memory(huge)
     resources.check_memory(est)  # a small scene passes
-
-
-def test_free_cores_policy(monkeypatch):
-    cores = threads.usable_cores()
-    assert threads.default_threads(load=0.0) == cores
-    assert threads.default_threads(load=float(cores)) == 1  # every core busy: one thread
-    assert threads.default_threads(load=100.0) == 1
-    assert threads.default_threads(load=cores - 1.0) == 1
-
-
-def test_threads_zero_uses_the_free_cores(monkeypatch):
-    from fsi.fluid import solver as fs
-
-    monkeypatch.setattr(fs, "default_threads", lambda: 1)
-    data = scenes.to_dict(_tank(2))
-    data["fluid"]["numerics"]["threads"] = 0
-    sol = fs.FluidSolver(scenes.from_dict(data), warmup=False)
-    assert sol.threads == 1
 
 
 def test_wait_policy_passive_unless_set():

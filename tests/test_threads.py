@@ -1,0 +1,188 @@
+"""The thread-count policy of fsi/threads.py: fixed counts, the instantaneous idle share, the
+measured choice (with simulated step times, so that the outcome is known), and on this
+machine with a busy process holding a core (the chosen count never slower than one thread)."""
+
+import os
+import subprocess
+import sys
+import time
+
+import numba
+import numpy as np
+import pytest
+
+from fsi import threads
+
+
+class FakeMachine:
+    """Simulated step times: seconds per step for each thread count, changeable mid-run."""
+
+    def __init__(self, seconds: dict[int, float]):
+        self.seconds = dict(seconds)
+        self.now = 0.0
+        self.count = 1
+        self.log: list[int] = []
+
+    def apply(self, n: int) -> None:
+        self.count = n
+
+    def clock(self) -> float:
+        return self.now
+
+    def step(self) -> None:
+        self.log.append(self.count)
+        self.now += self.seconds[self.count]
+
+
+def policy(machine, requested=0, **kw) -> threads.ThreadPolicy:
+    kw.setdefault("most", 2)
+    kw.setdefault("initial", 2)
+    return threads.ThreadPolicy(requested, apply=machine.apply, clock=machine.clock, **kw)
+
+
+def test_fixed_count_is_kept_and_capped():
+    m = FakeMachine({1: 1.0, 2: 0.5, 4: 0.3})
+    n = min(4, numba.config.NUMBA_NUM_THREADS)  # at most Numba's pool
+    m.seconds[n] = 0.4
+    p = policy(m, requested=4)
+    assert p.start() == n
+    for _ in range(20):
+        p.step(m.step)
+    assert set(m.log) == {n}
+    assert p.summary()["threads_used"] == {str(n): 20}
+    assert p.summary()["thread_policy"]["mode"] == "fixed"
+    with pytest.raises(ValueError, match="threads must be >= 0"):
+        threads.ThreadPolicy(-1)
+
+
+def test_idle_cores_from_proc_stat_deltas(monkeypatch):
+    # two /proc/stat samples: over the window every core of the affinity set was idle
+    cores = sorted(os.sched_getaffinity(0))
+
+    def stat(idle_per_cpu, busy_per_cpu):
+        lines = ["cpu  0 0 0 0 0 0 0 0"]
+        lines += [f"cpu{c} {busy_per_cpu} 0 0 {idle_per_cpu} 0 0 0 0" for c in cores]
+        return "\n".join(lines)
+
+    samples = iter([stat(1000, 5000), stat(1100, 5000)])
+    idle = threads.idle_cores(0.0, sample=lambda: threads.cpu_times(next(samples)))
+    assert idle == pytest.approx(len(cores))  # every core idle now
+    samples = iter([stat(1000, 5000), stat(1050, 5050)])
+    idle = threads.idle_cores(0.0, sample=lambda: threads.cpu_times(next(samples)))
+    assert idle == pytest.approx(0.5 * len(cores))  # half of each core busy
+    assert threads.default_threads(idle=0.2) == 1
+    assert threads.default_threads(idle=float(len(cores))) == threads.max_threads()
+
+
+def test_idle_machine_after_a_busy_minute_runs_on_every_core(monkeypatch):
+    # the load average still says "busy" (a minute of work has just ended), the cores are idle
+    # now: the first guess (the idle cores) and the measured choice are every core
+    monkeypatch.setattr(os, "getloadavg", lambda: (8.0, 8.0, 8.0))
+    monkeypatch.setattr(threads, "idle_cores", lambda *a, **k: 2.0)
+    monkeypatch.setattr(threads, "max_threads", lambda: 2)
+    assert threads.default_threads() == 2
+    m = FakeMachine({1: 1.0, 2: 0.55})
+    p = policy(m, initial=None)
+    assert p.start() == 2
+    for _ in range(40):
+        p.step(m.step)
+    assert p.current == 2
+    assert m.log[10:] == [2] * 30  # after the trial of 5 + 5 steps: every core
+    assert p.summary()["threads"] == 2
+
+
+def test_a_busy_core_gives_one_thread_and_a_freed_core_two_again():
+    # another process holds a core: two threads are 3x slower than one (a barrier waits for
+    # the thread behind the busy core). The trial picks one thread; when the steps of the
+    # chosen count get slower than measured (drift) or the re-check is due, it measures again.
+    m = FakeMachine({1: 1.0, 2: 3.0})
+    p = policy(m, recheck_steps=50, recheck_s=1e9)
+    p.start()
+    for _ in range(30):
+        p.step(m.step)
+    assert p.current == 1
+    assert m.log[10:] == [1] * 20
+    assert sum(m.seconds[c] for c in m.log) <= 30 * 1.0 + 5 * 2.0  # the trial's cost only
+    m.seconds = {1: 1.0, 2: 0.55}  # the other process ended
+    for _ in range(60):
+        p.step(m.step)
+    assert p.current == 2 and p.summary()["thread_policy"]["trials"] == 2
+    m.seconds = {1: 2.0, 2: 4.0}  # busy again: the chosen count's steps 7x slower, at once
+    for _ in range(20):
+        p.step(m.step)
+    assert p.current == 1 and p.summary()["thread_policy"]["trials"] == 3
+
+
+def test_near_equal_counts_prefer_fewer_threads():
+    m = FakeMachine({1: 1.0, 2: 0.97})  # within the 5 % margin: one thread, a core freed
+    p = policy(m)
+    p.start()
+    for _ in range(20):
+        p.step(m.step)
+    assert p.current == 1
+
+
+def test_recheck_every_minute_of_wall_time():
+    m = FakeMachine({1: 1.0, 2: 0.5})
+    p = policy(m, recheck_s=60.0, recheck_steps=10**9)
+    p.start()
+    for _ in range(200):  # 200 steps of ~0.5 s: re-checked about every 120 steps
+        p.step(m.step)
+    assert p.summary()["thread_policy"]["trials"] == 2
+
+
+def test_driver_sets_no_state_beyond_the_run():
+    # the policy gives the process its thread count back; a solver's constructor sets none
+    from fsi.fluid.cases import hydrostatic_scene
+    from fsi.fluid.solver import FluidSolver
+
+    before = numba.get_num_threads()
+    FluidSolver(hydrostatic_scene(dim=2, spacing=0.02, threads=1), warmup=False)
+    assert numba.get_num_threads() == before
+    p = threads.ThreadPolicy(1)
+    p.start()
+    assert numba.get_num_threads() == 1
+    p.stop()
+    assert numba.get_num_threads() == before
+
+
+SPIN = "while True: pass"
+
+
+@pytest.mark.skipif(threads.max_threads() < 2, reason="needs two cores")
+def test_with_a_core_held_by_another_process_never_slower_than_one_thread():
+    # a spinning process pinned to one core; the auto policy runs a small 2D case. Its choice
+    # is then timed against one thread, interleaved step by step (so that the changing load of
+    # a shared machine hits both alike): the chosen count must not be slower than one thread
+    # beyond the noise of single steps (25 %). Two threads behind a busy core were 10-40 times
+    # slower before the measured choice.
+    from fsi.fluid.cases import sloshing_scene
+    from fsi.fluid.solver import FluidSolver
+
+    core = sorted(os.sched_getaffinity(0))[0]
+    spin = subprocess.Popen(
+        [sys.executable, "-c", SPIN], preexec_fn=lambda: os.sched_setaffinity(0, {core})
+    )
+    try:
+        time.sleep(0.3)
+        s = FluidSolver(sloshing_scene(spacing=0.02, amplitude=0.01, duration=10.0))
+        p = threads.ThreadPolicy(0, trial_steps=5)
+        p.start()
+        try:
+            for _ in range(15):
+                p.step(s.step)
+            chosen = p.current
+            times = {1: [], chosen: []}
+            for _ in range(10):
+                for n in (1, chosen):
+                    numba.set_num_threads(n)
+                    t0 = time.perf_counter()
+                    s.step()
+                    times[n].append(time.perf_counter() - t0)
+        finally:
+            p.stop()
+    finally:
+        spin.kill()
+        spin.wait()
+    assert p.summary()["thread_policy"]["trials"] >= 1
+    assert np.median(times[chosen]) <= 1.25 * np.median(times[1]), (chosen, times)
