@@ -188,20 +188,23 @@ MAX_BLOCKS = 64
 
 @njit(cache=True)
 def pair_blocks(nbr, count):
-    """`PairBlocks` of a neighbour list (ascending within each row, as `neighbours` builds it).
+    """`PairBlocks` of a neighbour list (nbr[a, :count[a]]; any order within a row).
 
     K = n / (widest index reach of a particle's list), kept within [8, 64] (and at most n/32):
     enough blocks for the threads of a machine, while the halos, K times the reach, stay about
     one row per particle. The cuts balance the list lengths (the cost of a particle), so that
     K blocks dealt in equal numbers to the threads give each the same work."""
     n = count.shape[0]
+    far = np.zeros(n, dtype=np.int64)  # the highest neighbour index of each particle
     reach = 1
     cost = np.zeros(n + 1, dtype=np.int64)
     for a in range(n):
-        c = count[a]
-        if c > 0:
-            reach = max(reach, nbr[a, c - 1] - a)
-        cost[a + 1] = cost[a] + c + 1
+        f = a
+        for k in range(count[a]):
+            f = max(f, nbr[a, k])
+        far[a] = f
+        reach = max(reach, f - a)
+        cost[a + 1] = cost[a] + count[a] + 1
     k = min(max(n // reach, MIN_BLOCKS), MAX_BLOCKS, max(n // 32, 1))
     start = np.empty(k + 1, dtype=np.int64)
     start[0] = 0
@@ -218,9 +221,7 @@ def pair_blocks(nbr, count):
         hi = start[c + 1]
         t = hi
         for a in range(start[c], hi):
-            m = count[a]
-            if m > 0:
-                t = max(t, nbr[a, m - 1] + 1)
+            t = max(t, far[a] + 1)
         top[c] = t
         offset[c + 1] = offset[c] + t - hi
     return PairBlocks(start, top, offset)
