@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 THREADS = (1, 2, 3)
 
@@ -102,3 +103,29 @@ def test_bitwise_the_same_on_1_2_and_3_threads(tmp_path):
     for t in THREADS:
         assert report[f"run{t}"]["threads_used"] == {str(t): report["run1"]["rows"] - 2}, report
     assert all(report["probes_csv_equal"]), report
+
+
+@pytest.mark.slow
+def test_coupled_run_bitwise_the_same_on_1_and_2_threads(tmp_path):
+    # the paper's deformable tank (coarse, 0.1 s): fluid sub-cycling, the structure's Newmark
+    # steps and the transfers between them; probes.csv (the wall-top displacements included)
+    # byte for byte the same on one and on two threads (reference: the one-thread run)
+    import numba
+
+    from fsi import scene as scenes
+    from fsi.run import quick_variant, run
+
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("Numba's pool has one thread")
+    root = Path(__file__).resolve().parents[2]
+    scene = quick_variant(scenes.load(root / "scenes" / "deformable_tank.toml"))
+    csv = {}
+    for t in (1, 2):
+        sc = scene.with_overrides({"scene.duration": 0.1, "fluid.numerics.threads": t})
+        summary = run(sc, tmp_path / f"run{t}", pictures=False)
+        assert summary["status"] == "complete" and summary["threads_used"] == {
+            str(t): summary["steps"]
+        }
+        csv[t] = (tmp_path / f"run{t}" / "probes.csv").read_bytes()
+    assert csv[1].count(b"\n") > 10
+    assert csv[2] == csv[1]
