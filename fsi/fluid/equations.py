@@ -181,7 +181,7 @@ class PairBlocks(NamedTuple):
     offset: np.ndarray  # (K + 1,) int64
 
 
-RATE_COLUMNS = 8  # accumulator row: dv/dt (3), dρ/dt, de/dt, v_sig, pairs, padding (64 bytes)
+RATE_COLUMNS = 8  # accumulator row: dv/dt (3), dρ/dt, de/dt, v_sig, padding (64 bytes)
 MIN_BLOCKS = 8
 MAX_BLOCKS = 64
 
@@ -344,6 +344,8 @@ def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, blocks, buf
     ∇_b W_ba = −∇_a W_ab and v_ba = −v_ab, so one kernel evaluation serves both particles:
     continuity m_b F v_ab·r_ab → a and m_a F v_ab·r_ab → b; momentum −m_b(...)F r_ab → a and
     +m_a(...)F r_ab → b; δ-SPH and the laminar term change sign for b.
+    ``npair[a]`` counts the pairs (a, b > a) evaluated, each pair once (2 Σ npair is the
+    count of `compute_rates`; a per-particle count of both sides cost 4 % of the loop).
 
     Order of the sums: the sorted particles are cut into the fixed blocks of ``blocks``
     (`pair_blocks`), processed in parallel, each in particle order. A block owns its rows of
@@ -360,7 +362,7 @@ def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, blocks, buf
     n = pos.shape[0]
     start, top, offset = blocks.start, blocks.top, blocks.offset
     nblk = start.shape[0] - 1
-    ncol = buf.shape[1]
+    ncol = 6  # the columns in use (a row is padded to 64 bytes)
     pr = pressure_over_rho2(p, rho)
     for c in prange(nblk):
         lo = start[c]
@@ -383,6 +385,7 @@ def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, blocks, buf
             m_a = mass[a]
             pr_a = pr[a]
             fluid_a = kind[a] == FLUID
+            ni = 0
             for k in range(count[a]):
                 b = nbr[a, k]
                 if b <= a:
@@ -397,8 +400,7 @@ def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, blocks, buf
                 if r2 >= r2max:
                     continue
                 row = b if b < hi else base + b
-                buf[a, 6] += 1.0
-                buf[row, 6] += 1.0
+                ni += 1
                 fac = kernel_fac(kid, math.sqrt(r2), h, dim)
                 dvx = ua - vel[b, 0]
                 dvy = va - vel[b, 1]
@@ -452,6 +454,7 @@ def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, blocks, buf
                     d = density_diffusion(dhc, rho_a, rho_b, hydro * dz, fac, r2, inv)
                     buf[a, 3] += d * (m_b / rho_b)
                     buf[row, 3] -= d * (m_a / rho_a)
+            npair[a] = ni
     for c in prange(nblk):
         lo = start[c]
         hi = start[c + 1]
@@ -462,7 +465,6 @@ def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, blocks, buf
                 for j in range(5):
                     buf[x, j] += buf[base + x, j]
                 buf[x, 5] = max(buf[x, 5], buf[base + x, 5])
-                buf[x, 6] += buf[base + x, 6]
         for x in range(lo, hi):
             acc[x, 0] = buf[x, 0]
             acc[x, 1] = buf[x, 1]
@@ -470,7 +472,6 @@ def compute_rates_sym(pos, vel, rho, p, mass, kind, nbr, count, par, blocks, buf
             drho[x] = buf[x, 3]
             de[x] = buf[x, 4]
             vsig[x] = buf[x, 5]
-            npair[x] = int(buf[x, 6])
 
 
 @njit(cache=True)

@@ -350,7 +350,7 @@ class FluidSolver:
         t0 = time.perf_counter()
         reinit = self.n_steps > 0 and self.n_steps % self.reinit_interval == 0
         dt = self._step_impl(reinit, dt_max, land)
-        pairs = int(self.npair.sum())  # pairs evaluated per rate evaluation (r < 2h)
+        pairs = 2 * int(self.npair.sum())  # pairs (r < 2h) per rate evaluation, both sides
         self.run_time_s += time.perf_counter() - t0
         self.interactions += 2 * pairs
         self.time += dt
@@ -469,7 +469,7 @@ class FluidSolver:
             "particles": int(self.pos.shape[0]),
             "n_fluid": self.n_fluid,
             "n_boundary": self.n_boundary,
-            "neighbours_per_particle": float(self.npair.mean()),
+            "neighbours_per_particle": 2.0 * float(self.npair.mean()),
             "neighbour_list_rebuilds": self.n_rebuilds,
             "compile_time_s": self.compile_time_s,
             "run_time_s": rt,

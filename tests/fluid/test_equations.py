@@ -151,5 +151,7 @@ def test_symmetric_loop_matches_the_full_loop(dim, visc, seed):
         else:
             compute_rates(*args, acc, drho, de, vs, npair)
         out.append((acc, drho, de, vs, npair))
-    for name, x, y in zip(("acc", "drho", "de", "vsig", "npair"), *out, strict=True):
+    for name, x, y in zip(("acc", "drho", "de", "vsig"), out[0][:4], out[1][:4], strict=True):
         np.testing.assert_allclose(y, x, rtol=1e-9, atol=1e-10 * np.abs(x).max(), err_msg=name)
+    # the symmetric loop counts each pair once, the full loop from both sides
+    assert 2 * out[1][4].sum() == out[0][4].sum()
