@@ -14,10 +14,11 @@ counts the finished work, and on one just become busy it does not yet count the 
 and then measures: a trial runs the next steps alternately on one thread and on every core
 (``trial_steps`` each, interleaved so that a change of load hits both alike) and keeps the
 count with the shorter median step, preferring fewer threads unless more are ``margin``
-faster. The trial is repeated every ``recheck_s`` seconds or ``recheck_steps`` steps, and at
-once when the steps become ``drift`` times slower than the trial measured (another process
-took a core). A run on a machine where another process holds a core therefore runs no slower
-than on one thread, and one that finds the machine idle uses every core.
+faster. The trial is repeated every ``recheck_s`` seconds or ``recheck_steps`` steps, and
+sooner (10 trial lengths after the last) when the steps become ``drift`` times slower than
+the trial measured (another process took a core). A run on a machine where another process
+holds a core therefore runs no slower than on one thread, and one that finds the machine idle
+uses every core.
 
 Two further effects made two threads 10–40 times slower than one on a machine where another
 process held a core: the OpenMP layer Numba uses here spin-waits between parallel regions,
@@ -197,9 +198,9 @@ class ThreadPolicy:
             return
         self._since_steps += 1
         self._recent.append(seconds)
-        slower = (
-            self._expect > 0.0
-            and len(self._recent) == self._recent.maxlen
+        slower = (  # not sooner than 10 trials' length after the last: a noisy machine
+            self._expect > 0.0  # would otherwise keep the loop measuring
+            and self._since_steps >= 10 * self.trial_steps
             and float(np.median(self._recent)) > self.drift * self._expect
         )
         due = (

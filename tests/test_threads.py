@@ -107,10 +107,11 @@ def test_a_busy_core_gives_one_thread_and_a_freed_core_two_again():
     for _ in range(60):
         p.step(m.step)
     assert p.current == 2 and p.summary()["thread_policy"]["trials"] == 2
-    m.seconds = {1: 2.0, 2: 4.0}  # busy again: the chosen count's steps 7x slower, at once
-    for _ in range(20):
+    m.seconds = {1: 2.0, 2: 4.0}  # busy again: the chosen count's steps 7x slower, so the
+    for _ in range(60):  # policy measures again 50 steps (10 trial lengths) after the last
         p.step(m.step)
     assert p.current == 1 and p.summary()["thread_policy"]["trials"] == 3
+    assert m.log[-10:] == [1] * 10
 
 
 def test_near_equal_counts_prefer_fewer_threads():
