@@ -321,17 +321,25 @@ def model_for(scene):
     return StructureModel(scene)
 
 
-def drive(model, scene, out, progress=None, control=None, loop=None, observers=()) -> str:
+def drive(
+    model, scene, out, progress=None, control=None, loop=None, observers=(), threads=None
+) -> str:
     """The time loop (module docstring); returns "complete", "interrupted" or "diverged".
 
     ``loop``: the next probe and snapshot times of a resumed run (from its checkpoint).
     ``observers``: `fsi.observers.Observer`s, started here and called after every step; one
     that returns True ends the run there ("complete": the study has what it asked for, its
     name in ``model.stopped_by``). Their results: `observed`.
+    ``threads``: the `fsi.threads.ThreadPolicy` that sets the Numba thread count of every
+    step (default: the scene's ``fluid.numerics.threads``); the count before is given back.
     """
     from contextlib import nullcontext
 
     from fsi import guard, signals
+    from fsi import threads as thread_policy
+
+    policy = thread_policy.for_scene(scene) if threads is None else threads
+    policy.start()
 
     every, snap_every = scene.output.probe_interval, scene.output.interval
     next_probe, next_snap = (loop["next_probe"], loop["next_snap"]) if loop else (0.0, 0.0)
@@ -368,7 +376,7 @@ def drive(model, scene, out, progress=None, control=None, loop=None, observers=(
                 if control is not None:
                     control.before_step(model)
                 try:
-                    model.step()
+                    policy.step(model.step)
                 except RuntimeError as err:
                     failure = guard.newton_failure(err, model.time)
                     if failure is None or control is None:
@@ -392,6 +400,7 @@ def drive(model, scene, out, progress=None, control=None, loop=None, observers=(
         status = "interrupted"
         log.warning("interrupted at t = %.4f s: writing what was computed", model.time)
     finally:
+        policy.stop()
         model.close()
     return status
 
@@ -415,20 +424,22 @@ def run_model(
     """Drive a model (guarded, see fsi.control) and write its summary and plots. A resumed run
     (``loop`` from its checkpoint) goes on with the observers saved there."""
     from fsi import signals
+    from fsi import threads as thread_policy
     from fsi.control import LoopControl
 
     if loop and loop.get("observers"):
         observers = loop["observers"]
 
     control = LoopControl(model, scene, out)
+    policy = thread_policy.for_scene(scene)
     t_loop = time.perf_counter()
-    status = drive(model, scene, out, progress, control, loop, observers)
+    status = drive(model, scene, out, progress, control, loop, observers, threads=policy)
     loop_s = time.perf_counter() - t_loop
     with signals.deferred():  # a further signal now: noted, the summary is still written
-        return _finish(model, scene, out, status, control, setup_s, loop_s, observers)
+        return _finish(model, scene, out, status, control, setup_s, loop_s, policy, observers)
 
 
-def _finish(model, scene, out, status, control, setup_s, loop_s, observers=()) -> dict:
+def _finish(model, scene, out, status, control, setup_s, loop_s, policy, observers=()) -> dict:
     level = scene.tank.fill_depth if scene.has_fluid else None
     plots = probe_plots(out.rows, scene.probes, out.plots_dir, level)
     plots += model.plots(out)
@@ -439,6 +450,7 @@ def _finish(model, scene, out, status, control, setup_s, loop_s, observers=()) -
         "setup_time_s": setup_s,
         "loop_time_s": loop_s,
         **model.summary(),
+        **policy.summary(),
         "plots": [str(p.relative_to(out.directory)) for p in plots],
     }
     if scene.has_fluid:
