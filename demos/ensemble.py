@@ -105,7 +105,12 @@ scene = {
     "tank": {"length": L, "height": 0.7, "fill_depth": H},
     "fluid": {"density": 1000.0, "viscosity": 1.0e-6, "numerics": {"spacing": spacing}},
     "excitation": {"kind": "record", "record": "elcentro_1940_ns.csv", "record_scale": 1.0},
-    "probe": [{"name": "gauge_right", "kind": "elevation", "position": [L, 0.0, 0.0]}],
+    "probe": [
+        {"name": "gauge_right", "kind": "elevation", "position": [L, 0.0, 0.0]},
+        # the liquid's load on the whole tank: base shear and overturning moment (EN 1998-4 M')
+        {"name": "base_shear", "kind": "force", "component": "x"},
+        {"name": "overturning", "kind": "moment", "component": "y"},
+    ],
     "output": {"interval": 0.5},
 }
 scene_file = args.out / "tank_ensemble.toml"
@@ -170,6 +175,14 @@ for entry in stats:
         assert abs(err) < 0.25, f"scale {s}: SPH median {err:+.0%} from linear theory (limit 25 %)"
 assert all(np.diff(medians) > 0), f"median A_max does not grow with the intensity: {medians}"
 assert all(np.diff(fractions) >= 0), f"fraction over the freeboard falls: {fractions}"
+# The tank's load across the records: base shear and overturning moment (per metre of width).
+
+for entry in stats:
+    r = entry["responses"]
+    shear, moment = r["base_shear.peak"], r["overturning.peak"]
+    print(f" scale {entry['intensity']['excitation.record_scale']:5.2f}: base shear median "
+          f"{shear['median']:.1f} N/m [{shear['p16']:.1f}, {shear['p84']:.1f}], overturning "
+          f"{moment['median']:.1f} N m/m [{moment['p16']:.1f}, {moment['p84']:.1f}]")  # fmt: skip
 print(f"report: {args.out / 'sweep' / 'report.html'}")
 print("claims hold: every case complete, the SPH median within 25 % of linear theory at the")
 print("lowest intensity, the median and the fraction over the freeboard rising with intensity")

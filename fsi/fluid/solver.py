@@ -185,7 +185,10 @@ class FluidSolver:
         self._exc = exc if exc is not None and exc.kind != "none" else None
         if self._exc is not None and dim == 2 and "y" in exc.axes:
             raise ValueError("a 2D tank (x-z plane) can only be excited along x and z")
-        self._probes = [p for p in scene.probes if p.kind in ("elevation", "pressure")]
+        # a force or moment probe reads the liquid's load on the rigid tank; on a deformable
+        # wall the coupling gives the structure's side of it (driver.CoupledModel)
+        loads = ("force", "moment") if not scene.walls else ("moment",)
+        self._probes = [p for p in scene.probes if p.kind in ("elevation", "pressure", *loads)]
         self._stale = True
         self._resort()
         if warmup:
@@ -430,7 +433,30 @@ class FluidSolver:
         if pres:
             pr = self.sample_pressure(np.array([p.position for p in pres]))
             vals.update({p.name: float(v) for p, v in zip(pres, pr, strict=True)})
+        loads: dict = {}
+        for p in self._probes:
+            if p.kind in ("force", "moment"):
+                if p.shell not in loads:
+                    loads[p.shell] = self.tank_load(p.shell)
+                vec = loads[p.shell][0 if p.kind == "force" else 1]
+                comp = {"x": 0, "y": 1, "z": 2}.get(p.component)
+                vals[p.name] = float(np.linalg.norm(vec) if comp is None else vec[comp])
         return {p.name: vals[p.name] for p in self._probes}
+
+    def tank_load(self, side: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The liquid's resultant force F = Σ f_b [N] and its moment M = Σ (x_b − x_o) × f_b
+        [N m] about the centre of the tank's base x_o = (L/2, W/2, 0), over the boundary
+        particles of ``side`` (None: the whole tank).
+
+        Over the whole tank F_x is the base shear and M_y the overturning moment with the bottom
+        pressure included (M' of EN 1998-4 Annex A); over the side walls alone, M_y is the
+        moment just above the base (M). [N/m] and [N m/m] in 2D."""
+        ids = self.pid[self.kind == 1] if side is None else self.wall_particles(side)
+        f = self.wall_forces(ids)
+        x, _ = self.wall_positions(ids)
+        t = self.scene.tank
+        origin = np.array([0.5 * t.length, 0.5 * t.width if self.dim == 3 else 0.0, 0.0])
+        return f.sum(axis=0), np.cross(x - origin, f).sum(axis=0)
 
     def elevation(self, x: float, y: float = 0.0) -> float:
         """Free-surface elevation [m] on the vertical line (x, y)."""

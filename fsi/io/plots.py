@@ -38,7 +38,8 @@ def probe_plots(rows: list[list[float]], probes, folder: Path, reference_level=N
         "elevation": "free-surface elevation z [m]",
         "pressure": "pressure [Pa]",
         "displacement": "displacement [m]",
-        "force": "force [N]",
+        "force": "force [N] (2D: N/m)",
+        "moment": "moment [N m] (2D: N m/m)",
     }
     for kind, label in labels.items():
         cols = [(j, p.name) for j, p in enumerate(probes, start=1) if p.kind == kind]

@@ -423,10 +423,12 @@ class Coupling:
 @dataclass(frozen=True, kw_only=True)
 class Probe:
     name: str = _meta("str")
-    kind: str = _choice(None, ("elevation", "pressure", "displacement", "force"))
+    kind: str = _choice(None, ("elevation", "pressure", "displacement", "force", "moment"))
     position: tuple = _meta("vec3", (0.0, 0.0, 0.0))  # elevation: the gauge is the line at (x, y)
     component: str = _choice("z", ("x", "y", "z", "magnitude"))
-    shell: str | None = _meta("str", None)  # shell name or wall side of a displacement probe
+    # the shell or wall side of a structural probe; of a force/moment probe on a rigid tank,
+    # the tank side (none: the whole tank, i.e. base shear and overturning moment)
+    shell: str | None = _meta("str", None)
 
 
 #: the fields a snapshot may hold

@@ -213,6 +213,18 @@ def _check_probe(ctx: Ctx, s: Scene, i: int, p: Probe) -> None:
             box = f"[0, {t.length}] x [0, {t.width}] x [0, {t.height}] m"
             raise ctx.fail(f"probe[{i}].position", list(p.position), f"outside the tank {box}")
         return
+    if p.kind == "moment" or (p.kind == "force" and s.tank is not None and not s.walls):
+        # the liquid's load on the tank (FluidSolver.tank_load): a side or the whole tank
+        sides = SIDES_3D if s.dimension == 3 else SIDES_2D
+        if s.tank is None or s.fluid is None:
+            raise ctx.fail(f"probe[{i}].kind", p.kind, "a tank-load probe needs a [tank] of liquid")
+        if p.shell is not None and p.shell not in sides:
+            raise ctx.fail(
+                f"probe[{i}].shell", p.shell,
+                f"the side of the tank whose load it reads, one of {list(sides)}, or none: the "
+                "whole tank (base shear, overturning moment)",
+            )  # fmt: skip
+        return
     targets = [sh.name for sh in s.shells] + [w.side for w in s.walls]
     if not targets:
         raise ctx.fail(
