@@ -7,7 +7,6 @@ hydrostatic resultant ρ0 g H²/2 at H/3 above the base (moment ρ0 g H³/6), pe
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from fsi import scene as scenes
