@@ -95,9 +95,9 @@ def ghost_density(rho, mass, pos, kind, faces, st, cells, tait, body):
         g = np.empty(3)
         for k in range(3):
             g[k] = pos[b, k] + 2.0 * dist[b] * normal[b, k]
-        x0, x1 = cell_range(g[0], st.reach, cells.lo[0], cells.cs, n[0])
-        y0, y1 = cell_range(g[1], st.reach, cells.lo[1], cells.cs, n[1])
-        z0, z1 = cell_range(g[2], st.reach, cells.lo[2], cells.cs, n[2])
+        x0, x1 = cell_range(g[0], st.reach, cells, 0)
+        y0, y1 = cell_range(g[1], st.reach, cells, 1)
+        z0, z1 = cell_range(g[2], st.reach, cells, 2)
         mat = np.zeros((m, m))
         inv = np.empty((m, m))
         rhs = np.zeros(m)

@@ -53,12 +53,18 @@ class Sources(NamedTuple):
 
 
 @njit(cache=True, inline="always")
-def cell_range(q, r, lo, cs, n):
+def _range(q, r, lo, cs, n):
     """The cells along one axis (lower corner lo, side cs, n cells) that hold the points within
     r of the coordinate q, clamped to the grid."""
     c0 = int(math.floor((q - r - lo) / cs))
     c1 = int(math.floor((q + r - lo) / cs))
     return max(c0, 0), min(c1, n - 1)
+
+
+@njit(cache=True, inline="always")
+def cell_range(q, r, cells, k):
+    """`_range` along axis k of the grid ``cells``."""
+    return _range(q, r, cells.lo[k], cells.cs, cells.n[k])
 
 
 @njit(cache=True)
@@ -73,9 +79,9 @@ def _interp_one(
     from the fluid particles within ``radius`` of q (the fields of `Stencil`, `Sources`,
     `Cells` passed one by one: see `interpolate`)."""
     m = dim + 1
-    x0, x1 = cell_range(q[0], reach, lo[0], cs, n[0])
-    y0, y1 = cell_range(q[1], reach, lo[1], cs, n[1])
-    z0, z1 = cell_range(q[2], reach, lo[2], cs, n[2])
+    x0, x1 = _range(q[0], reach, lo[0], cs, n[0])
+    y0, y1 = _range(q[1], reach, lo[1], cs, n[1])
+    z0, z1 = _range(q[2], reach, lo[2], cs, n[2])
     mat = np.zeros((m, m))
     rhs = np.zeros(m)
     vec = np.empty(m)
@@ -165,8 +171,8 @@ def colour_column(x, y, ztop, dzs, src, st, cells):
     ns = int(ztop / dzs) + 2
     c = np.zeros(ns)
     r2 = st.radius * st.radius
-    x0, x1 = cell_range(x, st.reach, cells.lo[0], cells.cs, n[0])
-    y0, y1 = cell_range(y, st.reach, cells.lo[1], cells.cs, n[1])
+    x0, x1 = cell_range(x, st.reach, cells, 0)
+    y0, y1 = cell_range(y, st.reach, cells, 1)
     for z in range(n[2]):
         for yy in range(y0, y1 + 1):
             row = n[0] * (yy + n[1] * z)
