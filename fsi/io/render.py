@@ -9,9 +9,11 @@ any snapshot:
   as shaded points coloured by a field (``pressure``, ``speed`` = |velocity|, ``density``); the
   rigid tank as translucent faces from the tank size in the scene (its boundary particles,
   ``kind`` 1, are not drawn); each shell as its surface warped by ``s`` times the displacement
-  and coloured by |u|, with ``s`` and max |u| printed on the picture.
+  and coloured by |u| (plastic walls, whose series hold ``equivalent_plastic_strain``: by the
+  equivalent plastic strain ε̄p, so that the yielded zone shows; an elastic cell is drawn in the
+  colour of zero), with ``s`` and max |u| printed on the picture.
 - 2D (the x-z plane): matplotlib, the fluid particles and the tank outline, the beams warped the
-  same way.
+  same way (plastic beams: their yielded nodes marked, coloured by ε̄p).
 
 The colour range and the warp scale are fixed over a whole run (taken over all snapshots), so
 the pictures of one run compare with each other and an animation does not flicker.
@@ -150,17 +152,23 @@ def _field(data: dict, colour: str) -> np.ndarray:
     return np.asarray(data[colour], dtype=float)
 
 
+#: the shell series' point field of a plastic part (fsi.structure.plastic_shell)
+PLASTIC = "equivalent_plastic_strain"
+
+
 @dataclass
 class ShellFrame:
     points: np.ndarray  # (N, 3) undeformed
     displacement: np.ndarray  # (N, 3)
     cells: list  # meshio cell blocks
+    plastic: np.ndarray | None = None  # (N,) equivalent plastic strain (plastic parts)
 
 
 def shell_frame(path: Path) -> ShellFrame:
     m = _read(path)
     u = np.asarray(m.point_data.get("displacement", np.zeros_like(m.points)), dtype=float)
-    return ShellFrame(m.points, u, m.cells)
+    ep = m.point_data.get(PLASTIC)
+    return ShellFrame(m.points, u, m.cells, None if ep is None else np.asarray(ep, dtype=float))
 
 
 def _clim(values: list[np.ndarray]) -> tuple[float, float]:
@@ -221,6 +229,11 @@ class Snapshots:
         all_shells = [f for frames_ in self.shells.values() for f in frames_.values()]
         self.scale, self.umax = warp_scale(all_shells)
         self.ulim = (0.0, self.umax if self.umax > 0 else 1.0)
+        # plastic shells are coloured by ε̄p, from 0 (elastic) to its largest over the run
+        plastic = [f.plastic for f in all_shells if f.plastic is not None]
+        self.plastic = bool(plastic)
+        pmax = max((float(p.max()) for p in plastic), default=0.0)
+        self.plim = (0.0, pmax if pmax > 0 else 1e-3)
 
 
 class View:
@@ -248,6 +261,7 @@ class View:
         if missing := set(self.frames) - set(data.frames):
             raise IndexError(f"snapshots {sorted(missing)} were not read")
         self.clim, self.scale, self.umax, self.ulim = data.clim, data.scale, data.umax, data.ulim
+        self.plastic, self.plim = data.plastic, data.plim
         self.size = (int(size[0]), int(size[1]))
         self.camera = camera
         _camera_angles(camera)  # a bad name fails here, before anything is drawn
@@ -300,6 +314,7 @@ def _quiet_vtk() -> None:
 
 
 _U = "displacement [m]"
+_EP = "equivalent plastic strain"
 
 
 def _bar(title: str, x: float) -> dict:
@@ -372,17 +387,18 @@ class _View3D:
             types = {"triangle": pv.CellType.TRIANGLE, "quad": pv.CellType.QUAD}
             types["line"] = pv.CellType.LINE
             mesh = pv.UnstructuredGrid({types[c.type]: c.data for c in f0.cells}, f0.points.copy())
-            mesh.point_data[_U] = np.zeros(len(f0.points))
+            key = _EP if view.plastic else _U
+            mesh.point_data[key] = np.zeros(len(f0.points))
             self.shell_meshes[name] = (mesh, f0.points)
             p.add_mesh(
                 mesh,
-                scalars=_U,
-                cmap="plasma",
-                clim=view.ulim,
+                scalars=key,
+                cmap="inferno" if view.plastic else "plasma",
+                clim=view.plim if view.plastic else view.ulim,
                 show_edges=True,
                 edge_color="#4d4d4d",
                 opacity=0.7 if view.fluid else 1.0,  # a tank wall: the water shows through
-                scalar_bar_args=_bar(_U, 0.05),
+                scalar_bar_args=_bar(key, 0.05),
             )
         self.title = p.add_text("", position="upper_left", font_size=10, color="black")
         self._place_camera(bounds)
@@ -453,9 +469,12 @@ class _View3D:
                 self.fluid_mesh.points = pts
             self.fluid_mesh.point_data[v.colour] = vals
         for name, (mesh, x0) in self.shell_meshes.items():
-            u = v.shells[name][k].displacement
-            mesh.points = x0 + v.scale * u
-            mesh.point_data[_U] = np.linalg.norm(u, axis=1)
+            f = v.shells[name][k]
+            mesh.points = x0 + v.scale * f.displacement
+            if v.plastic:  # a part without the field (elastic among plastic ones) stays at 0
+                mesh.point_data[_EP] = f.plastic if f.plastic is not None else 0.0 * x0[:, 0]
+            else:
+                mesh.point_data[_U] = np.linalg.norm(f.displacement, axis=1)
         text = v.title(k, label) + (f"\n{v.warp_text()}" if v.shells else "")
         self.title.SetText(2, text)  # 2: the upper-left corner
         self.plotter.render()
@@ -499,7 +518,14 @@ class _View2D:
             f0 = frames[view.frames[0]]
             order = np.argsort(f0.points[:, 2] if np.ptp(f0.points[:, 2]) else f0.points[:, 0])
             (line,) = ax.plot(f0.points[order, 0], f0.points[order, 2], color="C3", lw=2)
-            self.lines[name] = (line, order, f0.points)
+            marks = None
+            if view.plastic:  # the yielded nodes, coloured by ε̄p
+                marks = ax.scatter(
+                    f0.points[:, 0], f0.points[:, 2], c=np.zeros(len(f0.points)), s=12,
+                    cmap="inferno", vmin=view.plim[0], vmax=view.plim[1], zorder=3,
+                )  # fmt: skip
+                self.fig.colorbar(marks, ax=ax, label=_EP, shrink=0.8)
+            self.lines[name] = (line, order, f0.points, marks)
         if view.shells:
             ax.text(0.01, 0.01, view.warp_text(), transform=ax.transAxes, fontsize=8)
         ax.set_aspect("equal")
@@ -543,9 +569,15 @@ class _View2D:
             pts, vals = v.fluid[k]
             self.scatter.set_offsets(pts[:, [0, 2]])
             self.scatter.set_array(vals)
-        for name, (line, order, x0) in self.lines.items():
-            w = x0 + v.scale * v.shells[name][k].displacement
+        for name, (line, order, x0, marks) in self.lines.items():
+            f = v.shells[name][k]
+            w = x0 + v.scale * f.displacement
             line.set_data(w[order, 0], w[order, 2])
+            if marks is not None:
+                ep = f.plastic if f.plastic is not None else np.zeros(len(x0))
+                yielded = ep > 0
+                marks.set_offsets(w[yielded][:, [0, 2]])
+                marks.set_array(ep[yielded])
         self.ax.set_title(v.title(k, label), fontsize=10)
         self.fig.canvas.draw()
         return np.asarray(self.fig.canvas.buffer_rgba())[..., :3].copy()

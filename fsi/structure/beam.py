@@ -159,14 +159,18 @@ class BeamModel(ShellModel):
         return self.n3.x.array.reshape(-1, 3)[V0dofs].copy()
 
     def output_functions(self, w) -> list:
-        """P1 displacement (u_x, 0, u_z), P1 rotation β, DG0 resultants, for XDMF."""
+        """P1 displacement (u_x, 0, u_z), P1 rotation β, DG0 resultants, for XDMF; with a
+        plastic section, its equivalent plastic strain (P1)."""
         V1 = fem.VectorFunctionSpace(self.mesh, ("Lagrange", 1), dim=3)
         U = ufl.split(w)[0]
         u3 = self.interpolate(ufl.as_vector([U[0], 0.0 * U[0], U[1]]), V1)
         u3.name = "displacement"
         b = self.interpolate(w.sub(1), fem.FunctionSpace(self.mesh, ("Lagrange", 1)))
         b.name = "rotation"
-        return [u3, b, *self.resultants(w).values()]
+        out = [u3, b, *self.resultants(w).values()]
+        if self.plastic is not None:
+            out.append(self.plastic.equivalent_plastic_strain())
+        return out
 
     def nearest_dof(self, point, component: int, sub: int = 0) -> int:
         Vs, dmap = (self.V.sub(0).sub(component) if sub == 0 else self.V.sub(1)).collapse()

@@ -17,15 +17,31 @@ The step is written as a Newton loop on the residual
 For the linear model one Newton correction is exact and J is factorised once (LU) and reused
 for every step. For a model with ``nonlinear = True`` (``geometry = "nonlinear"``), f_int(d) =
 DΠ(d) and K_t(d) = D²Π(d) (:meth:`fsi.structure.shell.ShellModel.internal_force_form`,
-``tangent_form``) are re-assembled at every iteration and J re-factorised (full Newton):
-quadratic convergence, typically 2-4 iterations a step at moderate rotations. The mass stays the
-linear consistent mass (rotary inertia ρt³/12 θ̈: exact for small rotation rates, the
-large-rotation inertia of the director is neglected, as for thin shells), and the Rayleigh
-damping uses the stiffness at rest, C = α M + β K(0). The trapezoidal rule conserves the energy
-of a linear undamped system exactly; for a nonlinear one it is not exactly conservative (Simo &
-Tarnow 1992): measured here, a P2 Reissner cantilever in large-amplitude free vibration gains
-energy exponentially and blows up after ~4 periods at Δt = T/100 (tip 30 % of L) or ~16 periods
-(tip 8 %), the energy pumped into its stiff, unresolved axial modes.
+``tangent_form``). The mass stays the linear consistent mass (rotary inertia ρt³/12 θ̈: exact
+for small rotation rates, the large-rotation inertia of the director is neglected, as for thin
+shells), and the Rayleigh damping uses the stiffness at rest, C = α M + β K(0). The trapezoidal
+rule conserves the energy of a linear undamped system exactly; for a nonlinear one it is not
+exactly conservative (Simo & Tarnow 1992): measured here, a P2 Reissner cantilever in
+large-amplitude free vibration gains energy exponentially and blows up after ~4 periods at
+Δt = T/100 (tip 30 % of L) or ~16 periods (tip 8 %), the energy pumped into its stiff,
+unresolved axial modes.
+
+Nonlinear solve of a step: PETSc's SNES (``newtonls``, its line search ``basic`` unless the
+options say otherwise, its convergence test: ‖R‖ ≤ atol, ‖R‖ ≤ rtol ‖R(d_n)‖, or a correction
+‖Δd‖ ≤ 10⁻¹² ‖d‖) with a *modified* Newton iteration matrix, as the structural codes do
+(Crisfield, *Non-linear Finite Element Analysis of Solids and Structures*, vol. 1, 1991, §9.2;
+Bathe, *Finite Element Procedures*, 1996, §8.4): J, assembled and factorised at some iterate,
+is kept across iterations *and steps* while it contracts the residual fast enough; it is
+re-assembled at the current iterate and re-factorised only when an iteration reduces ‖R‖ by
+less than ``REFRESH_RATE`` (and always on the first step). Converged states differ from full
+Newton's by less than the tolerance only: the residual test is the same. A step that fails with
+a held matrix is retried from d_n with a fresh J at every iteration (full Newton) before it is
+reported. The iteration starts at d_n, whose internal force is the last one of the previous
+step (kept, not re-assembled), so the first correction is the linear predictor of the held
+J and a step in the small-response range costs two residual assemblies and two triangular
+solves. The matrix and its factors are part of the integrator's :meth:`~Newmark.state` (the
+data they were built from: d, or the section tangent of a plastic model), so that a restored
+state repeats the iterations bit for bit.
 
 ``conserving=True`` (β = 1/4, γ = 1/2 kinematics) replaces the end-point internal force of the
 trapezoidal rule by its average along the step (the "average vector field" discrete gradient,
@@ -39,7 +55,8 @@ along the step) and the Newton tolerance. Its tangent is M/(2βΔt²) + γC/(2β
 Σ_g w_g s_g K_t(d_n + s_g Δd). For a linear model it is the trapezoidal rule itself.
 
 PETSc: the step's LU solver has the options prefix ``fsi_newmark_`` (``-fsi_newmark_ksp_type``,
-``-fsi_newmark_pc_type`` ...), the start's mass solve ``fsi_newmark_mass_``
+``-fsi_newmark_pc_type`` ..., and the SNES of a nonlinear model ``-fsi_newmark_snes_...``,
+``-fsi_newmark_snes_linesearch_type bt``), the start's mass solve ``fsi_newmark_mass_``
 (:mod:`fsi.structure.linear_solvers`); a failed solve raises
 :class:`~fsi.structure.linear_solvers.LinearSolveError` with the KSP's converged reason. The
 matrices, vectors, solvers and compiled forms are made once per integrator and reused.
@@ -47,17 +64,34 @@ matrices, vectors, solvers and compiled forms are made once per integrator and r
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from dolfinx import fem
 from petsc4py import PETSc
 
-from .linear_solvers import checked_solve
+from .forms import compile_form
+from .linear_solvers import KSP_REASONS, LinearSolveError, checked_solve
 
 #: PETSc options prefix of the step's solver (``-fsi_newmark_ksp_type`` ...); the start's mass
 #: solve has ``fsi_newmark_mass_``
 PREFIX = "fsi_newmark_"
+
+#: modified Newton: the held iteration matrix is rebuilt at the current iterate when an
+#: iteration reduces ‖R‖ by less than this factor. A rebuild (assembly and LU) costs about ten
+#: reused iterations (a residual assembly and a triangular solve each) on the paper's walls; at
+#: a rate of 0.1 the tolerance 10⁻⁸ takes 8 reused iterations, at 0.01 four.
+REFRESH_RATE = 0.05
+
+#: SNES step tolerance: converged when the correction ‖Δd‖ ≤ STOL ‖d‖ (the round-off floor of
+#: the residual is reached)
+STOL = 1e-12
+
+_SNES_REASONS = {
+    getattr(PETSc.SNES.ConvergedReason, k): k
+    for k in dir(PETSc.SNES.ConvergedReason)
+    if not k.startswith("_") and isinstance(getattr(PETSc.SNES.ConvergedReason, k), int)
+}
 
 
 @dataclass
@@ -69,10 +103,17 @@ class State:
     v: np.ndarray
     a: np.ndarray
     energy: dict
+    #: nonlinear models: the internal force at d (kept for the next step's first residual) and
+    #: the data the held iteration matrix was built from ({} when none is held)
+    newton: dict = field(default_factory=dict)
 
 
 class Newmark:
     """Newmark-β integrator of a :class:`fsi.structure.shell.ShellModel` (linear or not)."""
+
+    #: a full-Newton step keeps the held matrix for its first iteration (plasticity: a matrix
+    #: assembled at d_n, on the committed history, is the elastic one, useless for loading)
+    keep_first_matrix = False
 
     def __init__(
         self,
@@ -109,9 +150,9 @@ class Newmark:
         self.c0, self.c1 = c0, c1
         if not self.linear:
             self._wd = fem.Function(model.V, name="d")  # the iterate the forms are evaluated at
-            self._fint = fem.form(model.internal_force_form(self._wd))
-            self._kt = fem.form(model.tangent_form(self._wd))
-            self._pi = fem.form(model.energy(self._wd))
+            self._fint = compile_form(model.internal_force_form(self._wd))
+            self._kt = compile_form(model.tangent_form(self._wd))
+            self._pi = compile_form(model.energy(self._wd))
         self._Ktmp = None
         self.d, self.v, self.a = (self.K.createVecLeft() for _ in range(3))
         self._tmp = self.K.createVecLeft()
@@ -132,6 +173,19 @@ class Newmark:
             else np.zeros(0, np.int32)
         )
         self._bc_zeros = np.zeros(len(self._bc_dofs))
+        # modified Newton (nonlinear models): the SNES, the data of the held iteration matrix
+        # (None: none held), the internal force kept at its d, the residual norms of the step
+        self._snes = None
+        self._tangent = None
+        self._refactor = False  # the held matrix was rebuilt (restore): factorise it again
+        self._full = False  # a fresh matrix at every iteration (the retry of a failed step)
+        self._reused = False
+        self._full_step = False  # this step is full Newton (see _jacobian)
+        self._norms: list[float] = []
+        self._f_ext = None
+        self._fint_d, self._fint_v = self.K.createVecLeft(), self.K.createVecLeft()
+        self._fint_ok = False
+        self.refreshes = 0  # iteration matrices assembled and factorised
 
     # ---- operators -------------------------------------------------------------------
     def _at(self, d: PETSc.Vec) -> None:
@@ -245,7 +299,8 @@ class Newmark:
             f0.copy(self.f_prev)
         else:
             self.f_prev.set(0.0)
-        self.internal_force(self.d, self._tmp2)
+        self._fint_ok = False
+        self._kept_internal_force(self.d, self._tmp2)
         rhs.axpy(-1.0, self._tmp2)
         self.damping_force(self.v, self._tmp2)
         rhs.axpy(-1.0, self._tmp2)
@@ -264,8 +319,7 @@ class Newmark:
         d_old, v_old, d_star, v_star, du = w["d_old"], w["v_old"], w["d_star"], w["v_star"], w["du"]
         self.d.copy(d_old)
         self.v.copy(v_old)
-        a_old = w["a_old"]
-        self.a.copy(a_old)
+        self.a.copy(w["a_old"])
         # predictors
         self.d.copy(d_star)
         d_star.axpy(dt, self.v)
@@ -273,63 +327,19 @@ class Newmark:
         self.v.copy(v_star)
         v_star.axpy(dt * (1 - g), self.a)
         d = self.d  # Newton iterate, starts at d_n (the a_{n+1} = a_n predictor fails worse)
-        R = self._tmp
-        zeros = self._bc_zeros
-        r0 = None
-        step_its = 0
-        for _ in range(self.max_it):
-            # a(d), v(d)
-            self.a.waxpy(-1.0, d_star, d)
-            self.a.scale(1.0 / (b * dt**2))
-            self.v.waxpy(g * dt, self.a, v_star)
-            if self.conserving:
-                # R = M (a + a_n)/2 + C (v + v_n)/2 + ∫ f_int - (f_n + f_ext)/2
-                self._tmp2.waxpy(1.0, self.a, a_old)
-                self.M.mult(self._tmp2, R)
-                R.scale(0.5)
-                if self.ra or self.rb:
-                    fs = w["fs"]
-                    fs.waxpy(1.0, self.v, v_old)
-                    self.damping_force(fs, self._tmp2)
-                    R.axpy(0.5, self._tmp2)
-                self.average_internal_force(d_old, d, self._tmp2)
-                R.axpy(1.0, self._tmp2)
-                R.axpy(-0.5, f_ext)
-                R.axpy(-0.5, self.f_prev)
-            else:
-                # R = M a + C v + f_int - f_ext
-                self.M.mult(self.a, R)
-                if self.ra or self.rb:
-                    self.damping_force(self.v, self._tmp2)
-                    R.axpy(1.0, self._tmp2)
-                self.internal_force(d, self._tmp2)
-                R.axpy(1.0, self._tmp2)
-                R.axpy(-1.0, f_ext)
-            R.setValues(self._bc_dofs, zeros)
-            R.assemble()
-            rn = R.norm()
-            r0 = rn if r0 is None else r0
-            if step_its > 0 and (rn <= self.atol or rn <= self.rtol * r0):
-                break
-            if not self.linear:
-                self.update_tangent(d, d_old if self.conserving else None)
+        self._f_ext = f_ext
+        if self.linear:  # one correction from d_n is exact
+            R = self._tmp
+            self._residual(None, d, R)
             checked_solve(self.ksp, R, du, f"Newmark Newton step at t = {self.t + dt:.6g}")
             d.axpy(-1.0, du)
             self.newton_its += 1
-            step_its += 1
-            if self.linear:  # one correction is exact
-                break
-            if du.norm() <= 1e-12 * max(d.norm(), 1e-300):
-                break  # round-off floor of the residual reached
+            self.last_iterations = 1
         else:
-            raise RuntimeError(
-                f"Newmark Newton loop: no convergence in {self.max_it} iterations at t = "
-                f"{self.t + dt:.6g} (|R| {rn:.3e}, first {r0:.3e})"
-            )
+            self._solve_nonlinear()
         self.a.waxpy(-1.0, d_star, d)  # a, v of the final iterate
         self.a.scale(1.0 / (b * dt**2))
         self.v.waxpy(g * dt, self.a, v_star)
-        self.last_iterations = step_its
         # energy bookkeeping (trapezoidal work of the external and damping forces)
         dd, fm = w["dd"], w["fm"]
         d.copy(dd)
@@ -346,6 +356,161 @@ class Newmark:
         self.t += dt
         self.steps += 1
         return self.t
+
+    # ---- the nonlinear step: SNES with a held iteration matrix (module docstring) ------------
+    def _residual(self, snes, x: PETSc.Vec, R: PETSc.Vec) -> None:
+        """R(x) = M a + C v + f_int(x) − f_ext (or the step average of the conserving scheme)
+        with a(x), v(x) of the Newmark relations; zero on the supports' rows. The SNES
+        residual callback (``snes`` unused)."""
+        dt, b, g = self.dt, self.beta, self.gamma
+        w = self._work
+        f_ext = self._f_ext
+        self.a.waxpy(-1.0, w["d_star"], x)
+        self.a.scale(1.0 / (b * dt**2))
+        self.v.waxpy(g * dt, self.a, w["v_star"])
+        if self.conserving:
+            # R = M (a + a_n)/2 + C (v + v_n)/2 + ∫ f_int - (f_n + f_ext)/2
+            self._tmp2.waxpy(1.0, self.a, w["a_old"])
+            self.M.mult(self._tmp2, R)
+            R.scale(0.5)
+            if self.ra or self.rb:
+                fs = w["fs"]
+                fs.waxpy(1.0, self.v, w["v_old"])
+                self.damping_force(fs, self._tmp2)
+                R.axpy(0.5, self._tmp2)
+            self.average_internal_force(w["d_old"], x, self._tmp2)
+            R.axpy(1.0, self._tmp2)
+            R.axpy(-0.5, f_ext)
+            R.axpy(-0.5, self.f_prev)
+        else:
+            # R = M a + C v + f_int - f_ext
+            self.M.mult(self.a, R)
+            if self.ra or self.rb:
+                self.damping_force(self.v, self._tmp2)
+                R.axpy(1.0, self._tmp2)
+            self._kept_internal_force(x, self._tmp2)
+            R.axpy(1.0, self._tmp2)
+            R.axpy(-1.0, f_ext)
+        R.setValues(self._bc_dofs, self._bc_zeros)
+        R.assemble()
+
+    def _kept_internal_force(self, x: PETSc.Vec, out: PETSc.Vec) -> None:
+        """f_int(x), taken from the one kept when x is the d it was assembled at (the first
+        iterate d_n of a step is the last iterate of the step before)."""
+        if self.linear:
+            self.internal_force(x, out)
+            return
+        if self._fint_ok and np.array_equal(x.array_r, self._fint_d.array_r):
+            self._fint_v.copy(out)
+            return
+        self.internal_force(x, out)
+        x.copy(self._fint_d)
+        out.copy(self._fint_v)
+        self._fint_ok = True
+
+    def _monitor(self, snes, its: int, fnorm: float) -> None:
+        if its == 0:
+            self._norms = []
+        self._norms.append(fnorm)
+
+    def _jacobian(self, snes, x: PETSc.Vec, J, P) -> None:
+        """SNES Jacobian callback: keep the held iteration matrix (and its LU factors) unless
+        none is held, the last iteration contracted ‖R‖ by less than ``REFRESH_RATE``, or the
+        step is a full-Newton one (a fresh matrix at every iteration: the retry of a failed
+        step, and every step after one whose first iteration contracted by less than
+        ``REFRESH_RATE``: large motions, where a matrix rebuilt at the poor iterate of a stale
+        correction converges worse than full Newton from d_n); then assemble it at x."""
+        k = snes.getIterationNumber()
+        r = self._norms
+        slow = k >= 1 and len(r) > k and r[k] > REFRESH_RATE * r[k - 1]
+        full = self._full or (self._full_step and not (k == 0 and self.keep_first_matrix))
+        refresh = full or self._tangent is None or slow
+        if refresh:
+            self.update_tangent(x, self._work["d_old"] if self.conserving else None)
+            self._tangent = self._tangent_data(x)
+            self.refreshes += 1
+        else:
+            self._reused = True
+        self.ksp.getPC().setReusePreconditioner(not (refresh or self._refactor))
+        self._refactor = False
+
+    def _tangent_data(self, x: PETSc.Vec) -> dict:
+        """What the iteration matrix just assembled at x was built from (for :meth:`state`)."""
+        data = {"d": x.array.copy()}
+        if self.conserving:
+            data["d_old"] = self._work["d_old"].array.copy()
+        return data
+
+    def _rebuild_tangent(self, data: dict) -> None:
+        """Assemble the iteration matrix from :meth:`_tangent_data`'s record (a restored state);
+        it is factorised on the next solve."""
+        x, x_old = self._work["ds"].duplicate(), None
+        x.array[:] = data["d"]
+        if "d_old" in data:
+            x_old = x.duplicate()
+            x_old.array[:] = data["d_old"]
+        self.update_tangent(x, x_old)
+        for v in (x, x_old):
+            if v is not None:
+                v.destroy()
+
+    def _newton(self) -> PETSc.SNES:
+        if self._snes is None:
+            opts = PETSc.Options()
+            if not opts.hasName(PREFIX + "snes_linesearch_type"):
+                opts[PREFIX + "snes_linesearch_type"] = "basic"  # modified Newton: full steps
+            snes = PETSc.SNES().create(self.K.getComm())
+            snes.setOptionsPrefix(PREFIX)
+            snes.setType("newtonls")
+            snes.setKSP(self.ksp)
+            self._R = self.K.createVecLeft()
+            snes.setFunction(self._residual, self._R)
+            snes.setJacobian(self._jacobian, self.J)
+            snes.setMonitor(self._monitor)
+            snes.setFromOptions()
+            self._snes = snes
+        self._snes.setTolerances(rtol=self.rtol, atol=self.atol, stol=STOL, max_it=self.max_it)
+        return self._snes
+
+    def _solve_nonlinear(self) -> None:
+        """d_{n+1} by the SNES from d_n; a failure with a held matrix is retried once with a
+        fresh one at every iteration; then the step raises (RuntimeError)."""
+        snes = self._newton()
+        t1 = self.t + self.dt
+        its = 0
+        for full in (False, True):
+            self._full, self._reused = full, False
+            if full:
+                self._work["d_old"].copy(self.d)
+            try:
+                snes.solve(None, self.d)
+            except PETSc.Error as e:  # a failed factorisation: the next solve needs a new KSP
+                r = self.ksp.getConvergedReason()
+                raise LinearSolveError(
+                    f"Newmark Newton step at t = {t1:.6g}: linear solve (prefix {PREFIX!r}) "
+                    f"failed: PETSc error {e.ierr}, {KSP_REASONS.get(r, r)} ({r}); singular "
+                    "matrix?"
+                ) from e
+            n = snes.getIterationNumber()
+            its += n
+            reason = snes.getConvergedReason()
+            if reason > 0 or not self._reused:
+                break
+        self._full = False
+        r = self._norms
+        self._full_step = len(r) > 1 and r[1] > REFRESH_RATE * r[0]
+        self.newton_its += its
+        self.last_iterations = n
+        if reason <= 0:
+            r = self._norms
+            why = _SNES_REASONS.get(reason, reason)
+            if reason == PETSc.SNES.ConvergedReason.DIVERGED_LINEAR_SOLVE:
+                k = self.ksp.getConvergedReason()
+                why = f"{why}, KSP {KSP_REASONS.get(k, k)}"
+            raise RuntimeError(
+                f"Newmark Newton loop: no convergence in {self.max_it} iterations at t = "
+                f"{t1:.6g} (|R| {r[-1]:.3e}, first {r[0]:.3e}; SNES {why})"
+            )
 
     def energies(self) -> dict:
         """Kinetic ½vᵀMv, strain ½dᵀKd, external work, damping dissipation and the balance."""
@@ -376,7 +541,20 @@ class Newmark:
                 "work_damp": self.work_damp,
                 "f_prev": self.f_prev.array.copy(),
             },
+            self._newton_state(),
         )
+
+    def _newton_state(self) -> dict:
+        """The kept internal force and the held iteration matrix's data (copies)."""
+        if self.linear:
+            return {}
+        out = {
+            "tangent": {k: v.copy() for k, v in (self._tangent or {}).items()},
+            "full_step": self._full_step,
+        }
+        if self._fint_ok:
+            out["fint_d"], out["fint"] = self._fint_d.array.copy(), self._fint_v.array.copy()
+        return out
 
     def restore(self, s: State) -> None:
         self.t = s.t
@@ -386,6 +564,29 @@ class Newmark:
         self.work_ext = s.energy["work_ext"]
         self.work_damp = s.energy["work_damp"]
         self.f_prev.array[:] = s.energy["f_prev"]
+        if not self.linear:
+            self._restore_newton(s.newton)
+
+    def _restore_newton(self, saved: dict) -> None:
+        """Back to the saved kept force and iteration matrix: the held matrix stays when it is
+        the saved one, else it is rebuilt from the saved data (or dropped: none was held)."""
+        self._fint_ok = "fint" in saved
+        self._full_step = bool(saved.get("full_step", False))
+        if self._fint_ok:
+            self._fint_d.array[:] = saved["fint_d"]
+            self._fint_v.array[:] = saved["fint"]
+        tangent = saved.get("tangent", {}) if saved else None
+        if tangent is None:  # a state of an older version: keep what is held
+            return
+        held = self._tangent or {}
+        if held.keys() == tangent.keys() and all(np.array_equal(held[k], tangent[k]) for k in held):
+            return
+        if tangent:
+            self._rebuild_tangent(tangent)
+            self._tangent = {k: np.array(v, copy=True) for k, v in tangent.items()}
+            self._refactor = True
+        else:
+            self._tangent = None
 
     def function(self, which: str = "d") -> fem.Function:
         """The current d, v or a as a mixed Function."""

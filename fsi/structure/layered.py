@@ -120,11 +120,13 @@ def _uniaxial_point(eps, ep_n, eb_n, C, Cinv, P, sy, A, sig, ep, D, lat, wv, wm)
 
 
 @njit(cache=True)
-def integrate(e, k, zs, wz, ep_n, eb_n, lat, C, P, sy, A, mode, N, M, Dg, ep, eb):
+def integrate(e, k, zs, wz, ep_n, eb_n, lat, C, P, sy, A, mode, N, M, Dg, ep, eb, tangent):
     """Resultants of all points (module docstring). ``e``, ``k``, ``N``, ``M``: (nq, 3);
     ``zs``, ``wz``: (nz,) physical layer positions and weights; ``ep_n``, ``ep``: (nq, nz, 3);
     ``eb_n``, ``eb``: (nq, nz); ``lat``: (nq, nz, 2) lateral strains (uniaxial mode);
-    ``Dg``: (nq, 6, 6). Returns the number of layers that yielded in this update."""
+    ``Dg``: (nq, 6, 6), integrated only when ``tangent`` (a residual alone does not need it:
+    the thickness sums of D are most of the work of an elastic layer). Returns the number of
+    layers that yielded in this update."""
     Cinv = np.empty((3, 3))
     inv3(C, Cinv)
     nq, nz = e.shape[0], zs.shape[0]
@@ -137,9 +139,10 @@ def integrate(e, k, zs, wz, ep_n, eb_n, lat, C, P, sy, A, mode, N, M, Dg, ep, eb
         for i in range(3):
             N[q, i] = 0.0
             M[q, i] = 0.0
-            for j in range(6):
-                Dg[q, i, j] = 0.0
-                Dg[q, 3 + i, j] = 0.0
+            if tangent:
+                for j in range(6):
+                    Dg[q, i, j] = 0.0
+                    Dg[q, 3 + i, j] = 0.0
         for s in range(nz):
             z, w = zs[s], wz[s]
             for i in range(3):
@@ -170,6 +173,9 @@ def integrate(e, k, zs, wz, ep_n, eb_n, lat, C, P, sy, A, mode, N, M, Dg, ep, eb
             for i in range(3):
                 N[q, i] += w * sig[i]
                 M[q, i] += w * z * sig[i]
+            if not tangent:
+                continue
+            for i in range(3):
                 for j in range(3):
                     Dg[q, i, j] += w * D[i, j]
                     Dg[q, i, 3 + j] += w * z * D[i, j]
@@ -211,8 +217,9 @@ class LayeredSection:
         self.Dg = np.zeros((nq, 6, 6))
         self.yielded = 0
 
-    def update(self, e, k):
-        """Resultants and tangent for strains ``e``, ``k`` (nq, 3) from the committed history."""
+    def update(self, e, k, tangent: bool = True):
+        """Resultants and tangent for strains ``e``, ``k`` (nq, 3) from the committed history
+        (``tangent=False``: the resultants alone; ``Dg`` keeps its last values)."""
         self.lat[:] = self.lat_n
         self.yielded = integrate(
             np.ascontiguousarray(e, dtype=float),
@@ -232,6 +239,7 @@ class LayeredSection:
             self.Dg,
             self.ep,
             self.eb,
+            tangent,
         )
         return self.N, self.M, self.Dg
 

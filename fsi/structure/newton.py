@@ -80,6 +80,7 @@ import ufl
 from dolfinx import fem
 from petsc4py import PETSc
 
+from .forms import compile_form
 from .linear_solvers import LinearSolveError, checked_solve, direct_solver
 
 log = logging.getLogger(__name__)
@@ -130,8 +131,8 @@ class NewtonSolver:
         prefix: str = "fsi_newton_",
     ):
         self.w, self.bcs, self.lam = w, list(bcs), lam
-        self.F = fem.form(F)
-        self.J = fem.form(J if J is not None else ufl.derivative(F, w))
+        self.F = compile_form(F)
+        self.J = compile_form(J if J is not None else ufl.derivative(F, w))
         self.f_pt = point_loads
         self.hooks = _as_list(hooks)
         self.rtol, self.atol, self.stol, self.max_it = rtol, atol, stol, max_it

@@ -33,6 +33,7 @@ from petsc4py import PETSc
 
 from .beam import BeamModel
 from .dynamics import Newmark, State
+from .forms import compile_form
 from .layered import DEFAULT_POINTS, LayeredSection
 from .newton import NewtonDivergence, NewtonSolver
 from .plasticity import HillPlasticity
@@ -101,6 +102,8 @@ class PlasticShell:
         self._density = fem.Function(self.VE)  # an energy density at the points
         self._density_form = fem.form(self._density * self.dx)  # its integral, compiled once
         self._rest = None  # (w, compiled ½ a_el(w, w)) of `elastic_energy`
+        self._eps_p = None  # the P1 output Function of `equivalent_plastic_strain`
+        m.plastic = self  # the model's output fields then include ε̄p
 
     # ---- generalised strains and forms --------------------------------------------------
     def gen_strain(self, w):
@@ -135,8 +138,10 @@ class PlasticShell:
         return ufl.inner(ufl.dot(self.D, gd), gv) * self.dx + self.elastic_rest(du, v)
 
     # ---- hooks (NewtonSolver) ---------------------------------------------------------
-    def update(self, w) -> None:
-        """Return mapping at every quadrature and thickness point for the current ``w``."""
+    def update(self, w, tangent: bool = True) -> None:
+        """Return mapping at every quadrature and thickness point for the current ``w``: the
+        resultants S_q and, with ``tangent``, the section tangent D_q (else D_q keeps the values
+        of the last tangent update: the iteration matrix a modified Newton holds)."""
         if self._expr is None or w is not self.w:
             self.w = w
             self._expr = fem.Expression(self.gen_strain(w), self._pts)
@@ -146,16 +151,18 @@ class PlasticShell:
             self._e[:, 0], self._k[:, 0] = g[:, 0], g[:, 1]
         else:
             self._e[:], self._k[:] = g[:, :3], g[:, 3:]
-        N, M, Dg = self.section.update(self._e, self._k)
+        N, M, Dg = self.section.update(self._e, self._k, tangent)
         order = self._dofs.reshape(-1)
         S = self.S.x.array.reshape(-1, self.nc)
         D = self.D.x.array.reshape(-1, self.nc, self.nc)
         if self.beam:
             S[order, 0], S[order, 1] = N[:, 0], M[:, 0]
-            D[order] = Dg[:, [0, 3]][:, :, [0, 3]]
+            if tangent:
+                D[order] = Dg[:, [0, 3]][:, :, [0, 3]]
         else:
-            S[order] = np.concatenate([N, M], axis=1)
-            D[order] = Dg
+            S[order, :3], S[order, 3:] = N, M
+            if tangent:
+                D[order] = Dg
 
     def commit(self) -> None:
         self.section.commit()
@@ -198,6 +205,26 @@ class PlasticShell:
 
     def max_equivalent_plastic_strain(self) -> float:
         return float(self.section.eb_n.max())
+
+    def equivalent_plastic_strain(self) -> fem.Function:
+        """The yielded zone as an output field: the committed ε̄p, at each in-plane point the
+        largest over the thickness points (yield starts at a surface), at each cell the largest
+        over its points, at each vertex the largest over the cells around it (a P1 Function
+        named ``equivalent_plastic_strain``). Zero exactly where no layer of the cells around a
+        vertex has yielded; elastic-plastic cells are not averaged away."""
+        msh = self.model.mesh
+        if self._eps_p is None:
+            V1 = fem.FunctionSpace(msh, ("Lagrange", 1))
+            self._eps_p = fem.Function(V1, name="equivalent_plastic_strain")
+        f = self._eps_p
+        nc = len(self.cells)
+        cell_max = self.section.eb_n.reshape(nc, -1).max(axis=1)
+        dofs = f.function_space.dofmap.list.array.reshape(nc, -1)
+        vals = np.zeros_like(f.x.array)
+        np.maximum.at(vals, dofs, cell_max[:, None])
+        f.x.array[:] = vals
+        f.x.scatter_forward()
+        return f
 
 
 def solve_static(
@@ -280,10 +307,12 @@ class PlasticState(State):
 class PlasticNewmark(Newmark):
     """Newmark (:class:`fsi.structure.dynamics.Newmark`, average acceleration by default) with
     the plastic internal force f_int(d) = R_int(d) of :class:`PlasticShell`: the return mapping
-    runs at every Newton iterate of the base class's step, and with it the iteration matrix
-    J = K_t + (1/(β Δt²) + γ α/(β Δt)) M + γ β_R/(β Δt) K is reassembled from the consistent
-    tangent K_t (full Newton; the Rayleigh term keeps the elastic K); the history is committed
-    after the step. dynamics.py is used unchanged.
+    (resultants only) runs at every residual of the base class's SNES step, and the iteration
+    matrix J = K_t + (1/(β Δt²) + γ α/(β Δt)) M + γ β_R/(β Δt) K, K_t from the consistent
+    section tangent at an iterate (the Rayleigh term keeps the elastic K), is held across
+    iterations and steps and rebuilt when the convergence rate drops (modified Newton,
+    :mod:`fsi.structure.dynamics`): while the walls stay elastic, or yield where they yielded
+    before, the step reuses its LU factors. The history is committed after the step.
 
     Energy balance (:meth:`energies`): kinetic ½ vᵀMv + stored elastic energy + plastic work
     (:meth:`PlasticShell.dissipated_energy`) against the work of the external forces
@@ -292,25 +321,38 @@ class PlasticNewmark(Newmark):
     O(Δt²).
     """
 
+    keep_first_matrix = True
+
     def __init__(self, model, plastic: PlasticShell, dt: float, *args, **kw):
         super().__init__(model, dt, *args, **kw)
         self.linear = False
         self.plastic = plastic
         self._w = model.function("d")
-        self._F = fem.form(plastic.residual_form(self._w))
-        self._Kt = fem.form(plastic.tangent_form())
-        self._atol0, self._fint_norm = self.atol, 0.0
+        self._F = compile_form(plastic.residual_form(self._w))
+        self._Kt = compile_form(plastic.tangent_form())
+        self._atol0 = self.atol
 
-    def internal_force(self, d: PETSc.Vec, out: PETSc.Vec) -> None:
-        """f_int(d) from the return mapping at d; the iteration matrix follows (see above)."""
+    def _at(self, d: PETSc.Vec) -> None:
         d.copy(self._w.vector)
         self._w.x.scatter_forward()
-        self.plastic.update(self._w)
+
+    def internal_force(self, d: PETSc.Vec, out: PETSc.Vec) -> None:
+        """f_int(d) from the return mapping at d (the resultants; the section tangent kept)."""
+        self._at(d)
+        self.plastic.update(self._w, tangent=False)
         with out.localForm() as o:
             o.set(0.0)
         dolfinx.fem.petsc.assemble_vector(out, self._F)
         out.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
-        self._fint_norm = out.norm()
+
+    def update_tangent(self, d, d_old=None) -> None:
+        """The iteration matrix (class docstring) at d: the return mapping with the consistent
+        section tangent, then J."""
+        self._at(d)
+        self.plastic.update(self._w, tangent=True)
+        self._iteration_matrix()
+
+    def _iteration_matrix(self) -> None:
         b, g, dt = self.beta, self.gamma, self.dt
         same = PETSc.Mat.Structure.SAME_NONZERO_PATTERN
         self.J.zeroEntries()
@@ -319,15 +361,22 @@ class PlasticNewmark(Newmark):
         self.J.axpy(1.0 / (b * dt**2) + g * self.ra / (b * dt), self.M, same)
         if self.rb:
             self.J.axpy(g * self.rb / (b * dt), self.K, same)
+        self.ksp.setOperators(self.J)
 
-    def update_tangent(self, d, d_old=None) -> None:
-        """Nothing to do: :meth:`internal_force` has rebuilt the iteration matrix at d."""
+    def _tangent_data(self, x) -> dict:
+        """The section tangent D_q the held matrix was assembled from."""
+        return {"D": self.plastic.D.x.array.copy()}
+
+    def _rebuild_tangent(self, data: dict) -> None:
+        self.plastic.D.x.array[:] = data["D"]
+        self._iteration_matrix()
 
     def step(self, f_ext: PETSc.Vec) -> float:
         """One step; the Newton ``atol`` of the step is raised to ``LOAD_ATOL`` × the size of the
         forces (‖f_ext‖, ‖f_int(d_n)‖) when that is larger, as in :func:`solve_static` (the
         round-off floor of ‖R‖)."""
-        self.atol = max(self._atol0, LOAD_ATOL * max(f_ext.norm(), self._fint_norm))
+        fint = self._fint_v.norm() if self._fint_ok else 0.0
+        self.atol = max(self._atol0, LOAD_ATOL * max(f_ext.norm(), fint))
         t = super().step(f_ext)
         self.plastic.commit()
         return t

@@ -214,6 +214,9 @@ class ShellModel:
                     f"support on unknown edge {name!r}; edges: {sorted(self.sm.edges)}"
                 )
         self.bcs = self.make_bcs(self.supports)
+        #: the plastic section of the model (a PlasticShell registers itself): its equivalent
+        #: plastic strain joins the output fields
+        self.plastic = None
 
     def function_space(self) -> fem.FunctionSpace:
         """Mixed space of u (3 components) and θ (3 components), both Lagrange P_p."""
@@ -531,7 +534,9 @@ class ShellModel:
         return n[c]
 
     def output_functions(self, w) -> list:
-        """P1 displacement and rotation, and the stress resultants of ``w``, for XDMF.
+        """P1 displacement and rotation, and the stress resultants of ``w``, for XDMF; with a
+        plastic section, its equivalent plastic strain (P1, committed state:
+        :meth:`~fsi.structure.plastic_shell.PlasticShell.equivalent_plastic_strain`).
 
         DOLFINx 0.5 writes a vector DG0 Function on this mesh as node data, taking one
         arbitrary cell's value at each vertex. So each resultant is written as a P1 field:
@@ -542,6 +547,8 @@ class ShellModel:
         u1.interpolate(w.sub(0))
         th1.interpolate(w.sub(1))
         means = [vertex_mean(f, V1) for f in self.resultants(w).values()]
+        if self.plastic is not None:
+            means.append(self.plastic.equivalent_plastic_strain())
         if not self.curved:
             return [u1, th1, *means, self.e1, self.e2, self.e3]
         frame = [self.interpolate(e, V1) for e in (self.e1, self.e2, self.e3)]
