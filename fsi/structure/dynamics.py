@@ -77,10 +77,14 @@ from .linear_solvers import KSP_REASONS, LinearSolveError, checked_solve
 #: solve has ``fsi_newmark_mass_``
 PREFIX = "fsi_newmark_"
 
-#: modified Newton: the held iteration matrix is rebuilt at the current iterate when an
-#: iteration reduces ‖R‖ by less than this factor. A rebuild (assembly and LU) costs about ten
-#: reused iterations (a residual assembly and a triangular solve each) on the paper's walls; at
-#: a rate of 0.1 the tolerance 10⁻⁸ takes 8 reused iterations, at 0.01 four.
+#: modified Newton: a held iteration matrix is kept while the residual, contracting at the rate
+#: of the last iteration, reaches the tolerance within this many more iterations; else it is
+#: rebuilt at the current iterate. A rebuild (assembly and LU) costs about ten reused
+#: iterations (a residual assembly and a triangular solve each) on the paper's walls.
+MAX_REUSED_ITERATIONS = 3
+
+#: a step whose first iteration contracts ‖R‖ by less than this factor (large motions: the
+#: cantilever swinging through 30 % of its length) makes the next step a full-Newton one
 REFRESH_RATE = 0.05
 
 #: SNES step tolerance: converged when the correction ‖Δd‖ ≤ STOL ‖d‖ (the round-off floor of
@@ -415,14 +419,13 @@ class Newmark:
 
     def _jacobian(self, snes, x: PETSc.Vec, J, P) -> None:
         """SNES Jacobian callback: keep the held iteration matrix (and its LU factors) unless
-        none is held, the last iteration contracted ‖R‖ by less than ``REFRESH_RATE``, or the
-        step is a full-Newton one (a fresh matrix at every iteration: the retry of a failed
-        step, and every step after one whose first iteration contracted by less than
-        ``REFRESH_RATE``: large motions, where a matrix rebuilt at the poor iterate of a stale
-        correction converges worse than full Newton from d_n); then assemble it at x."""
+        none is held, it converges too slowly (:meth:`_slow`), or the step is a full-Newton
+        one (a fresh matrix at every iteration: the retry of a failed step, and every step
+        after one whose first iteration contracted ‖R‖ by less than ``REFRESH_RATE``: large
+        motions, where a matrix rebuilt at the poor iterate of a stale correction converges
+        worse than full Newton from d_n); then assemble it at x."""
         k = snes.getIterationNumber()
-        r = self._norms
-        slow = k >= 1 and len(r) > k and r[k] > REFRESH_RATE * r[k - 1]
+        slow = k >= 1 and self._slow(k)
         full = self._full or (self._full_step and not (k == 0 and self.keep_first_matrix))
         refresh = full or self._tangent is None or slow
         if refresh:
@@ -433,6 +436,21 @@ class Newmark:
             self._reused = True
         self.ksp.getPC().setReusePreconditioner(not (refresh or self._refactor))
         self._refactor = False
+
+    def _slow(self, k: int) -> bool:
+        """At iteration k ≥ 1: does ‖R‖, contracting at the rate ρ = ‖R_k‖/‖R_{k−1}‖ of the
+        last iteration, need more than ``MAX_REUSED_ITERATIONS`` further iterations to reach
+        the tolerance max(atol, rtol ‖R_0‖)? (n = log(target/‖R_k‖)/log ρ; ρ ≥ 1: yes.)"""
+        r = self._norms
+        if len(r) <= k:
+            return True
+        rate = r[k] / r[k - 1] if r[k - 1] > 0 else 0.0
+        target = max(self.atol, self.rtol * r[0])
+        if r[k] <= target or rate <= 0.0:
+            return False
+        if rate >= 1.0:
+            return True
+        return np.log(target / r[k]) / np.log(rate) > MAX_REUSED_ITERATIONS
 
     def _tangent_data(self, x: PETSc.Vec) -> dict:
         """What the iteration matrix just assembled at x was built from (for :meth:`state`)."""
