@@ -54,7 +54,8 @@ damping only: exact energy balance up to the 3-point Gauss rule in s (exact for 
 along the step) and the Newton tolerance. Its tangent is M/(2βΔt²) + γC/(2βΔt) +
 Σ_g w_g s_g K_t(d_n + s_g Δd). For a linear model it is the trapezoidal rule itself.
 
-PETSc: the step's LU solver has the options prefix ``fsi_newmark_`` (``-fsi_newmark_ksp_type``,
+PETSc: the step's LU solver (MUMPS for the linear model, PETSc's own LU for a held matrix) has
+the options prefix ``fsi_newmark_`` (``-fsi_newmark_ksp_type``,
 ``-fsi_newmark_pc_type`` ..., and the SNES of a nonlinear model ``-fsi_newmark_snes_...``,
 ``-fsi_newmark_snes_linesearch_type bt``), the start's mass solve ``fsi_newmark_mass_``
 (:mod:`fsi.structure.linear_solvers`); a failed solve raises
@@ -71,7 +72,7 @@ from dolfinx import fem
 from petsc4py import PETSc
 
 from .forms import compile_form
-from .linear_solvers import KSP_REASONS, LinearSolveError, checked_solve
+from .linear_solvers import KSP_REASONS, LinearSolveError, checked_solve, direct_solver
 
 #: PETSc options prefix of the step's solver (``-fsi_newmark_ksp_type`` ...); the start's mass
 #: solve has ``fsi_newmark_mass_``
@@ -81,7 +82,7 @@ PREFIX = "fsi_newmark_"
 #: of the last iteration, reaches the tolerance within this many more iterations; else it is
 #: rebuilt at the current iterate. A rebuild (assembly and LU) costs about ten reused
 #: iterations (a residual assembly and a triangular solve each) on the paper's walls.
-MAX_REUSED_ITERATIONS = 3
+MAX_REUSED_ITERATIONS = 2
 
 #: a step whose first iteration contracts ‖R‖ by less than this factor (large motions: the
 #: cantilever swinging through 30 % of its length) makes the next step a full-Newton one
@@ -115,6 +116,9 @@ class State:
 class Newmark:
     """Newmark-β integrator of a :class:`fsi.structure.shell.ShellModel` (linear or not)."""
 
+    #: the internal force is nonlinear whatever the model's geometry (a plastic section)
+    nonlinear_force = False
+
     #: a full-Newton step keeps the held matrix for its first iteration (plasticity: a matrix
     #: assembled at d_n, on the committed history, is the elastic one, useless for loading)
     keep_first_matrix = False
@@ -138,7 +142,7 @@ class Newmark:
         self.dt, self.beta, self.gamma = dt, beta, gamma
         self.ra, self.rb = rayleigh_alpha, rayleigh_beta
         self.rtol, self.atol, self.max_it = rtol, atol, max_it
-        self.linear = not getattr(model, "nonlinear", False)
+        self.linear = not (getattr(model, "nonlinear", False) or self.nonlinear_force)
         self.conserving = conserving and not self.linear
         self.K = model.assemble_matrix("stiffness", diagonal=1.0)
         self.M = model.assemble_matrix("mass", diagonal=1.0)
@@ -148,11 +152,15 @@ class Newmark:
         self.J = self.K.copy()
         self.J.scale(1.0 + c1 * self.rb)
         self.J.axpy(c0 + c1 * self.ra, self.M)
-        self.ksp = model.solver(self.J, PREFIX)
+        # a held matrix serves many triangular solves: PETSc's own LU (nested dissection) solves
+        # this shell's systems in 0.4x MUMPS's time (measured, the paper's wall: 0.50 against
+        # 1.33 ms, factorisations alike); the linear model keeps MUMPS
+        factor = "mumps" if self.linear else "petsc"
+        self.ksp = direct_solver(self.J, PREFIX, factor)
         self.ksp.setUp()
         self._mass_ksp = None  # M a0 = ..., made on the first `initialise`
         self.c0, self.c1 = c0, c1
-        if not self.linear:
+        if getattr(model, "nonlinear", False):  # (a plastic section brings its own forms)
             self._wd = fem.Function(model.V, name="d")  # the iterate the forms are evaluated at
             self._fint = compile_form(model.internal_force_form(self._wd))
             self._kt = compile_form(model.tangent_form(self._wd))

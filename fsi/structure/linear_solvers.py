@@ -1,6 +1,8 @@
 """The PETSc solves of the structure: each with its own options prefix, each checked.
 
-Every linear solve is a direct MUMPS LU (``preonly``) KSP made with :func:`direct_solver`; its
+Every linear solve is a direct LU (``preonly``) KSP made with :func:`direct_solver`, MUMPS
+except the held Newmark matrix of a nonlinear or plastic model (PETSc's own LU, whose
+triangular solves are faster on these systems: :mod:`fsi.structure.dynamics`); its
 options prefix lets a user change it from the PETSc options database (command line,
 ``PETSC_OPTIONS`` or ``petsc4py.PETSc.Options()``), e.g. ``-fsi_newmark_ksp_type gmres
 -fsi_newmark_pc_type ilu``. The prefixes:
@@ -45,15 +47,17 @@ class LinearSolveError(RuntimeError):
     """A linear solve failed (PETSc KSP converged reason < 0, or a PETSc error inside it)."""
 
 
-def direct_solver(A: PETSc.Mat, prefix: str) -> PETSc.KSP:
-    """MUMPS LU with its own options prefix (options ``-<prefix>ksp_type`` etc. apply)."""
+def direct_solver(A: PETSc.Mat, prefix: str, factor: str = "mumps") -> PETSc.KSP:
+    """LU (``factor``: the factorisation package, MUMPS unless said otherwise) with its own
+    options prefix (options ``-<prefix>ksp_type``, ``-<prefix>pc_factor_mat_solver_type`` etc.
+    apply)."""
     ksp = PETSc.KSP().create(A.getComm())
     ksp.setOptionsPrefix(prefix)
     ksp.setOperators(A)
     ksp.setType("preonly")
     pc = ksp.getPC()
     pc.setType("lu")
-    pc.setFactorSolverType("mumps")
+    pc.setFactorSolverType(factor)
     ksp.setFromOptions()
     return ksp
 

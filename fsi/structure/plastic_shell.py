@@ -322,10 +322,10 @@ class PlasticNewmark(Newmark):
     """
 
     keep_first_matrix = True
+    nonlinear_force = True
 
     def __init__(self, model, plastic: PlasticShell, dt: float, *args, **kw):
         super().__init__(model, dt, *args, **kw)
-        self.linear = False
         self.plastic = plastic
         self._w = model.function("d")
         self._F = compile_form(plastic.residual_form(self._w))
