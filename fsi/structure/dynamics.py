@@ -80,9 +80,12 @@ PREFIX = "fsi_newmark_"
 
 #: modified Newton: a held iteration matrix is kept while the residual, contracting at the rate
 #: of the last iteration, reaches the tolerance within this many more iterations; else it is
-#: rebuilt at the current iterate. A rebuild (assembly and LU) costs about ten reused
-#: iterations (a residual assembly and a triangular solve each) on the paper's walls.
-MAX_REUSED_ITERATIONS = 2
+#: rebuilt at the current iterate. A rebuild (tangent assembly and LU) costs about twenty
+#: reused iterations (a residual assembly and a triangular solve each) on the paper's walls.
+#: Measured, the coupled --quick run of scenes/deformable_tank.toml with nonlinear walls, 100
+#: steps: at 2, 3.0 iterations a step and 16 rebuilds a wall, 7.3 s CPU in all; at 4, 3.9 and
+#: none, 4.7 s (the fluid's pressure noise keeps every matrix near 3 iterations a step).
+MAX_REUSED_ITERATIONS = 4
 
 #: a step whose first iteration contracts ‖R‖ by less than this factor (large motions: the
 #: cantilever swinging through 30 % of its length) makes the next step a full-Newton one
