@@ -79,13 +79,19 @@ from .linear_solvers import KSP_REASONS, LinearSolveError, checked_solve, direct
 PREFIX = "fsi_newmark_"
 
 #: modified Newton: a held iteration matrix is kept while the residual, contracting at the rate
-#: of the last iteration, reaches the tolerance within this many more iterations; else it is
-#: rebuilt at the current iterate. A rebuild (tangent assembly and LU) costs about twenty
-#: reused iterations (a residual assembly and a triangular solve each) on the paper's walls.
-#: Measured, the coupled --quick run of scenes/deformable_tank.toml with nonlinear walls, 100
-#: steps: at 2, 3.0 iterations a step and 16 rebuilds a wall, 7.3 s CPU in all; at 4, 3.9 and
-#: none, 4.7 s (the fluid's pressure noise keeps every matrix near 3 iterations a step).
-MAX_REUSED_ITERATIONS = 4
+#: of the last iteration, reaches the tolerance within this many more iterations (within
+#: ``MAX_REUSED_YOUNG`` while it is younger than ``MIN_AGE_STEPS`` steps); else it is rebuilt at the
+#: current iterate. A rebuild (tangent assembly and LU) costs about twenty reused iterations
+#: (a residual assembly and a triangular solve each) on the paper's walls, so it must pay for
+#: itself over the steps that follow: a matrix ages as the state moves on (the walls under
+#: ground motion: 2 iterations a step at first, 3-4 after 20-40 steps), while the fluid's
+#: pressure noise in a coupled run keeps even a fresh one near 3 iterations a step (measured,
+#: the coupled --quick run of scenes/deformable_tank.toml with nonlinear walls, 100 steps: a
+#: rebuild whenever more than 2 further iterations were predicted gave 2.9 iterations a step
+#: and 16 rebuilds a wall, 7.3 s CPU in all; no rebuild, 3.9 and 4.7 s).
+MAX_REUSED_ITERATIONS = 2
+MIN_AGE_STEPS = 20
+MAX_REUSED_YOUNG = 6  # the limit for a matrix younger than MIN_AGE_STEPS
 
 #: a step whose first iteration contracts ‖R‖ by less than this factor (large motions: the
 #: cantilever swinging through 30 % of its length) makes the next step a full-Newton one
@@ -196,6 +202,7 @@ class Newmark:
         self._full = False  # a fresh matrix at every iteration (the retry of a failed step)
         self._reused = False
         self._full_step = False  # this step is full Newton (see _jacobian)
+        self._age = 0  # steps since the held matrix was built
         self._norms: list[float] = []
         self._f_ext = None
         self._fint_d, self._fint_v = self.K.createVecLeft(), self.K.createVecLeft()
@@ -443,6 +450,7 @@ class Newmark:
             self.update_tangent(x, self._work["d_old"] if self.conserving else None)
             self._tangent = self._tangent_data(x)
             self.refreshes += 1
+            self._age = 0
         else:
             self._reused = True
         self.ksp.getPC().setReusePreconditioner(not (refresh or self._refactor))
@@ -451,7 +459,8 @@ class Newmark:
     def _slow(self, k: int) -> bool:
         """At iteration k ≥ 1: does ‖R‖, contracting at the rate ρ = ‖R_k‖/‖R_{k−1}‖ of the
         last iteration, need more than ``MAX_REUSED_ITERATIONS`` further iterations to reach
-        the tolerance max(atol, rtol ‖R_0‖)? (n = log(target/‖R_k‖)/log ρ; ρ ≥ 1: yes.)"""
+        the tolerance max(atol, rtol ‖R_0‖) (``MAX_REUSED_YOUNG`` for a matrix younger than
+        ``MIN_AGE_STEPS`` steps)? (n = log(target/‖R_k‖)/log ρ; ρ ≥ 1: yes.)"""
         r = self._norms
         if len(r) <= k:
             return True
@@ -461,7 +470,8 @@ class Newmark:
             return False
         if rate >= 1.0:
             return True
-        return np.log(target / r[k]) / np.log(rate) > MAX_REUSED_ITERATIONS
+        limit = MAX_REUSED_ITERATIONS if self._age >= MIN_AGE_STEPS else MAX_REUSED_YOUNG
+        return np.log(target / r[k]) / np.log(rate) > limit
 
     def _tangent_data(self, x: PETSc.Vec) -> dict:
         """What the iteration matrix just assembled at x was built from (for :meth:`state`)."""
@@ -528,6 +538,7 @@ class Newmark:
         self._full = False
         r = self._norms
         self._full_step = len(r) > 1 and r[1] > REFRESH_RATE * r[0]
+        self._age += 1
         self.newton_its += its
         self.last_iterations = n
         if reason <= 0:
@@ -580,6 +591,7 @@ class Newmark:
         out = {
             "tangent": {k: v.copy() for k, v in (self._tangent or {}).items()},
             "full_step": self._full_step,
+            "age": self._age,
         }
         if self._fint_ok:
             out["fint_d"], out["fint"] = self._fint_d.array.copy(), self._fint_v.array.copy()
@@ -601,6 +613,7 @@ class Newmark:
         the saved one, else it is rebuilt from the saved data (or dropped: none was held)."""
         self._fint_ok = "fint" in saved
         self._full_step = bool(saved.get("full_step", False))
+        self._age = int(saved.get("age", 0))
         if self._fint_ok:
             self._fint_d.array[:] = saved["fint_d"]
             self._fint_v.array[:] = saved["fint"]

@@ -65,8 +65,9 @@ def _run(scene, steps: int, depth: float | None):
     ids=["nonlinear-ground-motion", "nonlinear-sudden-load", "plastic-sudden-load"],
 )
 def test_held_matrix_converges_to_the_full_newton_solution(monkeypatch, ground, material, depth):
-    """Reference: full Newton (a fresh matrix at every iteration: MAX_REUSED_ITERATIONS = -1,
-    REFRESH_RATE = 0) on the same steps. The converged states agree within the Newton
+    """Reference: full Newton (a fresh matrix at every iteration: MAX_REUSED_ITERATIONS,
+    MAX_REUSED_YOUNG = -1, REFRESH_RATE = 0) on the same steps. The converged states agree
+    within the Newton
     tolerance (‖R‖ ≤ 10⁻⁸ ‖R₀‖ gives displacements to about 10⁻⁸ of their change in a step;
     bound 10⁻⁶ of the largest displacement). Under the paper's ground motion the held matrix
     is factorised once (the first step) in the 8 steps; under a sudden second hydrostatic load
@@ -81,6 +82,7 @@ def test_held_matrix_converges_to_the_full_newton_solution(monkeypatch, ground, 
         eb_mod = s.parts[0].plastic.section.eb_n.copy()
     monkeypatch.setattr(dynamics, "REFRESH_RATE", 0.0)
     monkeypatch.setattr(dynamics, "MAX_REUSED_ITERATIONS", -1)
+    monkeypatch.setattr(dynamics, "MAX_REUSED_YOUNG", -1)
     d_full, its_full, lu_full, s = _run(scene, 8, depth)
     scale = np.abs(d_full).max()
     assert np.abs(d_mod - d_full).max() <= 1e-6 * scale, np.abs(d_mod - d_full).max() / scale
