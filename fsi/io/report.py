@@ -36,6 +36,7 @@ import re
 import subprocess
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 from fsi.io.atomic import write_json, write_text
@@ -115,11 +116,12 @@ def _ground_motion(out: Path, result: dict) -> None:
     if not resolved.is_file():
         return
     try:
-        exc = scenes.load(resolved).excitation
-        if exc.kind in ("record", "spectrum"):
+        kind = tomllib.loads(resolved.read_text()).get("excitation", {}).get("kind", "none")
+        if kind in ("record", "spectrum"):  # only then is the scene read whole
             from fsi.io import ground_motion
 
-            result["ground_motion"] = ground_motion.write(exc.ground_motion(), out)
+            motion = scenes.load(resolved).excitation.ground_motion()
+            result["ground_motion"] = ground_motion.write(motion, out)
     except Exception as err:  # a picture must not cost the run its report
         _failed(result, "ground motion", err)
 
