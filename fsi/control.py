@@ -1,5 +1,5 @@
 """What the time loop (``fsi.driver.drive``) does between steps besides stepping: the
-divergence guard, stop signals, probe flushes and checkpoints (issue 9).
+divergence guard, stop signals, probe flushes and checkpoints.
 
     before_step   keep the state as the last good one (fluid arrays, structure displacements)
     after_step    check it (fsi.guard); a stop signal or a due checkpoint writes the checkpoint

@@ -1,4 +1,4 @@
-"""Issue 9: every bad input a hostile new user tried is refused by `fsi check` / `fsi run`
+"""Every bad input a hostile new user tried is refused by `fsi check` / `fsi run`
 with exit 2, a message naming the field or the folder, no traceback, and no file lost.
 
 Each case runs the CLI in-process (cli.main) on a scene or folder it builds; the reference is
@@ -170,7 +170,7 @@ def _old_run(path, scene_path):
 
 
 def test_out_dot_force_keeps_the_folder(tmp_path, monkeypatch, capsys):
-    """`cd DIR && fsi run scene.toml --out . --force` emptied DIR (issue 9)."""
+    """`cd DIR && fsi run scene.toml --out . --force` once emptied DIR: it must keep it."""
     path = _scene_file(tmp_path)
     (tmp_path / "notes.txt").write_text("mine")
     monkeypatch.chdir(tmp_path)

@@ -1,4 +1,4 @@
-"""Issue 9, items 3 and the threading item: cost estimates and the thread count on a busy
+"""Cost estimates and the thread count on a busy
 machine. References: the solver itself (its particle count, the memory it allocates measured
 by tracemalloc) and the documented policy of fsi/threads.py."""
 

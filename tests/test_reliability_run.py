@@ -1,6 +1,6 @@
-"""Issue 9, the time loop: divergence guard, clean stops on signals, checkpoint and resume.
+"""The time loop: divergence guard, clean stops on signals, checkpoint and resume.
 
-References: the divergence cases reproduced in the issue (a 1e300 and a 50 g excitation, a NaN
+References: the divergence cases a user met (a 1e300 and a 50 g excitation, a NaN
 in the state, JSON with Infinity), POSIX signal semantics (exit 128 + signal number), and the
 uninterrupted run itself for resume (the resumed probes.csv must be identical, byte for byte).
 """

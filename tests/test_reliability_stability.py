@@ -1,4 +1,4 @@
-"""Issue 9, item 7: `fsi study stability` on its cheapest hard cases (quick sizes).
+"""`fsi study stability` on its cheapest hard cases (quick sizes).
 
 References: at rest and without forcing the energy cannot grow (a dissipative system; the
 tolerance 1e-2 of E0 = Σ m g z allows the weak compressibility: with c0 = 10 sqrt(g H) the

@@ -1,4 +1,4 @@
-"""SPH throughput benchmark (issue 3, item 7; issue 11, item 6): `fsi bench sph`.
+"""SPH throughput benchmark: `fsi bench sph`.
 
 1. Flowing: a 3D dam break (a column a x a x 2a released at the wall of a tank 5a long, the
    seed scenes' Wendland kernel, MLS re-initialisation every ``reinit_interval`` = 30 steps,

@@ -1,4 +1,4 @@
-"""The wall-lattice spring (issue 12): why the particle tank sloshes fast at h = 1.5-2 dx.
+"""The wall-lattice spring: why the particle tank sloshes fast at h = 1.5-2 dx.
 
 A fluid particle a beside a wall of dynamic boundary particles b receives from the symmetric
 pressure term of (4) the acceleration −Σ_b m_b (P_a/ρ_a² + P_b/ρ_b²) ∇_a W_ab. At a uniform
@@ -16,7 +16,7 @@ along the wall at depth d (P = ρ g d) therefore meets a spring of stiffness per
 positive (pinning the first columns to the wall lattice, which stiffens the tank) or negative
 (an anti-spring that pumps particle noise), and it grows as 1/dx² under refinement at a fixed
 h/dx, until the first columns are locked. The bottom sees the same along x at d = H. This is
-the cause of the first-mode period error found in issue 12 (−1.7 % at h = 2 dx, dx = 0.01 m,
+the cause of the first-mode period error of the seed numerics (−1.7 % at h = 2 dx, dx = 0.01 m,
 growing with refinement; the noise growth at h = 1.5 dx), and the reason for h = 3 dx in
 `fsi.fluid.cases.LINEAR_SLOSHING`.
 
