@@ -253,7 +253,9 @@ def _check(args) -> int:
         print(
             f"#   particle mass            = {d.mass:.6g} kg{'/m' if scene.dimension == 2 else ''}"
         )
-        print(f"#   first sloshing frequency = {d.f1:.3f} Hz  (ω² = g k tanh(kH), k = π/L)")
+        why = {"box": "ω² = g k tanh(kH), k = π/L", "cylinder": "ω² = g ξ1/R tanh(ξ1 H/R)"}
+        if d.f1 is not None:
+            print(f"#   first sloshing frequency = {d.f1:.3f} Hz  ({why[scene.tank.shape]})")
     if scene.excitation.kind == "harmonic":
         e = scene.excitation
         print(

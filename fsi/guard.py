@@ -44,6 +44,11 @@ def outside_tank(pos: np.ndarray, scene) -> tuple[np.ndarray, np.ndarray]:
     """Masks of the particles beyond the tank's walls and of those inside the wall layers."""
     t, num = scene.tank, scene.fluid.numerics
     w = num.boundary_layers * num.spacing
+    if t.shape != "box":  # a curved or meshed wall: by the signed distance to its face
+        from fsi.fluid.geometry import tank_shape
+
+        sd = tank_shape(t, scene.dimension, num.spacing).signed_distance(pos)
+        return sd > w, (sd > 0.0) & (sd <= w)
     x, y, z = pos[:, 0], pos[:, 1], pos[:, 2]
     beyond = (x < -w) | (x > t.length + w) | (z < -w)
     inside_walls = (x < 0) | (x > t.length) | (z < 0)

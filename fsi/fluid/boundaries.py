@@ -9,7 +9,7 @@ motion or the coupling moves them (`FluidSolver.set_wall_motion`).
 
 Side codes (for `FluidSolver.wall_particles`): bottom z < 0; x- : x < 0, z >= 0; x+ : x > L;
 y- : y < 0 with 0 <= x <= L; y+ : y > W with 0 <= x <= L (the vertical corner columns belong to
-the x walls).
+the x walls). Tanks of other shapes and obstacles: `geometry`.
 """
 
 from __future__ import annotations
@@ -21,6 +21,9 @@ import numpy as np
 from .particles import Lattice
 
 SIDES = {"bottom": 0, "x-": 1, "x+": 2, "y-": 3, "y+": 4}
+# the curved or meshed wall of a tank that is not a box, and the rigid obstacles in the liquid
+# (`geometry`)
+SIDES.update({"wall": 5, "obstacle": 6})
 
 
 def tank_boundary(lat: Lattice, length, width, height, layers) -> tuple[np.ndarray, np.ndarray]:

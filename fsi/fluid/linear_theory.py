@@ -70,6 +70,17 @@ def sloshing_frequency(length: float, depth: float, g: float = 9.81, mode: int =
     return frequency(mode, length, depth, g) / (2.0 * math.pi)
 
 
+#: ξ1: the first root of J1'(ξ) = 0, the first antisymmetric sloshing mode of an upright cylinder
+XI1 = 1.8411837813406593
+
+
+def cylinder_sloshing_frequency(radius: float, depth: float, g: float = 9.81) -> float:
+    """f1 [Hz] of an upright cylindrical tank of radius R filled to H: the first antisymmetric
+    mode η ∝ J1(ξ1 r/R) cos θ, f1 = (1/2π) √(g ξ1/R · tanh(ξ1 H/R)) (Ibrahim 2005, Liquid
+    Sloshing Dynamics, eq. 2.38; Eurocode 8-4 Annex A eq. A.5)."""
+    return math.sqrt(g * XI1 / radius * math.tanh(XI1 * depth / radius)) / (2.0 * math.pi)
+
+
 def compressible_frequency(
     n: int, length: float, depth: float, c: float, g: float = 9.81, tol: float = 1e-14
 ) -> float:

@@ -6,7 +6,7 @@ The horizontal spacings are fitted to the tank (Δx = L / round(L/dx)) so that b
 same gap; the vertical spacing is dx fitted to the fill depth. In 2D the fluid lies in the x–z
 plane (y = 0). Initial density from inverting the Tait equation (6) for the hydrostatic pressure
 ρ0 g (η(x) − z) below the local free surface η(x) (flat, or the first sloshing mode
-η = H + A cos(πx/L)).
+η = H + A cos(πx/L), `geometry.BoxTank.surface`).
 """
 
 from __future__ import annotations
@@ -66,10 +66,3 @@ def fluid_block(lat: Lattice, x1: float, y1: float, surface) -> tuple[np.ndarray
         pts.append(col)
         vols.append(np.full(len(col), lat.volume * dz / lat.dz))
     return np.ascontiguousarray(np.concatenate(pts)), np.concatenate(vols)
-
-
-def surface_function(kind: str, depth: float, amplitude: float, length: float):
-    """η(x): flat at ``depth`` or depth + A cos(π x / L) (first antisymmetric sloshing mode)."""
-    if kind == "cosine":
-        return lambda x: depth + amplitude * np.cos(np.pi * np.asarray(x) / length)
-    return lambda x: np.full(np.shape(x), depth, dtype=np.float64)

@@ -27,7 +27,7 @@ import numpy as np
 from fsi.threads import default_threads
 
 from . import eos, scales
-from .boundaries import SIDES, tank_boundary
+from .boundaries import SIDES
 from .equations import (
     BOUNDARY,
     FLUID,
@@ -37,11 +37,11 @@ from .equations import (
     make_scheme,
     rate_buffers,
 )
+from .geometry import Wall, clear_of, obstacle_shape, tank_shape
 from .integrators import corrector, predictor, time_step
 from .kernels import SUPPORT, get_kernel, kernel_w_array
-from .mdbc import ghost_density, interface_geometry
+from .mdbc import ghost_density
 from .neighbours import NeighbourSearch, make_grid, max_displacement
-from .particles import fluid_block, make_lattice, surface_function
 from .probes import interpolate, surface_elevation
 from .reinit import REINIT, mls_density, shepard_density
 from .shifting import shift
@@ -105,20 +105,30 @@ class FluidSolver:
             kernel=self.kernel.id, dim=dim, visc=self.visc, energy=self.energy,
         )  # fmt: skip
 
-        # --- particles: fluid lattice in hydrostatic equilibrium, boundary layers
-        lat = make_lattice(tank.length, tank.width, depth, dx, dim)
+        # --- particles: fluid lattice in hydrostatic equilibrium, boundary layers on the
+        # container's walls and in the obstacles (`geometry`)
+        self.shape = shape = tank_shape(tank, dim, dx)
+        self.obstacles = [obstacle_shape(o, dim, dx) for o in scene.obstacles]
+        lat = shape.lattice(dx, depth)
         self.lattice = lat
-        eta = surface_function(tank.initial_surface, depth, tank.initial_amplitude, tank.length)
-        xcol = tank.length if column_length is None else column_length
-        fpos, fvol = fluid_block(lat, xcol, tank.width, eta)
-        bpos, bside = tank_boundary(lat, tank.length, tank.width, tank.height, num.boundary_layers)
+        eta = shape.surface(tank.initial_surface, depth, tank.initial_amplitude)
+        fpos, fvol = shape.fluid(lat, eta, column_length)
+        clear = clear_of(self.obstacles, fpos, 0.5 * min(lat.dx, lat.dz))
+        fpos, fvol = fpos[clear], fvol[clear]
+        layers = num.boundary_layers
+        wall = Wall.join(
+            [shape.surface_particles(lat, layers)]
+            + [o.surface_particles(lat, layers) for o in self.obstacles]
+        )
+        bpos, bside = wall.pos, wall.side
         nf, nb = len(fpos), len(bpos)
         self.n_fluid, self.n_boundary = nf, nb
         pos = np.concatenate([fpos, bpos])
-        depth_f = eta(fpos[:, 0]) - fpos[:, 2]
+        depth_f = eta(fpos[:, 0], fpos[:, 1]) - fpos[:, 2]
         # walls beside / below the liquid carry its hydrostatic head; a dry bed (dam break) none
+        level = shape.bounds()[0][2] + depth  # the still surface (a mesh's base is its lowest z)
         wet = np.ones(nb, dtype=bool) if column_length is None else bpos[:, 0] <= column_length
-        depth_b = np.where(wet, depth - bpos[:, 2], 0.0)
+        depth_b = np.where(wet, level - bpos[:, 2], 0.0)
         rho = np.concatenate(
             [
                 eos.hydrostatic_density(depth_f, self.rho0, self.g, self.B, self.gamma),
@@ -128,7 +138,7 @@ class FluidSolver:
         # m = ρ V with V the lattice volume (not ρ0 V): with it the symmetric pressure term of
         # (4) balances the hydrostatic gradient dP/dz = −ρ g exactly to first order, whereas
         # ρ0 V leaves a deficit 2P/(ρ c0²) of g (2 % at the bottom) and the fluid settles.
-        self.mass = rho * np.concatenate([fvol, np.full(nb, lat.volume)])
+        self.mass = rho * np.concatenate([fvol, wall.vol])
         self._fvol = fvol
         # the wall offset is density bookkeeping only (taken after the masses are set)
         rho[nf:] -= self._wall_deficit(lat, fpos, bpos, bside, tank, column_length is None)
@@ -142,9 +152,8 @@ class FluidSolver:
         # wall treatment: DBC, or mDBC with each boundary particle's interface normal and
         # distance (its ghost node x_b + 2 d n, `mdbc`); zero for the fluid particles
         self.mdbc = num.wall == "mdbc"
-        bn, bd = interface_geometry(bpos, tank.length, tank.width, dim)
-        self.wnormal = np.concatenate([np.zeros((nf, 3)), bn])
-        self.wdist = np.concatenate([np.zeros(nf), bd])
+        self.wnormal = np.concatenate([np.zeros((nf, 3)), wall.normal])
+        self.wdist = np.concatenate([np.zeros(nf), wall.dist])
         self.n_mdbc_fallback = 0
         self.shifting = float(num.shifting)  # A of D = A h |v| Δt; 0 = no particle shifting
         n = nf + nb
@@ -162,9 +171,10 @@ class FluidSolver:
 
         # --- cell grid over the tank and its walls (particles outside are clamped in)
         lay = (num.boundary_layers + 1) * max(lat.dx, lat.dz)
-        top = max(tank.height, depth + tank.initial_amplitude) + 2 * self.h
-        lo = np.array([-lay, -lay, -lay])
-        hi = np.array([tank.length + lay, (tank.width if dim == 3 else 0.0) + lay, top])
+        blo, bhi = shape.bounds()
+        top = blo[2] + max(tank.height, depth + tank.initial_amplitude) + 2 * self.h
+        lo = blo - lay
+        hi = np.array([bhi[0] + lay, bhi[1] + lay, top])
         self.radius = SUPPORT * self.h
         self.skin = skin * self.radius  # Verlet skin of the neighbour list
         self.grid = make_grid(lo, hi, self.radius + self.skin, dim)
@@ -205,11 +215,13 @@ class FluidSolver:
         reach its hydrostatic density exactly when the liquid covers it."""
         from scipy.spatial import cKDTree
 
-        walls = np.isin(bside, [SIDES["x-"], SIDES["x+"], SIDES["y-"], SIDES["y+"]])
+        walls = bside != SIDES["bottom"]  # side walls and obstacles
         if not full_tank or not walls.any():
             return np.zeros(len(bpos))
-        top = tank.height + 2 * self.h
-        full, fvol = fluid_block(lat, tank.length, tank.width, lambda x: np.full(np.shape(x), top))
+        top = self.shape.bounds()[0][2] + tank.height + 2 * self.h
+        full, fvol = self.shape.fluid(lat, lambda x, y: np.full(np.shape(x), top))
+        clear = clear_of(self.obstacles, full, 0.5 * min(lat.dx, lat.dz))
+        full, fvol = full[clear], fvol[clear]
         radius = SUPPORT * self.h
 
         def ksum(src, vol, dst):  # Σ_src V W(|dst − src|) at each dst point
@@ -218,7 +230,8 @@ class FluidSolver:
             return self.rho0 * np.bincount(m.row, weights=w * vol[m.col], minlength=len(dst))
 
         d = np.zeros(len(bpos))
-        near = walls & (bpos[:, 2] > tank.fill_depth - radius - tank.initial_amplitude)
+        base = self.shape.bounds()[0][2]
+        near = walls & (bpos[:, 2] > base + tank.fill_depth - radius - tank.initial_amplitude)
         pts = bpos[near]
         d[near] = ksum(full, fvol, pts) - ksum(fpos, self._fvol, pts)
         return d
@@ -497,7 +510,8 @@ class FluidSolver:
         return self._slot[np.asarray(ids, dtype=np.int64)]
 
     def wall_particles(self, side: str) -> np.ndarray:
-        """Stable ids of the boundary particles of ``side`` ("bottom", "x-", "x+", "y-", "y+")."""
+        """Stable ids of the boundary particles of ``side`` ("bottom", "x-", "x+", "y-", "y+"
+        of a box; "wall" the curved or meshed wall of another shape; "obstacle")."""
         if side not in SIDES:
             raise ValueError(f"unknown wall side {side!r}; choose from {list(SIDES)}")
         return np.sort(self.pid[self.side == SIDES[side]])

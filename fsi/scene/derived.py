@@ -13,12 +13,15 @@ Defaults that depend on other fields (:class:`Implied`, declared next to their f
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
+import numpy as np
+
 from fsi.fluid import scales
-from fsi.fluid.linear_theory import sloshing_frequency
+from fsi.fluid.linear_theory import cylinder_sloshing_frequency, sloshing_frequency
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -32,7 +35,9 @@ class Derived:
     n_fluid: int | None = None  # fluid particles (lattice count)
     n_boundary: int | None = None  # boundary particles (estimate for the layered walls)
     mass: float | None = None  # particle mass ρ0·dx^dim [kg, or kg/m in 2D]
-    f1: float | None = None  # first sloshing frequency of linear theory [Hz]
+    # first sloshing frequency of linear theory [Hz]: a box's eq. (1), an upright cylinder's
+    # (1/2π) √(g ξ1/R tanh(ξ1 H/R)), none for a mesh tank
+    f1: float | None = None
 
 
 def derive(s) -> Derived:
@@ -43,23 +48,50 @@ def derive(s) -> Derived:
     dim, dx = s.dimension, num.spacing
     h = scales.smoothing_length(dx, num.h_ratio)
     c0 = scales.sound_speed(num.sound_speed, fluid.gravity, tank.fill_depth)
-    nx, nz = round((tank.column_length or tank.length) / dx), round(tank.fill_depth / dx)
-    ny = round(tank.width / dx) if dim == 3 else 1
-    nzt, lay = round(tank.height / dx), num.boundary_layers
-    if dim == 3:
-        n_boundary = (nx + 2 * lay) * (ny + 2 * lay) * (nzt + lay) - nx * ny * nzt
-    else:
-        n_boundary = (nx + 2 * lay) * (nzt + lay) - nx * nzt
+    n_fluid, n_boundary, f1 = _counts(s, tank, dim, dx, num.boundary_layers, fluid.gravity)
     return Derived(
         h=h,
         c0=c0,
         B=scales.tait_b(c0, fluid.density),
         dt_estimate=scales.dt_at_rest(h, c0, fluid.gravity, num.cfl),
-        n_fluid=nx * ny * nz,
+        n_fluid=n_fluid,
         n_boundary=n_boundary,
         mass=fluid.density * dx**dim,
-        f1=sloshing_frequency(tank.length, tank.fill_depth, fluid.gravity),
+        f1=f1,
     )
+
+
+def _counts(s, tank, dim, dx, lay, g):
+    """(fluid particles, boundary particles, f1) of the tank's shape: lattice counts for a box
+    (exact), volumes over dx³ for a cylinder (its rings hold π R² H / dx³ to a particle per
+    ring); for a mesh the liquid's volume from a coarse inside test and no f1."""
+    H = tank.fill_depth
+    if tank.shape == "cylinder":
+        R = tank.radius
+        n_fluid = round(math.pi * R * R * H / dx**3)
+        ro = R + lay * dx
+        walls = math.pi * (ro * ro - R * R) * tank.height + math.pi * ro * ro * lay * dx
+        return n_fluid, round(walls / dx**3), cylinder_sloshing_frequency(R, H, g)
+    if tank.shape == "mesh":
+        from fsi.fluid.geometry import tank_shape
+
+        shape = tank_shape(tank, dim, dx)
+        lo, hi = shape.bounds()
+        axes = [lo[k] + (np.arange(48) + 0.5) * (hi[k] - lo[k]) / 48 for k in range(3)]
+        pts = np.column_stack([a.ravel() for a in np.meshgrid(*axes, indexing="ij")])
+        cell = float(np.prod((hi - lo) / 48))
+        inside = shape.inside(pts)
+        wet = inside & (pts[:, 2] < lo[2] + H)
+        area = shape.mesh.volume() ** (2.0 / 3.0)  # of the order of the surface's area
+        return round(wet.sum() * cell / dx**3), round(6 * area * lay / dx**2), None
+    nx, nz = round((tank.column_length or tank.length) / dx), round(H / dx)
+    ny = round(tank.width / dx) if dim == 3 else 1
+    nzt = round(tank.height / dx)
+    if dim == 3:
+        n_boundary = (nx + 2 * lay) * (ny + 2 * lay) * (nzt + lay) - nx * ny * nzt
+    else:
+        n_boundary = (nx + 2 * lay) * (nzt + lay) - nx * nzt
+    return nx * ny * nz, n_boundary, sloshing_frequency(tank.length, H, g)
 
 
 def derived_dict(s) -> dict:

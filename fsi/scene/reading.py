@@ -18,6 +18,7 @@ from .schema import (
     Fluid,
     FluidNumerics,
     Load,
+    Obstacle,
     Output,
     Probe,
     Scene,
@@ -59,6 +60,7 @@ _TOP = {
     "fluid": "fluid",
     "excitation": "excitation",
     "wall": "walls",
+    "obstacle": "obstacles",
     "shell": "shells",
     "load": None,
     "structure": "structure",
@@ -74,6 +76,8 @@ def from_dict(data: dict, source: Path | None = None) -> Scene:
     check_keys(ctx, data, _TOP, "")
     info = build(ctx, SceneInfo, data.get("scene", {}), "scene")
     tank = build(ctx, Tank, data["tank"], "tank") if "tank" in data else None
+    if tank is not None and tank.shape == "mesh":
+        tank = _mesh_height(ctx, tank)
     fluid = None
     if "fluid" in data:
         fdata = dict(as_table(ctx, data["fluid"], "fluid"))
@@ -87,6 +91,10 @@ def from_dict(data: dict, source: Path | None = None) -> Scene:
         fluid = dataclasses.replace(fluid, numerics=num)
     walls = tuple(
         build(ctx, Wall, w, f"wall[{i}]") for i, w in enumerate(as_array(ctx, data, "wall"))
+    )
+    obstacles = tuple(
+        build(ctx, Obstacle, o, f"obstacle[{i}]")
+        for i, o in enumerate(as_array(ctx, data, "obstacle"))
     )
     shells = [
         build(ctx, Shell, s, f"shell[{i}]") for i, s in enumerate(as_array(ctx, data, "shell"))
@@ -105,6 +113,7 @@ def from_dict(data: dict, source: Path | None = None) -> Scene:
         tank=tank,
         fluid=fluid,
         walls=walls,
+        obstacles=obstacles,
         shells=tuple(shells),
         structure=structure,
         coupling=coupling,
@@ -130,6 +139,26 @@ def from_dict(data: dict, source: Path | None = None) -> Scene:
     return dataclasses.replace(
         scene, excitation=excitation, derived=derived, written_excitation=dict(written)
     )
+
+
+def _mesh_height(ctx: Ctx, tank: Tank) -> Tank:
+    """A mesh tank's height is its surface's vertical extent (given, it must agree)."""
+    from fsi.fluid.geometry import MeshError, read_surface
+
+    if tank.mesh_file is None:
+        raise ctx.fail("tank.mesh_file", None, "a closed surface mesh is required for shape 'mesh'")
+    if not tank.mesh_file.is_file():
+        raise ctx.fail("tank.mesh_file", str(tank.mesh_file), "file not found")
+    try:
+        surface = read_surface(str(tank.mesh_file))
+    except MeshError as err:
+        raise ctx.fail("tank.mesh_file", str(tank.mesh_file), f"the surface {err}") from None
+    extent = float(surface.hi[2] - surface.lo[2])
+    if tank.height is not None and abs(tank.height - extent) > 1e-6 * extent:
+        raise ctx.fail(
+            "tank.height", tank.height, f"a mesh tank's height is its mesh's, {extent:g} m"
+        )
+    return dataclasses.replace(tank, height=extent)
 
 
 def _attach_loads(ctx: Ctx, shells: list[Shell], loads: list[dict]) -> list[Shell]:
@@ -184,7 +213,10 @@ def _build_excitation(ctx: Ctx, table: Any, derived: Derived, scene: Scene) -> E
             )
         if derived.f1 is None:
             raise ctx.fail(
-                "excitation.frequency_ratio", ratio, "needs a [tank] and [fluid] to define f1"
+                "excitation.frequency_ratio",
+                ratio,
+                "needs a box or cylindrical [tank] and a [fluid] to define f1 (no sloshing "
+                "frequency is known for a mesh tank): give excitation.frequency in Hz",
             )
         f = ratio * derived.f1
         if not (math.isfinite(f) and f > 0):
@@ -193,7 +225,7 @@ def _build_excitation(ctx: Ctx, table: Any, derived: Derived, scene: Scene) -> E
                 "excitation.frequency_ratio",
                 ratio,
                 f"the first sloshing frequency f1 = {derived.f1:g} Hz of this tank (fluid.gravity"
-                f" = {scene.fluid.gravity:g} m/s2, tank.length = {t.length:g} m, tank.fill_depth"
+                f" = {scene.fluid.gravity:g} m/s2, tank.length = {t.length} m, tank.fill_depth"
                 f" = {t.fill_depth:g} m) gives no frequency: give excitation.frequency in Hz",
             )
         table["frequency"] = f

@@ -71,19 +71,75 @@ class SceneInfo:
     duration: float = _num(1.0, gt=0.0, unit="s")  # simulated time
 
 
+TANK_SHAPES = ("box", "cylinder", "mesh")
+#: the [tank] fields each shape is given by (the others must be left out)
+TANK_SHAPE_FIELDS = {
+    "box": ("length", "width", "height", "column_length"),
+    "cylinder": ("radius", "height"),
+    "mesh": ("mesh_file", "height"),
+}
+
+
 @dataclass(frozen=True, kw_only=True)
 class Tank:
-    """Inner size of a rectangular tank: 0 ≤ x ≤ length, 0 ≤ y ≤ width, 0 ≤ z ≤ height."""
+    """The liquid's container (fsi.fluid.geometry), open at the top unless a closed mesh:
 
-    length: float = _num(gt=0.0, unit="m")  # along x, the excitation direction
-    width: float = _num(0.0, ge=0.0, unit="m")  # along y; ignored in 2D
-    height: float = _num(gt=0.0, unit="m")
+    - "box": 0 ≤ x ≤ length, 0 ≤ y ≤ width, 0 ≤ z ≤ height;
+    - "cylinder" (3D): upright about the z axis, x² + y² ≤ radius², 0 ≤ z ≤ height;
+    - "mesh" (3D): the inside of the closed surface in ``mesh_file`` (gmsh .msh, STL, any
+      format meshio reads), the liquid filled to ``fill_depth`` above its lowest point; its
+      height is the mesh's (given, it must agree).
+    """
+
+    shape: str = _choice("box", TANK_SHAPES)
+    length: float | None = _num(None, gt=0.0, unit="m")  # box: along x, the excitation direction
+    width: float = _num(0.0, ge=0.0, unit="m")  # box: along y; ignored in 2D
+    radius: float | None = _num(None, gt=0.0, unit="m")  # cylinder
+    mesh_file: Path | None = _meta("path", None)  # mesh
+    height: float | None = _num(None, gt=0.0, unit="m")
     fill_depth: float = _num(gt=0.0, unit="m")  # still-water depth H
-    # "cosine": z = H + initial_amplitude·cos(πx/length), the first sloshing mode at rest
-    initial_surface: str = _choice("flat", ("flat", "cosine"))
+    # "cosine" (box): z = H + initial_amplitude·cos(πx/length), the first sloshing mode at rest;
+    # "first_mode" (box or cylinder): the first antisymmetric mode of the shape, for a cylinder
+    # z = H + A J1(ξ1 r/R)/J1(ξ1) cos θ (the crest A at x = R)
+    initial_surface: str = _choice("flat", ("flat", "cosine", "first_mode"))
     initial_amplitude: float = _num(0.0, ge=0.0, unit="m")
-    # the liquid fills only 0 ≤ x ≤ column_length (a dam-break column on a dry bed); None: all
+    # box: the liquid fills only 0 ≤ x ≤ column_length (a dam-break column on a dry bed);
+    # None: all
     column_length: float | None = _num(None, gt=0.0, unit="m")
+
+
+OBSTACLE_KINDS = ("box", "cylinder", "plate", "mesh")
+#: the [[obstacle]] fields each kind is given by, beyond ``kind`` (the others left out)
+OBSTACLE_FIELDS = {
+    "box": ("centre", "size"),
+    "cylinder": ("centre", "radius", "height"),
+    "plate": ("centre", "size", "normal", "thickness"),
+    "mesh": ("mesh_file",),
+}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Obstacle:
+    """A rigid body in the liquid, fixed to the tank and moving with it (its boundary particles
+    are walls like the tank's; the liquid inside it is removed), fsi.fluid.geometry:
+
+    - "box": axis-aligned, ``centre`` and edge lengths ``size`` (x, y, z);
+    - "cylinder" (3D): upright, ``centre`` (mid-height), ``radius``, ``height``;
+    - "plate": a thin plate or baffle, the rectangle of ``size`` = (along e1, along e2) about
+      ``centre`` with unit ``normal`` n and ``thickness`` across it; e1 = z × n is horizontal
+      (x when n is vertical) and e2 = n × e1, so a vertical baffle has size = (its length
+      across the tank, its height);
+    - "mesh" (3D): the inside of the closed surface in ``mesh_file``.
+    """
+
+    kind: str = _choice(None, OBSTACLE_KINDS)
+    centre: tuple = _meta("vec3", (0.0, 0.0, 0.0))  # m
+    size: tuple = _meta("vec3", (0.0, 0.0, 0.0))  # m
+    normal: tuple = _meta("vec3", (1.0, 0.0, 0.0))
+    thickness: float | None = _num(None, gt=0.0, unit="m")
+    radius: float | None = _num(None, gt=0.0, unit="m")
+    height: float | None = _num(None, gt=0.0, unit="m")
+    mesh_file: Path | None = _meta("path", None)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -367,6 +423,7 @@ class Scene:
     fluid: Fluid | None = None
     excitation: Excitation = field(default_factory=Excitation)
     walls: tuple = ()
+    obstacles: tuple = ()  # Obstacle
     shells: tuple = ()
     structure: StructureNumerics = field(default_factory=StructureNumerics)
     coupling: Coupling = field(default_factory=Coupling)

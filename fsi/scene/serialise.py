@@ -39,6 +39,8 @@ def to_dict(s) -> dict:
     data["excitation"] = _plain(s.excitation)
     if s.walls:
         data["wall"] = _plain(s.walls)
+    if s.obstacles:
+        data["obstacle"] = _plain(s.obstacles)
     if s.shells:
         data["shell"] = _plain(s.shells)
         loads = [_plain(ld) for sh in s.shells for ld in sh.loads]

@@ -14,19 +14,25 @@ import re
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .schema import (
+    OBSTACLE_FIELDS,
     SHELL_EDGES,
     SHELL_KIND_EDGES,
     SIDES_2D,
     SIDES_3D,
     SUPPORTS,
+    TANK_SHAPE_FIELDS,
     WALL_SUPPORTS,
     Material,
+    Obstacle,
     Probe,
     Scene,
     SceneError,
     Shell,
     StructureNumerics,
+    Tank,
 )
 
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
@@ -135,8 +141,7 @@ def check_scene(ctx: Ctx, s: Scene) -> None:
         )
     if s.tank is not None:
         t, dim = s.tank, s.dimension
-        if dim == 3 and t.width <= 0:
-            raise ctx.fail("tank.width", t.width, "must be > 0 m in a 3D scene")
+        _check_tank(ctx, s)
         if t.fill_depth >= t.height:
             raise ctx.fail(
                 "tank.fill_depth", t.fill_depth, f"must be below the tank height {t.height} m"
@@ -147,17 +152,24 @@ def check_scene(ctx: Ctx, s: Scene) -> None:
                 t.initial_amplitude,
                 "the wave crest must stay below the tank top",
             )
-        if t.initial_surface == "cosine" and t.initial_amplitude <= 0:
+        if t.initial_surface != "flat" and t.initial_amplitude <= 0:
             raise ctx.fail(
-                "tank.initial_amplitude", t.initial_amplitude, "must be > 0 m for a cosine surface"
+                "tank.initial_amplitude",
+                t.initial_amplitude,
+                f"must be > 0 m for a {t.initial_surface} surface",
             )
         if t.column_length is not None and t.column_length > t.length:
             raise ctx.fail(
                 "tank.column_length", t.column_length, f"must be <= the tank length {t.length} m"
             )
         dx = s.fluid.numerics.spacing
-        liquid_length = t.column_length or t.length
-        smallest = min(liquid_length, t.fill_depth, *([t.width] if dim == 3 else []))
+        if t.shape == "box":
+            liquid_length = t.column_length or t.length
+            smallest = min(liquid_length, t.fill_depth, *([t.width] if dim == 3 else []))
+        elif t.shape == "cylinder":
+            smallest = min(2.0 * t.radius, t.fill_depth)
+        else:
+            smallest = t.fill_depth
         if dx > smallest / 4:
             raise ctx.fail(
                 "fluid.numerics.spacing",
@@ -165,6 +177,12 @@ def check_scene(ctx: Ctx, s: Scene) -> None:
                 f"must be at most a quarter of the smallest liquid dimension ({smallest} m): "
                 f"<= {smallest / 4:g} m",
             )
+        if s.walls and t.shape != "box":
+            raise ctx.fail(
+                "wall", [w.side for w in s.walls],
+                f"a deformable [[wall]] is a flat side of a box tank; tank.shape is {t.shape!r}",
+            )  # fmt: skip
+        _check_obstacles(ctx, s)
         sides = SIDES_3D if dim == 3 else SIDES_2D
         seen = set()
         for i, w in enumerate(s.walls):
@@ -199,18 +217,136 @@ def check_scene(ctx: Ctx, s: Scene) -> None:
         raise ctx.fail("probe.name", names, "probe names must be distinct")
 
 
+def _check_tank(ctx: Ctx, s: Scene) -> None:
+    """The fields of the tank's shape given and no others; the shapes that are 3D only."""
+    t, dim = s.tank, s.dimension
+    given = TANK_SHAPE_FIELDS[t.shape]
+    defaults = {f.name: f.default for f in dataclasses.fields(Tank)}
+    for name in ("length", "width", "radius", "mesh_file", "height", "column_length"):
+        value = getattr(t, name)
+        if name not in given and value != defaults[name]:
+            raise ctx.fail(
+                f"tank.{name}", value, f"is not a field of a {t.shape!r} tank (it takes {given})"
+            )
+    required = {"box": ("length", "height"), "cylinder": ("radius", "height"), "mesh": ()}
+    for name in required[t.shape]:
+        if getattr(t, name) is None:
+            raise ctx.fail(f"tank.{name}", None, f"is required for a {t.shape!r} tank")
+    if t.shape == "box" and dim == 3 and t.width <= 0:
+        raise ctx.fail("tank.width", t.width, "must be > 0 m in a 3D scene")
+    if t.shape != "box" and dim == 2:
+        raise ctx.fail(
+            "tank.shape", t.shape,
+            "a 2D scene is the x-z plane of a box: a cylinder or a mesh tank needs dimension = 3",
+        )  # fmt: skip
+    if t.initial_surface == "cosine" and t.shape != "box":
+        raise ctx.fail(
+            "tank.initial_surface", t.initial_surface,
+            f"'cosine' is the first mode of a box; a {t.shape} tank takes 'first_mode' or 'flat'",
+        )  # fmt: skip
+    if t.initial_surface == "first_mode" and t.shape == "mesh":
+        raise ctx.fail(
+            "tank.initial_surface", t.initial_surface, "a mesh tank starts flat (no known mode)"
+        )
+
+
+def _check_obstacles(ctx: Ctx, s: Scene) -> None:
+    """Each obstacle given by its kind's fields, 3D where it must be, thick enough that the
+    kernel does not reach across it, and inside the tank, touching a wall at most."""
+    from fsi.fluid.boundaries import layers_needed
+    from fsi.fluid.geometry import MeshError, obstacle_shape, read_surface, tank_shape
+
+    if not s.obstacles:
+        return
+    num, dim = s.fluid.numerics, s.dimension
+    defaults = {f.name: f.default for f in dataclasses.fields(Obstacle)}
+    dx = num.spacing
+    across = layers_needed("dbc", num.h_ratio) * dx  # fluid on both faces kept 2h apart
+    container = tank_shape(s.tank, dim, dx)
+    for i, ob in enumerate(s.obstacles):
+        path = f"obstacle[{i}]"
+        given = OBSTACLE_FIELDS[ob.kind]
+        for name in ("centre", "size", "normal", "thickness", "radius", "height", "mesh_file"):
+            if name not in given and getattr(ob, name) != defaults[name]:
+                raise ctx.fail(
+                    f"{path}.{name}", getattr(ob, name),
+                    f"is not a field of a {ob.kind!r} obstacle (it takes {given})",
+                )  # fmt: skip
+        for name in given:
+            if getattr(ob, name) is None:
+                raise ctx.fail(f"{path}.{name}", None, f"is required for a {ob.kind!r} obstacle")
+        if ob.kind in ("cylinder", "mesh") and dim == 2:
+            raise ctx.fail(
+                f"{path}.kind", ob.kind, "a 2D scene takes 'box' and 'plate' obstacles only"
+            )
+        sizes = {"box": ob.size if dim == 3 else (ob.size[0], ob.size[2])}
+        sizes["plate"] = (ob.size[1],) if dim == 2 else ob.size[:2]
+        for name, vals in sizes.items():
+            if ob.kind == name and min(vals) <= 0.0:
+                raise ctx.fail(f"{path}.size", list(ob.size), "every edge must be > 0 m")
+        if ob.kind == "plate":
+            n = ob.normal
+            if math.hypot(*n) == 0.0 or (dim == 2 and abs(n[1]) > 0.0):
+                raise ctx.fail(
+                    f"{path}.normal", list(n),
+                    "must be a non-zero vector (in 2D in the x-z plane: y = 0)",
+                )  # fmt: skip
+        thin = {"box": min(sizes["box"]), "plate": ob.thickness, "cylinder": 2.0 * (ob.radius or 0)}
+        if ob.kind in thin and thin[ob.kind] < across * (1.0 - 1e-9):
+            field_name = {"box": "size", "plate": "thickness", "cylinder": "radius"}[ob.kind]
+            raise ctx.fail(
+                f"{path}.{field_name}", getattr(ob, field_name),
+                f"the obstacle must be at least {across:g} m (ceil(2·h_ratio) − 1 = "
+                f"{across / dx:.0f} spacings) thick, so that the kernel support 2h does not "
+                "reach across it from the liquid on one face to that on the other",
+            )  # fmt: skip
+        if ob.kind == "mesh":
+            if not ob.mesh_file.is_file():
+                raise ctx.fail(f"{path}.mesh_file", str(ob.mesh_file), "file not found")
+            try:
+                read_surface(str(ob.mesh_file))
+            except MeshError as err:
+                raise ctx.fail(
+                    f"{path}.mesh_file", str(ob.mesh_file), f"the surface {err}"
+                ) from None
+        pts = obstacle_shape(ob, dim, dx).corners()
+        if dim == 2:
+            pts = pts.copy()
+            pts[:, 1] = 0.0
+        out = container.signed_distance(pts) > 1e-9 * max(1.0, float(np.abs(pts).max()))
+        if out.all():
+            raise ctx.fail(f"{path}.centre", list(ob.centre), "the obstacle lies outside the tank")
+        if out.any():
+            far = pts[out][0].tolist()
+            raise ctx.fail(
+                f"{path}.centre", list(ob.centre),
+                f"the obstacle cuts a wall of the tank (its point {far} lies outside it); it "
+                "may touch a wall, not cross it",
+            )  # fmt: skip
+
+
 def _check_probe(ctx: Ctx, s: Scene, i: int, p: Probe) -> None:
     x, y, z = p.position
     if p.kind in ("elevation", "pressure"):
         if s.tank is None:
             raise ctx.fail(f"probe[{i}].kind", p.kind, "a fluid probe needs a [tank]")
+        from fsi.fluid.geometry import tank_shape
+
         t = s.tank
-        inside = 0 <= x <= t.length and (s.dimension == 2 or 0 <= y <= t.width)
+        # an elevation gauge is the vertical line at (x, y): tested just above the bottom
+        zt = min(max(z, 0.0), t.height) if p.kind == "pressure" else 1e-9
+        point = np.array([[x, y if s.dimension == 3 else 0.0, zt]])
+        sd = float(tank_shape(t, s.dimension, s.fluid.numerics.spacing).signed_distance(point)[0])
+        inside = sd <= 1e-9 * max(1.0, abs(x), abs(y))
         if p.kind == "pressure":
             inside = inside and 0 <= z <= t.height
         if not inside:
-            box = f"[0, {t.length}] x [0, {t.width}] x [0, {t.height}] m"
-            raise ctx.fail(f"probe[{i}].position", list(p.position), f"outside the tank {box}")
+            where = {
+                "box": f"[0, {t.length}] x [0, {t.width}] x [0, {t.height}] m",
+                "cylinder": f"x² + y² <= {t.radius}², 0 <= z <= {t.height} m",
+                "mesh": f"inside the mesh {t.mesh_file}",
+            }[t.shape]
+            raise ctx.fail(f"probe[{i}].position", list(p.position), f"outside the tank {where}")
         return
     targets = [sh.name for sh in s.shells] + [w.side for w in s.walls]
     if not targets:

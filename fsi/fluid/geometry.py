@@ -1,0 +1,770 @@
+"""Shapes of the liquid's container and of the rigid bodies standing in it.
+
+Every shape answers the same three questions, vectorised over points (N, 3):
+
+- ``signed_distance(points)``: the distance to the shape's surface, negative on the liquid's
+  side for a container (inside the tank) and negative inside the solid for an obstacle;
+- ``inside(points)``: ``signed_distance < 0``;
+- ``surface_particles(lat, layers)``: the boundary particles that represent its wall, a
+  `Wall` record of positions, normals, distances to the wall face, side codes and volumes.
+
+Boundary particles follow the rule of the rectangular tank (`boundaries`): layer k (k = 1, 2,
+..., ``layers``) lies (k − ½) Δ behind the wall face at the liquid's spacing Δ, so the first
+fluid layer, half a spacing in front of the face, sees a full kernel support of wall. The
+normal of a boundary particle is the unit vector from it to the nearest point of the liquid's
+region (the wall face, an edge or a corner), its distance the length of that vector: the ghost
+node x + 2 d n of mDBC (`mdbc`, English et al. 2022, eq. (a) there) lies as far in front of the
+face as the particle lies behind it.
+
+Shapes:
+
+- `BoxTank`: 0 ≤ x ≤ L, 0 ≤ y ≤ W (3D), z ≥ 0, open at the top; the lattice particles of
+  `boundaries.tank_boundary`.
+- `CylinderTank`: an upright cylinder of radius R about the z axis, x² + y² ≤ R², z ≥ 0. The
+  liquid and the walls sit on concentric rings of radius (k + ½) Δr (Δr = R / round(R/dx)),
+  each ring with round(2π r/Δr) particles, so that the wall is a true circle at the spacing of
+  the liquid and every particle has the volume of its ring sector, 2π r Δr Δz / N_k: the
+  liquid's particle volumes add up to π R² H exactly.
+- `MeshTank`: the inside of a closed, consistently oriented triangle surface (gmsh .msh, STL or
+  any format meshio reads), on the Cartesian lattice fitted to the mesh's bounding box; the
+  inside test is the parity of the crossings of a vertical ray (exact for a closed surface),
+  the distance that to the nearest triangle (Ericson 2005, Real-Time Collision Detection,
+  §5.1.5), searched in a uniform grid of triangles.
+- Obstacles: `OrientedBox` (a box, or a plate/baffle of a given thickness), `CylinderObstacle`
+  (upright) and `MeshObstacle`; their boundary particles fill the solid to ``layers`` spacings
+  below its surface on a lattice fitted to the body, their normals point out of the solid.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numba import njit, prange
+
+from .boundaries import SIDES, tank_boundary
+from .linear_theory import XI1
+from .mdbc import interface_geometry
+from .particles import Lattice, fitted, fluid_block, make_lattice
+
+
+@dataclass(frozen=True)
+class Wall:
+    """Boundary particles of a wall: positions (N, 3), unit normals towards the liquid (N, 3),
+    distances to the wall face (N,), side codes (N,) int8 (`boundaries.SIDES`), volumes (N,)."""
+
+    pos: np.ndarray
+    normal: np.ndarray
+    dist: np.ndarray
+    side: np.ndarray
+    vol: np.ndarray
+
+    @staticmethod
+    def join(walls) -> Wall:
+        walls = [w for w in walls if len(w.pos)]
+        if not walls:
+            e = np.zeros((0, 3))
+            return Wall(e, e.copy(), np.zeros(0), np.zeros(0, np.int8), np.zeros(0))
+        return Wall(
+            *(np.ascontiguousarray(np.concatenate([getattr(w, k) for w in walls])) for k in
+              ("pos", "normal", "dist", "side", "vol"))
+        )  # fmt: skip
+
+    def subset(self, keep) -> Wall:
+        return Wall(self.pos[keep], self.normal[keep], self.dist[keep], self.side[keep],
+                    self.vol[keep])  # fmt: skip
+
+
+def _unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=np.float64)
+    return v / np.linalg.norm(v)
+
+
+# --------------------------------------------------------------------------------------------
+# Containers
+
+
+class BoxTank:
+    """The rectangular tank 0 ≤ x ≤ L, 0 ≤ y ≤ W (3D), z ≥ 0 (open top) of height ``height``."""
+
+    kind = "box"
+
+    def __init__(self, length, width, height, dim):
+        self.length, self.width, self.height, self.dim = length, width, height, dim
+
+    def bounds(self):
+        """(lo, hi) of the inner region up to the tank top (y = 0 in 2D)."""
+        w = self.width if self.dim == 3 else 0.0
+        return np.array([0.0, 0.0, 0.0]), np.array([self.length, w, self.height])
+
+    def lattice(self, dx, depth) -> Lattice:
+        return make_lattice(self.length, self.width, depth, dx, self.dim)
+
+    def signed_distance(self, points) -> np.ndarray:
+        p = np.atleast_2d(points)
+        x, y, z = p[:, 0], p[:, 1], p[:, 2]
+        near = p.copy()
+        near[:, 0] = np.clip(x, 0.0, self.length)
+        near[:, 1] = np.clip(y, 0.0, self.width) if self.dim == 3 else y
+        near[:, 2] = np.maximum(z, 0.0)
+        out = np.sqrt(((p - near) ** 2).sum(axis=1))
+        depth = np.minimum(np.minimum(x, self.length - x), z)
+        if self.dim == 3:
+            depth = np.minimum(depth, np.minimum(y, self.width - y))
+        return np.where(out > 0.0, out, -depth)
+
+    def inside(self, points) -> np.ndarray:
+        return self.signed_distance(points) < 0.0
+
+    def surface(self, kind, depth, amplitude):
+        """η(x, y): flat, or the first mode H + A cos(πx/L) ("cosine", "first_mode")."""
+        if kind in ("cosine", "first_mode"):
+            return lambda x, y: depth + amplitude * np.cos(np.pi * np.asarray(x) / self.length)
+        return lambda x, y: np.full(np.shape(x), depth, dtype=np.float64)
+
+    def fluid(self, lat, eta, x1=None) -> tuple[np.ndarray, np.ndarray]:
+        x1 = self.length if x1 is None else x1
+        return fluid_block(lat, x1, self.width, lambda x: eta(x, 0.0))
+
+    def surface_particles(self, lat, layers) -> Wall:
+        pos, side = tank_boundary(lat, self.length, self.width, self.height, layers)
+        normal, dist = interface_geometry(pos, self.length, self.width, self.dim)
+        return Wall(pos, normal, dist, side, np.full(len(pos), lat.volume))
+
+
+def _rings(k0, k1, dr, stagger=True):
+    """(x, y, area) of concentric rings k0 <= k < k1 of radius (k + ½) dr, each with
+    N_k = max(round(2π (k + ½)), 3) particles of the ring's sector area 2π r dr / N_k;
+    alternate rings turned by half a step so that no radial lines form."""
+    k = np.arange(k0, k1)
+    r = (k + 0.5) * dr
+    nk = np.maximum(np.rint(2.0 * np.pi * (k + 0.5)).astype(np.int64), 3)
+    ring = np.repeat(np.arange(len(k)), nk)
+    first = np.concatenate([[0], np.cumsum(nk)[:-1]])
+    j = np.arange(nk.sum()) - np.repeat(first, nk)
+    theta = 2.0 * np.pi * (j + (0.5 * (k[ring] % 2) if stagger else 0.0)) / nk[ring]
+    rr = r[ring]
+    return rr * np.cos(theta), rr * np.sin(theta), 2.0 * np.pi * rr * dr / nk[ring]
+
+
+def _columns(x, y, area, eta, dz):
+    """Vertical columns at (x, y) of n = round(η/Δz) particles at (k + ½) η/n (the column's
+    spacing: a surface that is not flat is represented exactly, as in `particles.fluid_block`)."""
+    e = eta(x, y)
+    nz = np.maximum(np.rint(e / dz).astype(np.int64), 1)
+    col = np.repeat(np.arange(len(x)), nz)
+    first = np.concatenate([[0], np.cumsum(nz)[:-1]])
+    k = np.arange(nz.sum()) - np.repeat(first, nz)
+    dzc = (e / nz)[col]
+    pos = np.column_stack([x[col], y[col], (k + 0.5) * dzc])
+    return np.ascontiguousarray(pos), area[col] * dzc
+
+
+class CylinderTank:
+    """The upright cylindrical tank x² + y² ≤ R², z ≥ 0 (open top) of height ``height``."""
+
+    kind = "cylinder"
+    dim = 3
+
+    def __init__(self, radius, height):
+        self.radius, self.height = radius, height
+
+    def bounds(self):
+        r = self.radius
+        return np.array([-r, -r, 0.0]), np.array([r, r, self.height])
+
+    def lattice(self, dx, depth) -> Lattice:
+        _, dr = fitted(self.radius, dx)
+        _, dz = fitted(depth, dx)
+        return Lattice(dr, dr, dz, 3)
+
+    def signed_distance(self, points) -> np.ndarray:
+        p = np.atleast_2d(points)
+        r = np.hypot(p[:, 0], p[:, 1])
+        dr, dz = r - self.radius, -p[:, 2]
+        out = np.hypot(np.maximum(dr, 0.0), np.maximum(dz, 0.0))
+        return np.where(out > 0.0, out, np.maximum(dr, dz))
+
+    def inside(self, points) -> np.ndarray:
+        return self.signed_distance(points) < 0.0
+
+    def surface(self, kind, depth, amplitude):
+        """η(x, y): flat, or the first antisymmetric mode H + A J1(ξ1 r/R)/J1(ξ1) cos θ
+        ("first_mode"; Ibrahim 2005, Liquid Sloshing Dynamics, eq. 2.37), A at the wall x = R."""
+        if kind == "first_mode":
+            from scipy.special import j1
+
+            def eta(x, y):
+                r = np.hypot(x, y)
+                c = np.divide(x, r, out=np.zeros_like(r), where=r > 0)
+                return depth + amplitude * j1(XI1 * r / self.radius) / j1(XI1) * c
+
+            return eta
+        return lambda x, y: np.full(np.shape(x), depth, dtype=np.float64)
+
+    def fluid(self, lat, eta, x1=None) -> tuple[np.ndarray, np.ndarray]:
+        n = int(round(self.radius / lat.dx))
+        x, y, area = _rings(0, n, lat.dx)
+        return _columns(x, y, area, eta, lat.dz)
+
+    def surface_particles(self, lat, layers) -> Wall:
+        n, dr, dz = int(round(self.radius / lat.dx)), lat.dx, lat.dz
+        nzt = int(np.ceil(self.height / dz - 1e-9))
+        x, y, area = _rings(n, n + layers, dr)  # the side wall, 0 <= z <= height
+        zs = (np.arange(nzt) + 0.5) * dz
+        side = np.column_stack([np.repeat(x, nzt), np.repeat(y, nzt), np.tile(zs, len(x))])
+        vside = np.repeat(area, nzt) * dz
+        xb, yb, ab = _rings(0, n + layers, dr)  # the bottom, corner ring included
+        zb = -(np.arange(layers) + 0.5) * dz
+        bot = np.column_stack([np.tile(xb, layers), np.tile(yb, layers), np.repeat(zb, len(xb))])
+        pos = np.ascontiguousarray(np.concatenate([side, bot]))
+        codes = np.concatenate(
+            [np.full(len(side), SIDES["wall"]), np.full(len(bot), SIDES["bottom"])]
+        ).astype(np.int8)
+        # the nearest point of the liquid's region {r <= R, z >= 0}
+        r = np.hypot(pos[:, 0], pos[:, 1])
+        scale = np.minimum(r, self.radius) / np.where(r > 0, r, 1.0)
+        near = np.column_stack([pos[:, 0] * scale, pos[:, 1] * scale, np.maximum(pos[:, 2], 0)])
+        v = near - pos
+        d = np.sqrt((v * v).sum(axis=1))
+        return Wall(
+            pos, v / d[:, None], d, codes, np.concatenate([vside, np.tile(ab, layers) * dz])
+        )
+
+
+# --------------------------------------------------------------------------------------------
+# Triangle surfaces: closedness, orientation, inside test and distance (Numba)
+
+
+class MeshError(ValueError):
+    """A surface mesh that cannot bound a region: the message says why."""
+
+
+@dataclass(frozen=True)
+class Surface:
+    """A closed triangle surface: vertices (V, 3), triangles (T, 3) int64, oriented outwards."""
+
+    vertices: np.ndarray
+    triangles: np.ndarray
+
+    @property
+    def lo(self):
+        return self.vertices.min(axis=0)
+
+    @property
+    def hi(self):
+        return self.vertices.max(axis=0)
+
+    def volume(self) -> float:
+        """Enclosed volume (divergence theorem over the triangles), > 0 when oriented outwards."""
+        a, b, c = (self.vertices[self.triangles[:, i]] for i in range(3))
+        return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def check_surface(vertices, triangles) -> Surface:
+    """The surface with duplicate vertices merged (STL stores each facet's corners apart),
+    oriented outwards; a MeshError if it is not closed (an edge not shared by exactly two
+    triangles) or its triangles' orientations disagree (an edge run the same way by both)."""
+    v = np.asarray(vertices, dtype=np.float64)
+    t = np.asarray(triangles, dtype=np.int64)
+    if t.ndim != 2 or t.shape[1] != 3 or len(t) < 4:
+        raise MeshError("needs at least four triangles")
+    tol = 1e-9 * max(float(np.ptp(v, axis=0).max()), 1e-300)
+    _, first, inverse = np.unique(np.rint(v / tol).astype(np.int64), axis=0, return_index=True,
+                                  return_inverse=True)  # fmt: skip
+    v, t = v[first], inverse.reshape(-1)[t]
+    area2 = np.linalg.norm(np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]]), axis=1)
+    t = t[area2 > 0.0]  # degenerate triangles bound nothing
+    nv = np.int64(len(v))
+    a, b = t.ravel(), np.roll(t, -1, axis=1).ravel()
+    undirected, count = np.unique(np.minimum(a, b) * nv + np.maximum(a, b), return_counts=True)
+    if np.any(count != 2):
+        bad = int((count != 2).sum())
+        e = undirected[count != 2][0]
+        raise MeshError(
+            f"is not closed: {bad} edge(s) not shared by exactly two triangles, e.g. the edge "
+            f"{v[e // nv].tolist()} - {v[e % nv].tolist()}"
+        )
+    directed, dcount = np.unique(a * nv + b, return_counts=True)
+    if np.any(dcount != 1):
+        e = directed[dcount != 1][0]
+        raise MeshError(
+            f"has triangles whose normals disagree: {int((dcount != 1).sum())} edge(s) run the "
+            f"same way by both of their triangles, e.g. {v[e // nv].tolist()} -> "
+            f"{v[e % nv].tolist()}"
+        )
+    s = Surface(np.ascontiguousarray(v), np.ascontiguousarray(t))
+    vol = s.volume()
+    if vol == 0.0:
+        raise MeshError("encloses no volume")
+    if vol < 0.0:  # consistently inwards: turn every triangle
+        s = Surface(s.vertices, np.ascontiguousarray(t[:, ::-1]))
+    return s
+
+
+@functools.lru_cache(maxsize=8)
+def read_surface(path: str) -> Surface:
+    """A closed surface from a mesh file (meshio: gmsh .msh, STL, OBJ, VTK, ...); quadrilaterals
+    are split in two triangles. MeshError if unreadable, empty, open or inconsistent."""
+    import meshio
+
+    try:
+        m = meshio.read(path)
+    except Exception as err:  # meshio raises many kinds; the message says what it could not read
+        raise MeshError(f"unreadable by meshio: {err}") from None
+    tris = [c.data for c in m.cells if c.type == "triangle"]
+    tris += [c.data[:, [0, 1, 2]] for c in m.cells if c.type == "quad"]
+    tris += [c.data[:, [0, 2, 3]] for c in m.cells if c.type == "quad"]
+    if not tris:
+        raise MeshError("holds no triangles or quadrilaterals (a closed surface mesh is needed)")
+    pts = np.asarray(m.points, dtype=np.float64)
+    if pts.shape[1] == 2:
+        raise MeshError("is two-dimensional; a closed surface in 3D is needed")
+    return check_surface(pts[:, :3], np.concatenate(tris))
+
+
+@njit(cache=True)
+def _closest_on_triangle(p, a, b, c):
+    """The point of triangle abc nearest to p (Ericson 2005, §5.1.5, by Voronoi regions)."""
+    ab, ac, ap = b - a, c - a, p - a
+    d1, d2 = ab @ ap, ac @ ap
+    if d1 <= 0.0 and d2 <= 0.0:
+        return a
+    bp = p - b
+    d3, d4 = ab @ bp, ac @ bp
+    if d3 >= 0.0 and d4 <= d3:
+        return b
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        return a + d1 / (d1 - d3) * ab
+    cp = p - c
+    d5, d6 = ab @ cp, ac @ cp
+    if d6 >= 0.0 and d5 <= d6:
+        return c
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        return a + d2 / (d2 - d6) * ac
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+        w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        return b + w * (c - b)
+    den = 1.0 / (va + vb + vc)
+    return a + ab * (vb * den) + ac * (vc * den)
+
+
+@njit(cache=True)
+def _bin_triangles(tlo, thi, lo, cs, n):
+    """CSR lists of the triangles whose bounding boxes (tlo, thi) overlap each cell of the grid
+    lo + cs·(i, j, k), i < n[0], ...: (start (cells + 1,), items)."""
+    nt = tlo.shape[0]
+    ncell = n[0] * n[1] * n[2]
+    count = np.zeros(ncell + 1, dtype=np.int64)
+    for pas in range(2):
+        if pas == 1:
+            for c in range(ncell):
+                count[c + 1] += count[c]
+            items = np.empty(count[ncell], dtype=np.int64)
+            fill = count[:-1].copy()
+        for t in range(nt):
+            i0 = np.empty(3, np.int64)
+            i1 = np.empty(3, np.int64)
+            for d in range(3):
+                i0[d] = min(max(int((tlo[t, d] - lo[d]) / cs[d]), 0), n[d] - 1)
+                i1[d] = min(max(int((thi[t, d] - lo[d]) / cs[d]), 0), n[d] - 1)
+            for k in range(i0[2], i1[2] + 1):
+                for j in range(i0[1], i1[1] + 1):
+                    for i in range(i0[0], i1[0] + 1):
+                        c = i + n[0] * (j + n[1] * k)
+                        if pas == 0:
+                            count[c + 1] += 1
+                        else:
+                            items[fill[c]] = t
+                            fill[c] += 1
+    return count, items
+
+
+@njit(cache=True, parallel=True)
+def _nearest(points, verts, tris, start, items, lo, cs, n, reach, out_d, out_q):
+    """Distance to the nearest triangle within ``reach`` (inf beyond) and that point."""
+    for q in prange(points.shape[0]):
+        p = points[q]
+        best = np.inf
+        bq = np.zeros(3)
+        i0 = np.empty(3, np.int64)
+        i1 = np.empty(3, np.int64)
+        for d in range(3):
+            i0[d] = max(int((p[d] - reach - lo[d]) / cs[d]), 0)
+            i1[d] = min(int((p[d] + reach - lo[d]) / cs[d]), n[d] - 1)
+        for k in range(i0[2], i1[2] + 1):
+            for j in range(i0[1], i1[1] + 1):
+                for i in range(i0[0], i1[0] + 1):
+                    c = i + n[0] * (j + n[1] * k)
+                    for s in range(start[c], start[c + 1]):
+                        t = items[s]
+                        x = _closest_on_triangle(p, verts[tris[t, 0]], verts[tris[t, 1]],
+                                                 verts[tris[t, 2]])  # fmt: skip
+                        d2 = ((x - p) ** 2).sum()
+                        if d2 < best:
+                            best = d2
+                            bq[:] = x
+        out_d[q] = math.sqrt(best) if best <= reach * reach else np.inf
+        out_q[q] = bq
+
+
+@njit(cache=True)
+def _edge(ax, ay, bx, by, px, py):
+    """cross(b − a, p − a) computed on the edge's endpoints in a canonical order, so that the
+    two triangles of a shared edge get bitwise opposite values (no double or missed count)."""
+    if ax < bx or (ax == bx and ay < by):
+        return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+    return -((ax - bx) * (py - by) - (ay - by) * (px - bx))
+
+
+@njit(cache=True)
+def _counts(es, ux, uy, vx, vy):
+    """Whether a point at edge function ``es`` (> 0 inside) of the edge u–v counts as inside: a
+    point on the edge counts for the triangle on one side only, where the canonical edge (its
+    endpoints ordered) runs up (the top-left rule)."""
+    if es > 0.0:
+        return True
+    if es < 0.0:
+        return False
+    if ux < vx or (ux == vx and uy < vy):
+        lx, ly, hx, hy = ux, uy, vx, vy
+    else:
+        lx, ly, hx, hy = vx, vy, ux, uy
+    return (hy > ly) or (hy == ly and hx > lx)
+
+
+@njit(cache=True, parallel=True)
+def _parity(points, verts, tris, start, items, lo, cs, n, out):
+    """out[q] = True where the vertical ray up from points[q] crosses the surface an odd number
+    of times (inside a closed surface). A crossing at an edge is counted for one of its two
+    triangles only (strict inside, or on an edge by the top-left rule of the canonical edge)."""
+    for q in prange(points.shape[0]):
+        px, py, pz = points[q, 0], points[q, 1], points[q, 2]
+        i = min(max(int((px - lo[0]) / cs[0]), 0), n[0] - 1)
+        j = min(max(int((py - lo[1]) / cs[1]), 0), n[1] - 1)
+        c = i + n[0] * j
+        odd = False
+        for s in range(start[c], start[c + 1]):
+            t = items[s]
+            a, b, cc = verts[tris[t, 0]], verts[tris[t, 1]], verts[tris[t, 2]]
+            e0 = _edge(a[0], a[1], b[0], b[1], px, py)
+            e1 = _edge(b[0], b[1], cc[0], cc[1], px, py)
+            e2 = _edge(cc[0], cc[1], a[0], a[1], px, py)
+            area = e0 + e1 + e2
+            if area == 0.0:
+                continue  # a vertical triangle: the ray grazes it
+            sg = 1.0 if area > 0 else -1.0
+            hit = (
+                _counts(e0 * sg, a[0], a[1], b[0], b[1])
+                and _counts(e1 * sg, b[0], b[1], cc[0], cc[1])
+                and _counts(e2 * sg, cc[0], cc[1], a[0], a[1])
+            )
+            if not hit:
+                continue
+            w0, w1, w2 = e1 / area, e2 / area, e0 / area  # barycentric weights of a, b, c
+            z = w0 * a[2] + w1 * b[2] + w2 * cc[2]
+            if z > pz:
+                odd = not odd
+        out[q] = odd
+
+
+class _TriangleIndex:
+    """The uniform grids of a surface's triangles: 3D for the distance, 2D columns for the ray."""
+
+    def __init__(self, surface: Surface, cell: float):
+        v, t = surface.vertices, surface.triangles
+        self.v, self.t = v, t
+        tv = v[t]
+        tlo, thi = tv.min(axis=1), tv.max(axis=1)
+        self.lo = surface.lo - 1e-9
+        span = surface.hi - surface.lo + 2e-9
+        self.n = np.maximum(np.ceil(span / cell).astype(np.int64), 1)
+        self.n = np.minimum(self.n, 128)  # at most 128³ cells
+        self.cs = span / self.n
+        self.start, self.items = _bin_triangles(tlo, thi, self.lo, self.cs, self.n)
+        n2 = self.n.copy()
+        n2[2] = 1
+        cs2 = self.cs.copy()
+        cs2[2] = span[2]
+        self.n2, self.cs2 = n2, cs2
+        self.start2, self.items2 = _bin_triangles(tlo, thi, self.lo, cs2, n2)
+
+    def inside(self, points) -> np.ndarray:
+        p = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
+        out = np.zeros(len(p), dtype=np.bool_)
+        _parity(p, self.v, self.t, self.start2, self.items2, self.lo, self.cs2, self.n2, out)
+        return out
+
+    def nearest(self, points, reach) -> tuple[np.ndarray, np.ndarray]:
+        """(distance, nearest surface point) within ``reach`` (distance inf beyond)."""
+        p = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
+        d, q = np.empty(len(p)), np.empty_like(p)
+        _nearest(p, self.v, self.t, self.start, self.items, self.lo, self.cs, self.n,
+                 float(reach), d, q)  # fmt: skip
+        return d, q
+
+
+def _lattice_points(lo, hi, d, pad, dim=3):
+    """Lattice points lo + (i + ½) d of the box [lo − pad d, hi + pad d] (y = 0 in 2D)."""
+    axes = []
+    for k in range(3):
+        if dim == 2 and k == 1:
+            axes.append(np.zeros(1))
+            continue
+        n = int(round((hi[k] - lo[k]) / d[k]))
+        axes.append(lo[k] + (np.arange(-pad, n + pad) + 0.5) * d[k])
+    g = np.meshgrid(*axes, indexing="ij")
+    return np.column_stack([a.ravel() for a in g])
+
+
+class MeshTank:
+    """The inside of a closed surface; the liquid filled to ``fill_depth`` above its lowest
+    point. Its boundary particles are the points of the lattice fitted to the mesh's bounding
+    box that lie outside it within ``layers`` spacings (the whole surface, lid included)."""
+
+    kind = "mesh"
+    dim = 3
+
+    def __init__(self, surface: Surface, spacing: float):
+        self.mesh = surface
+        self.index = _TriangleIndex(surface, 2.0 * spacing)
+        self.reach = 8.0 * spacing
+        self.height = float(surface.hi[2] - surface.lo[2])
+
+    def bounds(self):
+        return self.mesh.lo.copy(), self.mesh.hi.copy()
+
+    def lattice(self, dx, depth) -> Lattice:
+        span = self.mesh.hi - self.mesh.lo
+        return Lattice(*(fitted(s, dx)[1] for s in span), 3)
+
+    def signed_distance(self, points, reach=None) -> np.ndarray:
+        """The distance to the surface, negative inside, exact up to ``reach`` (default: eight
+        spacings) and ±reach beyond."""
+        reach = self.reach if reach is None else reach
+        d, _ = self.index.nearest(points, reach)
+        d = np.minimum(d, reach)
+        return np.where(self.index.inside(points), -d, d)
+
+    def inside(self, points) -> np.ndarray:
+        return self.index.inside(points)
+
+    def surface(self, kind, depth, amplitude):
+        z0 = float(self.mesh.lo[2])
+        return lambda x, y: np.full(np.shape(x), z0 + depth, dtype=np.float64)
+
+    def fluid(self, lat, eta, x1=None) -> tuple[np.ndarray, np.ndarray]:
+        lo, hi = self.bounds()
+        pts = _lattice_points(lo, hi, (lat.dx, lat.dy, lat.dz), 0)
+        pts = pts[pts[:, 2] < eta(pts[:, 0], pts[:, 1])]
+        pts = pts[self.index.inside(pts)]
+        d, _ = self.index.nearest(pts, lat.dx)
+        pts = pts[d >= 0.5 * min(lat.dx, lat.dy, lat.dz) * (1.0 - 1e-6)]
+        return np.ascontiguousarray(pts), np.full(len(pts), lat.volume)
+
+    def surface_particles(self, lat, layers) -> Wall:
+        lo, hi = self.bounds()
+        d = (lat.dx, lat.dy, lat.dz)
+        pts = _lattice_points(lo, hi, d, layers)
+        band = layers * max(d)
+        dist, near = self.index.nearest(pts, band)
+        keep = dist < layers * min(d)
+        pts, dist, near = pts[keep], dist[keep], near[keep]
+        out = ~self.index.inside(pts)
+        pts, dist, near = pts[out], dist[out], near[out]
+        normal = (near - pts) / dist[:, None]
+        side = np.where(normal[:, 2] > 0.7, SIDES["bottom"], SIDES["wall"]).astype(np.int8)
+        return Wall(np.ascontiguousarray(pts), normal, dist, side, np.full(len(pts), lat.volume))
+
+
+# --------------------------------------------------------------------------------------------
+# Obstacles: rigid solids in the liquid, fixed to the tank
+
+
+class OrientedBox:
+    """A box of half-sizes ``half`` along the unit ``axes`` (rows) about ``centre``: an obstacle
+    box (the axes x, y, z) or a plate/baffle (axes e1, e2 in its plane and its normal n, the
+    third half-size half its thickness). In 2D the axis along y is dropped."""
+
+    def __init__(self, centre, half, axes, dim):
+        self.c = np.asarray(centre, dtype=np.float64)
+        self.e = np.asarray(half, dtype=np.float64)
+        self.axes = np.asarray(axes, dtype=np.float64)
+        self.dim = dim
+        self.active = np.ones(3, dtype=bool)
+        if dim == 2:
+            self.active = np.abs(self.axes[:, 1]) < 0.5  # the axis along y lies out of plane
+
+    def _local(self, points):
+        return (np.atleast_2d(points) - self.c) @ self.axes.T
+
+    def signed_distance(self, points) -> np.ndarray:
+        q = np.abs(self._local(points)) - self.e
+        q = q[:, self.active]
+        out = np.sqrt((np.maximum(q, 0.0) ** 2).sum(axis=1))
+        return out + np.minimum(q.max(axis=1), 0.0)
+
+    def inside(self, points) -> np.ndarray:
+        return self.signed_distance(points) < 0.0
+
+    def corners(self) -> np.ndarray:
+        s = np.array(np.meshgrid(*([[-1.0, 1.0]] * 3), indexing="ij")).reshape(3, -1).T
+        s[:, ~self.active] = 0.0
+        return self.c + (s * self.e) @ self.axes
+
+    def surface_particles(self, lat, layers) -> Wall:
+        spacing = min(lat.dx, lat.dz)
+        axes = []
+        for k in range(3):
+            if not self.active[k]:
+                axes.append(np.zeros(1))
+                continue
+            n, s = fitted(2.0 * self.e[k], spacing)
+            axes.append(-self.e[k] + (np.arange(n) + 0.5) * s)
+        g = np.meshgrid(*axes, indexing="ij")
+        q = np.column_stack([a.ravel() for a in g])
+        depth = (self.e - np.abs(q))[:, self.active]
+        q = q[depth.min(axis=1) < layers * spacing]
+        depth = self.e - np.abs(q)
+        depth[:, ~self.active] = np.inf
+        k = depth.argmin(axis=1)  # the nearest face: along axis k, to the side of q
+        rows = np.arange(len(q))
+        dist = depth[rows, k]
+        nloc = np.zeros_like(q)
+        nloc[rows, k] = np.sign(q[rows, k])
+        pos = self.c + q @ self.axes
+        normal = nloc @ self.axes
+        side = np.full(len(q), SIDES["obstacle"], dtype=np.int8)
+        return Wall(np.ascontiguousarray(pos), np.ascontiguousarray(normal), dist, side,
+                    np.full(len(q), lat.volume))  # fmt: skip
+
+
+def plate_axes(normal) -> np.ndarray:
+    """(e1, e2, n) of a plate of unit normal n: e1 = z × n horizontal (x if n is vertical),
+    e2 = n × e1 (up the plate for a vertical one)."""
+    n = _unit(normal)
+    e1 = np.cross([0.0, 0.0, 1.0], n)
+    e1 = _unit(e1) if np.linalg.norm(e1) > 1e-9 else np.array([1.0, 0.0, 0.0])
+    return np.array([e1, np.cross(n, e1), n])
+
+
+class CylinderObstacle:
+    """An upright solid cylinder (a column) of radius R and height Hc about ``centre`` (3D)."""
+
+    def __init__(self, centre, radius, height):
+        self.c = np.asarray(centre, dtype=np.float64)
+        self.radius, self.height = radius, height
+
+    def signed_distance(self, points) -> np.ndarray:
+        p = np.atleast_2d(points) - self.c
+        dr = np.hypot(p[:, 0], p[:, 1]) - self.radius
+        dz = np.abs(p[:, 2]) - 0.5 * self.height
+        out = np.hypot(np.maximum(dr, 0.0), np.maximum(dz, 0.0))
+        return out + np.minimum(np.maximum(dr, dz), 0.0)
+
+    def inside(self, points) -> np.ndarray:
+        return self.signed_distance(points) < 0.0
+
+    def corners(self) -> np.ndarray:
+        th = np.linspace(0.0, 2.0 * np.pi, 72, endpoint=False)
+        ring = np.column_stack([self.radius * np.cos(th), self.radius * np.sin(th)])
+        top = np.column_stack([ring, np.full(len(th), 0.5 * self.height)])
+        bot = np.column_stack([ring, np.full(len(th), -0.5 * self.height)])
+        return self.c + np.concatenate([top, bot])
+
+    def surface_particles(self, lat, layers) -> Wall:
+        n, dr = fitted(self.radius, lat.dx)
+        x, y, area = _rings(0, n, dr)
+        nz, dz = fitted(self.height, lat.dz)
+        zs = -0.5 * self.height + (np.arange(nz) + 0.5) * dz
+        q = np.column_stack([np.repeat(x, nz), np.repeat(y, nz), np.tile(zs, len(x))])
+        vol = np.repeat(area, nz) * dz
+        r = np.hypot(q[:, 0], q[:, 1])
+        radial, axial = self.radius - r, 0.5 * self.height - np.abs(q[:, 2])
+        keep = np.minimum(radial, axial) < layers * min(dr, dz)
+        q, vol, r, radial, axial = q[keep], vol[keep], r[keep], radial[keep], axial[keep]
+        side_face = radial <= axial
+        normal = np.zeros_like(q)
+        normal[side_face, 0] = q[side_face, 0] / r[side_face]
+        normal[side_face, 1] = q[side_face, 1] / r[side_face]
+        normal[~side_face, 2] = np.sign(q[~side_face, 2])
+        dist = np.where(side_face, radial, axial)
+        side = np.full(len(q), SIDES["obstacle"], dtype=np.int8)
+        return Wall(np.ascontiguousarray(self.c + q), normal, dist, side, vol)
+
+
+class MeshObstacle:
+    """A rigid body bounded by a closed surface; its particles on the lattice fitted to its
+    bounding box, inside it within ``layers`` spacings of the surface."""
+
+    def __init__(self, surface: Surface, spacing: float):
+        self.mesh = surface
+        self.index = _TriangleIndex(surface, 2.0 * spacing)
+        self.reach = 8.0 * spacing
+
+    def signed_distance(self, points, reach=None) -> np.ndarray:
+        """As `MeshTank.signed_distance`: exact up to ``reach`` (eight spacings), ±reach beyond."""
+        reach = self.reach if reach is None else reach
+        d, _ = self.index.nearest(points, reach)
+        d = np.minimum(d, reach)
+        return np.where(self.index.inside(points), -d, d)
+
+    def inside(self, points) -> np.ndarray:
+        return self.index.inside(points)
+
+    def corners(self) -> np.ndarray:
+        return self.mesh.vertices
+
+    def surface_particles(self, lat, layers) -> Wall:
+        lo, hi = self.mesh.lo, self.mesh.hi
+        d = tuple(fitted(s, min(lat.dx, lat.dz))[1] for s in hi - lo)
+        pts = _lattice_points(lo, hi, d, 0)
+        pts = pts[self.index.inside(pts)]
+        dist, near = self.index.nearest(pts, layers * max(d))
+        keep = dist < layers * min(d)
+        pts, dist, near = pts[keep], dist[keep], near[keep]
+        normal = (pts - near) / dist[:, None]  # out of the solid, towards the liquid
+        side = np.full(len(pts), SIDES["obstacle"], dtype=np.int8)
+        return Wall(np.ascontiguousarray(pts), normal, dist, side, np.full(len(pts), lat.volume))
+
+
+# --------------------------------------------------------------------------------------------
+# From a scene
+
+
+@functools.lru_cache(maxsize=8)
+def tank_shape(tank, dim: int, spacing: float):
+    """The container shape of a scene's [tank] (kept: the checks, the solver and the guard
+    share one, a mesh's triangle grids built once)."""
+    if tank.shape == "cylinder":
+        return CylinderTank(tank.radius, tank.height)
+    if tank.shape == "mesh":
+        return MeshTank(read_surface(str(Path(tank.mesh_file))), spacing)
+    return BoxTank(tank.length, tank.width, tank.height, dim)
+
+
+def obstacle_shape(ob, dim: int, spacing: float):
+    """The shape of one [[obstacle]]."""
+    if ob.kind == "box":
+        return OrientedBox(ob.centre, 0.5 * np.asarray(ob.size), np.eye(3), dim)
+    if ob.kind == "plate":
+        half = (0.5 * ob.size[0], 0.5 * ob.size[1], 0.5 * ob.thickness)
+        return OrientedBox(ob.centre, half, plate_axes(ob.normal), dim)
+    if ob.kind == "cylinder":
+        return CylinderObstacle(ob.centre, ob.radius, ob.height)
+    return MeshObstacle(read_surface(str(Path(ob.mesh_file))), spacing)
+
+
+def clear_of(shapes, points, gap) -> np.ndarray:
+    """Mask of the points at least ``gap`` outside every shape (the liquid left around the
+    obstacles: the first fluid layer half a spacing off their faces)."""
+    keep = np.ones(len(points), dtype=bool)
+    for s in shapes:
+        keep &= s.signed_distance(points) >= gap * (1.0 - 1e-6)
+    return keep
