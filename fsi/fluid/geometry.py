@@ -526,7 +526,7 @@ def _lattice_points(lo, hi, d, pad, dim=3):
 class MeshTank:
     """The inside of a closed surface; the liquid filled to ``fill_depth`` above its lowest
     point. Its boundary particles are the points of the lattice fitted to the mesh's bounding
-    box that lie outside it within ``layers`` spacings (the whole surface, lid included)."""
+    box that lie outside it within ``layers`` lattice steps (the whole surface, lid included)."""
 
     kind = "mesh"
     dim = 3
@@ -569,15 +569,19 @@ class MeshTank:
         return np.ascontiguousarray(pts), np.full(len(pts), lat.volume)
 
     def surface_particles(self, lat, layers) -> Wall:
+        """The lattice points outside the surface within ``layers`` lattice steps of an inside
+        point along each axis (the box tank's rule: its edges and corners filled)."""
+        from scipy.ndimage import binary_dilation
+
         lo, hi = self.bounds()
         d = (lat.dx, lat.dy, lat.dz)
+        shape = tuple(int(round((hi[k] - lo[k]) / d[k])) + 2 * layers for k in range(3))
         pts = _lattice_points(lo, hi, d, layers)
-        band = layers * max(d)
-        dist, near = self.index.nearest(pts, band)
-        keep = dist < layers * min(d)
-        pts, dist, near = pts[keep], dist[keep], near[keep]
-        out = ~self.index.inside(pts)
-        pts, dist, near = pts[out], dist[out], near[out]
+        inside = self.index.inside(pts)
+        cube = np.ones((2 * layers + 1,) * 3, dtype=bool)
+        band = binary_dilation(inside.reshape(shape), structure=cube).ravel() & ~inside
+        pts = pts[band]
+        dist, near = self.index.nearest(pts, math.sqrt(3.0) * layers * max(d))
         normal = (near - pts) / dist[:, None]
         side = np.where(normal[:, 2] > 0.7, SIDES["bottom"], SIDES["wall"]).astype(np.int8)
         return Wall(np.ascontiguousarray(pts), normal, dist, side, np.full(len(pts), lat.volume))

@@ -259,15 +259,14 @@ def _check_obstacles(ctx: Ctx, s: Scene) -> None:
     if not s.obstacles:
         return
     num, dim = s.fluid.numerics, s.dimension
-    defaults = {f.name: f.default for f in dataclasses.fields(Obstacle)}
     dx = num.spacing
     across = layers_needed("dbc", num.h_ratio) * dx  # fluid on both faces kept 2h apart
     container = tank_shape(s.tank, dim, dx)
     for i, ob in enumerate(s.obstacles):
         path = f"obstacle[{i}]"
-        given = OBSTACLE_FIELDS[ob.kind]
+        given, blank = OBSTACLE_FIELDS[ob.kind], Obstacle(kind=ob.kind)
         for name in ("centre", "size", "normal", "thickness", "radius", "height", "mesh_file"):
-            if name not in given and getattr(ob, name) != defaults[name]:
+            if name not in given and getattr(ob, name) != getattr(blank, name):
                 raise ctx.fail(
                     f"{path}.{name}", getattr(ob, name),
                     f"is not a field of a {ob.kind!r} obstacle (it takes {given})",

@@ -1,0 +1,148 @@
+"""Refinement study of free first-mode sloshing in a rigid upright cylindrical tank.
+
+The tank (radius R = 0.25 m, water H = 0.25 m, `tank.shape = "cylinder"`) starts at rest with
+the surface in the first antisymmetric mode, η = H + A J1(ξ1 r/R)/J1(ξ1) cos θ (A = 5 mm at the
+wall x = R, `tank.initial_surface = "first_mode"`). Linear potential theory gives its frequency
+(Ibrahim 2005, Liquid Sloshing Dynamics, eq. 2.38; Eurocode 8-4 Annex A):
+
+    f1 = (1/2π) √(g ξ1/R · tanh(ξ1 H/R)),   ξ1 = 1.8412 (J1'(ξ1) = 0),            (1)
+
+1.3193 Hz for this tank. The mode is read as the liquid's first moment along x,
+X = Σ V_b x_b / Σ V_b (the (1, n) modes J1(ξ_n r/R) cos θ, n > 1, that a small error of the
+initial shape excites, move it little), and on the wall gauge at x = R; a damped cosine is fitted
+to each (`fsi.fluid.oscillation`). Printed and written (cylinder_sloshing.json/.csv/.png in
+--out): per spacing, the frequency and its error against (1), the damping ratio, the particle
+counts, the wall time.
+
+The fluid numerics are the scene defaults (``--preset scene``: h = 1.5 dx, α = 0.01, MLS) or
+`fsi.fluid.cases.LINEAR_SLOSHING` (``--preset linear``), each field replaceable
+(`fsi.studies.numerics`).
+
+    fsi study cylinder_sloshing --out runs/cyl-slosh [--quick] [--radius-cells 6,8,10]
+        [--duration 2.5] [--amplitude 0.005] [--preset linear] [--wall mdbc] ...
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fsi.fluid.linear_theory import cylinder_sloshing_frequency
+from fsi.io.atomic import write_csv, write_json
+from fsi.io.plots import pyplot, save_figure
+from fsi.studies import numerics
+
+R, H, G = 0.25, 0.25, 9.81
+
+
+def cylinder_scene(spacing, duration, amplitude=0.005, **numerics_fields):
+    """The study's scene: the rigid cylindrical tank, first-mode surface, a gauge at x = R."""
+    from fsi import scene
+
+    data = {
+        "scene": {"name": "cylinder_sloshing", "dimension": 3, "duration": duration},
+        "tank": {
+            "shape": "cylinder", "radius": R, "height": 2.0 * H, "fill_depth": H,
+            "initial_surface": "first_mode", "initial_amplitude": amplitude,
+        },
+        "fluid": {"numerics": {"spacing": spacing, **numerics_fields}},
+        "probe": [{"name": "eta_wall", "kind": "elevation", "position": [R, 0.0, 0.0]}],
+    }  # fmt: skip
+    return scene.from_dict(data)
+
+
+def run_one(cells: int, duration: float, amplitude: float = 0.005, **numerics_fields) -> dict:
+    """One free-sloshing run with R/dx = ``cells``: frequency error and damping."""
+    from fsi.fluid.oscillation import fit_damped_oscillation
+    from fsi.fluid.solver import FluidSolver
+
+    spacing = R / cells
+    t0 = time.perf_counter()
+    s = FluidSolver(cylinder_scene(spacing, duration, amplitude, **numerics_fields))
+    f1 = cylinder_sloshing_frequency(R, H, G)
+    ts, gauge, moment = [], [], []
+    t1 = time.perf_counter()
+    every = max(1, int(round(1.0 / (40.0 * f1) / s.scene.derived.dt_estimate)))
+    while s.time < duration:
+        s.step()
+        if s.n_steps % every == 0:
+            fl = s.kind == 0
+            vol = s.mass[fl] / s.rho[fl]
+            ts.append(s.time)
+            gauge.append(s.probe_values()["eta_wall"])
+            moment.append(float((vol * s.pos[fl, 0]).sum() / vol.sum()))
+    wall = time.perf_counter() - t1
+    fm = fit_damped_oscillation(ts, moment, f1)
+    fg = fit_damped_oscillation(ts, gauge, f1)
+    return {
+        "R_over_dx": cells,
+        "spacing": spacing,
+        "n_fluid": s.n_fluid,
+        "n_boundary": s.n_boundary,
+        "steps": s.n_steps,
+        "f1_theory_hz": f1,
+        "frequency_hz": fm["frequency"],
+        "error": fm["frequency"] / f1 - 1.0,
+        "error_gauge": fg["frequency"] / f1 - 1.0,
+        "zeta": fm["zeta"],
+        "fit_residual": fm["residual"],
+        "wall_time_s": wall,
+        "setup_time_s": t1 - t0,
+        "ms_per_step": 1e3 * wall / max(s.n_steps, 1),
+        "h_ratio": s.scene.fluid.numerics.h_ratio,
+        "wall": s.scene.fluid.numerics.wall,
+        "t": ts,
+        "moment": moment,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="fsi study cylinder_sloshing",
+                                 description=__doc__.split("\n")[0])  # fmt: skip
+    ap.add_argument("--out", type=Path, default=Path("runs/cylinder-sloshing"))
+    ap.add_argument("--quick", action="store_true", help="R/dx = 5 over 1.6 s")
+    ap.add_argument("--radius-cells", default="6,8,10", help="comma list of R/dx")
+    ap.add_argument("--duration", type=float, default=None, help="default 2.5 s (3.3 periods)")
+    ap.add_argument("--amplitude", type=float, default=0.005, help="crest at the wall [m]")
+    numerics.add_arguments(ap)
+    args = ap.parse_args(argv)
+    cells = [5] if args.quick else [int(c) for c in args.radius_cells.split(",")]
+    duration = args.duration or (1.6 if args.quick else 2.5)
+    f1 = cylinder_sloshing_frequency(R, H, G)
+    num = numerics.from_args(args)
+    print(f"first-mode sloshing in an upright cylinder, R = {R} m, H = {H} m, f1 = {f1:.4f} Hz "
+          f"(eq. 1), {duration} s, {num}")  # fmt: skip
+    print(f"{'R/dx':>5} {'dx [m]':>7} {'fluid':>7} {'f [Hz]':>8} {'error':>8} {'gauge':>8} "
+          f"{'zeta':>7} {'wall [s]':>8} {'ms/step':>8}")  # fmt: skip
+    rows = []
+    for c in cells:
+        r = run_one(c, duration, args.amplitude, **num)
+        rows.append(r)
+        print(f"{c:5d} {r['spacing']:7.4f} {r['n_fluid']:7d} {r['frequency_hz']:8.4f} "
+              f"{r['error']:+8.2%} {r['error_gauge']:+8.2%} {r['zeta']:7.3%} "
+              f"{r['wall_time_s']:8.1f} {r['ms_per_step']:8.2f}", flush=True)  # fmt: skip
+    args.out.mkdir(parents=True, exist_ok=True)
+    table = [{k: v for k, v in r.items() if k not in ("t", "moment")} for r in rows]
+    write_json(args.out / "cylinder_sloshing.json", {"rows": rows, "f1_theory_hz": f1})
+    write_csv(args.out / "cylinder_sloshing.csv", table)
+    fig, (ax, bx) = pyplot().subplots(1, 2, figsize=(9, 3.6))
+    for r in rows:
+        x = np.asarray(r["moment"])
+        ax.plot(r["t"], 1e3 * (x - x.mean()), label=f"R/dx = {r['R_over_dx']}")
+    ax.set(xlabel="t [s]", ylabel="liquid's first moment X [mm]", title="free first mode")
+    ax.legend()
+    bx.plot([r["spacing"] for r in rows], [100 * r["error"] for r in rows], "o-")
+    bx.axhline(0.0, color="k", lw=0.8)
+    bx.axhspan(-1.0, 1.0, color="0.9", label="±1 %")
+    bx.set(xlabel="dx [m]", ylabel="f / f1 − 1 [%]", title=f"f1 = {f1:.4f} Hz, eq. (1)")
+    bx.legend()
+    fig.tight_layout()
+    save_figure(fig, args.out / "cylinder_sloshing.png")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

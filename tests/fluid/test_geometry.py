@@ -1,0 +1,237 @@
+"""Container shapes and obstacles (fsi.fluid.geometry): particle counts against the volumes,
+normals unit and towards the liquid, the first fluid layer half a spacing off every wall, the
+mesh inside test against the analytic shape, and the checks of bad geometry."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import meshio
+import numpy as np
+import pytest
+
+from fsi import scene as scenes
+from fsi.fluid import geometry as G
+from fsi.fluid.linear_theory import cylinder_sloshing_frequency
+
+R, HEIGHT, DEPTH, DX = 0.25, 0.4, 0.25, 0.025
+
+
+def _check_wall(shape, wall, layers, spacing):
+    """Normals unit; each particle at its distance d behind the wall face, its foot x + d n on
+    the face and its mDBC ghost x + 2 d n in the liquid (d in front of the face)."""
+    assert np.allclose(np.linalg.norm(wall.normal, axis=1), 1.0, atol=1e-12), "normals not unit"
+    sd = shape.signed_distance(wall.pos)
+    assert np.allclose(sd, wall.dist, atol=1e-9), "distance is not that to the liquid's region"
+    # within the layers: up to layers·dx behind a face, √2 that at an edge, √3 at a corner
+    assert np.all(wall.dist > 0.0), "a boundary particle in the liquid's region"
+    assert np.all(wall.dist < math.sqrt(3.0) * layers * spacing), "beyond the layers"
+    foot = wall.pos + wall.dist[:, None] * wall.normal
+    assert np.allclose(shape.signed_distance(foot), 0.0, atol=1e-9), "foot not on the face"
+
+
+def test_cylinder_particles_fill_its_volume_and_its_walls_point_inwards():
+    tank = G.CylinderTank(R, HEIGHT)
+    lat = tank.lattice(DX, DEPTH)
+    fpos, fvol = tank.fluid(lat, tank.surface("flat", DEPTH, 0.0))
+    # the ring sectors add up to the liquid's volume π R² H exactly (to round-off)
+    assert fvol.sum() == pytest.approx(math.pi * R * R * DEPTH, rel=1e-12)
+    # the count: ring k holds round(2π(k + ½)) particles instead of 2π(k + ½), within half a
+    # particle per ring and level of π R² H / dx³ (n = R/dx rings, H/dx levels)
+    n, nz = round(R / DX), round(DEPTH / DX)
+    assert abs(len(fpos) - math.pi * R * R * DEPTH / DX**3) <= 0.5 * n * nz
+    # no fluid particle closer than dx/2 to the wall or the bottom
+    assert tank.signed_distance(fpos).max() <= -0.5 * DX + 1e-9
+    layers = 3
+    wall = tank.surface_particles(lat, layers)
+    _check_wall(tank, wall, layers, DX)
+    # the side wall's particles: layers rings up to the tank top; the bottom: layers discs
+    side = wall.side == G.SIDES["wall"]
+    assert np.all(np.abs(wall.normal[side, 2]) < 1e-12), "a side-wall normal must be horizontal"
+    r = np.hypot(wall.pos[side, 0], wall.pos[side, 1])
+    assert np.allclose(np.sort(np.unique(np.round(r / DX, 6))), n + np.arange(layers) + 0.5)
+    # the wall's volume: the annulus R..R + 3dx up the wall plus the disc under it
+    ro = R + layers * DX
+    zt = math.ceil(HEIGHT / lat.dz - 1e-9) * lat.dz
+    expected = math.pi * (ro * ro - R * R) * zt + math.pi * ro * ro * layers * lat.dz
+    assert wall.vol.sum() == pytest.approx(expected, rel=1e-12)
+
+
+def _box_surface(lo, hi):
+    """The 12 outward triangles of the box lo..hi."""
+    v = np.array(list(itertools.product(*zip(lo, hi, strict=True))), dtype=float)
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    tris = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
+    return v, np.array(tris)
+
+
+def _cylinder_surface(radius, height, n=96):
+    """A closed, outward triangulated cylinder about the z axis, 0 <= z <= height."""
+    th = 2 * np.pi * np.arange(n) / n
+    ring = np.column_stack([radius * np.cos(th), radius * np.sin(th)])
+    v = np.vstack(
+        [np.column_stack([ring, np.zeros(n)]), np.column_stack([ring, np.full(n, height)]),
+         [[0, 0, 0], [0, 0, height]]]
+    )  # fmt: skip
+    i, j = np.arange(n), (np.arange(n) + 1) % n
+    side = np.vstack([np.column_stack([i, j, j + n]), np.column_stack([i, j + n, i + n])])
+    bottom = np.column_stack([np.full(n, 2 * n), j, i])
+    top = np.column_stack([np.full(n, 2 * n + 1), i + n, j + n])
+    return v, np.vstack([side, bottom, top])
+
+
+def test_a_box_shaped_mesh_gives_the_box_tank_particles(tmp_path):
+    """The meshed box (written as STL, read by meshio) holds the box tank's liquid particle for
+    particle, and its walls are the box's plus the lid (a closed mesh has one)."""
+    v, t = _box_surface((0.0, 0.0, 0.0), (0.4, 0.3, 0.5))
+    path = tmp_path / "box.stl"
+    meshio.write(str(path), meshio.Mesh(v, [("triangle", t)]))
+    mesh = G.MeshTank(G.read_surface(str(path)), DX)
+    box = G.BoxTank(0.4, 0.3, 0.5, 3)
+    lat = box.lattice(DX, DEPTH)
+    fm, _ = mesh.fluid(mesh.lattice(DX, DEPTH), mesh.surface("flat", DEPTH, 0.0))
+    fb, _ = box.fluid(lat, box.surface("flat", DEPTH, 0.0))
+    key = lambda p: np.round(p / (0.5 * DX)).astype(int)  # noqa: E731
+    assert {tuple(k) for k in key(fm)} == {tuple(k) for k in key(fb)}
+    wm, wb = mesh.surface_particles(mesh.lattice(DX, DEPTH), 2), box.surface_particles(lat, 2)
+    below = wm.pos[:, 2] < 0.5
+    assert {tuple(k) for k in key(wm.pos[below])} == {tuple(k) for k in key(wb.pos)}
+    _check_wall(mesh, wm, 2, DX)
+
+
+def test_mesh_inside_test_and_distance_match_the_analytic_cylinder():
+    """Parity of the vertical ray and the nearest-triangle distance against the analytic
+    cylinder, at random points off the surface (the 96-gon is within R(1 − cos(π/96)) = 0.13
+    mm of the circle)."""
+    v, t = _cylinder_surface(R, HEIGHT)
+    surf = G.check_surface(v, t)
+    assert surf.volume() == pytest.approx(math.pi * R * R * HEIGHT, rel=1e-3)
+    mesh = G.MeshTank(surf, DX)
+    rng = np.random.default_rng(1)
+    p = rng.uniform([-0.3, -0.3, -0.05], [0.3, 0.3, 0.45], size=(20000, 3))
+    exact = np.where(
+        (np.hypot(p[:, 0], p[:, 1]) < R) & (p[:, 2] > 0) & (p[:, 2] < HEIGHT),
+        -np.minimum(np.minimum(R - np.hypot(p[:, 0], p[:, 1]), p[:, 2]), HEIGHT - p[:, 2]),
+        np.nan,
+    )
+    off = np.abs(G.CylinderTank(R, HEIGHT).signed_distance(p)) > 1e-3
+    off &= np.abs(p[:, 2] - HEIGHT) > 1e-3  # the closed mesh has a lid, the open tank none
+    inside = mesh.inside(p)
+    truth = np.isfinite(exact)
+    assert np.array_equal(inside[off], truth[off]), "parity test disagrees with the cylinder"
+    sd = mesh.signed_distance(p[off & truth], reach=1.0)
+    assert np.allclose(sd, exact[off & truth], atol=2e-4)
+
+
+def test_open_and_inconsistent_meshes_are_refused():
+    v, t = _box_surface((0, 0, 0), (1, 1, 1))
+    with pytest.raises(G.MeshError, match="not closed"):
+        G.check_surface(v, t[1:])
+    flipped = t.copy()
+    flipped[0] = flipped[0, ::-1]
+    with pytest.raises(G.MeshError, match="normals disagree"):
+        G.check_surface(v, flipped)
+    inward = G.check_surface(v, t[:, ::-1])  # consistently inwards: turned outwards
+    assert inward.volume() == pytest.approx(1.0)
+
+
+def test_obstacles_leave_the_liquid_half_a_spacing_off_their_faces():
+    tank = G.BoxTank(0.8, 0.5, 0.7, 3)
+    lat = tank.lattice(DX, 0.3)
+    fluid, _ = tank.fluid(lat, tank.surface("flat", 0.3, 0.0))
+    obstacles = [
+        G.OrientedBox((0.4, 0.25, 0.1), (0.25, 0.1, 0.025), G.plate_axes((1, 0, 0)), 3),
+        G.CylinderObstacle((0.2, 0.25, 0.15), 0.05, 0.3),
+        G.OrientedBox((0.65, 0.1, 0.05), (0.05, 0.05, 0.05), np.eye(3), 3),
+    ]
+    keep = G.clear_of(obstacles, fluid, 0.5 * DX)
+    for ob in obstacles:
+        assert ob.signed_distance(fluid[keep]).min() >= 0.5 * DX - 1e-9
+        w = ob.surface_particles(lat, 2)
+        assert np.all(ob.signed_distance(w.pos) < 0), "an obstacle particle outside its solid"
+        assert np.allclose(-ob.signed_distance(w.pos), w.dist, atol=1e-9)
+        # normals point out of the solid: the foot x + d n is on its face, x + 2 d n outside
+        assert np.allclose(ob.signed_distance(w.pos + w.dist[:, None] * w.normal), 0, atol=1e-9)
+        assert np.all(ob.signed_distance(w.pos + 2 * w.dist[:, None] * w.normal) > 0)
+    # the plate's particles fill its 0.05 m thickness: two layers across
+    plate = obstacles[0].surface_particles(lat, 2)
+    assert np.allclose(np.unique(np.round(plate.pos[:, 0], 9)), [0.3875, 0.4125])
+
+
+def test_cylinder_f1_formula():
+    """f1 = (1/2π) √(g ξ1/R tanh(ξ1 H/R)) for R = 0.25 m, H = 0.25 m, by hand: 1.3192 Hz."""
+    xi = 1.8411837813406593
+    by_hand = math.sqrt(9.81 * xi / 0.25 * math.tanh(xi)) / (2 * math.pi)
+    assert cylinder_sloshing_frequency(0.25, 0.25) == pytest.approx(by_hand, rel=1e-14)
+    assert by_hand == pytest.approx(1.3192, abs=1e-4)
+
+
+def _tank_scene(tank, dim=3, obstacles=(), walls=(), spacing=DX):
+    data = {
+        "scene": {"name": "geo", "dimension": dim},
+        "tank": tank,
+        "fluid": {"numerics": {"spacing": spacing}},
+    }
+    if obstacles:
+        data["obstacle"] = list(obstacles)
+    if walls:
+        data["wall"] = list(walls)
+    return data
+
+
+CYL = {"shape": "cylinder", "radius": R, "height": HEIGHT, "fill_depth": DEPTH}
+BOX = {"length": 0.8, "width": 0.5, "height": 0.7, "fill_depth": 0.3}
+
+
+@pytest.mark.parametrize(
+    ("data", "field", "words"),
+    [
+        (_tank_scene(CYL, dim=2), "tank.shape", "dimension = 3"),
+        (_tank_scene({**CYL, "fill_depth": 0.5}), "tank.fill_depth", "below the tank height"),
+        (_tank_scene({**CYL, "length": 0.5}), "tank.length", "not a field of a 'cylinder'"),
+        (_tank_scene({**CYL, "initial_surface": "cosine", "initial_amplitude": 0.01}),
+         "tank.initial_surface", "first_mode"),
+        (_tank_scene(BOX, obstacles=[{"kind": "box", "centre": [2, 0.25, 0.1],
+                                      "size": [0.1, 0.1, 0.1]}]), "obstacle[0].centre", "outside"),
+        (_tank_scene(BOX, obstacles=[{"kind": "box", "centre": [0.78, 0.25, 0.1],
+                                      "size": [0.1, 0.1, 0.1]}]), "obstacle[0].centre", "cuts"),
+        (_tank_scene(CYL, obstacles=[{"kind": "cylinder", "centre": [0.2, 0, 0.1],
+                                      "radius": 0.1, "height": 0.2}]), "obstacle[0].centre",
+         "cuts"),
+        (_tank_scene(BOX, obstacles=[{"kind": "plate", "centre": [0.4, 0.25, 0.1],
+                                      "size": [0.5, 0.2], "thickness": 0.02}]),
+         "obstacle[0].thickness", "reach across"),
+        (_tank_scene(BOX, obstacles=[{"kind": "box", "centre": [0.4, 0.25, 0.1], "radius": 1,
+                                      "size": [0.1, 0.1, 0.1]}]), "obstacle[0].radius",
+         "not a field"),
+        (_tank_scene(BOX, dim=2, obstacles=[{"kind": "cylinder", "centre": [0.4, 0, 0.1],
+                                             "radius": 0.1, "height": 0.1}]),
+         "obstacle[0].kind", "2D"),
+        (_tank_scene(CYL, walls=[{"side": "x-", "thickness": 0.01,
+                                  "material": {"E": 2e11, "density": 7850}}]), "wall",
+         "box tank"),
+    ],
+)  # fmt: skip
+def test_bad_geometry_is_refused_with_the_field_named(data, field, words):
+    with pytest.raises(scenes.SceneError) as err:
+        scenes.from_dict(data)
+    assert f"'{field}'" in str(err.value) and words in str(err.value), str(err.value)
+
+
+def test_open_or_inconsistent_mesh_file_is_refused_by_the_scene(tmp_path):
+    v, t = _box_surface((0, 0, 0), (0.4, 0.3, 0.5))
+    path = tmp_path / "open.stl"
+    meshio.write(str(path), meshio.Mesh(v, [("triangle", t[2:])]))
+    tank = {"shape": "mesh", "mesh_file": str(path), "fill_depth": 0.2}
+    with pytest.raises(scenes.SceneError, match="'tank.mesh_file'.*not closed"):
+        scenes.from_dict(_tank_scene(tank))
+    good = tmp_path / "box.stl"
+    meshio.write(str(good), meshio.Mesh(v, [("triangle", t)]))
+    s = scenes.from_dict(_tank_scene({**tank, "mesh_file": str(good)}))
+    assert s.tank.height == pytest.approx(0.5)  # the mesh's height
+    # the liquid's count estimated by a coarse inside test: 16 x 12 x 8 lattice particles
+    assert s.derived.n_fluid == pytest.approx(16 * 12 * 8, rel=0.05)
+    assert s.derived.f1 is None
+    with pytest.raises(scenes.SceneError, match="'tank.fill_depth'"):
+        scenes.from_dict(_tank_scene({**tank, "mesh_file": str(good), "fill_depth": 0.6}))
