@@ -21,10 +21,13 @@ Shapes:
 - `BoxTank`: 0 ≤ x ≤ L, 0 ≤ y ≤ W (3D), z ≥ 0, open at the top; the lattice particles of
   `boundaries.tank_boundary`.
 - `CylinderTank`: an upright cylinder of radius R about the z axis, x² + y² ≤ R², z ≥ 0. The
-  liquid and the walls sit on concentric rings of radius (k + ½) Δr (Δr = R / round(R/dx)),
-  each ring with round(2π r/Δr) particles, so that the wall is a true circle at the spacing of
-  the liquid and every particle has the volume of its ring sector, 2π r Δr Δz / N_k: the
-  liquid's particle volumes add up to π R² H exactly.
+  liquid and the walls sit on concentric rings of radius k Δr (Δr = R / (n + ½), n ≈ R/dx;
+  one particle on the axis), each ring with round(2π k) particles, so that the wall is a true
+  circle at the spacing of the liquid and every particle has the volume of its ring sector,
+  2π k Δr² Δz / N_k: the liquid's particle volumes add up to π R² H exactly. Known weakness:
+  the rings are least regular about the axis, where the liquid at rest reads 4–10 % below
+  the hydrostatic pressure over the first 0.3 s at R/dx = 8 (within 2 % from r = R/2 out,
+  measured: tests/fluid/test_geometry_solver.py).
 - `MeshTank`: the inside of a closed, consistently oriented triangle surface (gmsh .msh, STL or
   any format meshio reads), on the Cartesian lattice fitted to the mesh's bounding box; the
   inside test is the parity of the crossings of a vertical ray (exact for a closed surface),
@@ -135,19 +138,21 @@ class BoxTank:
         return Wall(pos, normal, dist, side, np.full(len(pos), lat.volume))
 
 
-def _rings(k0, k1, dr, stagger=True):
-    """(x, y, area) of concentric rings k0 <= k < k1 of radius (k + ½) dr, each with
-    N_k = max(round(2π (k + ½)), 3) particles of the ring's sector area 2π r dr / N_k;
-    alternate rings turned by half a step so that no radial lines form."""
+def _rings(k0, k1, dr):
+    """(x, y, area) of the concentric rings k0 <= k < k1 of radius k dr: a particle at the
+    centre (k = 0, the disc r < dr/2) and N_k = round(2π k) particles on ring k >= 1, each of
+    the ring's sector area 2π k dr² / N_k (the annulus (k ± ½) dr); alternate rings turned by
+    half a step so that no radial lines form. (Rings of radius (k + ½) dr, with three particles
+    around the axis, leave the liquid there 20 % under-pressured after 0.05 s, measured.)"""
     k = np.arange(k0, k1)
-    r = (k + 0.5) * dr
-    nk = np.maximum(np.rint(2.0 * np.pi * (k + 0.5)).astype(np.int64), 3)
+    nk = np.maximum(np.rint(2.0 * np.pi * k).astype(np.int64), 1)
     ring = np.repeat(np.arange(len(k)), nk)
     first = np.concatenate([[0], np.cumsum(nk)[:-1]])
     j = np.arange(nk.sum()) - np.repeat(first, nk)
-    theta = 2.0 * np.pi * (j + (0.5 * (k[ring] % 2) if stagger else 0.0)) / nk[ring]
-    rr = r[ring]
-    return rr * np.cos(theta), rr * np.sin(theta), 2.0 * np.pi * rr * dr / nk[ring]
+    theta = 2.0 * np.pi * (j + 0.5 * (k[ring] % 2)) / nk[ring]
+    rr = k[ring] * dr
+    area = np.where(k[ring] > 0, 2.0 * np.pi * rr * dr / nk[ring], 0.25 * np.pi * dr * dr)
+    return rr * np.cos(theta), rr * np.sin(theta), area
 
 
 def _columns(x, y, area, eta, dz):
@@ -177,9 +182,14 @@ class CylinderTank:
         return np.array([-r, -r, 0.0]), np.array([r, r, self.height])
 
     def lattice(self, dx, depth) -> Lattice:
-        _, dr = fitted(self.radius, dx)
+        """Δr = R/(n + ½): n rings and the centre particle, the last ring Δr/2 off the wall."""
+        dr = self.radius / (self.rings(dx) + 0.5)
         _, dz = fitted(depth, dx)
         return Lattice(dr, dr, dz, 3)
+
+    def rings(self, dx) -> int:
+        """n = floor(R/dx) rings about the centre particle (Δr = R/(n + ½) ≤ dx)."""
+        return max(int(math.floor(self.radius / dx + 1e-9)), 1)
 
     def signed_distance(self, points) -> np.ndarray:
         p = np.atleast_2d(points)
@@ -206,12 +216,11 @@ class CylinderTank:
         return lambda x, y: np.full(np.shape(x), depth, dtype=np.float64)
 
     def fluid(self, lat, eta, x1=None) -> tuple[np.ndarray, np.ndarray]:
-        n = int(round(self.radius / lat.dx))
-        x, y, area = _rings(0, n, lat.dx)
+        x, y, area = _rings(0, self.rings(lat.dx) + 1, lat.dx)
         return _columns(x, y, area, eta, lat.dz)
 
     def surface_particles(self, lat, layers) -> Wall:
-        n, dr, dz = int(round(self.radius / lat.dx)), lat.dx, lat.dz
+        n, dr, dz = self.rings(lat.dx) + 1, lat.dx, lat.dz  # wall rings from k = n up
         nzt = int(np.ceil(self.height / dz - 1e-9))
         x, y, area = _rings(n, n + layers, dr)  # the side wall, 0 <= z <= height
         zs = (np.arange(nzt) + 0.5) * dz
@@ -356,12 +365,18 @@ def _closest_on_triangle(p, a, b, c):
 
 
 @njit(cache=True)
-def _bin_triangles(tlo, thi, lo, cs, n):
-    """CSR lists of the triangles whose bounding boxes (tlo, thi) overlap each cell of the grid
-    lo + cs·(i, j, k), i < n[0], ...: (start (cells + 1,), items)."""
-    nt = tlo.shape[0]
+def _bin_triangles(verts, tris, lo, cs, n, flat):
+    """CSR lists of the triangles that reach each cell of the grid lo + cs·(i, j, k), i < n[0],
+    ...: (start (cells + 1,), items). A triangle is listed in the cells of its bounding box
+    whose centre lies within half the cell's diagonal of it (a long thin triangle does not
+    fill its box); ``flat``: in projection on the x-y plane (the cells are columns), where a
+    vertical triangle, which the vertical ray only grazes, is left out."""
+    nt = tris.shape[0]
     ncell = n[0] * n[1] * n[2]
     count = np.zeros(ncell + 1, dtype=np.int64)
+    half = 0.5 * math.sqrt((cs[0] ** 2 + cs[1] ** 2) + (0.0 if flat else cs[2] ** 2))
+    items = np.empty(0, dtype=np.int64)
+    fill = np.empty(0, dtype=np.int64)
     for pas in range(2):
         if pas == 1:
             for c in range(ncell):
@@ -369,29 +384,46 @@ def _bin_triangles(tlo, thi, lo, cs, n):
             items = np.empty(count[ncell], dtype=np.int64)
             fill = count[:-1].copy()
         for t in range(nt):
+            a, b, c3 = verts[tris[t, 0]].copy(), verts[tris[t, 1]].copy(), verts[tris[t, 2]].copy()
+            if flat:
+                a[2] = 0.0
+                b[2] = 0.0
+                c3[2] = 0.0
+                if (b[0] - a[0]) * (c3[1] - a[1]) - (b[1] - a[1]) * (c3[0] - a[0]) == 0.0:
+                    continue
             i0 = np.empty(3, np.int64)
             i1 = np.empty(3, np.int64)
             for d in range(3):
-                i0[d] = min(max(int((tlo[t, d] - lo[d]) / cs[d]), 0), n[d] - 1)
-                i1[d] = min(max(int((thi[t, d] - lo[d]) / cs[d]), 0), n[d] - 1)
+                tl = min(a[d], b[d], c3[d])
+                th = max(a[d], b[d], c3[d])
+                i0[d] = min(max(int((tl - lo[d]) / cs[d]), 0), n[d] - 1)
+                i1[d] = min(max(int((th - lo[d]) / cs[d]), 0), n[d] - 1)
+            centre = np.empty(3)
             for k in range(i0[2], i1[2] + 1):
                 for j in range(i0[1], i1[1] + 1):
                     for i in range(i0[0], i1[0] + 1):
-                        c = i + n[0] * (j + n[1] * k)
+                        centre[0] = lo[0] + (i + 0.5) * cs[0]
+                        centre[1] = lo[1] + (j + 0.5) * cs[1]
+                        centre[2] = 0.0 if flat else lo[2] + (k + 0.5) * cs[2]
+                        x = _closest_on_triangle(centre, a, b, c3)
+                        if math.sqrt(((x - centre) ** 2).sum()) > half * (1.0 + 1e-9):
+                            continue
+                        cell = i + n[0] * (j + n[1] * k)
                         if pas == 0:
-                            count[c + 1] += 1
+                            count[cell + 1] += 1
                         else:
-                            items[fill[c]] = t
-                            fill[c] += 1
+                            items[fill[cell]] = t
+                            fill[cell] += 1
     return count, items
 
 
 @njit(cache=True, parallel=True)
-def _nearest(points, verts, tris, start, items, lo, cs, n, reach, out_d, out_q):
-    """Distance to the nearest triangle within ``reach`` (inf beyond) and that point."""
+def _nearest(points, verts, tris, tlo, thi, start, items, lo, cs, n, reach, out_d, out_q):
+    """Distance to the nearest triangle within ``reach`` (inf beyond) and that point; a
+    triangle whose bounding box (tlo, thi) lies farther than the best so far is skipped."""
     for q in prange(points.shape[0]):
         p = points[q]
-        best = np.inf
+        best = reach * reach * (1.0 + 1e-12)
         bq = np.zeros(3)
         i0 = np.empty(3, np.int64)
         i1 = np.empty(3, np.int64)
@@ -404,6 +436,12 @@ def _nearest(points, verts, tris, start, items, lo, cs, n, reach, out_d, out_q):
                     c = i + n[0] * (j + n[1] * k)
                     for s in range(start[c], start[c + 1]):
                         t = items[s]
+                        box = 0.0
+                        for d in range(3):
+                            gap = max(tlo[t, d] - p[d], p[d] - thi[t, d], 0.0)
+                            box += gap * gap
+                        if box >= best:
+                            continue
                         x = _closest_on_triangle(p, verts[tris[t, 0]], verts[tris[t, 1]],
                                                  verts[tris[t, 2]])  # fmt: skip
                         d2 = ((x - p) ** 2).sum()
@@ -440,17 +478,21 @@ def _counts(es, ux, uy, vx, vy):
 
 
 @njit(cache=True, parallel=True)
-def _parity(points, verts, tris, start, items, lo, cs, n, out):
-    """out[q] = True where the vertical ray up from points[q] crosses the surface an odd number
-    of times (inside a closed surface). A crossing at an edge is counted for one of its two
-    triangles only (strict inside, or on an edge by the top-left rule of the canonical edge)."""
-    for q in prange(points.shape[0]):
-        px, py, pz = points[q, 0], points[q, 1], points[q, 2]
+def _parity(cols, first, zs, verts, tris, start, items, lo, cs, n, out):
+    """out[q] = True where the vertical ray up from point q crosses the surface an odd number
+    of times (inside a closed surface). The points come by vertical columns: column c at
+    (x, y) = cols[c] holds the heights zs[first[c]:first[c + 1]], so that the crossings of a
+    column are found once for all its points. A crossing at an edge is counted for one of its
+    two triangles only (strict inside, or on an edge by the top-left rule of the canonical
+    edge); a vertical triangle, which the ray only grazes, is not counted."""
+    for c in prange(cols.shape[0]):
+        px, py = cols[c, 0], cols[c, 1]
         i = min(max(int((px - lo[0]) / cs[0]), 0), n[0] - 1)
         j = min(max(int((py - lo[1]) / cs[1]), 0), n[1] - 1)
-        c = i + n[0] * j
-        odd = False
-        for s in range(start[c], start[c + 1]):
+        cell = i + n[0] * j
+        hits = np.empty(start[cell + 1] - start[cell])
+        nh = 0
+        for s in range(start[cell], start[cell + 1]):
             t = items[s]
             a, b, cc = verts[tris[t, 0]], verts[tris[t, 1]], verts[tris[t, 2]]
             e0 = _edge(a[0], a[1], b[0], b[1], px, py)
@@ -458,20 +500,21 @@ def _parity(points, verts, tris, start, items, lo, cs, n, out):
             e2 = _edge(cc[0], cc[1], a[0], a[1], px, py)
             area = e0 + e1 + e2
             if area == 0.0:
-                continue  # a vertical triangle: the ray grazes it
+                continue
             sg = 1.0 if area > 0 else -1.0
-            hit = (
+            if not (
                 _counts(e0 * sg, a[0], a[1], b[0], b[1])
                 and _counts(e1 * sg, b[0], b[1], cc[0], cc[1])
                 and _counts(e2 * sg, cc[0], cc[1], a[0], a[1])
-            )
-            if not hit:
+            ):
                 continue
-            w0, w1, w2 = e1 / area, e2 / area, e0 / area  # barycentric weights of a, b, c
-            z = w0 * a[2] + w1 * b[2] + w2 * cc[2]
-            if z > pz:
-                odd = not odd
-        out[q] = odd
+            # barycentric weights of a, b, c: the heights of the crossing
+            hits[nh] = (e1 * a[2] + e2 * b[2] + e0 * cc[2]) / area
+            nh += 1
+        zc = np.sort(hits[:nh])
+        for q in range(first[c], first[c + 1]):
+            above = nh - np.searchsorted(zc, zs[q], side="right")
+            out[q] = above % 2 == 1
 
 
 class _TriangleIndex:
@@ -480,33 +523,46 @@ class _TriangleIndex:
     def __init__(self, surface: Surface, cell: float):
         v, t = surface.vertices, surface.triangles
         self.v, self.t = v, t
-        tv = v[t]
-        tlo, thi = tv.min(axis=1), tv.max(axis=1)
+        self.tlo, self.thi = v[t].min(axis=1), v[t].max(axis=1)
         self.lo = surface.lo - 1e-9
         span = surface.hi - surface.lo + 2e-9
         self.n = np.maximum(np.ceil(span / cell).astype(np.int64), 1)
         self.n = np.minimum(self.n, 128)  # at most 128³ cells
         self.cs = span / self.n
-        self.start, self.items = _bin_triangles(tlo, thi, self.lo, self.cs, self.n)
+        self.start, self.items = _bin_triangles(v, t, self.lo, self.cs, self.n, False)
         n2 = self.n.copy()
         n2[2] = 1
         cs2 = self.cs.copy()
         cs2[2] = span[2]
         self.n2, self.cs2 = n2, cs2
-        self.start2, self.items2 = _bin_triangles(tlo, thi, self.lo, cs2, n2)
+        self.start2, self.items2 = _bin_triangles(v, t, self.lo, cs2, n2, True)
 
     def inside(self, points) -> np.ndarray:
+        """Parity of the vertical ray, the points grouped by (x, y) column (a lattice's columns
+        share their crossings)."""
         p = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
-        out = np.zeros(len(p), dtype=np.bool_)
-        _parity(p, self.v, self.t, self.start2, self.items2, self.lo, self.cs2, self.n2, out)
+        if len(p) == 0:
+            return np.zeros(0, dtype=bool)
+        order = np.lexsort((p[:, 2], p[:, 1], p[:, 0]))
+        ps = p[order]
+        new = np.ones(len(ps), dtype=bool)
+        new[1:] = (ps[1:, 0] != ps[:-1, 0]) | (ps[1:, 1] != ps[:-1, 1])
+        first = np.append(np.flatnonzero(new), len(ps))
+        cols = np.ascontiguousarray(ps[first[:-1], :2])
+        zs = np.ascontiguousarray(ps[:, 2])
+        out_sorted = np.zeros(len(p), dtype=np.bool_)
+        _parity(cols, first, zs, self.v, self.t, self.start2, self.items2, self.lo, self.cs2,
+                self.n2, out_sorted)  # fmt: skip
+        out = np.empty(len(p), dtype=bool)
+        out[order] = out_sorted
         return out
 
     def nearest(self, points, reach) -> tuple[np.ndarray, np.ndarray]:
         """(distance, nearest surface point) within ``reach`` (distance inf beyond)."""
         p = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
         d, q = np.empty(len(p)), np.empty_like(p)
-        _nearest(p, self.v, self.t, self.start, self.items, self.lo, self.cs, self.n,
-                 float(reach), d, q)  # fmt: skip
+        grid = (self.start, self.items, self.lo, self.cs, self.n)
+        _nearest(p, self.v, self.t, self.tlo, self.thi, *grid, float(reach), d, q)
         return d, q
 
 

@@ -37,22 +37,24 @@ def test_cylinder_particles_fill_its_volume_and_its_walls_point_inwards():
     fpos, fvol = tank.fluid(lat, tank.surface("flat", DEPTH, 0.0))
     # the ring sectors add up to the liquid's volume π R² H exactly (to round-off)
     assert fvol.sum() == pytest.approx(math.pi * R * R * DEPTH, rel=1e-12)
-    # the count: ring k holds round(2π(k + ½)) particles instead of 2π(k + ½), within half a
-    # particle per ring and level of π R² H / dx³ (n = R/dx rings, H/dx levels)
-    n, nz = round(R / DX), round(DEPTH / DX)
-    assert abs(len(fpos) - math.pi * R * R * DEPTH / DX**3) <= 0.5 * n * nz
+    # the count: ring k holds round(2π k) particles instead of 2π k, within half a particle
+    # per ring and level of π R² H / dx³ counted at the rings' spacing Δr (n rings, H/dz levels)
+    n, nz = tank.rings(DX), round(DEPTH / lat.dz)
+    assert abs(len(fpos) - math.pi * R * R * DEPTH / (lat.dx**2 * lat.dz)) <= 0.5 * n * nz
+    assert lat.dx == pytest.approx(R / (n + 0.5)) and lat.dx <= DX
     # no fluid particle closer than dx/2 to the wall or the bottom
-    assert tank.signed_distance(fpos).max() <= -0.5 * DX + 1e-9
+    # no fluid particle closer than half the rings' spacing to the wall, half of Δz to the floor
+    assert tank.signed_distance(fpos).max() <= -0.5 * min(lat.dx, lat.dz) + 1e-9
     layers = 3
     wall = tank.surface_particles(lat, layers)
-    _check_wall(tank, wall, layers, DX)
+    _check_wall(tank, wall, layers, lat.dx)
     # the side wall's particles: layers rings up to the tank top; the bottom: layers discs
     side = wall.side == G.SIDES["wall"]
     assert np.all(np.abs(wall.normal[side, 2]) < 1e-12), "a side-wall normal must be horizontal"
     r = np.hypot(wall.pos[side, 0], wall.pos[side, 1])
-    assert np.allclose(np.sort(np.unique(np.round(r / DX, 6))), n + np.arange(layers) + 0.5)
-    # the wall's volume: the annulus R..R + 3dx up the wall plus the disc under it
-    ro = R + layers * DX
+    assert np.allclose(np.unique(np.round(r / lat.dx, 6)), n + 1 + np.arange(layers))
+    # the wall's volume: the annulus R..R + 3Δr up the wall plus the disc under it
+    ro = R + layers * lat.dx
     zt = math.ceil(HEIGHT / lat.dz - 1e-9) * lat.dz
     expected = math.pi * (ro * ro - R * R) * zt + math.pi * ro * ro * layers * lat.dz
     assert wall.vol.sum() == pytest.approx(expected, rel=1e-12)

@@ -1,0 +1,95 @@
+"""The fluid solver in the new shapes: a cylindrical tank at rest against hydrostatics, and the
+two geometry scenes (scenes/cylindrical_tank_rigid.toml, scenes/baffled_tank.toml) run small."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from fsi import cli
+from fsi import scene as scenes
+from fsi.fluid.solver import FluidSolver
+
+G, RHO0 = 9.81, 1000.0
+
+
+def test_cylinder_at_rest_is_hydrostatic():
+    """Reference: p = ρ0 g (H − z) (hydrostatics) at 0.1 H at half the radius and near the
+    wall, mean over the last 0.1 s of a 0.3 s settle, within 2 % (as the box tank's hydrostatic
+    test). (On the axis, where the rings are least regular, it reads 4–10 % low over the first
+    0.3 s at R/dx = 8, measured: `geometry.CylinderTank`.)
+    no fluid particle through the first boundary layer (dx/2 behind the wall face); the peak
+    speed is only held to a sanity bound: the rings are no lattice equilibrium and rearrange
+    (9.7 % of √(g H) at 0.3 s at R/dx = 8, measured; the box's Wendland lattice stays below 1 %,
+    tests/fluid/test_hydrostatic.py)."""
+    R = H = 0.1
+    data = {
+        "scene": {"name": "cyl-rest", "dimension": 3, "duration": 0.3},
+        "tank": {"shape": "cylinder", "radius": R, "height": 0.15, "fill_depth": H},
+        "fluid": {"numerics": {"spacing": R / 8, "kernel": "wendland"}},
+        "probe": [
+            {"name": "mid", "kind": "pressure", "position": [0.5 * R, 0.0, 0.1 * H]},
+            {"name": "wall", "kind": "pressure", "position": [0.0, 0.7 * R, 0.1 * H]},
+        ],
+    }
+    sc = scenes.from_dict(data)
+    s = FluidSolver(sc)
+    rows = []
+    while s.time < sc.duration:
+        s.step()
+        if s.time > sc.duration - 0.1:
+            v = s.probe_values()
+            rows.append((v["mid"], v["wall"]))
+    exact = RHO0 * G * 0.9 * H
+    err = np.mean(rows, axis=0) / exact - 1.0
+    assert np.all(np.abs(err) < 0.02), f"p(0.1H) off by {err} (limit 2 %)"
+    f = s.fluid_state()
+    sd = s.shape.signed_distance(f["position"])
+    assert sd.max() < 0.5 * sc.fluid.numerics.spacing, "a particle crossed the first layer"
+    vmax = np.sqrt((f["velocity"] ** 2).sum(axis=1)).max() / math.sqrt(G * H)
+    print(f"cylinder at rest: p(0.1H) errors {err}, peak speed {vmax:.2%} of sqrt(gH)")
+    assert vmax < 0.2, f"peak speed {vmax:.2%} of sqrt(gH): the liquid at rest is not at rest"
+
+
+def _run_small(tmp_path, scene, *sets):
+    out = tmp_path / "o"
+    args = ["-q", "run", str(scene), "--out", str(out)]
+    for s in sets:
+        args += ["--set", s]
+    assert cli.main(args) == 0
+    return json.loads((out / "summary.json").read_text())
+
+
+def test_cylindrical_tank_scene_runs_small(root, tmp_path):
+    summary = _run_small(
+        tmp_path, root / "scenes/cylindrical_tank_rigid.toml",
+        "scene.duration=0.02", "fluid.numerics.spacing=0.05",
+    )  # fmt: skip
+    s = scenes.load(root / "scenes/cylindrical_tank_rigid.toml")
+    # f1 of the upright cylinder, (1/2π) √(g ξ1/R tanh(ξ1 H/R)) = 1.3192 Hz (hand value)
+    assert abs(s.derived.f1 - 1.3192) < 1e-4
+    assert abs(s.excitation.frequency - 0.9 * s.derived.f1) < 1e-12
+    assert summary["sph_steps"] > 0
+
+
+def test_baffled_tank_scene_runs_small(root, tmp_path):
+    s = scenes.load(root / "scenes/baffled_tank.toml").with_overrides(
+        {"fluid.numerics.spacing": 0.05, "obstacle.0.thickness": 0.1, "scene.duration": 0.02}
+    )
+    solver = FluidSolver(s)
+    # the baffle's particles: 2 layers across, 10 x 4 lattice cells in its plane at dx = 0.05
+    ids = solver.wall_particles("obstacle")
+    assert len(ids) == 2 * 10 * 4
+    pos, _ = solver.wall_positions(ids)
+    assert np.allclose(np.unique(np.round(pos[:, 0], 9)), [0.375, 0.425])
+    # no liquid inside the baffle, the first fluid layer dx/2 off its faces
+    x = solver.fluid_state()["position"]
+    low = x[:, 2] < 0.2
+    assert np.abs(x[low, 0] - 0.4).min() >= 0.075 - 1e-9
+    summary = _run_small(
+        tmp_path, root / "scenes/baffled_tank.toml",
+        "scene.duration=0.02", "fluid.numerics.spacing=0.05", "obstacle.0.thickness=0.1",
+    )  # fmt: skip
+    assert summary["sph_steps"] > 0
