@@ -302,6 +302,69 @@ def _quiet_vtk() -> None:
 _U = "displacement [m]"
 
 
+def _tank_bounds(tank: dict):
+    """(lo, hi) of the tank's inner region: a box, a cylinder about the z axis, a mesh."""
+    shape = tank.get("shape", "box")
+    if shape == "cylinder":
+        R = tank["radius"]
+        return [-R, -R, 0.0], [R, R, tank["height"]]
+    if shape == "mesh":
+        from fsi.fluid.geometry import read_surface
+
+        surf = read_surface(str(tank["mesh_file"]))
+        return surf.lo.tolist(), surf.hi.tolist()
+    return [0.0, 0.0, 0.0], [tank["length"], tank.get("width", 0.0), tank["height"]]
+
+
+def _obstacles(run) -> list:
+    """The shapes (`fsi.fluid.geometry`) of the run's [[obstacle]]s."""
+    from fsi.fluid.geometry import obstacle_shape
+    from fsi.scene.schema import Obstacle
+
+    out = []
+    spacing = run.scene.get("fluid", {}).get("numerics", {}).get("spacing", 0.01)
+    for table in run.scene.get("obstacle", []):
+        kw = {k: tuple(v) if isinstance(v, list) else v for k, v in table.items()}
+        if kw.get("mesh_file") is not None:
+            kw["mesh_file"] = Path(kw["mesh_file"])
+        out.append(obstacle_shape(Obstacle(**kw), run.dimension, spacing))
+    return out
+
+
+def _mesh_polydata(pv, path):
+    from fsi.fluid.geometry import read_surface
+
+    surf = read_surface(str(path))
+    tris = np.column_stack([np.full(len(surf.triangles), 3), surf.triangles]).ravel()
+    return pv.PolyData(surf.vertices, faces=tris)
+
+
+def _obstacle_surfaces(run, pv) -> list:
+    """Closed surfaces of the obstacles for the 3D view."""
+    from fsi.fluid.geometry import CylinderObstacle, MeshObstacle
+
+    out = []
+    for ob in _obstacles(run):
+        if isinstance(ob, CylinderObstacle):
+            out.append(pv.Cylinder(center=tuple(ob.c), direction=(0, 0, 1), radius=ob.radius,
+                                   height=ob.height, resolution=48))  # fmt: skip
+        elif isinstance(ob, MeshObstacle):
+            tris = np.column_stack([np.full(len(ob.mesh.triangles), 3), ob.mesh.triangles])
+            out.append(pv.PolyData(ob.mesh.vertices, faces=tris.ravel()))
+        else:
+            c = ob.corners()  # (±, ±, ±) along the box's axes: the six faces as quads
+            quads = [
+                (0, 1, 3, 2),
+                (4, 6, 7, 5),
+                (0, 4, 5, 1),
+                (2, 3, 7, 6),
+                (0, 2, 6, 4),
+                (1, 5, 7, 3),
+            ]
+            out.append(pv.PolyData(c, faces=np.array([[4, *q] for q in quads]).ravel()))
+    return out
+
+
 def _bar(title: str, x: float) -> dict:
     """A horizontal colour bar along the bottom, starting at ``x`` (fraction of the width)."""
     return {
@@ -392,8 +455,7 @@ class _View3D:
         run, v = self.v.run, self.v
         boxes = []
         if run.tank:
-            t = run.tank
-            boxes.append(np.array([[0, 0, 0], [t["length"], t.get("width", 0.0), t["height"]]]))
+            boxes.append(np.array(_tank_bounds(run.tank)))
         for pts, _ in v.fluid.values():
             if len(pts):
                 boxes.append(np.array([pts.min(0), pts.max(0)]))
@@ -414,8 +476,26 @@ class _View3D:
         return float(np.clip(0.6 * self.v.size[0] * spacing / extent, 2.0, 30.0))
 
     def _tank(self, tank: dict) -> None:
-        """The rigid faces (bottom and the sides without a [[wall]]) as translucent quads."""
+        """The rigid faces (bottom and the sides without a [[wall]]) as translucent quads; a
+        cylinder's wall and bottom, a mesh tank's surface; the obstacles in grey."""
         pv = self.pv
+        face = {"color": "lightsteelblue", "opacity": 0.18, "show_edges": False}
+        for surf in _obstacle_surfaces(self.v.run, pv):
+            self.plotter.add_mesh(surf, color="#8c8c8c", opacity=0.6, show_edges=False)
+        shape = tank.get("shape", "box")
+        if shape == "cylinder":
+            R, H = tank["radius"], tank["height"]
+            wall = pv.Cylinder(center=(0, 0, 0.5 * H), direction=(0, 0, 1), radius=R, height=H,
+                               resolution=96, capping=False)  # fmt: skip
+            self.plotter.add_mesh(wall, **face)
+            self.plotter.add_mesh(pv.Disc(center=(0, 0, 0), inner=0, outer=R, c_res=96), **face)
+            for z in (0.0, H):
+                ring = pv.Circle(radius=R, resolution=96).translate((0, 0, z))
+                self.plotter.add_mesh(ring.extract_feature_edges(), color="#595959", line_width=1.5)
+            return
+        if shape == "mesh":
+            self.plotter.add_mesh(_mesh_polydata(pv, tank["mesh_file"]), **face)
+            return
         L, W, H = tank["length"], tank.get("width", 0.0), tank["height"]
         faces = {
             "bottom": [(0, 0, 0), (L, 0, 0), (L, W, 0), (0, W, 0)],
@@ -428,7 +508,7 @@ class _View3D:
             if side in self.walls:
                 continue
             mesh = pv.PolyData(np.array(quad, dtype=float), faces=[4, 0, 1, 2, 3])
-            self.plotter.add_mesh(mesh, color="lightsteelblue", opacity=0.18, show_edges=False)
+            self.plotter.add_mesh(mesh, **face)
         self.plotter.add_mesh(pv.Box((0, L, 0, W, 0, H)).outline(), color="#595959", line_width=1.5)
 
     def _place_camera(self, bounds: np.ndarray) -> None:
@@ -484,6 +564,11 @@ class _View2D:
             for side, (xs, zs) in sides.items():
                 if side not in walls:
                     ax.plot(xs, zs, color="0.3", lw=2.5, solid_capstyle="butt")
+        for ob in _obstacles(run):  # 2D: the box and plate obstacles in the x-z plane
+            xz = ob.corners()[:, [0, 2]]
+            centre = xz.mean(axis=0)
+            order = np.argsort(np.arctan2(xz[:, 1] - centre[1], xz[:, 0] - centre[0]))
+            ax.fill(xz[order, 0], xz[order, 1], color="0.55", zorder=3)
         self.scatter = None
         spacing = run.scene.get("fluid", {}).get("numerics", {}).get("spacing", 0.0)
         if view.fluid:
@@ -522,8 +607,9 @@ class _View2D:
         run, v = self.v.run, self.v
         xs, zs = [], []
         if run.tank:
-            xs += [0.0, run.tank["length"]]
-            zs += [0.0, run.tank["height"]]
+            lo, hi = _tank_bounds(run.tank)
+            xs += [lo[0], hi[0]]
+            zs += [lo[2], hi[2]]
         for pts, _ in v.fluid.values():
             if len(pts):
                 xs += [pts[:, 0].min(), pts[:, 0].max()]
