@@ -116,15 +116,16 @@ def main(argv: list[str] | None = None) -> int:
     num = numerics.from_args(args)
     print(f"first-mode sloshing in an upright cylinder, R = {R} m, H = {H} m, f1 = {f1:.4f} Hz "
           f"(eq. 1), {duration} s, {num}")  # fmt: skip
-    print(f"{'R/dx':>5} {'dx [m]':>7} {'dr [m]':>7} {'fluid':>7} {'f [Hz]':>8} {'error':>8} {'gauge':>8} "
-          f"{'zeta':>7} {'wall [s]':>8} {'ms/step':>8}")  # fmt: skip
+    print(f"{'R/dx':>5} {'dx [m]':>7} {'dr [m]':>7} {'fluid':>7} {'f [Hz]':>8} {'error':>8} "
+          f"{'gauge':>8} {'zeta':>7} {'wall [s]':>8} {'ms/step':>8}")  # fmt: skip
     rows = []
     for c in cells:
         r = run_one(c, duration, args.amplitude, **num)
         rows.append(r)
-        print(f"{c:5d} {r['spacing']:7.4f} {r['ring_spacing']:7.4f} {r['n_fluid']:7d} {r['frequency_hz']:8.4f} "
-              f"{r['error']:+8.2%} {r['error_gauge']:+8.2%} {r['zeta']:7.3%} "
-              f"{r['wall_time_s']:8.1f} {r['ms_per_step']:8.2f}", flush=True)  # fmt: skip
+        print(f"{c:5d} {r['spacing']:7.4f} {r['ring_spacing']:7.4f} {r['n_fluid']:7d} "
+              f"{r['frequency_hz']:8.4f} {r['error']:+8.2%} {r['error_gauge']:+8.2%} "
+              f"{r['zeta']:7.3%} {r['wall_time_s']:8.1f} {r['ms_per_step']:8.2f}",
+              flush=True)  # fmt: skip
     args.out.mkdir(parents=True, exist_ok=True)
     table = [{k: v for k, v in r.items() if k not in ("t", "moment")} for r in rows]
     write_json(args.out / "cylinder_sloshing.json", {"rows": rows, "f1_theory_hz": f1})
