@@ -7,6 +7,7 @@ import json
 import math
 
 import numpy as np
+import pytest
 
 from fsi import cli
 from fsi import scene as scenes
@@ -93,3 +94,14 @@ def test_baffled_tank_scene_runs_small(root, tmp_path):
         "scene.duration=0.02", "fluid.numerics.spacing=0.05", "obstacle.0.thickness=0.1",
     )  # fmt: skip
     assert summary["sph_steps"] > 0
+
+
+@pytest.mark.slow
+def test_cylinder_sloshing_study_quick(tmp_path):
+    """`fsi study cylinder_sloshing --quick` (R/dx = 5, 1.6 s) writes its table and figure;
+    reference f1 = (1/2π) √(g ξ1/R tanh(ξ1 H/R)); at this coarse spacing the free mode is
+    slow (−3.3 % at R/dx = 6, −1.5 % at 8, measured), held here within 6 %."""
+    assert cli.main(["study", "cylinder_sloshing", "--quick", "--out", str(tmp_path)]) == 0
+    rows = json.loads((tmp_path / "cylinder_sloshing.json").read_text())["rows"]
+    assert (tmp_path / "cylinder_sloshing.png").exists()
+    assert abs(rows[0]["error"]) < 0.06, rows[0]["error"]
