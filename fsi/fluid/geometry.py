@@ -76,10 +76,6 @@ class Wall:
               ("pos", "normal", "dist", "side", "vol"))
         )  # fmt: skip
 
-    def subset(self, keep) -> Wall:
-        return Wall(self.pos[keep], self.normal[keep], self.dist[keep], self.side[keep],
-                    self.vol[keep])  # fmt: skip
-
 
 def _unit(v) -> np.ndarray:
     v = np.asarray(v, dtype=np.float64)
@@ -739,8 +735,9 @@ class CylinderObstacle:
         return self.c + np.concatenate([top, bot])
 
     def surface_particles(self, lat, layers) -> Wall:
-        n, dr = fitted(self.radius, lat.dx)
-        x, y, area = _rings(0, n, dr)
+        n = max(int(math.floor(self.radius / lat.dx + 1e-9)), 1)
+        dr = self.radius / (n + 0.5)  # the outer ring Δr/2 inside the surface
+        x, y, area = _rings(0, n + 1, dr)
         nz, dz = fitted(self.height, lat.dz)
         zs = -0.5 * self.height + (np.arange(nz) + 0.5) * dz
         q = np.column_stack([np.repeat(x, nz), np.repeat(y, nz), np.tile(zs, len(x))])

@@ -156,6 +156,10 @@ def test_obstacles_leave_the_liquid_half_a_spacing_off_their_faces():
         # normals point out of the solid: the foot x + d n is on its face, x + 2 d n outside
         assert np.allclose(ob.signed_distance(w.pos + w.dist[:, None] * w.normal), 0, atol=1e-9)
         assert np.all(ob.signed_distance(w.pos + 2 * w.dist[:, None] * w.normal) > 0)
+    # the column's outer ring lies half its ring spacing inside its surface, like a wall's
+    col = obstacles[1].surface_particles(lat, 2)
+    side = np.abs(col.normal[:, 2]) < 0.5
+    assert col.dist[side].min() == pytest.approx(0.5 * 0.05 / (math.floor(0.05 / DX) + 0.5))
     # the plate's particles fill its 0.05 m thickness: two layers across
     plate = obstacles[0].surface_particles(lat, 2)
     assert np.allclose(np.unique(np.round(plate.pos[:, 0], 9)), [0.3875, 0.4125])
