@@ -104,14 +104,14 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="fsi study cylinder_sloshing",
                                  description=__doc__.split("\n")[0])  # fmt: skip
     ap.add_argument("--out", type=Path, default=Path("runs/cylinder-sloshing"))
-    ap.add_argument("--quick", action="store_true", help="R/dx = 5 over 1.6 s")
+    ap.add_argument("--quick", action="store_true", help="R/dx = 6 over 2.5 s")
     ap.add_argument("--radius-cells", default="6,8,10", help="comma list of R/dx")
     ap.add_argument("--duration", type=float, default=None, help="default 2.5 s (3.3 periods)")
     ap.add_argument("--amplitude", type=float, default=0.005, help="crest at the wall [m]")
     numerics.add_arguments(ap)
     args = ap.parse_args(argv)
-    cells = [5] if args.quick else [int(c) for c in args.radius_cells.split(",")]
-    duration = args.duration or (1.6 if args.quick else 2.5)
+    cells = [6] if args.quick else [int(c) for c in args.radius_cells.split(",")]
+    duration = args.duration or 2.5
     f1 = cylinder_sloshing_frequency(R, H, G)
     num = numerics.from_args(args)
     print(f"first-mode sloshing in an upright cylinder, R = {R} m, H = {H} m, f1 = {f1:.4f} Hz "

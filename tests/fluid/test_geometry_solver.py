@@ -98,10 +98,12 @@ def test_baffled_tank_scene_runs_small(root, tmp_path):
 
 @pytest.mark.slow
 def test_cylinder_sloshing_study_quick(tmp_path):
-    """`fsi study cylinder_sloshing --quick` (R/dx = 5, 1.6 s) writes its table and figure;
+    """`fsi study cylinder_sloshing --quick --preset scene` (R/dx = 6, 2.5 s, the coarsest
+    level of the table in benchmarks/results/cylinder_sloshing) writes its table and figure;
     reference f1 = (1/2π) √(g ξ1/R tanh(ξ1 H/R)); at this coarse spacing the free mode is
-    slow (−3.3 % at R/dx = 6, −1.5 % at 8, measured), held here within 6 %."""
-    assert cli.main(["study", "cylinder_sloshing", "--quick", "--out", str(tmp_path)]) == 0
+    slow (−3.29 % measured there), held here to within 4 %."""
+    args = ["study", "cylinder_sloshing", "--quick", "--preset", "scene", "--out", str(tmp_path)]
+    assert cli.main(args) == 0
     rows = json.loads((tmp_path / "cylinder_sloshing.json").read_text())["rows"]
     assert (tmp_path / "cylinder_sloshing.png").exists()
-    assert abs(rows[0]["error"]) < 0.06, rows[0]["error"]
+    assert abs(rows[0]["error"]) < 0.04, rows[0]["error"]
