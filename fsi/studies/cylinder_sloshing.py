@@ -14,9 +14,9 @@ to each (`fsi.fluid.oscillation`). Printed and written (cylinder_sloshing.json/.
 --out): per spacing, the frequency and its error against (1), the damping ratio, the particle
 counts, the wall time.
 
-The fluid numerics are the scene defaults (``--preset scene``: h = 1.5 dx, α = 0.01, MLS) or
-`fsi.fluid.cases.LINEAR_SLOSHING` (``--preset linear``), each field replaceable
-(`fsi.studies.numerics`).
+The fluid numerics are the scene defaults (``--preset scene``, the default here: h = 1.5 dx,
+α = 0.01, MLS) or `fsi.fluid.cases.LINEAR_SLOSHING` (``--preset linear``: h = 3 dx, eight times
+the neighbours in 3D), each field replaceable (`fsi.studies.numerics`).
 
     fsi study cylinder_sloshing --out runs/cyl-slosh [--quick] [--radius-cells 6,8,10]
         [--duration 2.5] [--amplitude 0.005] [--preset linear] [--wall mdbc] ...
@@ -108,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--radius-cells", default="6,8,10", help="comma list of R/dx")
     ap.add_argument("--duration", type=float, default=None, help="default 2.5 s (3.3 periods)")
     ap.add_argument("--amplitude", type=float, default=0.005, help="crest at the wall [m]")
-    numerics.add_arguments(ap)
+    numerics.add_arguments(ap, preset="scene")  # 3D at h = 3 dx: 8 times the neighbours
     args = ap.parse_args(argv)
     cells = [6] if args.quick else [int(c) for c in args.radius_cells.split(",")]
     duration = args.duration or 2.5
