@@ -25,7 +25,7 @@ import time
 import numpy as np
 
 from . import eos, scales
-from .boundaries import SIDES, tank_boundary
+from .boundaries import SIDES
 from .equations import (
     BOUNDARY,
     FLUID,
@@ -37,11 +37,11 @@ from .equations import (
     rate_buffer,
     rate_rows,
 )
+from .geometry import Wall, clear_of, obstacle_shape, tank_shape
 from .integrators import corrector, predictor, time_step
 from .kernels import SUPPORT, get_kernel, kernel_w_array
-from .mdbc import Faces, ghost_density, interface_geometry
+from .mdbc import Faces, ghost_density
 from .neighbours import NeighbourSearch, make_grid, max_displacement
-from .particles import fluid_block, make_lattice, surface_function
 from .probes import Sources, Stencil, interpolate, surface_elevation
 from .reinit import REINIT, mls_density, shepard_density
 from .shifting import shift
@@ -102,20 +102,30 @@ class FluidSolver:
             kernel=self.kernel.id, dim=dim, visc=self.visc, energy=self.energy,
         )  # fmt: skip
 
-        # --- particles: fluid lattice in hydrostatic equilibrium, boundary layers
-        lat = make_lattice(tank.length, tank.width, depth, dx, dim)
+        # --- particles: fluid lattice in hydrostatic equilibrium, boundary layers on the
+        # container's walls and in the obstacles (`geometry`)
+        self.shape = shape = tank_shape(tank, dim, dx)
+        self.obstacles = [obstacle_shape(o, dim, dx) for o in scene.obstacles]
+        lat = shape.lattice(dx, depth)
         self.lattice = lat
-        eta = surface_function(tank.initial_surface, depth, tank.initial_amplitude, tank.length)
-        xcol = tank.length if column_length is None else column_length
-        fpos, fvol = fluid_block(lat, xcol, tank.width, eta)
-        bpos, bside = tank_boundary(lat, tank.length, tank.width, tank.height, num.boundary_layers)
+        eta = shape.surface(tank.initial_surface, depth, tank.initial_amplitude)
+        fpos, fvol = shape.fluid(lat, eta, column_length)
+        clear = clear_of(self.obstacles, fpos, 0.5 * min(lat.dx, lat.dz))
+        fpos, fvol = fpos[clear], fvol[clear]
+        layers = num.boundary_layers
+        wall = Wall.join(
+            [shape.surface_particles(lat, layers)]
+            + [o.surface_particles(lat, layers) for o in self.obstacles]
+        )
+        bpos, bside = wall.pos, wall.side
         nf, nb = len(fpos), len(bpos)
         self.n_fluid, self.n_boundary = nf, nb
         pos = np.concatenate([fpos, bpos])
-        depth_f = eta(fpos[:, 0]) - fpos[:, 2]
+        depth_f = eta(fpos[:, 0], fpos[:, 1]) - fpos[:, 2]
         # walls beside / below the liquid carry its hydrostatic head; a dry bed (dam break) none
+        level = shape.bounds()[0][2] + depth  # the still surface (a mesh's base is its lowest z)
         wet = np.ones(nb, dtype=bool) if column_length is None else bpos[:, 0] <= column_length
-        depth_b = np.where(wet, depth - bpos[:, 2], 0.0)
+        depth_b = np.where(wet, level - bpos[:, 2], 0.0)
         rho = np.concatenate(
             [
                 eos.hydrostatic_density(depth_f, self.rho0, self.g, self.B, self.gamma),
@@ -125,7 +135,7 @@ class FluidSolver:
         # m = ρ V with V the lattice volume (not ρ0 V): with it the symmetric pressure term of
         # (4) balances the hydrostatic gradient dP/dz = −ρ g exactly to first order, whereas
         # ρ0 V leaves a deficit 2P/(ρ c0²) of g (2 % at the bottom) and the fluid settles.
-        self.mass = rho * np.concatenate([fvol, np.full(nb, lat.volume)])
+        self.mass = rho * np.concatenate([fvol, wall.vol])
         self._fvol = fvol
         # the wall offset is density bookkeeping only (taken after the masses are set)
         rho[nf:] -= self._wall_deficit(lat, fpos, bpos, bside, tank, column_length is None)
@@ -139,9 +149,8 @@ class FluidSolver:
         # wall treatment: DBC, or mDBC with each boundary particle's interface normal and
         # distance (its ghost node x_b + 2 d n, `mdbc`); zero for the fluid particles
         self.mdbc = num.wall == "mdbc"
-        bn, bd = interface_geometry(bpos, tank.length, tank.width, dim)
-        self.wnormal = np.concatenate([np.zeros((nf, 3)), bn])
-        self.wdist = np.concatenate([np.zeros(nf), bd])
+        self.wnormal = np.concatenate([np.zeros((nf, 3)), wall.normal])
+        self.wdist = np.concatenate([np.zeros(nf), wall.dist])
         self.n_mdbc_fallback = 0
         self.shifting = float(num.shifting)  # A of D = A h |v| Δt; 0 = no particle shifting
         n = nf + nb
@@ -160,9 +169,10 @@ class FluidSolver:
 
         # --- cell grid over the tank and its walls (particles outside are clamped in)
         lay = (num.boundary_layers + 1) * max(lat.dx, lat.dz)
-        top = max(tank.height, depth + tank.initial_amplitude) + 2 * self.h
-        lo = np.array([-lay, -lay, -lay])
-        hi = np.array([tank.length + lay, (tank.width if dim == 3 else 0.0) + lay, top])
+        blo, bhi = shape.bounds()
+        top = blo[2] + max(tank.height, depth + tank.initial_amplitude) + 2 * self.h
+        lo = blo - lay
+        hi = np.array([bhi[0] + lay, bhi[1] + lay, top])
         self.radius = SUPPORT * self.h
         self.skin = skin * self.radius  # Verlet skin of the neighbour list
         self.grid = make_grid(lo, hi, self.radius + self.skin, dim)
@@ -205,11 +215,13 @@ class FluidSolver:
         reach its hydrostatic density exactly when the liquid covers it."""
         from scipy.spatial import cKDTree
 
-        walls = np.isin(bside, [SIDES["x-"], SIDES["x+"], SIDES["y-"], SIDES["y+"]])
+        walls = bside != SIDES["bottom"]  # side walls and obstacles
         if not full_tank or not walls.any():
             return np.zeros(len(bpos))
-        top = tank.height + 2 * self.h
-        full, fvol = fluid_block(lat, tank.length, tank.width, lambda x: np.full(np.shape(x), top))
+        top = self.shape.bounds()[0][2] + tank.height + 2 * self.h
+        full, fvol = self.shape.fluid(lat, lambda x, y: np.full(np.shape(x), top))
+        clear = clear_of(self.obstacles, full, 0.5 * min(lat.dx, lat.dz))
+        full, fvol = full[clear], fvol[clear]
         radius = SUPPORT * self.h
 
         def ksum(src, vol, dst):  # Σ_src V W(|dst − src|) at each dst point
@@ -218,7 +230,8 @@ class FluidSolver:
             return self.rho0 * np.bincount(m.row, weights=w * vol[m.col], minlength=len(dst))
 
         d = np.zeros(len(bpos))
-        near = walls & (bpos[:, 2] > tank.fill_depth - radius - tank.initial_amplitude)
+        base = self.shape.bounds()[0][2]
+        near = walls & (bpos[:, 2] > base + tank.fill_depth - radius - tank.initial_amplitude)
         pts = bpos[near]
         d[near] = ksum(full, fvol, pts) - ksum(fpos, self._fvol, pts)
         return d
@@ -445,7 +458,8 @@ class FluidSolver:
 
     def tank_load(self, side: str | None = None) -> tuple[np.ndarray, np.ndarray]:
         """The liquid's resultant force F = Σ f_b [N] and its moment M = Σ (x_b − x_o) × f_b
-        [N m] about the centre of the tank's base x_o = (L/2, W/2, 0), over the boundary
+        [N m] about the centre of the tank's base x_o (a box: (L/2, W/2, 0); a cylinder: its axis at
+        z = 0), over the boundary
         particles of ``side`` (None: the whole tank).
 
         Over the whole tank F_x is the base shear and M_y the overturning moment with the bottom
@@ -454,8 +468,8 @@ class FluidSolver:
         ids = self.pid[self.kind == 1] if side is None else self.wall_particles(side)
         f = self.wall_forces(ids)
         x, _ = self.wall_positions(ids)
-        t = self.scene.tank
-        origin = np.array([0.5 * t.length, 0.5 * t.width if self.dim == 3 else 0.0, 0.0])
+        lo, hi = self.shape.bounds()
+        origin = np.array([0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), lo[2]])
         return f.sum(axis=0), np.cross(x - origin, f).sum(axis=0)
 
     def elevation(self, x: float, y: float = 0.0) -> float:
@@ -520,7 +534,8 @@ class FluidSolver:
         return self._slot[np.asarray(ids, dtype=np.int64)]
 
     def wall_particles(self, side: str) -> np.ndarray:
-        """Stable ids of the boundary particles of ``side`` ("bottom", "x-", "x+", "y-", "y+")."""
+        """Stable ids of the boundary particles of ``side`` ("bottom", "x-", "x+", "y-", "y+"
+        of a box; "wall" the curved or meshed wall of another shape; "obstacle")."""
         if side not in SIDES:
             raise ValueError(f"unknown wall side {side!r}; choose from {list(SIDES)}")
         return np.sort(self.pid[self.side == SIDES[side]])
