@@ -1,4 +1,5 @@
-"""`fsi study cylinder_tank`: a cylindrical steel tank wall under its water, against the membrane and bending theory of a clamped cylinder.
+"""`fsi study cylinder_tank`: a cylindrical steel tank wall under its water, against the
+membrane and bending theory of a clamped cylinder.
 
 Wall R = 5 m, H = 10 m, t = 10 mm, E = 210 GPa, ν = 0.3, water ρ g with d = 8 m, clamped at the
 base, free at the top (the scene scenes/cylindrical_tank.toml). References (Timoshenko &

@@ -1,7 +1,7 @@
 """The fluid numerics options shared by the sloshing studies (refinement, forced response,
 resonance): a preset and per-field overrides, turned into `[fluid.numerics]` fields.
 
-    --preset linear   `fsi.fluid.cases.LINEAR_SLOSHING` (h = 3 dx, laminar, δ-SPH: no wall-lattice spring)
+    --preset linear   `fsi.fluid.cases.LINEAR_SLOSHING` (h = 3 dx, laminar, δ-SPH: no wall spring)
     --preset scene    the scene defaults of `fsi.scene.FluidNumerics` (h = 1.5 dx, α = 0.01, MLS)
     --h-ratio, --kernel, --viscosity, --alpha, --delta, --reinit, --wall, --wall-viscosity,
     --shifting        replace one field of the preset
