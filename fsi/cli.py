@@ -231,20 +231,9 @@ def _size(text: str) -> tuple[int, int]:
 
 def _overrides(pairs: list[str]) -> dict:
     """--set fluid.numerics.spacing=0.01 -> {"fluid.numerics.spacing": 0.01} (TOML value syntax)."""
-    import tomllib
+    from fsi.scene import overrides
 
-    from fsi import scene as scenes
-
-    result = {}
-    for pair in pairs:
-        key, sep, text = pair.partition("=")
-        if not sep or not key.strip():
-            raise scenes.SceneError(f"--set {pair!r}: expected KEY=VALUE, e.g. scene.duration=2.0")
-        try:
-            result[key.strip()] = tomllib.loads(f"v = {text}")["v"]
-        except tomllib.TOMLDecodeError:
-            result[key.strip()] = text  # a bare word: a string
-    return result
+    return overrides.parse(pairs)
 
 
 def _load(args):

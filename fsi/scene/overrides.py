@@ -7,10 +7,31 @@ the result read and validated again, so an override gets the same checks as the 
 
 from __future__ import annotations
 
+import tomllib
 from pathlib import Path
 from typing import Any
 
 from .schema import SceneError
+
+
+def toml_value(text: str) -> Any:
+    """A value in TOML syntax (``0.5``, ``[0.5, 0, 0.1]``, ``"a"``); a bare word is a string."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text.strip()
+
+
+def parse(pairs: list[str]) -> dict[str, Any]:
+    """``--set KEY=VALUE`` arguments -> {"fluid.numerics.spacing": 0.01, ...}."""
+    result = {}
+    for pair in pairs:
+        key, sep, text = pair.partition("=")
+        if not sep or not key.strip():
+            raise SceneError(f"--set {pair!r}: expected KEY=VALUE, e.g. scene.duration=2.0")
+        result[key.strip()] = toml_value(text)
+    return result
+
 
 _PAIRS = {
     "amplitude": "amplitude_g",

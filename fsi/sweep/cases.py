@@ -14,13 +14,13 @@ from __future__ import annotations
 
 import itertools
 import re
-import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from fsi import scene as scenes
+from fsi.scene.overrides import toml_value
 
 
 @dataclass(frozen=True)
@@ -30,14 +30,6 @@ class Case:
     name: str
     scene: scenes.Scene
     observers: Callable[[], list] | None = None
-
-
-def toml_value(text: str) -> Any:
-    """A value in TOML syntax (``0.5``, ``[0.5, 0, 0.1]``, ``"a"``); a bare word is a string."""
-    try:
-        return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
-        return text.strip()
 
 
 def _split_values(text: str) -> list[str]:

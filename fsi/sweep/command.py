@@ -13,8 +13,9 @@ import dataclasses
 from pathlib import Path
 
 from fsi import scene as scenes
+from fsi.scene import overrides
 from fsi.sweep import ensemble, gather
-from fsi.sweep.cases import make_cases, parse_grid, toml_value
+from fsi.sweep.cases import make_cases, parse_grid
 from fsi.sweep.cluster import add_cluster_arguments, batch_cluster, cluster_from_args
 from fsi.sweep.execution import run_cases
 
@@ -64,16 +65,6 @@ def add_arguments(p: argparse.ArgumentParser, set_help: str) -> None:
     add_cluster_arguments(p)
 
 
-def _overrides(pairs: list[str]) -> dict:
-    result = {}
-    for pair in pairs:
-        key, sep, text = pair.partition("=")
-        if not sep or not key.strip():
-            raise scenes.SceneError(f"--set {pair!r}: expected KEY=VALUE, e.g. scene.duration=2.0")
-        result[key.strip()] = toml_value(text)
-    return result
-
-
 def _check_columns(scene: scenes.Scene, plot: str | None, limits: dict) -> None:
     """--plot and --limit name columns the table will have (checked before anything runs)."""
     columns = [f"{p.name}.{stat}" for p in scene.probes for stat in gather.PROBE_STATS]
@@ -91,7 +82,7 @@ def main(args, quiet: bool = False) -> int:
     scene = scenes.load(args.scene)
     grids = [parse_grid(g) for g in args.grid]
     limits = dict(ensemble.parse_limit(text) for text in args.limit)
-    cases, points = make_cases(scene, grids, fixed=_overrides(args.set))
+    cases, points = make_cases(scene, grids, fixed=overrides.parse(args.set))
     spec = cluster_from_args(args)
     keys = [k for k, _ in grids]
     record = ensemble.record_key(keys)
@@ -111,7 +102,7 @@ def main(args, quiet: bool = False) -> int:
     meta = {
         "scene": str(args.scene),
         "grids": {k: v for k, v in grids},
-        "set": _overrides(args.set),
+        "set": overrides.parse(args.set),
         "cluster": dataclasses.asdict(spec),
     }
     gather.write_table(out, table, meta)
