@@ -134,8 +134,8 @@ def test_recheck_every_minute_of_wall_time():
 
 def test_driver_sets_no_state_beyond_the_run():
     # the policy gives the process its thread count back; a solver's constructor sets none
-    from fsi.fluid.cases import hydrostatic_scene
     from fsi.fluid.solver import FluidSolver
+    from fsi.scene.cases import hydrostatic_scene
 
     before = numba.get_num_threads()
     FluidSolver(hydrostatic_scene(dim=2, spacing=0.02, threads=1), warmup=False)
@@ -157,8 +157,8 @@ def test_with_a_core_held_by_another_process_never_slower_than_one_thread():
     # a shared machine hits both alike): the chosen count must not be slower than one thread
     # beyond the noise of single steps (25 %). Two threads behind a busy core were 10-40 times
     # slower before the measured choice.
-    from fsi.fluid.cases import sloshing_scene
     from fsi.fluid.solver import FluidSolver
+    from fsi.scene.cases import sloshing_scene
 
     core = sorted(os.sched_getaffinity(0))[0]
     spin = subprocess.Popen(

@@ -22,7 +22,7 @@ THREADS = (1, 2, 3)
 
 
 def _cases():
-    from fsi.fluid.cases import dam_break_scene, sloshing_scene
+    from fsi.scene.cases import dam_break_scene, sloshing_scene
 
     harmonic = {"kind": "harmonic", "amplitude_g": 0.1, "frequency_ratio": 1.0}
     return {
