@@ -22,7 +22,7 @@ TOML layout (each section optional unless the scene needs it)::
     [coupling]            scheme, tolerance, max_iterations, relaxation, pressure, load,
                           initial_state
     [[probe]]             name, kind (elevation|pressure|displacement|force), position
-    [output]              directory, interval, probe_interval, fields
+    [output]              directory, interval, probe_interval, checkpoint_interval
 
 Every error is a :class:`SceneError` whose message names the file, the field, the bad value and
 what is allowed; an unknown key gets a "did you mean" hint.

@@ -487,10 +487,6 @@ class Probe:
     shell: str | None = _meta("str", None)
 
 
-#: the fields a snapshot may hold
-FIELDS = ("position", "velocity", "density", "pressure", "displacement", "rotation", "stress")
-
-
 @dataclass(frozen=True, kw_only=True)
 class Output:
     directory: Path | None = _meta("path", None)
@@ -498,8 +494,6 @@ class Output:
     probe_interval: float = _num(0.0, ge=0.0, unit="s")  # 0: every step
     # full state to OUT/checkpoint every so many minutes of wall time (0: only at a stop)
     checkpoint_interval: float = _num(10.0, ge=0.0, unit="min")
-    # default: the particle fields (the first four)
-    fields: tuple = _meta("strings", FIELDS[:4], options=FIELDS)
 
 
 @dataclass(frozen=True, kw_only=True)
