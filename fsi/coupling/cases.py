@@ -101,3 +101,59 @@ def cylinder_tank_data(
     if excitation is not None:
         data["excitation"] = excitation
     return data
+
+
+#: the deformable bottom of a small cylindrical tank (scenes/cylindrical_tank_bottom.toml):
+#: R, tank height, water depth, bottom thickness [m], steel E [Pa], ν, ρs [kg/m³]
+BOTTOM = {"R": 1.0, "height": 1.3, "H": 1.0, "t": 0.02, "E": 2.1e11, "nu": 0.3, "rho": 7850.0}
+
+
+def cylinder_bottom_scene(*args, **kwargs) -> scenes.Scene:
+    """The scene of :func:`cylinder_bottom_data`."""
+    return scenes.from_dict(cylinder_bottom_data(*args, **kwargs))
+
+
+def cylinder_bottom_data(
+    spacing: float = 0.125,
+    duration: float = 0.1,
+    *,
+    rim: str = "clamped",
+    elements: int = 256,
+    grading: float = 1.0,
+    time_step: float = 1e-3,
+    initial_state: str = "hydrostatic",
+) -> dict:
+    """The scene data of the cylindrical tank of :data:`BOTTOM` with its bottom deformable (a
+    steel disc held at its rim by ``rim``, the side wall rigid), water H = 1 m deep, R/dx = 8
+    by default; a probe "w" of the centre's deflection."""
+    c = BOTTOM
+    return {
+        "scene": {"name": "cylindrical_tank_bottom", "dimension": 3, "duration": duration},
+        "tank": {"shape": "cylinder", "radius": c["R"], "height": c["height"],
+                 "fill_depth": c["H"]},
+        "fluid": {"density": RHO_W, "gravity": G,
+                  "numerics": {"spacing": spacing, "kernel": "wendland"}},
+        "wall": [{"side": "bottom", "thickness": c["t"], "elements": elements, "grading": grading,
+                  "material": {"E": c["E"], "nu": c["nu"], "density": c["rho"]},
+                  "supports": {"rim": rim}}],
+        "structure": {"numerics": {"analysis": "dynamic", "time_step": time_step}},
+        "coupling": {"initial_state": initial_state},
+        "probe": [{"name": "w", "kind": "displacement", "shell": "bottom",
+                   "position": [0.0, 0.0, -c["t"] / 2], "component": "z"}],
+        "output": {"interval": 10.0},
+    }  # fmt: skip
+
+
+def circular_plate_reference(q: float, rim: str = "clamped") -> float:
+    """Centre deflection [m] of the :data:`BOTTOM` disc (radius a = R) under the uniform
+    pressure q [Pa]: Kirchhoff's q a⁴/(64 D) clamped, q a⁴ (5 + ν)/(64 D (1 + ν)) simply
+    supported (Timoshenko & Woinowsky-Krieger 1959, Theory of Plates and Shells, §15),
+    D = E t³/(12(1 − ν²)), plus Mindlin's shear deflection q a²/(4 κ G t), κ = 5/6, the same
+    for both supports (the exact Reissner–Mindlin solutions of the axisymmetric plate: Wang,
+    Reddy & Lee 2000, Shear Deformable Beams and Plates, ch. 5 — w^M = w^K + (ℳ^K(0) −
+    ℳ^K(a))/(κ G t), the moment sum ℳ^K falling by q a²/4 from the centre to the rim)."""
+    c = BOTTOM
+    a, t, nu = c["R"], c["t"], c["nu"]
+    D = c["E"] * t**3 / (12 * (1 - nu**2))
+    kirchhoff = q * a**4 / (64 * D) * (1.0 if rim == "clamped" else (5 + nu) / (1 + nu))
+    return kirchhoff + q * a**2 / (4 * 5 / 6 * c["E"] / (2 * (1 + nu)) * t)

@@ -26,6 +26,8 @@ from .derived import Derived, Implied
 SIDES_3D = ("x-", "x+", "y-", "y+", "bottom")
 #: the side of a tank that is not a box: its curved side wall (a cylinder tank's)
 CURVED_SIDE = "wall"
+#: the one edge of a cylinder tank's bottom (its circular rim)
+RIM = "rim"
 SIDES_2D = ("x-", "x+", "bottom")
 
 
@@ -366,7 +368,12 @@ class Wall:
     cylinder shell of mid-surface radius R + t/2 from the base to the tank's top (quadratic
     gmsh cells, about ``elements`` of them, a multiple of 4 around; ``grading`` the top cell's
     height over the bottom one's), edges "bottom" and "top"; its boundary particles bind to the
-    nearest point of the mid-surface (fsi.structure.binding). The bottom stays rigid.
+    nearest point of the mid-surface (fsi.structure.binding). Its side "bottom" is the flat
+    circular bottom: a disc of radius R whose mid-surface lies t/2 below the floor (a
+    structured O-grid of quadratic cells, about ``elements`` of them; ``grading`` the radial
+    size of the innermost ring cell over the rim's), held at its one edge "rim", whose support
+    must be given (``supports = { rim = "clamped" }``). One of the two is deformable in a scene,
+    not both (the ring where they meet would join two separate shells).
     """
 
     side: str = _choice(None, (*SIDES_3D, CURVED_SIDE))
@@ -374,10 +381,11 @@ class Wall:
     material: Material = _meta("material")
     elements: int = _num(160, ge=1, integer=True)  # shell elements on this wall (approximate)
     cell: str = _choice("quadrilateral", ("quadrilateral", "triangle"))
-    # a cylinder tank's wall: top / bottom cell height (refines the base's bending layer)
+    # a cylinder tank's wall: top / bottom cell height (refines the base's bending layer); its
+    # bottom: the innermost / the rim's radial cell size (refines the rim)
     grading: float = _num(1.0, ge=1.0, le=100.0)
     mesh_file: Path | None = _meta("path", None)
-    supports: dict = _meta("supports", WALL_SUPPORTS, edges=("bottom", "top", "left", "right"))
+    supports: dict = _meta("supports", WALL_SUPPORTS, edges=("bottom", "top", "left", "right", RIM))
     # supports at single nodes: [{ position = [x, y, z], u = [...], rotation = ... }, ...]
     point_supports: tuple = _meta("point_supports", ())
 

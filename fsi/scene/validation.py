@@ -22,6 +22,7 @@ from fsi.structure.supports import KINDS as SUPPORTS
 from .schema import (
     CURVED_SIDE,
     OBSTACLE_FIELDS,
+    RIM,
     SHELL_EDGES,
     SHELL_KIND_EDGES,
     SIDES_2D,
@@ -39,6 +40,7 @@ from .schema import (
     Shell,
     StructureNumerics,
     Tank,
+    Wall,
 )
 
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
@@ -193,7 +195,7 @@ def check_scene(ctx: Ctx, s: Scene) -> None:
         _check_curved_walls(ctx, s)
         _check_obstacles(ctx, s)
         _check_wet_parts(ctx, s)
-        sides = (SIDES_3D if dim == 3 else SIDES_2D) if t.shape == "box" else (CURVED_SIDE,)
+        sides = (SIDES_3D if dim == 3 else SIDES_2D) if t.shape == "box" else CYLINDER_SIDES
         seen = set()
         for i, w in enumerate(s.walls):
             if w.side not in sides:
@@ -336,40 +338,54 @@ def _check_obstacles(ctx: Ctx, s: Scene) -> None:
             )  # fmt: skip
 
 
+#: the deformable sides of a cylinder tank: its side wall and its bottom
+CYLINDER_SIDES = (CURVED_SIDE, "bottom")
+
+
 def _check_curved_walls(ctx: Ctx, s: Scene) -> None:
     """A deformable [[wall]] of a tank that is not a box: the side wall of a cylinder tank
-    (side = "wall", a cylinder shell, fsi.structure.parts) and nothing else; its own fields
-    (grading) on it only; the edges a cylinder has; what it does not honour refused."""
+    (side = "wall", a cylinder shell, fsi.structure.parts) or its bottom (side = "bottom", a
+    disc held at its rim, whose support must be given), not both; their own fields (grading,
+    the rim) on them only; the edges each has; what they do not honour refused."""
     t = s.tank
     for i, w in enumerate(s.walls):
         path = f"wall[{i}]"
         if t.shape == "box":
             if w.grading != 1.0:
                 raise ctx.fail(
-                    f"{path}.grading", w.grading, "applies to a cylinder tank's wall only"
+                    f"{path}.grading", w.grading, "applies to a cylinder tank's wall or bottom only"
                 )
+            if RIM in w.supports:
+                raise ctx.fail(
+                    f"{path}.supports.{RIM}", w.supports[RIM],
+                    "the rim is the edge of a cylinder tank's bottom; a box's side has the "
+                    "edges 'bottom', 'top', 'left' and 'right'",
+                )  # fmt: skip
             continue
         if t.shape != "cylinder":
             raise ctx.fail(
                 "wall", [w.side for w in s.walls],
-                f"a deformable [[wall]] is a side of a box or the side wall of a cylinder tank; "
-                f"tank.shape is {t.shape!r}",
-            )  # fmt: skip
-        if w.side == "bottom":
-            raise ctx.fail(
-                f"{path}.side", w.side,
-                "a deformable bottom of a cylinder tank is not implemented (the side wall, "
-                f"side = {CURVED_SIDE!r}, is; the bottom stays rigid)",
+                f"a deformable [[wall]] is a side of a box, or the side wall or the bottom of a "
+                f"cylinder tank; tank.shape is {t.shape!r}",
             )  # fmt: skip
         if w.mesh_file is not None:
             raise ctx.fail(
                 f"{path}.mesh_file", str(w.mesh_file),
-                "a cylinder tank's wall is meshed from the tank (elements, cell, grading)",
+                f"a cylinder tank's {w.side} is meshed from the tank (elements, cell, grading)",
             )  # fmt: skip
         if w.point_supports:
             raise ctx.fail(
                 f"{path}.point_supports", list(w.point_supports),
-                "are not implemented on a cylinder tank's wall",
+                f"are not implemented on a cylinder tank's {w.side}",
+            )  # fmt: skip
+        if w.side == "bottom":
+            _check_cylinder_bottom(ctx, path, w)
+            continue
+        if RIM in w.supports:
+            raise ctx.fail(
+                f"{path}.supports.{RIM}", w.supports[RIM],
+                "a cylinder tank's wall has the edges 'bottom' and 'top' only (the rim is its "
+                "bottom's edge)",
             )  # fmt: skip
         for edge in ("left", "right"):
             if w.supports[edge] != WALL_SUPPORTS[edge]:
@@ -379,6 +395,41 @@ def _check_curved_walls(ctx: Ctx, s: Scene) -> None:
                 )  # fmt: skip
         for edge in ("bottom", "top"):
             _refuse_hard_support(ctx, w.supports[edge], f"{path}.supports.{edge}")
+    sides = [w.side for w in s.walls]
+    if t.shape == "cylinder" and set(CYLINDER_SIDES) <= set(sides):
+        raise ctx.fail(
+            "wall", sides,
+            "a cylinder tank deforms its side wall (side = 'wall') or its bottom (side = "
+            "'bottom'), not both: the ring where they meet would join two separate shells, "
+            "each held there, where the tank's wall and bottom turn together",
+        )  # fmt: skip
+
+
+def _check_cylinder_bottom(ctx: Ctx, path: str, w: Wall) -> None:
+    """The bottom of a cylinder tank: the one edge "rim", with a support given that holds the
+    disc (a free rim leaves it floating) and that a curved edge takes (no hard simple
+    support)."""
+    for edge in ("bottom", "top", "left", "right"):
+        if w.supports[edge] != WALL_SUPPORTS[edge]:
+            raise ctx.fail(
+                f"{path}.supports.{edge}", w.supports[edge],
+                f"a cylinder tank's bottom has the one edge '{RIM}'",
+            )  # fmt: skip
+    if RIM not in w.supports:
+        raise ctx.fail(
+            f"{path}.supports.{RIM}", None,
+            "required: the support of the bottom's rim, 'clamped' or 'soft_simply_supported' "
+            "(e.g. supports = { rim = 'clamped' })",
+        )  # fmt: skip
+    cond = w.supports[RIM]
+    _refuse_hard_support(ctx, cond, f"{path}.supports.{RIM}")
+    spec = supports.parse(cond)
+    if len(spec.u) < 3:
+        raise ctx.fail(
+            f"{path}.supports.{RIM}", cond,
+            "must hold the rim's three displacement components ('clamped' or "
+            "'soft_simply_supported'): the bottom is held at its rim only",
+        )  # fmt: skip
 
 
 def _refuse_hard_support(ctx: Ctx, cond, path: str) -> None:

@@ -2,7 +2,8 @@
 transfer on the structure's side).
 
 A point x is bound to the material point ξ of the mid-surface found by projecting x along the
-reference normal n0 (clipped to the part), and keeps its signed distance d along n0. On a
+reference normal n0 (clipped to the part; to a disc's rim radially, :func:`_feet_on_disc`), and
+keeps its signed distance d along n0. On a
 curved part (a cylindrical tank wall) ξ is the nearest point of the mid-surface, x = ξ + d n0(ξ)
 with n0(ξ) the mesh's own unit normal there (the cross product of the geometry's tangent
 vectors at ξ, oriented like the part's reference normal): :func:`project_curved`. It moves
@@ -58,7 +59,7 @@ def bind(part, points, offset=None) -> Binding:
     d = (pts - x[0]) @ n0
     xi = pts - d[:, None] * n0
     xi = np.clip(xi, x.min(axis=0), x.max(axis=0))
-    cells = m._cells_at(xi)
+    cells = _feet_on_disc(m, xi) if m.sm.info.get("kind") == "disc" else m._cells_at(xi)
     if any(len(c) == 0 for c in cells):
         raise ValueError(f"part {part.name!r}: a bound point found no cell")
     off = d if offset is None else np.broadcast_to(np.asarray(offset, float), d.shape).copy()
@@ -71,6 +72,28 @@ def bind(part, points, offset=None) -> Binding:
         np.tile(n0, (len(xi), 1)),
         np.tile(np.asarray(m.sm.e1_ref(x[:1])[0], float), (len(xi), 1)),
     )
+
+
+def _feet_on_disc(m, xi) -> list[np.ndarray]:
+    """The cells of the feet ξ (M,3) on a disc (:func:`fsi.structure.meshing.disc`), ξ moved
+    in place: a foot beyond the rim is pulled radially onto it; one that then lies in no cell
+    (between a rim arc and the hull of its quadratic cell's nodes, the cell search's test) is
+    pulled further in to the circle inscribed in the rim's polygon of n vertices, R cos(π/n)
+    (a shift of R (1 − cos(π/n)) at most: 0.3 % of R at n = 40)."""
+    R, n = m.sm.info["radius"], m.sm.info["rim_cells"]
+
+    def pull(rows, r_max):  # the disc is centred on the z axis
+        r = np.hypot(xi[rows, 0], xi[rows, 1])
+        xi[rows, :2] *= np.minimum(1.0, r_max / np.where(r > 0, r, 1.0))[:, None]
+
+    pull(slice(None), R)
+    cells = m._cells_at(xi)
+    lost = np.array([i for i, c in enumerate(cells) if len(c) == 0], dtype=np.int64)
+    if len(lost):
+        pull(lost, R * np.cos(np.pi / n) * (1.0 - 1e-9))
+        for i, c in zip(lost, m._cells_at(xi[lost]), strict=True):
+            cells[i] = c
+    return cells
 
 
 def _bind_curved(part, pts, offset) -> Binding:

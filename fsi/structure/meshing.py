@@ -729,3 +729,79 @@ def hemisphere(
         msh.topology.cell_name(),
         {"radius": radius, "curved": True, "kind": "hemisphere"},
     )
+
+
+#: a disc's inner square: the radius of its corners over the disc's (the O-grid of :func:`disc`)
+DISC_CORE = 0.5
+
+
+def disc_counts(elements: int) -> tuple[int, int]:
+    """(n_circ, n_radial) of a :func:`disc` of about ``elements`` cells near square: m = n_circ/4
+    cells along each side of the inner square and along each quarter of the rim, n_radial
+    across the ring between them, so that a ring cell's radial size is the mean of the square's
+    cell size √2 c R/m and the rim's π R/(2m) (c = ``DISC_CORE``); m² + 4 m n_radial cells."""
+    c = DISC_CORE
+    per = (1.0 - c) / (0.5 * (np.sqrt(2.0) * c + 0.5 * np.pi))  # n_radial / m
+    m = max(2, int(round(np.sqrt(elements / (1.0 + 4.0 * per)))))
+    return 4 * m, max(1, int(round(per * m)))
+
+
+def disc(
+    radius: float,
+    n_circ: int,
+    n_radial: int,
+    cell: str = "quadrilateral",
+    grading: float = 1.0,
+    z: float = 0.0,
+) -> ShellMesh:
+    """A flat disc r <= radius in the plane z = ``z`` (the bottom of a cylindrical tank), normal
+    +z (into the tank), edge "rim" (r = radius).
+
+    A structured O-grid of quadratic cells (gmsh ``setOrder(2)``: the rim's nodes lie on the
+    circle): an inner square with its corners at r = ``DISC_CORE``·radius on the x and y axes,
+    m x m cells (m = n_circ / 4, ``n_circ`` a multiple of 4), and four ring patches of m x
+    ``n_radial`` cells between its sides and the rim's quarter arcs. ``grading``: the radial
+    size of the ring's innermost cell over its outermost one (geometric; > 1 refines towards
+    the rim, where a clamped plate's moment peaks). Triangles: each quadrilateral split in two.
+    """
+    _check_cell(cell)
+    if n_circ % 4 or n_circ < 4:
+        raise ValueError(f"a disc needs a multiple of 4 cells around its rim, got {n_circ}")
+    m = n_circ // 4
+    gmsh = _gmsh()
+    geo = gmsh.model.geo
+    centre = geo.addPoint(0.0, 0.0, z)
+    phis = 0.5 * np.pi * np.arange(4)
+    inner = [geo.addPoint(DISC_CORE * radius * np.cos(a), DISC_CORE * radius * np.sin(a), z)
+             for a in phis]  # fmt: skip
+    outer = [geo.addPoint(radius * np.cos(a), radius * np.sin(a), z) for a in phis]
+    sides = [geo.addLine(inner[k], inner[(k + 1) % 4]) for k in range(4)]
+    arcs = [geo.addCircleArc(outer[k], centre, outer[(k + 1) % 4]) for k in range(4)]
+    spokes = [geo.addLine(inner[k], outer[k]) for k in range(4)]  # from the square outwards
+    coef = grading ** (-1.0 / max(n_radial - 1, 1))  # cell sizes shrink towards the rim
+    for ln in sides + arcs:
+        geo.mesh.setTransfiniteCurve(ln, m + 1)
+    for ln in spokes:
+        geo.mesh.setTransfiniteCurve(ln, n_radial + 1, "Progression", coef)
+    surfs = [geo.addPlaneSurface([geo.addCurveLoop(sides)])]
+    for k in range(4):
+        loop = [spokes[k], arcs[k], -spokes[(k + 1) % 4], -sides[k]]
+        surfs.append(geo.addPlaneSurface([geo.addCurveLoop(loop)]))
+    _constrain(gmsh, cell, surfs)
+    edges = _groups(gmsh, {"rim": arcs}, surfs)
+    msh, ct, ft = _finish(gmsh, cell, surfs, order=2)
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        constant_direction((0.0, 0.0, 1.0)),
+        constant_direction((1.0, 0.0, 0.0)),
+        cell,
+        {
+            "elements": (m * m + 4 * m * n_radial) * (1 if cell == "quadrilateral" else 2),
+            "radius": radius,
+            "rim_cells": n_circ,
+            "kind": "disc",
+        },
+    )

@@ -10,7 +10,9 @@ Walls (``[[wall]]``): the mid-surface lies t/2 outside the tank's inner face (th
 coupled wall carries its self-weight and the pressure the coupling sets; alone
 (``fake_fluid=True``: studies, tests) the hydrostatic pressure of the liquid at rest instead
 (:func:`wall_loads`). A cylinder tank's wall (side "wall") is a cylinder shell of
-mid-surface radius R + t/2 (:func:`cylinder_wall`). A material with a ``yield_stress`` gives
+mid-surface radius R + t/2 (:func:`cylinder_wall`), its bottom (side "bottom") a flat disc of
+radius R, the mid-surface t/2 below the floor as a box's bottom (:func:`cylinder_bottom`), held
+at its rim (edge "rim"). A material with a ``yield_stress`` gives
 the part the layered plastic section (:class:`~fsi.structure.plastic_shell.PlasticShell`).
 """
 
@@ -125,6 +127,11 @@ def wall_part(wall, scene, element, fake_fluid: bool) -> Part:
     if tank is None:
         raise ValueError("a [[wall]] needs a [tank] for its size")
     half = wall.mid_offset
+    if tank.shape == "cylinder" and wall.side == "bottom":  # a disc t/2 below the floor
+        sm = cylinder_bottom(tank.radius, wall.elements, wall.cell, wall.grading, -half)
+        supports = {k: v for k, v in wall.supports.items() if k in sm.edges}
+        m = model(sm, wall, supports, scene, element)
+        return Part(wall.side, sm, m, wall_loads(scene, fake_fluid), wet_offset=half)
     if tank.shape == "cylinder":  # the side wall, mid-surface R + t/2, edges bottom and top
         sm = cylinder_wall(tank.radius + half, tank.height, wall.elements, wall.cell, wall.grading)
         supports = {k: v for k, v in wall.supports.items() if k in sm.edges}
@@ -150,6 +157,13 @@ def cylinder_wall(radius, height, elements, cell, grading=1.0) -> meshing.ShellM
     n_circ = max(8, 4 * int(round(np.sqrt(elements * 2 * np.pi * radius / height) / 4)))
     n_axial = max(1, int(round(elements / n_circ)))
     return meshing.cylinder(radius, height, n_circ, n_axial, cell, grading=grading)
+
+
+def cylinder_bottom(radius, elements, cell, grading=1.0, z=0.0) -> meshing.ShellMesh:
+    """A cylinder tank's bottom: the flat disc r <= ``radius`` at height ``z`` (:func:`meshing.
+    disc`, normal +z, edge "rim") of about ``elements`` cells (:func:`meshing.disc_counts`)."""
+    n_circ, n_radial = meshing.disc_counts(elements)
+    return meshing.disc(radius, n_circ, n_radial, cell, grading, z)
 
 
 def beam_shell_part(shell, scene, element) -> Part:

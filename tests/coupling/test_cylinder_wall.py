@@ -101,7 +101,7 @@ def test_coupled_tank_at_rest_base_moment():
 @pytest.mark.parametrize(
     ("change", "field"),
     [
-        ({"side": "bottom"}, "wall[0].side"),
+        ({"side": "x-"}, "wall[0].side"),
         ({"mesh_file": "meshes/cylinder_tank.py"}, "wall[0].mesh_file"),
         ({"supports": {"left": "free"}}, "wall[0].supports.left"),
         ({"supports": {"bottom": "simply_supported"}}, "wall[0].supports.bottom"),

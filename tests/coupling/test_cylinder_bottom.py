@@ -1,0 +1,204 @@
+"""The deformable bottom of a cylinder tank (fsi.structure.meshing.disc, fsi.structure.binding,
+fsi.coupling): a steel disc held at its rim under the water of scenes/cylindrical_tank_bottom.
+toml, against the axisymmetric circular plate (Timoshenko & Woinowsky-Krieger 1959, §15, with
+Mindlin's shear term; `fsi.coupling.cases.circular_plate_reference`)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fsi.scene as scenes
+from fsi.coupling.cases import (
+    BOTTOM,
+    circular_plate_reference,
+    cylinder_bottom_data,
+    cylinder_bottom_scene,
+)
+from fsi.scene import SceneError
+
+ROOT = Path(__file__).resolve().parents[2]
+C = BOTTOM
+RHO_G = 1000.0 * 9.81
+
+
+def test_disc_mesh_is_the_disc():
+    """The O-grid's cells number m² + 4 m n_radial; their area is that of the rim's polygon of
+    n = n_circ sides plus, on each side, the parabolic segment of its quadratic arc (chord
+    2R sin(π/n), height R (1 − cos(π/n)), area 2/3 chord × height; 1.27e-6 short of π R² at
+    n = 40), to round-off; the nodes lie in the plane z and within r <= R."""
+    import ufl
+    from dolfinx import fem
+
+    from fsi.structure import meshing
+
+    n_circ, n_radial = meshing.disc_counts(256)
+    sm = meshing.disc(C["R"], n_circ, n_radial, grading=3.0, z=-0.01)
+    m = n_circ // 4
+    assert sm.mesh.topology.index_map(2).size_local == m * m + 4 * m * n_radial
+    assert len(sm.facets("rim")) == n_circ
+    area = fem.assemble_scalar(fem.form(1.0 * ufl.dx(domain=sm.mesh)))
+    b, R = np.pi / n_circ, C["R"]
+    exact = n_circ * R**2 * (0.5 * np.sin(2 * b) + 4 / 3 * np.sin(b) * (1 - np.cos(b)))
+    assert abs(area / exact - 1) < 1e-10, f"disc area {area} against {exact}"
+    x = sm.mesh.geometry.x
+    assert np.allclose(x[:, 2], -0.01), "the disc is not flat at its height"
+    assert np.hypot(x[:, 0], x[:, 1]).max() < R * (1 + 1e-12)
+
+
+@pytest.mark.parametrize(("rim", "kind"), [("clamped", "clamped"), ("ss", "simply_supported")])
+def test_bottom_alone_is_the_circular_plate(rim, kind):
+    """The bottom alone under the liquid's head at its mid-surface, q = ρ g (H + t/2): the
+    centre deflection and the one at r = a/2 within 0.05 % of the Reissner–Mindlin plate
+    (measured at 256 cells: −6e-5 clamped, −2e-5 simply supported; at 64 cells −1e-3 and
+    −1.1e-4; at 1024 −1.2e-6 and −6e-7: the mesh error). Profile, with κ = 5/6:
+    clamped w = q (a² − r²)² / (64 D) + q (a² − r²) / (4 κ G t),
+    simply supported w = q (a² − r²) ((5 + ν)/(1 + ν) a² − r²) / (64 D) + the same shear term
+    (Timoshenko & Woinowsky-Krieger 1959, §15)."""
+    from fsi.structure import loads
+    from fsi.structure.solver import ShellSolver
+
+    support = "clamped" if rim == "clamped" else "soft_simply_supported"
+    s = ShellSolver(cylinder_bottom_scene(rim=support), fake_fluid=True)
+    part = s.parts[0]
+    L, pts = loads.load_terms(part.model, part.loads)
+    w = part.model.solve_static(L, pts)
+    Vu, dmap = part.model.V.sub(0).collapse()
+    uz = fem_values(w, Vu, dmap, part.model, [[0, 0, -C["t"] / 2], [0.5, 0, -C["t"] / 2]])
+    q = RHO_G * (C["H"] + C["t"] / 2)
+    a, nu, t = C["R"], C["nu"], C["t"]
+    D = C["E"] * t**3 / (12 * (1 - nu**2))
+    shear = q / (4 * 5 / 6 * C["E"] / (2 * (1 + nu)) * t)
+    k = 1.0 if kind == "clamped" else (5 + nu) / (1 + nu)
+    ref = [
+        q * (a**2 - r**2) * (k * a**2 - r**2) / (64 * D) + shear * (a**2 - r**2) for r in (0, a / 2)
+    ]
+    assert ref[0] == pytest.approx(circular_plate_reference(q, kind), rel=1e-12)
+    err = -uz / np.array(ref) - 1
+    assert np.abs(err).max() < 5e-4, f"{kind}: centre, r = a/2 off the plate by {err}"
+
+
+def fem_values(w, Vu, dmap, model, points) -> np.ndarray:
+    """u_z of the state w at points of the mid-surface."""
+    from dolfinx import fem
+
+    u = fem.Function(Vu)
+    u.x.array[:] = w.x.array[np.asarray(dmap)]
+    return model.evaluate(u, np.asarray(points, float))[:, 2]
+
+
+def test_binding_on_the_disc_follows_the_fibre_and_the_rim():
+    """A point above the disc binds to its foot (x, y, −t/2) at the offset z + t/2; one beyond
+    the rim to the rim's point radially inside it (the circle inscribed in the rim polygon at
+    most, R cos(π/40) = 0.997 R), keeping where it is."""
+    from fsi.structure.binding import bind
+    from fsi.structure.parts import wall_part
+
+    scene = cylinder_bottom_scene()
+    part = wall_part(scene.walls[0], scene, "reduced", fake_fluid=True)
+    rng = np.random.default_rng(2)
+    n = 200
+    th, r, z = rng.uniform(0, 2 * np.pi, n), rng.uniform(0, 0.99, n), rng.uniform(-0.3, 0.3, n)
+    pts = np.column_stack([r * np.cos(th), r * np.sin(th), z])
+    b = bind(part, pts)
+    np.testing.assert_allclose(b.xi[:, :2], pts[:, :2], atol=1e-12, err_msg="foot moved in plane")
+    np.testing.assert_allclose(b.xi[:, 2], -C["t"] / 2, atol=1e-12)
+    np.testing.assert_allclose(b.offset, z + C["t"] / 2, atol=1e-12)
+    out = np.array([[1.2, 0.0, -0.05], [0.0, -1.1, -0.2], [0.8, 0.8, -0.1]])
+    bo = bind(part, out)
+    rf = np.hypot(bo.xi[:, 0], bo.xi[:, 1])
+    assert np.all((rf <= C["R"] + 1e-12) & (rf >= C["R"] * np.cos(np.pi / 40) * (1 - 1e-6)))
+    np.testing.assert_allclose(
+        np.arctan2(bo.xi[:, 1], bo.xi[:, 0]), np.arctan2(out[:, 1], out[:, 0])
+    )
+    np.testing.assert_allclose(bo.x0, out, atol=1e-12, err_msg="bound point not where it was")
+
+
+@pytest.mark.parametrize("rim", ["clamped", "soft_simply_supported"])
+def test_coupled_bottom_holds_the_plate_deflection(rim):
+    """The tank at rest (R/dx = 8, 256 cells, Δt_s = 1 ms): the hydrostatic initial state's
+    centre deflection within 0.1 % of the plate's w0 under q = ρ g H + ρs g t (the sampled
+    wet-face pressure is exact at rest, `fsi.coupling.transfer`; the mesh error is 6e-5), and
+    over a 0.3 s run (2.3 acoustic periods 4H/c0 of the column) its mean within 1 % of w0 and
+    every value within 3 % of it: no ringing. Measured: the mean +0.42 % clamped, +0.39 %
+    simply supported (+0.45 % at R/dx = 10), the values within −0.8 … +2.2 %; the pressure's
+    resultant on the disc +0.5 % of ρ g H π R² on average at R/dx = 8 and 10, ±2 % at any
+    instant (the SPH wall pressure's error, which the tolerances carry at twice its size)."""
+    from fsi.driver import CoupledModel
+
+    scene = cylinder_bottom_scene(duration=0.3, rim=rim)
+    m = CoupledModel(scene)
+    q = RHO_G * C["H"] + C["rho"] * 9.81 * C["t"]
+    w0 = circular_plate_reference(q, "clamped" if rim == "clamped" else "simply_supported")
+    static = -m.probe_values()["w"]
+    assert abs(static / w0 - 1) < 1e-3, f"static state {static:.6e} m against w0 = {w0:.6e} m"
+    ws = []
+    while m.time < 0.3 - 1e-9:
+        m.step()
+        ws.append(-m.probe_values()["w"])
+    ws = np.array(ws) / w0 - 1
+    assert len(ws) == 300
+    print(f"{rim}: static {static / w0 - 1:+.2e}, mean {ws.mean():+.4f}, "
+          f"range {ws.min():+.4f} .. {ws.max():+.4f}")  # fmt: skip
+    assert abs(ws.mean()) < 0.01, f"mean deflection off w0 by {ws.mean():+.4f}"
+    assert np.abs(ws).max() < 0.03, f"the bottom rings: {ws.min():+.4f} .. {ws.max():+.4f}"
+
+
+def test_the_scene_file_is_the_case():
+    """scenes/cylindrical_tank_bottom.toml is the user's copy of `cylinder_bottom_data`."""
+    from fsi import cli
+
+    path = ROOT / "scenes" / "cylindrical_tank_bottom.toml"
+    got = scenes.load(path)
+    want = cylinder_bottom_scene(duration=got.duration)
+    assert got.walls == want.walls and got.tank == want.tank
+    assert got.fluid.numerics.spacing == want.fluid.numerics.spacing
+    assert cli.main(["check", str(path)]) == 0
+
+
+def _bottom(**changes) -> dict:
+    data = cylinder_bottom_data()
+    data["wall"][0].update(changes)
+    return data
+
+
+@pytest.mark.parametrize(
+    ("data", "field", "words"),
+    [
+        (_bottom(supports={}), "wall[0].supports.rim", "required"),
+        (_bottom(supports={"rim": "free"}), "wall[0].supports.rim", "three displacement"),
+        (_bottom(supports={"rim": "simply_supported"}), "wall[0].supports.rim", "curved edge"),
+        (_bottom(supports={"rim": "clamped", "left": "free"}), "wall[0].supports.left", "rim"),
+        (_bottom(mesh_file="meshes/cylinder_tank.py"), "wall[0].mesh_file", "meshed"),
+        (
+            _bottom(point_supports=[{"position": [0, 0, 0], "u": "fixed"}]),
+            "wall[0].point_supports",
+            "",
+        ),
+    ],
+)
+def test_what_a_cylinder_bottom_does_not_honour_is_refused(data, field, words):
+    with pytest.raises(SceneError, match=field.replace("[", r"\[").replace("]", r"\]")) as err:
+        scenes.from_dict(data)
+    assert words in str(err.value)
+
+
+def test_side_wall_and_bottom_together_are_refused():
+    data = cylinder_bottom_data()
+    side = {**data["wall"][0], "side": "wall", "supports": {"bottom": "clamped", "top": "free"}}
+    data["wall"].append(side)
+    with pytest.raises(SceneError, match=r"field 'wall'.*not both"):
+        scenes.from_dict(data)
+
+
+def test_the_rim_belongs_to_a_cylinder_bottom_only():
+    box = cylinder_bottom_data()
+    box["tank"] = {"length": 2.0, "width": 2.0, "height": 1.3, "fill_depth": 1.0}
+    with pytest.raises(SceneError, match=r"wall\[0\]\.supports\.rim"):
+        scenes.from_dict(box)
+    wall = cylinder_bottom_data()
+    wall["wall"][0].update(side="wall", supports={"rim": "clamped"})
+    with pytest.raises(SceneError, match=r"wall\[0\]\.supports\.rim"):
+        scenes.from_dict(wall)
