@@ -118,12 +118,14 @@ CANDIDATES = 8
 def project_curved(model, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(ξ (M,3), cell (M,), unit normal n0 (M,3)) of each point's foot on the curved mid-surface.
 
-    Among the nearest cells by centre, the one whose foot is closest: the point is first moved
-    onto the cell's chord plane along the plane's normal, pulled back to reference coordinates
-    X (the least-squares Newton of the curved cell, which does not converge from a kernel
-    support away), clipped to the reference cell, pushed forward to q = x(X), and moved again
-    along the normal at q, twice (the orthogonal foot to O(h²·|d|/R²)). n0 = ∂x/∂X1 × ∂x/∂X2 at
-    X (central differences of the push-forward), turned like the mesh's reference normal."""
+    Among the nearest cells by centre, the one whose foot is closest (the nearer centre on a
+    tie): the point is first moved onto the cell's chord plane along the plane's normal,
+    pulled back to reference coordinates X (the least-squares Newton of the curved cell, which
+    does not converge from a kernel support away), clipped to the reference cell, pushed
+    forward to q = x(X), and moved again along the normal at q, twice (the orthogonal foot to
+    O(h²·|d|/R²)). n0 = ∂x/∂X1 × ∂x/∂X2 at X (central differences of the push-forward), turned
+    like the mesh's reference normal. The (point, candidate cell) pairs are taken cell by
+    cell, all the points of a cell in one pull-back and push-forward."""
     from scipy.spatial import cKDTree
 
     from .kinematics import cell_frames
@@ -134,51 +136,72 @@ def project_curved(model, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     nodes = cell_nodes(msh)
     tri = msh.topology.cell_name() == "triangle"
     _, _, n_cell, centre = cell_frames(sm)
-    k = min(CANDIDATES, len(nodes))
+    points = np.asarray(points, dtype=float)
+    m, k = len(points), min(CANDIDATES, len(nodes))
     _, near = cKDTree(centre).query(points, k=k)
-    near = np.asarray(near).reshape(len(points), k)
-    xi = np.empty((len(points), 3))
-    n0 = np.empty((len(points), 3))
-    cells = np.empty(len(points), dtype=np.int32)
-    for i, p in enumerate(points):
-        best = np.inf
-        for c in near[i]:
-            g = x[nodes[c]]
-            n = n_cell[c]
-            target = p - ((p - centre[c]) @ n) * n
-            try:
-                for _ in range(3):
-                    X = _clip_reference(cmap.pull_back(target[None], g), tri)
-                    q, n = _foot(cmap, X, g)
-                    target = p - ((p - q) @ n) * n
-            except RuntimeError:  # a far cell, whose foot is not this point's
-                continue
-            dist = np.linalg.norm(p - q)
-            if dist < best:
-                best, xi[i], n0[i], cells[i] = dist, q, n, c
-        if not np.isfinite(best):
-            raise ValueError(f"the point {p.tolist()} found no foot on the curved part")
+    near = np.asarray(near).reshape(m, k)
+    feet = np.empty((m, k, 3))
+    normals = np.empty((m, k, 3))
+    dist = np.full((m, k), np.inf)
+    flat = near.ravel()
+    order = np.argsort(flat, kind="stable")
+    cuts = np.flatnonzero(np.diff(flat[order])) + 1
+    for pairs in np.split(order, cuts):
+        c = flat[pairs[0]]
+        p = points[pairs // k]
+        try:
+            q, n = _feet(cmap, x[nodes[c]], n_cell[c], centre[c], p, tri)
+        except RuntimeError:  # a far cell for one of them: those points one by one
+            for pair, pt in zip(pairs, p, strict=True):
+                try:
+                    qi, ni = _feet(cmap, x[nodes[c]], n_cell[c], centre[c], pt[None], tri)
+                except RuntimeError:  # a far cell, whose foot is not this point's
+                    continue
+                feet.reshape(-1, 3)[pair], normals.reshape(-1, 3)[pair] = qi[0], ni[0]
+                dist.reshape(-1)[pair] = np.linalg.norm(pt - qi[0])
+            continue
+        feet.reshape(-1, 3)[pairs], normals.reshape(-1, 3)[pairs] = q, n
+        dist.reshape(-1)[pairs] = np.linalg.norm(p - q, axis=1)
+    best = np.argmin(dist, axis=1)  # the first of equal distances: the nearer centre
+    rows = np.arange(m)
+    if not np.all(np.isfinite(dist[rows, best])):
+        bad = points[~np.isfinite(dist[rows, best])][0]
+        raise ValueError(f"the point {bad.tolist()} found no foot on the curved part")
+    xi, n0 = feet[rows, best], normals[rows, best]
+    cells = near[rows, best].astype(np.int32)
     n0 *= np.where(np.sum(n0 * sm.normal_ref(xi), axis=1) < 0, -1.0, 1.0)[:, None]
     return xi, cells, n0
 
 
+def _feet(cmap, g, n, centre, p, triangle: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(feet q (N,3), unit normals there (N,3)) of the points p (N,3) on the cell with
+    geometry nodes ``g``, chord-plane normal ``n`` and centre ``centre``
+    (:func:`project_curved`)."""
+    target = p - ((p - centre) @ n)[:, None] * n
+    for _ in range(3):
+        X = _clip_reference(cmap.pull_back(target, g), triangle)
+        q, nq = _foot(cmap, X, g)
+        target = p - np.sum((p - q) * nq, axis=1)[:, None] * nq
+    return q, nq
+
+
 def _foot(cmap, X, g, eps: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
-    """(x(X), the unit normal there) of the cell with geometry nodes ``g``; X (1,2)."""
-    t = [
-        cmap.push_forward(X + eps * e, g)[0] - cmap.push_forward(X - eps * e, g)[0]
-        for e in np.eye(2)
-    ]
+    """(x(X) (N,3), the unit normals there (N,3)) of the cell with geometry nodes ``g``;
+    X (N,2)."""
+    t = [cmap.push_forward(X + eps * e, g) - cmap.push_forward(X - eps * e, g) for e in np.eye(2)]
     n = np.cross(t[0], t[1])
-    return cmap.push_forward(X, g)[0], n / np.linalg.norm(n)
+    return cmap.push_forward(X, g), n / np.linalg.norm(n, axis=1)[:, None]
 
 
 def _clip_reference(X: np.ndarray, triangle: bool) -> np.ndarray:
-    """Reference coordinates (1,2) clipped to the unit square, or to the unit triangle (onto
+    """Reference coordinates (N,2) clipped to the unit square, or to the unit triangle (onto
     its hypotenuse when beyond it)."""
     X = np.clip(X, 0.0, 1.0)
-    if triangle and X.sum() > 1.0:
-        X = np.clip(X - 0.5 * (X.sum() - 1.0), 0.0, 1.0)
-        X = X / max(X.sum(), 1.0)
+    if triangle:
+        s = X.sum(axis=1)
+        over = s > 1.0
+        Y = np.clip(X[over] - 0.5 * (s[over] - 1.0)[:, None], 0.0, 1.0)
+        X[over] = Y / np.maximum(Y.sum(axis=1), 1.0)[:, None]
     return X
 
 
