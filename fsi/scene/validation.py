@@ -400,8 +400,10 @@ def _check_curved_walls(ctx: Ctx, s: Scene) -> None:
         raise ctx.fail(
             "wall", sides,
             "a cylinder tank deforms its side wall (side = 'wall') or its bottom (side = "
-            "'bottom'), not both: the ring where they meet would join two separate shells, "
-            "each held there, where the tank's wall and bottom turn together",
+            "'bottom'), not both: the two would need one folded shell with shared nodes at "
+            "the ring where they meet (the wall's rotation tied to the bottom's there), which "
+            "is not implemented; two separate shells, each held at the ring, would drop that "
+            "tie",
         )  # fmt: skip
 
 
