@@ -123,8 +123,9 @@ def test_coupled_bottom_holds_the_plate_deflection(rim):
     wet-face pressure is exact at rest, `fsi.coupling.transfer`; the mesh error is 6e-5), and
     over a 0.3 s run (2.3 acoustic periods 4H/c0 of the column) its mean within 1 % of w0 and
     every value within 3 % of it: no ringing. Measured: the mean +0.42 % clamped, +0.39 %
-    simply supported (+0.45 % at R/dx = 10), the values within −0.8 … +2.2 %; the pressure's
-    resultant on the disc +0.5 % of ρ g H π R² on average at R/dx = 8 and 10, ±2 % at any
+    simply supported (+0.45 % at R/dx = 10, +0.44 % at 12), the values within −0.8 … +2.2 %;
+    the pressure's resultant on the disc +0.5 % of ρ g H π R² on average at R/dx = 8, 10 and
+    12 alike, ±2 % at any
     instant (the SPH wall pressure's error, which the tolerances carry at twice its size)."""
     from fsi.driver import CoupledModel
 
