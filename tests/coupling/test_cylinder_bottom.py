@@ -125,8 +125,8 @@ def test_coupled_bottom_holds_the_plate_deflection(rim):
     every value within 3 % of it: no ringing. Measured: the mean +0.42 % clamped, +0.39 %
     simply supported (+0.45 % at R/dx = 10, +0.44 % at 12), the values within −0.8 … +2.2 %;
     the pressure's resultant on the disc +0.5 % of ρ g H π R² on average at R/dx = 8, 10 and
-    12 alike, ±2 % at any
-    instant (the SPH wall pressure's error, which the tolerances carry at twice its size)."""
+    12 alike, ±2 % at any instant (the SPH wall pressure's error, which the tolerances carry
+    at twice its size)."""
     from fsi.driver import CoupledModel
 
     scene = cylinder_bottom_scene(duration=0.3, rim=rim)
