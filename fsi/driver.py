@@ -193,16 +193,22 @@ class CoupledModel:
     def __init__(self, scene):
         from fsi.coupling.scheme import CoupledScheme
         from fsi.fluid.solver import FluidSolver
+        from fsi.structure.parts import joined
         from fsi.structure.solver import ShellSolver
 
         self.scene = scene
         self.fluid = FluidModel(scene, FluidSolver(scene))
         structure = ShellSolver(scene)
         sides = [w.side for w in scene.walls]
+        joins = {}
+        if joined(scene):  # a cylinder tank's wall and bottom: one shell, one wet surface
+            sides = [s for s in sides if s != "bottom"]
+            joins = {"wall": ("wall", "bottom")}
         both = [wp.name for wp in scene.wet_parts]  # wet on both faces (fsi.coupling.transfer)
         self.scheme = CoupledScheme(
-            self.fluid.fluid, structure, sides + both, scene.coupling, both=both, h=scene.derived.h
-        )
+            self.fluid.fluid, structure, sides + both, scene.coupling, both=both,
+            h=scene.derived.h, joins=joins,
+        )  # fmt: skip
         self.structure = StructureModel(
             scene, structure, initial=lambda _: self.scheme.initialise()
         )

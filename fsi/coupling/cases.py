@@ -8,6 +8,9 @@ deformable bottom of a 2D tank holding H = 2 m of water.
 
 from __future__ import annotations
 
+import copy
+import math
+
 import fsi.scene as scenes
 
 RHO_W, G = 1000.0, 9.81
@@ -157,3 +160,57 @@ def circular_plate_reference(q: float, rim: str = "clamped") -> float:
     D = c["E"] * t**3 / (12 * (1 - nu**2))
     kirchhoff = q * a**4 / (64 * D) * (1.0 if rim == "clamped" else (5 + nu) / (1 + nu))
     return kirchhoff + q * a**2 / (4 * 5 / 6 * c["E"] / (2 * (1 + nu)) * t)
+
+
+def cylinder_joined_data(
+    spacing: float = 0.125,
+    duration: float = 0.1,
+    *,
+    ring: str = "soft_simply_supported",
+    bottom_elements: int = 256,
+    wall_elements: int = 512,
+    time_step: float = 1e-3,
+) -> dict:
+    """:func:`cylinder_bottom_data` with the side wall deformable too, of the bottom's steel
+    and thickness, clamped nowhere: the two are one folded shell held at their junction ring
+    by ``ring`` (the bottom's rim and the wall's bottom edge), the wall free at its top."""
+    data = cylinder_bottom_data(
+        spacing, duration, rim=ring, elements=bottom_elements, time_step=time_step
+    )
+    wall = {**copy.deepcopy(data["wall"][0]), "side": "wall", "elements": wall_elements,
+            "supports": {"bottom": ring, "top": "free"}}  # fmt: skip
+    data["wall"].append(wall)
+    data["scene"]["name"] = "cylindrical_tank_joined"
+    return data
+
+
+def joined_tank_reference(q: float, head: float, ring: str) -> float:
+    """Centre deflection [m] of the bottom of the :data:`BOTTOM` tank whose side wall and
+    bottom are one shell, of mid-surface radius a = R + t/2, held at their ring (u = 0) and
+    tied there: the bottom under the uniform pressure q [Pa], the wall under ρ g (head − z)
+    from its base (``head`` [m] of water above the base of the mid-surface).
+
+    Clamped ring: the clamped plate, as :func:`circular_plate_reference` at radius a. Pinned
+    ring (``soft_simply_supported``): the corner turns by one angle and carries a moment X
+    (the force method of Timoshenko & Woinowsky-Krieger 1959, ch. 15, for a tank's wall on its
+    bottom plate). The simply supported plate alone turns its rim by s0 = −q a³/(8 D (1 + ν))
+    (w downward), and X adds X a/(D (1 + ν)) (§15, uniform edge moment); the wall, a long
+    cylinder pinned at its base under the hydrostatic pressure, turns its base by
+    θ0 = γ a² (β head − 1)/(E t) (outward as z rises), and X takes X/(2 β D) off it (the
+    symmetric edge solutions there: w = w_m − w_m(0) e^(−βz) cos βz, and X/(2 β² D) e^(−βz) sin βz;
+    β⁴ = 3(1 − ν²)/(a t)²). The corner is rigid, θ0 − X/(2βD) = s0 + X a/(D(1 + ν)); the
+    centre deflection is the simply supported plate's less X a²/(2 D (1 + ν)), plus Mindlin's
+    shear term q a²/(4 κ G t). Neglected: the shear strain of both at the ring and the
+    pressure's change over the wall's lowest t/2 (O(t/a): 0.2 % measured at t/a = 0.02)."""
+    c = BOTTOM
+    t, nu, E = c["t"], c["nu"], c["E"]
+    a = c["R"] + t / 2
+    D = E * t**3 / (12 * (1 - nu**2))
+    shear = q * a**2 / (4 * 5 / 6 * E / (2 * (1 + nu)) * t)
+    if ring == "clamped":
+        return q * a**4 / (64 * D) + shear
+    beta = (3 * (1 - nu**2)) ** 0.25 / math.sqrt(a * t)
+    theta0 = RHO_W * G * a**2 / (E * t) * (beta * head - 1)
+    s0 = -q * a**3 / (8 * D * (1 + nu))
+    X = (theta0 - s0) / (1 / (2 * beta * D) + a / (D * (1 + nu)))
+    return q * a**4 * (5 + nu) / (64 * D * (1 + nu)) - X * a**2 / (2 * D * (1 + nu)) + shear

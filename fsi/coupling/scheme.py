@@ -82,10 +82,14 @@ class CouplingDivergedError(RuntimeError):
 class CoupledScheme:
     """The coupled fluid + structure of a scene; `step` advances one structure step."""
 
-    def __init__(self, fluid: Fluid, structure: Structure, sides, config, both=(), h=0.0):
+    def __init__(
+        self, fluid: Fluid, structure: Structure, sides, config, both=(), h=0.0, joins=None
+    ):
         """``sides``: the wet parts by name (a tank side, or a [[wet_part]]); ``both``: those of
         them wet on both faces, loaded by the pressure jump and sampled the smoothing length
-        ``h`` off their faces (`transfer.WetSide`)."""
+        ``h`` off their faces (`transfer.WetSide`); ``joins``: {part: the fluid's tank sides it
+        carries} for a part that carries several (a cylinder tank's wall and bottom)."""
+        joins = joins or {}
         if not isinstance(fluid, Fluid) or not isinstance(structure, Structure):
             raise TypeError("CoupledScheme needs a coupling.Fluid and a coupling.Structure")
         self.fluid, self.structure, self.config = fluid, structure, config
@@ -97,7 +101,7 @@ class CoupledScheme:
         t0 = time.perf_counter()
         self.wet = [
             WetSide.build(fluid, structure, s, 2, h) if s in both else WetSide.build(
-                fluid, structure, s) for s in sides
+                fluid, structure, s, fluid_sides=joins.get(s, ())) for s in sides
         ]  # fmt: skip
         self._p_last, self._ref = {}, {}
         self.timers["transfer"] += time.perf_counter() - t0

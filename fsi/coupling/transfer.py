@@ -90,11 +90,14 @@ class WetSide:
 
     @classmethod
     def build(
-        cls, fluid: Fluid, structure: Structure, side: str, faces: int = 1, standoff: float = 0.0
-    ) -> WetSide:
+        cls, fluid: Fluid, structure: Structure, side: str, faces: int = 1, standoff: float = 0.0,
+        fluid_sides: tuple = (),
+    ) -> WetSide:  # fmt: skip
         """``faces`` = 2: wet on both faces, each sampled ``standoff`` (h) off its face into
-        the liquid (module docstring)."""
-        ids = fluid.wall_particles(side)
+        the liquid (module docstring); ``fluid_sides``: the fluid's tank sides whose boundary
+        particles the part carries, when they are several (a cylinder tank's wall and bottom
+        as one shell; default: ``side`` alone)."""
+        ids = np.concatenate([fluid.wall_particles(s) for s in fluid_sides or (side,)])
         if len(ids) == 0:
             raise ValueError(f"the fluid has no boundary particles on side {side!r}")
         pos, _ = fluid.wall_positions(ids)

@@ -372,8 +372,9 @@ class Wall:
     circular bottom: a disc of radius R whose mid-surface lies t/2 below the floor (a
     structured O-grid of quadratic cells, about ``elements`` of them; ``grading`` the radial
     size of the innermost ring cell over the rim's), held at its one edge "rim", whose support
-    must be given (``supports = { rim = "clamped" }``). One of the two is deformable in a scene,
-    not both (the ring where they meet would join two separate shells).
+    must be given (``supports = { rim = "clamped" }``). Both deformable, they are one folded
+    shell sharing the nodes of the ring where they meet (the same thickness, material and cell;
+    the ring held by the rim's support, which the wall's "bottom" edge repeats).
     """
 
     side: str = _choice(None, (*SIDES_3D, CURVED_SIDE))

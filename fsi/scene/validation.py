@@ -345,8 +345,9 @@ CYLINDER_SIDES = (CURVED_SIDE, "bottom")
 def _check_curved_walls(ctx: Ctx, s: Scene) -> None:
     """A deformable [[wall]] of a tank that is not a box: the side wall of a cylinder tank
     (side = "wall", a cylinder shell, fsi.structure.parts) or its bottom (side = "bottom", a
-    disc held at its rim, whose support must be given), not both; their own fields (grading,
-    the rim) on them only; the edges each has; what they do not honour refused."""
+    disc held at its rim, whose support must be given), or both (one folded shell:
+    `_check_joined`); their own fields (grading, the rim) on them only; the edges each has;
+    what they do not honour refused."""
     t = s.tank
     for i, w in enumerate(s.walls):
         path = f"wall[{i}]"
@@ -397,14 +398,43 @@ def _check_curved_walls(ctx: Ctx, s: Scene) -> None:
             _refuse_hard_support(ctx, w.supports[edge], f"{path}.supports.{edge}")
     sides = [w.side for w in s.walls]
     if t.shape == "cylinder" and set(CYLINDER_SIDES) <= set(sides):
+        _check_joined(ctx, s)
+
+
+def _check_joined(ctx: Ctx, s: Scene) -> None:
+    """A cylinder tank's side wall and bottom both deformable: one folded shell
+    (fsi.structure.parts.tank_shell_part), so one section (the same thickness and material)
+    and one support of the ring where they meet, the bottom's rim, which the wall's bottom edge
+    must repeat (it is the same ring)."""
+    k = {w.side: i for i, w in enumerate(s.walls)}
+    iw, ib = k[CURVED_SIDE], k["bottom"]
+    wall, bottom = s.walls[iw], s.walls[ib]
+    for name in ("thickness", "material", "cell"):
+        if getattr(wall, name) != getattr(bottom, name):
+            raise ctx.fail(
+                f"wall[{ib}].{name}", _plain(getattr(bottom, name)),
+                f"a cylinder tank's side wall and bottom, both deformable, are one folded "
+                f"shell of one section: must equal wall[{iw}].{name} = "
+                f"{_plain(getattr(wall, name))!r}",
+            )  # fmt: skip
+    for i, p in enumerate(s.probes):
+        if p.kind == "force" and p.shell == "bottom":
+            raise ctx.fail(
+                f"probe[{i}].shell", p.shell,
+                "the folded shell of a cylinder tank's side wall and bottom has one interface "
+                "force, the whole shell's: name shell = 'wall'",
+            )  # fmt: skip
+    if wall.supports["bottom"] != bottom.supports[RIM]:
         raise ctx.fail(
-            "wall", sides,
-            "a cylinder tank deforms its side wall (side = 'wall') or its bottom (side = "
-            "'bottom'), not both: the two would need one folded shell with shared nodes at "
-            "the ring where they meet (the wall's rotation tied to the bottom's there), which "
-            "is not implemented; two separate shells, each held at the ring, would drop that "
-            "tie",
+            f"wall[{iw}].supports.bottom", wall.supports["bottom"],
+            f"the side wall's bottom edge is the bottom's rim, one ring of the folded shell: "
+            f"give it the rim's support wall[{ib}].supports.rim = {bottom.supports[RIM]!r}",
         )  # fmt: skip
+
+
+def _plain(value):
+    """A field's value as the scene file writes it (a material table as a dict)."""
+    return dataclasses.asdict(value) if dataclasses.is_dataclass(value) else value
 
 
 def _check_cylinder_bottom(ctx: Ctx, path: str, w: Wall) -> None:

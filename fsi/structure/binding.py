@@ -106,7 +106,15 @@ def _bind_curved(part, pts, offset) -> Binding:
     off = d if offset is None else np.broadcast_to(np.asarray(offset, float), d.shape).copy()
     e1 = np.asarray(m.sm.e1_ref(xi), float)
     e1 = e1 - np.sum(e1 * n0, axis=1)[:, None] * n0
-    e1 /= np.linalg.norm(e1, axis=1)[:, None]
+    size = np.linalg.norm(e1, axis=1)
+    fold = size < 1e-6  # at a fold the reference direction at ξ may be the other cell's normal
+    if fold.any():
+        from .kinematics import cell_frames
+
+        e1[fold] = cell_frames(m.sm)[0][cells[fold]]
+        e1[fold] -= np.sum(e1[fold] * n0[fold], axis=1)[:, None] * n0[fold]
+        size[fold] = np.linalg.norm(e1[fold], axis=1)
+    e1 /= size[:, None]
     rest = pts - xi - d[:, None] * n0
     return Binding(part.name, xi + off[:, None] * n0 + rest, xi, cells, off, n0, e1)
 
@@ -124,7 +132,7 @@ def project_curved(model, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     does not converge from a kernel support away), clipped to the reference cell, pushed
     forward to q = x(X), and moved again along the normal at q, twice (the orthogonal foot to
     O(h²·|d|/R²)). n0 = ∂x/∂X1 × ∂x/∂X2 at X (central differences of the push-forward), turned
-    like the mesh's reference normal. The (point, candidate cell) pairs are taken cell by
+    like the cell's normal. The (point, candidate cell) pairs are taken cell by
     cell, all the points of a cell in one pull-back and push-forward."""
     from scipy.spatial import cKDTree
 
@@ -169,7 +177,9 @@ def project_curved(model, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         raise ValueError(f"the point {bad.tolist()} found no foot on the curved part")
     xi, n0 = feet[rows, best], normals[rows, best]
     cells = near[rows, best].astype(np.int32)
-    n0 *= np.where(np.sum(n0 * sm.normal_ref(xi), axis=1) < 0, -1.0, 1.0)[:, None]
+    # turned like the cell's own normal (oriented by the mesh's reference normal at its centre,
+    # `cell_frames`): at a fold the reference normal at ξ may be the other cell's
+    n0 *= np.where(np.sum(n0 * n_cell[cells], axis=1) < 0, -1.0, 1.0)[:, None]
     return xi, cells, n0
 
 

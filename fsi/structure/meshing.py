@@ -746,6 +746,32 @@ def disc_counts(elements: int) -> tuple[int, int]:
     return 4 * m, max(1, int(round(per * m)))
 
 
+def _disc_geometry(geo, radius, n_circ, n_radial, grading, z) -> tuple[list[int], list[int]]:
+    """The O-grid of :func:`disc` in the gmsh geo kernel: (the rim's four arcs, the five
+    transfinite surfaces: the inner square, then the ring patches)."""
+    if n_circ % 4 or n_circ < 4:
+        raise ValueError(f"a disc needs a multiple of 4 cells around its rim, got {n_circ}")
+    m = n_circ // 4
+    centre = geo.addPoint(0.0, 0.0, z)
+    phis = 0.5 * np.pi * np.arange(4)
+    inner = [geo.addPoint(DISC_CORE * radius * np.cos(a), DISC_CORE * radius * np.sin(a), z)
+             for a in phis]  # fmt: skip
+    outer = [geo.addPoint(radius * np.cos(a), radius * np.sin(a), z) for a in phis]
+    sides = [geo.addLine(inner[k], inner[(k + 1) % 4]) for k in range(4)]
+    arcs = [geo.addCircleArc(outer[k], centre, outer[(k + 1) % 4]) for k in range(4)]
+    spokes = [geo.addLine(inner[k], outer[k]) for k in range(4)]  # from the square outwards
+    coef = grading ** (-1.0 / max(n_radial - 1, 1))  # cell sizes shrink towards the rim
+    for ln in sides + arcs:
+        geo.mesh.setTransfiniteCurve(ln, m + 1)
+    for ln in spokes:
+        geo.mesh.setTransfiniteCurve(ln, n_radial + 1, "Progression", coef)
+    surfs = [geo.addPlaneSurface([geo.addCurveLoop(sides)])]
+    for k in range(4):
+        loop = [spokes[k], arcs[k], -spokes[(k + 1) % 4], -sides[k]]
+        surfs.append(geo.addPlaneSurface([geo.addCurveLoop(loop)]))
+    return arcs, surfs
+
+
 def disc(
     radius: float,
     n_circ: int,
@@ -765,31 +791,12 @@ def disc(
     the rim, where a clamped plate's moment peaks). Triangles: each quadrilateral split in two.
     """
     _check_cell(cell)
-    if n_circ % 4 or n_circ < 4:
-        raise ValueError(f"a disc needs a multiple of 4 cells around its rim, got {n_circ}")
-    m = n_circ // 4
     gmsh = _gmsh()
-    geo = gmsh.model.geo
-    centre = geo.addPoint(0.0, 0.0, z)
-    phis = 0.5 * np.pi * np.arange(4)
-    inner = [geo.addPoint(DISC_CORE * radius * np.cos(a), DISC_CORE * radius * np.sin(a), z)
-             for a in phis]  # fmt: skip
-    outer = [geo.addPoint(radius * np.cos(a), radius * np.sin(a), z) for a in phis]
-    sides = [geo.addLine(inner[k], inner[(k + 1) % 4]) for k in range(4)]
-    arcs = [geo.addCircleArc(outer[k], centre, outer[(k + 1) % 4]) for k in range(4)]
-    spokes = [geo.addLine(inner[k], outer[k]) for k in range(4)]  # from the square outwards
-    coef = grading ** (-1.0 / max(n_radial - 1, 1))  # cell sizes shrink towards the rim
-    for ln in sides + arcs:
-        geo.mesh.setTransfiniteCurve(ln, m + 1)
-    for ln in spokes:
-        geo.mesh.setTransfiniteCurve(ln, n_radial + 1, "Progression", coef)
-    surfs = [geo.addPlaneSurface([geo.addCurveLoop(sides)])]
-    for k in range(4):
-        loop = [spokes[k], arcs[k], -spokes[(k + 1) % 4], -sides[k]]
-        surfs.append(geo.addPlaneSurface([geo.addCurveLoop(loop)]))
+    arcs, surfs = _disc_geometry(gmsh.model.geo, radius, n_circ, n_radial, grading, z)
     _constrain(gmsh, cell, surfs)
     edges = _groups(gmsh, {"rim": arcs}, surfs)
     msh, ct, ft = _finish(gmsh, cell, surfs, order=2)
+    m = n_circ // 4
     return ShellMesh(
         msh,
         ft,
@@ -803,5 +810,69 @@ def disc(
             "radius": radius,
             "rim_cells": n_circ,
             "kind": "disc",
+        },
+    )
+
+
+def tank_shell(
+    radius: float,
+    height: float,
+    n_circ: int,
+    n_radial: int,
+    n_axial: int,
+    cell: str = "quadrilateral",
+    grading_bottom: float = 1.0,
+    grading_wall: float = 1.0,
+    z: float = 0.0,
+) -> ShellMesh:
+    """A cylindrical tank's side wall and flat bottom as one folded shell: the :func:`disc`
+    r <= radius in the plane z = ``z`` and the cylinder r = radius from z up to ``height``
+    (``n_circ`` x ``n_axial`` cells, ``grading_wall`` as in :func:`cylindrical_panel`), the
+    wall extruded from the disc's rim, so the two share the nodes of the junction ring. Edges
+    "ring" (the junction, a fold) and "top". Reference normals into the tank: +z on the bottom,
+    towards the axis on the wall; e1: x on the bottom, z on the wall."""
+    _check_cell(cell)
+    gmsh = _gmsh()
+    geo = gmsh.model.geo
+    arcs, plate = _disc_geometry(geo, radius, n_circ, n_radial, grading_bottom, z)
+    out = geo.extrude([(1, a) for a in arcs], 0, 0, height - z, *_layers(n_axial, grading_wall))
+    tops = [out[4 * i][1] for i in range(len(arcs))]
+    walls = [out[4 * i + 1][1] for i in range(len(arcs))]
+    _constrain(gmsh, cell, plate + walls)
+    edges = _groups(gmsh, {"ring": arcs, "top": tops}, plate + walls)
+    msh, ct, ft = _finish(gmsh, cell, plate + walls, order=2)
+    tol = 1e-6 * radius
+
+    def on_bottom(x):  # the disc: its plane, inside the ring
+        return (np.abs(x[:, 2] - z) < tol) & (np.hypot(x[:, 0], x[:, 1]) < radius - tol)
+
+    def normal_ref(x):
+        out_ = _radial(-1.0)(x)
+        b = on_bottom(x)
+        out_[b] = (0.0, 0.0, 1.0)
+        return out_
+
+    def e1_ref(x):
+        out_ = np.tile([0.0, 0.0, 1.0], (len(x), 1))
+        out_[on_bottom(x)] = (1.0, 0.0, 0.0)
+        return out_
+
+    m = n_circ // 4
+    per = 1 if cell == "quadrilateral" else 2
+    return ShellMesh(
+        msh,
+        ft,
+        ct,
+        edges,
+        normal_ref,
+        e1_ref,
+        cell,
+        {
+            "elements": (m * m + 4 * m * n_radial + n_circ * n_axial) * per,
+            "radius": radius,
+            "height": height,
+            "rim_cells": n_circ,
+            "curved": True,
+            "kind": "tank_shell",
         },
     )

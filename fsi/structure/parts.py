@@ -12,7 +12,8 @@ coupled wall carries its self-weight and the pressure the coupling sets; alone
 (:func:`wall_loads`). A cylinder tank's wall (side "wall") is a cylinder shell of
 mid-surface radius R + t/2 (:func:`cylinder_wall`), its bottom (side "bottom") a flat disc of
 radius R, the mid-surface t/2 below the floor as a box's bottom (:func:`cylinder_bottom`), held
-at its rim (edge "rim"). A material with a ``yield_stress`` gives
+at its rim (edge "rim"); both deformable, the two are one folded shell sharing the nodes of
+their junction ring (:func:`tank_shell_part`). A material with a ``yield_stress`` gives
 the part the layered plastic section (:class:`~fsi.structure.plastic_shell.PlasticShell`).
 """
 
@@ -59,6 +60,7 @@ class Part:
     _fp: PETSc.Vec | None = None  # the assembled pressure load, reused every step
     plastic: object | None = None  # PlasticShell when the material has a yield_stress
     follower: fem.Function | None = None  # a wet part's state for its follower pressure
+    sides: tuple = ()  # the tank sides one part joins (a cylinder tank's wall and bottom)
 
 
 def element_name(scene) -> str:
@@ -159,6 +161,33 @@ def cylinder_wall(radius, height, elements, cell, grading=1.0) -> meshing.ShellM
     return meshing.cylinder(radius, height, n_circ, n_axial, cell, grading=grading)
 
 
+def joined(scene) -> bool:
+    """Whether the scene's cylinder tank deforms its side wall and its bottom, one shell."""
+    t = scene.tank
+    sides = {w.side for w in scene.walls}
+    return t is not None and t.shape == "cylinder" and {"wall", "bottom"} <= sides
+
+
+def tank_shell_part(wall, bottom, scene, element, fake_fluid: bool) -> Part:
+    """A cylinder tank's side wall and bottom joined at their ring, one folded shell
+    (:func:`meshing.tank_shell`): the disc of mid-surface radius R + t/2 at t/2 below the
+    floor, its rim cells and rings from the bottom's ``elements`` and ``grading``, the wall's
+    cells up from the wall's ``elements`` and ``grading``; the ring held by the bottom's rim
+    support, the top by the wall's. The part is named "wall" and answers to "bottom" too."""
+    tank, half = scene.tank, wall.mid_offset
+    n_circ, n_radial = meshing.disc_counts(bottom.elements)
+    n_axial = max(1, int(round(wall.elements / n_circ)))
+    sm = meshing.tank_shell(
+        tank.radius + half, tank.height, n_circ, n_radial, n_axial, wall.cell,
+        bottom.grading, wall.grading, -half,
+    )  # fmt: skip
+    supports = {"ring": bottom.supports["rim"], "top": wall.supports["top"]}
+    m = model(sm, wall, supports, scene, element)
+    return Part(
+        "wall", sm, m, wall_loads(scene, fake_fluid), wet_offset=half, sides=("wall", "bottom")
+    )
+
+
 def cylinder_bottom(radius, elements, cell, grading=1.0, z=0.0) -> meshing.ShellMesh:
     """A cylinder tank's bottom: the flat disc r <= ``radius`` at height ``z`` (:func:`meshing.
     disc`, normal +z, edge "rim") of about ``elements`` cells (:func:`meshing.disc_counts`)."""
@@ -228,14 +257,21 @@ def build_parts(scene, fake_fluid: bool = False) -> list[Part]:
         parts += [beam_wall_part(w, scene, element, fake_fluid) for w in scene.walls]
     else:
         parts = [shell_part(s, scene, element) for s in scene.shells]
-        parts += [wall_part(w, scene, element, fake_fluid) for w in scene.walls]
+        walls = list(scene.walls)
+        if joined(scene):  # one folded shell for the two
+            by_side = {w.side: w for w in walls}
+            wall, bottom = by_side["wall"], by_side["bottom"]
+            parts.append(tank_shell_part(wall, bottom, scene, element, fake_fluid))
+            walls = [w for w in walls if w.side not in ("wall", "bottom")]
+        parts += [wall_part(w, scene, element, fake_fluid) for w in walls]
     if scene.wet_parts:  # parts wet on both faces (fsi.structure.wet_parts)
         from .wet_parts import part as wet_part
 
         parts += [wet_part(wp, scene, element) for wp in scene.wet_parts]
     if not parts:
         raise ValueError("the scene has no [[shell]] or [[wall]]")
-    for part, obj in zip(parts, [*scene.shells, *scene.walls, *scene.wet_parts], strict=True):
+    walls = [w for w in scene.walls if not (joined(scene) and w.side == "bottom")]
+    for part, obj in zip(parts, [*scene.shells, *walls, *scene.wet_parts], strict=True):
         mat = obj.material
         if mat.yield_stress is not None:  # the layered plastic section
             from .plastic_shell import PlasticShell
@@ -259,6 +295,6 @@ def find(parts: list[Part], name: str | None) -> Part:
     if name is None:
         return parts[0]
     for p in parts:
-        if p.name == name:
+        if p.name == name or name in p.sides:
             return p
     raise ValueError(f"no shell or wall named {name!r}: {[p.name for p in parts]}")

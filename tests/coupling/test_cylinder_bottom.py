@@ -16,6 +16,8 @@ from fsi.coupling.cases import (
     circular_plate_reference,
     cylinder_bottom_data,
     cylinder_bottom_scene,
+    cylinder_joined_data,
+    joined_tank_reference,
 )
 from fsi.scene import SceneError
 
@@ -147,13 +149,20 @@ def test_coupled_bottom_holds_the_plate_deflection(rim):
     assert np.abs(ws).max() < 0.03, f"the bottom rings: {ws.min():+.4f} .. {ws.max():+.4f}"
 
 
-def test_the_scene_file_is_the_case():
-    """scenes/cylindrical_tank_bottom.toml is the user's copy of `cylinder_bottom_data`."""
+@pytest.mark.parametrize(
+    ("name", "case"),
+    [
+        ("cylindrical_tank_bottom", cylinder_bottom_data),
+        ("cylindrical_tank_joined", cylinder_joined_data),
+    ],
+)
+def test_the_scene_file_is_the_case(name, case):
+    """scenes/NAME.toml is the user's copy of its case in `fsi.coupling.cases`."""
     from fsi import cli
 
-    path = ROOT / "scenes" / "cylindrical_tank_bottom.toml"
+    path = ROOT / "scenes" / f"{name}.toml"
     got = scenes.load(path)
-    want = cylinder_bottom_scene(duration=got.duration)
+    want = scenes.from_dict(case(duration=got.duration))
     assert got.walls == want.walls and got.tank == want.tank
     assert got.fluid.numerics.spacing == want.fluid.numerics.spacing
     assert cli.main(["check", str(path)]) == 0
@@ -186,11 +195,81 @@ def test_what_a_cylinder_bottom_does_not_honour_is_refused(data, field, words):
     assert words in str(err.value)
 
 
-def test_side_wall_and_bottom_together_are_refused():
-    data = cylinder_bottom_data()
-    side = {**data["wall"][0], "side": "wall", "supports": {"bottom": "clamped", "top": "free"}}
-    data["wall"].append(side)
-    with pytest.raises(SceneError, match=r"field 'wall'.*not both"):
+@pytest.mark.parametrize(
+    ("ring", "tolerance"),
+    [("clamped", 5e-4), ("soft_simply_supported", 5e-3)],
+)
+def test_joined_wall_and_bottom_alone_against_the_tied_corner(ring, tolerance):
+    """The side wall and the bottom as one folded shell, alone under the liquid's head at the
+    mid-surfaces (q = ρ g (H + t/2) on the disc, ρ g (H + t/2 − z') up the wall from its
+    base): the centre deflection against `joined_tank_reference` — clamped ring: the clamped
+    plate of radius R + t/2 (measured −6e-5: the mesh); pinned ring: the plate and the wall
+    turning together at the corner, which holds the bottom near clamped (1.25 against the
+    clamped 1.05 and the free-rim 4.27 mm) — measured +0.21 %, the same on 256 + 1024 and
+    1024 + 2048 cells (the reference's neglect of the shear strain at the ring, O(t/a))."""
+    from fsi.structure import loads
+    from fsi.structure.solver import ShellSolver
+
+    s = ShellSolver(scenes.from_dict(cylinder_joined_data(ring=ring)), fake_fluid=True)
+    (part,) = s.parts
+    assert part.sides == ("wall", "bottom")
+    L, pts = loads.load_terms(part.model, part.loads)
+    part.result["w"] = part.model.solve_static(L, pts)
+    w = -s.probe_values()["w"]
+    head = C["H"] + C["t"] / 2
+    ref = joined_tank_reference(RHO_G * head, head, ring)
+    assert abs(w / ref - 1) < tolerance, f"{ring}: {w:.6e} m against {ref:.6e} m"
+
+
+def test_coupled_joined_tank_holds_the_tied_corner():
+    """The joined tank at rest, coupled (R/dx = 8, the ring pinned): one wet surface carrying
+    the boundary particles of the side wall and of the floor; the hydrostatic initial state's
+    centre deflection within 0.5 % of `joined_tank_reference` under q = ρ g H + ρs g t (its
+    own +0.2 % and the mesh), the mean over 0.3 s within 1.2 % (that and twice the SPH wall
+    pressure's +0.5 %) and every value within 3 %. Measured: +0.17 %, +0.60 %, −0.4 … +2.4 %."""
+    from fsi.driver import CoupledModel
+
+    m = CoupledModel(scenes.from_dict(cylinder_joined_data(duration=0.3)))
+    (wet,) = m.scheme.wet
+    fluid = m.scheme.fluid
+    both = np.sort(np.concatenate([fluid.wall_particles(s) for s in ("wall", "bottom")]))
+    assert np.array_equal(np.sort(wet.ids), both), "the wet surface is not the wall and floor"
+    q = RHO_G * C["H"] + C["rho"] * 9.81 * C["t"]
+    w0 = joined_tank_reference(q, C["H"] + C["t"] / 2, "soft_simply_supported")
+    static = -m.probe_values()["w"] / w0 - 1
+    assert abs(static) < 5e-3, f"static state {static:+.4f} off the tied corner"
+    ws = []
+    while m.time < 0.3 - 1e-9:
+        m.step()
+        ws.append(-m.probe_values()["w"])
+    ws = np.array(ws) / w0 - 1
+    print(
+        f"joined: static {static:+.4f}, mean {ws.mean():+.4f}, {ws.min():+.4f} .. {ws.max():+.4f}"
+    )
+    assert abs(ws.mean()) < 0.012, f"mean deflection off by {ws.mean():+.4f}"
+    assert np.abs(ws).max() < 0.03, f"the bottom rings: {ws.min():+.4f} .. {ws.max():+.4f}"
+
+
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        (lambda d: d["wall"][1].update(thickness=0.03), r"wall\[1\]\.thickness"),
+        (lambda d: d["wall"][1]["material"].update(E=7e10), r"wall\[1\]\.material"),
+        (
+            lambda d: d["wall"][1]["supports"].update(bottom="clamped"),
+            r"wall\[1\]\.supports\.bottom",
+        ),
+        (
+            lambda d: d["probe"].append({"name": "f", "kind": "force", "shell": "bottom"}),
+            r"probe\[1\]\.shell",
+        ),
+    ],
+)
+def test_what_the_joined_tank_does_not_honour_is_refused(change, field):
+    """One folded shell: one section, one ring support, one interface force."""
+    data = cylinder_joined_data()
+    change(data)
+    with pytest.raises(SceneError, match=field):
         scenes.from_dict(data)
 
 
