@@ -202,7 +202,7 @@ def check_scene(ctx: Ctx, s: Scene) -> None:
                 raise ctx.fail(
                     f"wall[{i}].side", w.side,
                     f"a {dim}D tank has the sides {list(sides)}" if t.shape == "box" else
-                    f"a {t.shape} tank has the deformable side {list(sides)}",
+                    f"a {t.shape} tank has the deformable sides {list(sides)}",
                 )  # fmt: skip
             if w.side in seen:
                 raise ctx.fail(f"wall[{i}].side", w.side, "each side can be deformable once")

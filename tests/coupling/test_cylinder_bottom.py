@@ -282,3 +282,21 @@ def test_the_rim_belongs_to_a_cylinder_bottom_only():
     wall["wall"][0].update(side="wall", supports={"rim": "clamped"})
     with pytest.raises(SceneError, match=r"wall\[0\]\.supports\.rim"):
         scenes.from_dict(wall)
+
+
+def test_a_mesh_tank_has_no_deformable_bottom(tmp_path):
+    """A tank given as a closed surface (tank.shape = "mesh") has no bottom to mesh as a
+    shell: its [[wall]] is refused, the field named."""
+    import itertools
+
+    import meshio
+
+    v = np.array(list(itertools.product((0.0, 1.0), (0.0, 1.0), (0.0, 1.3))))
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    tris = np.array([t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))])
+    path = tmp_path / "box.stl"
+    meshio.write(str(path), meshio.Mesh(v, [("triangle", tris)]))
+    data = cylinder_bottom_data()
+    data["tank"] = {"shape": "mesh", "mesh_file": str(path), "fill_depth": 1.0}
+    with pytest.raises(SceneError, match=r"field 'wall'.*tank.shape is 'mesh'"):
+        scenes.from_dict(data)

@@ -234,7 +234,7 @@ def test_cylinder_wall_has_every_layer_asked_for():
          "obstacle[0].kind", "2D"),
         (_tank_scene(CYL, walls=[{"side": "x-", "thickness": 0.01,
                                   "material": {"E": 2e11, "density": 7850}}]), "wall[0].side",
-         "a cylinder tank has the deformable side ['wall']"),
+         "a cylinder tank has the deformable sides ['wall', 'bottom']"),
     ],
 )  # fmt: skip
 def test_bad_geometry_is_refused_with_the_field_named(data, field, words):
