@@ -197,11 +197,12 @@ def joined_tank_reference(q: float, head: float, ring: str) -> float:
     (w downward), and X adds X a/(D (1 + ν)) (§15, uniform edge moment); the wall, a long
     cylinder pinned at its base under the hydrostatic pressure, turns its base by
     θ0 = γ a² (β head − 1)/(E t) (outward as z rises), and X takes X/(2 β D) off it (the
-    symmetric edge solutions there: w = w_m − w_m(0) e^(−βz) cos βz, and X/(2 β² D) e^(−βz) sin βz;
-    β⁴ = 3(1 − ν²)/(a t)²). The corner is rigid, θ0 − X/(2βD) = s0 + X a/(D(1 + ν)); the
-    centre deflection is the simply supported plate's less X a²/(2 D (1 + ν)), plus Mindlin's
-    shear term q a²/(4 κ G t). Neglected: the shear strain of both at the ring and the
-    pressure's change over the wall's lowest t/2 (O(t/a): 0.2 % measured at t/a = 0.02)."""
+    symmetric edge solutions there: w = w_m − w_m(0) e^(−βz) cos βz with
+    w_m = γ a² (head − z)/(E t), and X/(2 β² D) e^(−βz) sin βz; β⁴ = 3(1 − ν²)/(a t)²). The
+    corner is rigid, θ0 − X/(2βD) = s0 + X a/(D(1 + ν)); the centre deflection is the simply
+    supported plate's less X a²/(2 D (1 + ν)), plus Mindlin's shear term q a²/(4 κ G t).
+    Neglected: the shear strain of both at the ring and the pressure's change over the wall's
+    lowest t/2 (O(t/a): 0.2 % measured at t/a = 0.02)."""
     c = BOTTOM
     t, nu, E = c["t"], c["nu"], c["E"]
     a = c["R"] + t / 2

@@ -1,9 +1,9 @@
 """The wet surface and the two transfers across it (paper, section 4).
 
 Wet surface. The boundary particles of a deformable tank side (a flat side of a box, the flat
-bottom of a cylinder tank, or its curved side wall, bound along its local normal) are bound
-once, at the
-start, to material points of the wall (`Structure.bind`): each keeps its material point ξ on the
+bottom of a cylinder tank, or its curved side wall, bound along its local normal; the wall and
+the bottom joined in one shell, the particles of both) are bound once, at the start, to
+material points of the wall (`Structure.bind`): each keeps its material point ξ on the
 mid-surface and its signed distance d along the reference normal n0 (the first layer sits half
 a spacing behind the wet face, which is the tank's inner face; the mid-surface is a further t/2
 out). Eq. (25): every coupling step the particle is put where that fibre point is,

@@ -2,12 +2,12 @@
 transfer on the structure's side).
 
 A point x is bound to the material point ξ of the mid-surface found by projecting x along the
-reference normal n0 (clipped to the part; to a disc's rim radially, :func:`_feet_on_disc`), and
-keeps its signed distance d along n0. On a
-curved part (a cylindrical tank wall) ξ is the nearest point of the mid-surface, x = ξ + d n0(ξ)
-with n0(ξ) the mesh's own unit normal there (the cross product of the geometry's tangent
-vectors at ξ, oriented like the part's reference normal): :func:`project_curved`. It moves
-with the fibre through ξ: x = x0 + u(ξ) + d θ(ξ) × n0 for a shell (the fibre displacement
+reference normal n0 (clipped to the part; to a disc's rim radially, :func:`_feet_on_disc`),
+and keeps its signed distance d along n0. On a curved part (a cylindrical tank wall, or the
+wall and bottom of a tank as one folded shell) ξ is the nearest point of the mid-surface,
+x = ξ + d n0(ξ) with n0(ξ) the mesh's own unit normal there (the cross product of the
+geometry's tangent vectors at ξ, oriented like its cell's normal): :func:`project_curved`.
+It moves with the fibre through ξ: x = x0 + u(ξ) + d θ(ξ) × n0 for a shell (the fibre displacement
 u + ζ θ × e3, :mod:`fsi.structure.kinematics`), x0 + U + d β t0 for a beam (U + ζ β t,
 :mod:`fsi.structure.beam`). Forces F at the points are, by the virtual work F·δx, the
 consistent nodal loads f_u = Iᵀ F, f_θ = Iᵀ (d n0 × F) (beam: f_β = Iᵀ (d t0·F)), I being the
