@@ -140,12 +140,17 @@ def first_yield(scene) -> list[dict]:
         return []
     element = ps.element_name(scene)
     out = []
+    joined = ps.joined(scene)  # a cylinder tank's wall and bottom: one shell, named "wall"
     for w in scene.walls:
         sy = w.material.yield_stress
-        if sy is None:
+        if sy is None or (joined and w.side == "bottom"):
             continue
-        build = ps.beam_wall_part if scene.dimension == 2 else ps.wall_part
-        part = build(w, scene, element, fake_fluid=True)
+        if joined and w.side == "wall":
+            bottom = next(b for b in scene.walls if b.side == "bottom")
+            part = ps.tank_shell_part(w, bottom, scene, element, fake_fluid=True)
+        else:
+            build = ps.beam_wall_part if scene.dimension == 2 else ps.wall_part
+            part = build(w, scene, element, fake_fluid=True)
         L, pts = loads_mod.load_terms(part.model, part.loads)
         sol = part.model.solve_static(L, pts)
         peak, where = _peak_von_mises(part.model, sol, w.thickness)
