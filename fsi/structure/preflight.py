@@ -86,9 +86,16 @@ def preflight(scene) -> dict:
     for i, sh in enumerate(scene.shells):
         build = ps.beam_shell_part if scene.dimension == 2 else ps.shell_part
         builders.append((f"shell[{i}]", sh, build, "edges"))
+    joined = ps.joined(scene)  # a cylinder tank's wall and bottom: one folded shell
+    bottom = next((w for w in scene.walls if w.side == "bottom"), None)
     for i, w in enumerate(scene.walls):
-        wall = ps.beam_wall_part if scene.dimension == 2 else ps.wall_part
-        build = functools.partial(wall, fake_fluid=False)
+        if joined and w.side == "bottom":
+            continue
+        if joined and w.side == "wall":
+            build = functools.partial(_tank_shell, bottom)
+        else:
+            wall = ps.beam_wall_part if scene.dimension == 2 else ps.wall_part
+            build = functools.partial(wall, fake_fluid=False)
         builders.append((f"wall[{i}]", w, build, "supports"))
     if scene.wet_parts:  # the parts wet on both faces (2D beams, 3D flat shells)
         from .wet_parts import part as wet_part
@@ -115,6 +122,14 @@ def preflight(scene) -> dict:
             )
         dofs += part.model.num_dofs()
     return {"dofs": dofs}
+
+
+def _tank_shell(bottom, wall, scene, element):
+    """The folded shell of a cylinder tank's ``wall`` and ``bottom``, built as the other
+    parts are, from (the [[wall]], scene, element)."""
+    from . import parts as ps
+
+    return ps.tank_shell_part(wall, bottom, scene, element, fake_fluid=False)
 
 
 def _where(scene) -> str:
