@@ -205,8 +205,9 @@ def test_joined_wall_and_bottom_alone_against_the_tied_corner(ring, tolerance):
     base): the centre deflection against `joined_tank_reference` — clamped ring: the clamped
     plate of radius R + t/2 (measured −6e-5: the mesh); pinned ring: the plate and the wall
     turning together at the corner, which holds the bottom near clamped (1.25 against the
-    clamped 1.05 and the free-rim 4.27 mm) — measured +0.21 %, the same on 256 + 1024 and
-    1024 + 2048 cells (the reference's neglect of the shear strain at the ring, O(t/a))."""
+    clamped 1.05 and the free-rim 4.27 mm) — measured +0.21 % on these 260 + 520 cells, the
+    same on 260 + 1040 and 969 + 2052 (the reference's neglect of the shear strain at the
+    ring, O(t/a))."""
     from fsi.structure import loads
     from fsi.structure.solver import ShellSolver
 
