@@ -60,6 +60,9 @@ class FluidModel:
     def step(self) -> None:
         self.fluid.step()
 
+    def work(self) -> tuple[int, int]:
+        return self.fluid.work()
+
     def probe_values(self) -> dict[str, float]:
         return self.fluid.probe_values()
 
@@ -226,6 +229,9 @@ class CoupledModel:
         self.structure.n += 1
         self._forces = {}
 
+    def work(self) -> tuple[int, int]:
+        return self.fluid.work()
+
     def _force_values(self) -> dict:
         if not self._forces:
             self._forces = self.scheme.forces()
@@ -347,6 +353,7 @@ def drive(
     writer = getattr(out, "writer", None)  # the snapshot writer's steps time it, not the machine
     if writer is not None:
         policy.busy = lambda: writer.pending() > 0
+    policy.work = getattr(model, "work", None)  # steps classed by their rebuilds (fsi.threads)
     policy.start()
 
     every, snap_every = scene.output.probe_interval, scene.output.interval

@@ -20,7 +20,19 @@ the chosen count's own first steps after the trial (another process took a core)
 taken while the run's snapshot writer thread works beside them (``busy``) are in neither a
 trial nor that level: they measure the writer, not the machine. (Counted, in the paper's 3D
 tank with a snapshot every 163 steps, they started a trial every 60–120 steps, some of which
-chose one thread: 6–8 % of the run on one thread.) A run on a machine where another process
+chose one thread: 6–8 % of the run on one thread.)
+
+Steps are not all alike: one that ends by rebuilding the neighbour list, or starts with a
+density re-initialisation, costs 3–4 times a plain one (the paper's 3D tank once its wave
+breaks: 13–17 ms against 4.3 ms on two threads, a rebuild every 3–7 steps). Timed together,
+the median of a few steps jumps with where the rebuilds fall, so the drift level was crossed
+by the flow, not by the machine, and a 5-step trial could find one thread faster because two
+threads drew the rebuilds: 550–1 300 of the 16 318 steps ran on one thread. So each step is
+classed by the work it did (``work``: the model's counters of list rebuilds and
+re-initialisations, read before and after the step): a trial compares the counts on steps of
+the class both measured most often (extending itself by a round, at most three times, until
+each count has ``trial_steps``//2 + 1 of them), and the drift is judged within each class
+against that class's own level. A run on a machine where another process
 holds a core therefore runs no slower than on one thread, and one that finds the machine idle
 uses every core.
 
@@ -148,15 +160,20 @@ class ThreadPolicy:
         self._initial = initial
         #: a callable, True while the run's own background work takes a core (`step`)
         self.busy = None
+        #: a callable, the model's counters of the costly parts of a step (a tuple of ints,
+        #: e.g. the list rebuilds and the density re-initialisations so far): `step` classes
+        #: each step by the work it did (module docstring); None: all steps are alike
+        self.work = None
         self._apply = apply
         self._clock = clock
         self.current = self.fixed
         self.used: Counter = Counter()
         self.trials: list[dict] = []
         self._plan: list[int] = []
-        self._times: dict[int, list[float]] = {}
-        self._recent: deque = deque(maxlen=max(trial_steps, 3))
-        self._expect = 0.0
+        self._rounds = 0
+        self._times: dict[int, dict] = {}
+        self._recent: dict = {}  # the chosen count's recent steps, by class
+        self._expect: dict = {}  # ... and their level after the trial
         self._since_steps = 0
         self._since_t = 0.0
         self._previous = None
@@ -185,7 +202,8 @@ class ThreadPolicy:
     def _plan_trial(self) -> None:
         cands = self.candidates()
         self._plan = [c for _ in range(self.trial_steps) for c in cands]
-        self._times = {c: [] for c in cands}
+        self._rounds = 1
+        self._times = {c: {} for c in cands}
 
     def step(self, fn):
         """Run one step ``fn()`` on the count the policy chooses, timing it. While ``busy()``
@@ -196,13 +214,17 @@ class ThreadPolicy:
         n = self._plan[0] if self._plan and not busy else self.current
         if n != self.current:
             self._apply(n)
+        before = self.work() if self.work is not None else ()
         t0 = self._clock()
         try:
             return fn()
         finally:
-            self._record(n, self._clock() - t0, busy)
+            seconds = self._clock() - t0
+            after = self.work() if self.work is not None else ()
+            kind = tuple(a - b for a, b in zip(after, before, strict=True))
+            self._record(n, seconds, busy, kind)
 
-    def _record(self, n: int, seconds: float, busy: bool = False) -> None:
+    def _record(self, n: int, seconds: float, busy: bool = False, kind: tuple = ()) -> None:
         self.used[n] += 1
         if not self.auto:
             return
@@ -210,20 +232,26 @@ class ThreadPolicy:
             if busy:
                 return
             self._plan.pop(0)
-            self._times[n].append(seconds)
+            self._times[n].setdefault(kind, []).append(seconds)
             self.current = n
             if not self._plan:
-                self._decide()
+                if self._common_class()[1] < self.trial_steps // 2 + 1 and self._rounds < 4:
+                    self._rounds += 1  # too few steps of one class on every count: a round more
+                    self._plan = [c for c in self._times]
+                else:
+                    self._decide()
             return
         self._since_steps += 1
         if not busy:
-            self._recent.append(seconds)
-        if self._expect == 0.0 and len(self._recent) == self._recent.maxlen:
-            self._expect = float(np.median(self._recent))  # the chosen count's level
+            recent = self._recent.setdefault(kind, deque(maxlen=max(self.trial_steps, 3)))
+            recent.append(seconds)
+            if kind not in self._expect and len(recent) == recent.maxlen:
+                self._expect[kind] = float(np.median(recent))  # the chosen count's level
+        level = self._expect.get(kind, 0.0)
         slower = (  # not sooner than 10 trials' length after the last: a noisy machine
-            self._expect > 0.0  # would otherwise keep the loop measuring
+            level > 0.0  # would otherwise keep the loop measuring
             and self._since_steps >= 10 * self.trial_steps
-            and float(np.median(self._recent)) > self.drift * self._expect
+            and float(np.median(self._recent[kind])) > self.drift * level
         )
         due = (
             self._since_steps >= self.recheck_steps
@@ -232,15 +260,29 @@ class ThreadPolicy:
         if due or slower:
             self._plan_trial()
 
+    def _common_class(self) -> tuple[tuple | None, int]:
+        """The class of steps every count of the trial measured most often, and the fewest
+        steps of it a count has (None, 0 where no class is common to all)."""
+        classes = set.intersection(*(set(t) for t in self._times.values()))
+        if not classes:
+            return None, 0
+        best = max(classes, key=lambda k: (min(len(t[k]) for t in self._times.values()), k))
+        return best, min(len(t[best]) for t in self._times.values())
+
     def _decide(self) -> None:
-        med = {n: float(np.median(t)) for n, t in self._times.items()}
+        kind, _ = self._common_class()
+        if kind is None:  # no class common to every count: all their steps
+            med = {n: float(np.median([x for v in t.values() for x in v]))
+                   for n, t in self._times.items()}  # fmt: skip
+        else:
+            med = {n: float(np.median(t[kind])) for n, t in self._times.items()}
         best = min(med.values())
         # the fewest threads within the margin of the fastest
         choice = min(n for n, m in med.items() if m <= (1.0 + self.margin) * best)
         self.current = choice
         self._apply(choice)
-        self._expect = 0.0  # set from the next steps (module docstring)
-        self._recent.clear()
+        self._expect = {}  # set from the next steps (module docstring)
+        self._recent = {}
         self._since_steps = 0
         self._since_t = self._clock()
         self.trials.append(

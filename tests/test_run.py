@@ -45,6 +45,9 @@ class FakeFluid:
         self.n_steps += 1
         return 0.01
 
+    def work(self):  # list rebuilds, re-initialisations (fsi.threads): every step alike
+        return 0, 0
+
     def probe_values(self):
         H = self.scene.tank.fill_depth
         return {"gauge_right": H + 0.01 * math.sin(2 * math.pi * self.time), "p_bottom": 1.0}

@@ -217,3 +217,66 @@ def test_steps_beside_the_runs_own_background_work_count_in_no_measurement():
     for _ in range(10):
         p.step(m.step)
     assert p.summary()["thread_policy"]["trials"] == 2 and p.current == 2
+
+
+class FlowMachine(FakeMachine):
+    """A flow whose steps are not alike: a step rebuilds the neighbour list with probability
+    ``share`` (seeded) and then costs ``factor`` plain steps (the paper's 3D tank once its
+    wave breaks: 13–17 ms against 4.3 ms on two threads, the rebuilds in bursts)."""
+
+    def __init__(self, seconds, share: float, factor: float, seed: int = 1):
+        super().__init__(seconds)
+        self.share, self.factor, self.rebuilds = share, factor, 0
+        self.rng = np.random.default_rng(seed)
+
+    def step(self) -> None:
+        self.log.append(self.count)
+        rebuild = bool(self.rng.random() < self.share)
+        self.rebuilds += rebuild
+        self.now += self.seconds[self.count] * (self.factor if rebuild else 1.0)
+
+    def work(self) -> tuple[int]:
+        return (self.rebuilds,)
+
+
+def test_steps_classed_by_their_rebuilds_neither_drift_nor_mislead_a_trial():
+    # two threads twice as fast as one, 40 % of the steps rebuilding at 3.5 plain ones. Timed
+    # together, a trial whose rebuilds fall on the one-thread steps can pick two threads
+    # and one whose rebuilds fall on the two-thread steps one thread; the medians of the
+    # chosen count's recent steps jump with the rebuilds past the 1.5x drift level. Classed
+    # by the work each step did, every trial picks two threads, and only the due re-checks
+    # (every 500 steps) measure again.
+    m = FlowMachine({1: 1.0, 2: 0.5}, share=0.4, factor=3.5)
+    p = policy(m, recheck_s=1e9)
+    p.work = m.work
+    p.start()
+    for _ in range(3000):
+        p.step(m.step)
+    s = p.summary()
+    assert {t["chosen"] for t in s["thread_policy"]["last_trials"]} == {2}
+    assert s["thread_policy"]["trials"] <= 3000 // 500 + 1
+    assert s["threads_used"]["1"] <= 7 * s["thread_policy"]["trials"]  # the trials' own steps
+    # unclassed, the same flow misleads the policy (the reason for the classes)
+    m = FlowMachine({1: 1.0, 2: 0.5}, share=0.4, factor=3.5)
+    p = policy(m, recheck_s=1e9)
+    p.start()
+    for _ in range(3000):
+        p.step(m.step)
+    s = p.summary()
+    assert s["thread_policy"]["trials"] > 3000 // 500 + 1 and int(s["threads_used"]["1"]) > 300
+
+
+def test_a_busy_core_is_found_within_the_class_of_plain_steps():
+    # the same flow, then another process takes a core: two threads' plain steps 3x slower
+    # than one's; the drift of the plain steps starts a trial that picks one thread.
+    m = FlowMachine({1: 1.0, 2: 0.5}, share=0.4, factor=3.5)
+    p = policy(m, recheck_steps=10**9, recheck_s=1e9)
+    p.work = m.work
+    p.start()
+    for _ in range(200):
+        p.step(m.step)
+    assert p.current == 2
+    m.seconds = {1: 1.0, 2: 3.0}
+    for _ in range(200):
+        p.step(m.step)
+    assert p.current == 1 and m.log[-100:] == [1] * 100

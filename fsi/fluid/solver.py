@@ -198,6 +198,7 @@ class FluidSolver:
         self.npair = np.zeros(n, dtype=np.int64)
         self.pos_sorted = np.empty_like(self.pos)
         self.n_rebuilds = 0
+        self.n_reinits = 0
         self.ztop = top
 
         self.time = 0.0
@@ -336,6 +337,7 @@ class FluidSolver:
         else:
             shepard_density(*args)
         self.rho[:] = self.rho_tmp
+        self.n_reinits += 1
 
     def _warm_up(self) -> None:
         """Compile (or load from the cache) every kernel on the real data; time it apart."""
@@ -419,6 +421,11 @@ class FluidSolver:
             if callback is not None:
                 callback(self)
         return n
+
+    def work(self) -> tuple[int, int]:
+        """The costly parts of the steps so far: (neighbour-list rebuilds, density
+        re-initialisations); a step that did either costs several plain ones (`fsi.threads`)."""
+        return self.n_rebuilds, self.n_reinits
 
     def pressure(self) -> np.ndarray:
         """Current particle pressures from eq. (6) (sorted storage order; walls >= 0)."""
