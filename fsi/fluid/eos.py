@@ -26,9 +26,25 @@ class Tait(NamedTuple):
 
 
 @njit(cache=True, inline="always")
+def power(x, e):
+    """x^e, by products for the exponents of eq. (6): γ = 7, x⁷ = x·x²·(x²)², and the sound
+    speed's (γ − 1)/2 = 3, x·x·x. The library's pow takes 11–18 ns and does not vectorise; the
+    products vectorise (measured on 15 680 particles: one pass of `pressures` 3.6 µs against
+    175 µs, and a step makes three such passes: eq. 6 twice, the sound speed of eq. 12 once).
+    They round three times instead of once: x² carries one rounding unit u = 2^-53, (x²)² three,
+    x·x² two, so x⁷ is within 6u = 6.7e-16 relative (x³: 2u), B·6.7e-16 in P."""
+    if e == 7.0:
+        x2 = x * x
+        return x * x2 * (x2 * x2)
+    if e == 3.0:
+        return x * x * x
+    return x**e
+
+
+@njit(cache=True, inline="always")
 def tait_pressure(rho, rho0, b, gamma):
     """P = B [(ρ/ρ0)^γ − 1] (eq. 6)."""
-    return b * ((rho / rho0) ** gamma - 1.0)
+    return b * (power(rho / rho0, gamma) - 1.0)
 
 
 @njit(cache=True, inline="always")

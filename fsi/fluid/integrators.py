@@ -48,33 +48,47 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .eos import power
 from .equations import FLUID
 
 INTEGRATORS = {"predictor_corrector": 0, "symplectic": 1}  # the scene's numerics.integrator
 SYMPLECTIC = INTEGRATORS["symplectic"]
 
 
+_DT_CHUNK = 1024  # particles a chunk of `time_step` takes its maxima over
+
+
 @njit(cache=True, parallel=True, nogil=True)
 def time_step(acc, vsig, kind, rho, h, c0, rho0, gamma, body, cfl):
     """Δt = CFL · min(Δt_f, Δt_cv) of eq. (12) from the stage-1 rates; ``body`` (3,) is g plus
-    the excitation body force."""
+    the excitation body force.
+
+    Δt_f = min_a √(h/|f_a|) and Δt_cv = min_a h/(c_a + vsig_a) are decreasing functions of
+    |f_a|² and of c_a + vsig_a, and so are their rounded values (√ and ÷ round monotonically):
+    each is taken, bitwise the same, from the largest |f_a|² and c_a + vsig_a, with no √ or ÷
+    per particle (a third of the time), as the maxima of chunks (no n-long array; a maximum is
+    the same in any order). The walls' rows add 0 to both maxima."""
     n = acc.shape[0]
-    tf = np.full(n, np.inf)
-    tcv = np.full(n, np.inf)
     cexp = 0.5 * (gamma - 1.0)
-    for a in prange(n):
-        if kind[a] != FLUID:
-            continue
-        fx = acc[a, 0] + body[0]
-        fy = acc[a, 1] + body[1]
-        fz = acc[a, 2] + body[2]
-        f = math.sqrt(fx * fx + fy * fy + fz * fz)
-        if f > 0.0:
-            tf[a] = math.sqrt(h / f)
-        cs = c0 * (rho[a] / rho0) ** cexp
-        tcv[a] = h / (cs + vsig[a])
-    dt = min(tf.min(), tcv.min())
-    return cfl * dt
+    chunks = (n + _DT_CHUNK - 1) // _DT_CHUNK
+    f2max = np.zeros(max(chunks, 1))
+    cmax = np.zeros(max(chunks, 1))
+    for c in prange(chunks):
+        m2 = 0.0
+        mc = 0.0
+        for a in range(c * _DT_CHUNK, min(n, (c + 1) * _DT_CHUNK)):
+            w = 1.0 if kind[a] == FLUID else 0.0
+            fx = acc[a, 0] + body[0]
+            fy = acc[a, 1] + body[1]
+            fz = acc[a, 2] + body[2]
+            m2 = max(m2, w * (fx * fx + fy * fy + fz * fz))
+            mc = max(mc, w * (c0 * power(rho[a] / rho0, cexp) + vsig[a]))
+        f2max[c] = m2
+        cmax[c] = mc
+    f2, cv = f2max.max(), cmax.max()
+    tf = math.sqrt(h / math.sqrt(f2)) if f2 > 0.0 else np.inf
+    tcv = h / cv if cv > 0.0 else np.inf
+    return cfl * min(tf, tcv)
 
 
 @njit(cache=True, parallel=True, nogil=True)
