@@ -102,6 +102,17 @@ def counting_sort(cell, ncells):
     return order, start
 
 
+@njit(cache=True, nogil=True)
+def fluid_before(kind):
+    """f[j] = the fluid particles (kind == 0) among the first j of the sorted particles, so
+    that a run j0:j1 of candidates holds f[j1] − f[j0] of them."""
+    f = np.empty(kind.shape[0] + 1, dtype=np.int64)
+    f[0] = 0
+    for j in range(kind.shape[0]):
+        f[j + 1] = f[j] + (kind[j] == 0)
+    return f
+
+
 @njit(cache=True, parallel=True, nogil=True)
 def build_neighbour_list(pos, kind, cell, start, n, sub, radius, nbr, count):
     """Fill nbr[i, :count[i]] with every j (self included) with |r_i − r_j| < radius; for a
@@ -111,11 +122,17 @@ def build_neighbour_list(pos, kind, cell, start, n, sub, radius, nbr, count):
     ``pos`` must be sorted by ``cell`` (``start`` from `counting_sort`). Returns the largest
     count found; when it exceeds nbr.shape[1] the table is incomplete and the caller must
     enlarge it and call again.
-    """
+
+    A boundary particle skips the runs of cells that hold no fluid particle (`fluid_before`):
+    those of the dry walls and the outer layers (the paper's 3D tank: 11 % off the list's
+    build, the same list). Tried and dropped: the candidates written without a branch on the
+    distance, the column advancing only for those within ``radius`` (1.05x slower: every
+    store then waits on the count of the one before)."""
     cap = nbr.shape[1]
     r2max = radius * radius
     npart = pos.shape[0]
     worst = np.zeros(npart, dtype=np.int64)
+    wet = fluid_before(kind)
     for i in prange(npart):
         c = cell[i]
         cx = c % n[0]
@@ -131,7 +148,11 @@ def build_neighbour_list(pos, kind, cell, start, n, sub, radius, nbr, count):
         for z in range(max(cz - sub, 0), min(cz + sub, n[2] - 1) + 1):
             for y in range(max(cy - sub, 0), min(cy + sub, n[1] - 1) + 1):
                 row = n[0] * (y + n[1] * z)
-                for j in range(start[row + x0], start[row + x1 + 1]):
+                j0 = start[row + x0]
+                j1 = start[row + x1 + 1]
+                if wall and wet[j1] == wet[j0]:
+                    continue
+                for j in range(j0, j1):
                     if wall and kind[j] != 0:
                         continue
                     dx = xi - pos[j, 0]
