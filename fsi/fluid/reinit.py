@@ -90,17 +90,20 @@ def invert_small(a, inv):
 
 
 @njit(cache=True, inline="always")
-def fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, moments, mat):
+def fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, moments, mat, mp):
     """The one traversal of a's fluid neighbours b (self included, W_ab > 0) shared by Shepard
     and MLS: returns (Σ m_b W_ab, Σ V_b W_ab, their number); with ``moments`` it also sets
     ``mat`` to the MLS moment matrix A_a = Σ V_b W_ab p(r_ab) ⊗ p(r_ab) (eq. 9), p the basis of
-    `linear_basis`. Each entry (V_b W_ab p_i) p_j is summed in a register over the neighbours,
-    in their order (the products and the order of `linear_basis` and a matrix update)."""
+    `linear_basis`, and ``mp`` to Σ m_b W_ab p(r_ab), from which the MLS density of eq. (7)
+    is β_a · mp (`_mls_one`). Each entry (V_b W_ab p_i) p_j is summed in a register over the
+    neighbours, in their order (the products and the order of `linear_basis` and a matrix
+    update)."""
     num = 0.0
     den = 0.0
     nf = 0
     s00 = s01 = s02 = s03 = 0.0  # row 0: (vw·1)·p_j = vw p_j (p_0 = 1), also column 0
     s11 = s12 = s13 = s21 = s22 = s23 = s31 = s32 = s33 = 0.0
+    m1 = m2 = m3 = 0.0  # Σ m_b W_ab p_j, j = 1..dim (j = 0: num)
     for k in range(count[a]):
         b = nbr[a, k]
         if kind[b] != FLUID:
@@ -120,6 +123,9 @@ def fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, moments, mat):
             q2 = dz / h if dim == 2 else dy / h
             v1 = vw * q1
             v2 = vw * q2
+            mw = mass[b] * w
+            m1 += mw * q1
+            m2 += mw * q2
             s00 += vw
             s01 += v1
             s02 += v2
@@ -136,7 +142,13 @@ def fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, moments, mat):
                 s31 += v3 * q1
                 s32 += v3 * q2
                 s33 += v3 * q3
+                m3 += mw * q3
     if moments:
+        mp[0] = num
+        mp[1] = m1
+        mp[2] = m2
+        if dim == 3:
+            mp[3] = m3
         mat[0, 0] = s00
         mat[0, 1] = mat[1, 0] = s01
         mat[0, 2] = mat[2, 0] = s02
@@ -158,11 +170,12 @@ def fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, moments, mat):
 def shepard_density(pos, rho, mass, kind, nbr, count, h, kid, dim, out):
     """out[a] = Σ m_b W_ab / Σ V_b W_ab over fluid neighbours (fluid a; boundary a copied)."""
     mat = np.empty((0, 0))  # no moments: never touched
+    mp = np.empty(0)
     for a in prange(pos.shape[0]):
         if kind[a] != FLUID:
             out[a] = rho[a]
             continue
-        num, den, nf = fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, False, mat)
+        num, den, nf = fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, False, mat, mp)
         out[a] = num / den if den > 0.0 else rho[a]
 
 
@@ -177,40 +190,32 @@ def mls_density(pos, rho, mass, kind, nbr, count, h, kid, dim, out):
     for c in prange((n + CHUNK - 1) // CHUNK):  # scratch matrices once per chunk of particles
         mat = np.empty((m, m))
         inv = np.empty((m, m))
+        mp = np.empty(m)
         for a in range(c * CHUNK, min((c + 1) * CHUNK, n)):
-            fell[a] = _mls_one(a, pos, rho, mass, kind, nbr, count, h, kid, dim, mat, inv, out)
+            fell[a] = _mls_one(a, pos, rho, mass, kind, nbr, count, h, kid, dim, mat, inv, mp, out)
     return fell.sum()
 
 
 @njit(cache=True, inline="always")
-def _mls_one(a, pos, rho, mass, kind, nbr, count, h, kid, dim, mat, inv, out):
-    """`mls_density` of particle a into out[a]; returns 1 where it fell back to Shepard."""
+def _mls_one(a, pos, rho, mass, kind, nbr, count, h, kid, dim, mat, inv, mp, out):
+    """`mls_density` of particle a into out[a]; returns 1 where it fell back to Shepard.
+
+    ρ_a = Σ m_b β_a·p(r_ab) W_ab = β_a · Σ m_b p(r_ab) W_ab: β_a is the same for every b, so
+    the sum over the neighbours is taken in the moments' traversal (`fluid_sums`), not in a
+    second one (which evaluated every kernel again: 1.8x the time)."""
     m = dim + 1
     if kind[a] != FLUID:
         out[a] = rho[a]
         return 0
-    num0, den0, nf = fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, True, mat)
+    num0, den0, nf = fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, True, mat, mp)
     shep = num0 / den0 if den0 > 0.0 else rho[a]
     cond = invert_small(mat, inv) if nf > m else np.inf
     if cond > COND_MAX:
         out[a] = shep
         return 1
-    b0, b1, b2 = inv[0, 0], inv[0, 1], inv[0, 2]  # β_a = A⁻¹ e_1, the first row of A⁻¹
-    b3 = inv[0, 3] if dim == 3 else 0.0
-    s = 0.0
-    for k in range(count[a]):
-        b = nbr[a, k]
-        if kind[b] != FLUID:
-            continue
-        dx = pos[a, 0] - pos[b, 0]
-        dy = pos[a, 1] - pos[b, 1]
-        dz = pos[a, 2] - pos[b, 2]
-        w = kernel_w(kid, math.sqrt(dx * dx + dy * dy + dz * dz), h, dim)
-        if dim == 2:
-            wm = b0 + b1 * dx / h + b2 * dz / h
-        else:
-            wm = b0 + b1 * dx / h + b2 * dy / h + b3 * dz / h
-        s += mass[b] * wm * w
+    s = 0.0  # β_a = A⁻¹ e_1, the first row of A⁻¹
+    for j in range(m):
+        s += inv[0, j] * mp[j]
     if math.isfinite(s) and s > 0.0:
         out[a] = s
         return 0
