@@ -120,15 +120,20 @@ def build_neighbour_list(pos, kind, cell, start, n, sub, radius, nbr, count):
     no boundary equation uses boundary–boundary pairs (see `equations`).
 
     ``pos`` must be sorted by ``cell`` (``start`` from `counting_sort`). Returns the largest
-    count found; when it exceeds nbr.shape[1] the table is incomplete and the caller must
+    count found; when it exceeds nbr.shape[1] − 1 the table is incomplete and the caller must
     enlarge it and call again.
 
-    A boundary particle skips the runs of cells that hold no fluid particle (`fluid_before`):
-    those of the dry walls and the outer layers (the paper's 3D tank: 11 % off the list's
-    build, the same list). Tried and dropped: the candidates written without a branch on the
-    distance, the column advancing only for those within ``radius`` (1.05x slower: every
-    store then waits on the count of the one before)."""
-    cap = nbr.shape[1]
+    Without a branch on the distance: each candidate is written at the row's next free
+    column, and the column advances only if the candidate is within ``radius``. Once the
+    liquid is disordered (the paper's 3D tank after its wave breaks) about a quarter of the
+    candidates are, at random, and the branch was mispredicted: the list built in 7.9 instead
+    of 14.7 ms of CPU (on the lattice at rest, where the branch is predictable, 7.2 instead
+    of 6.8 ms; a disordered liquid rebuilds every 4–5 steps, a calm one every 90). The
+    table's last column takes the writes past a full row, so that none overwrites a listed
+    neighbour. A boundary particle skips the runs of cells that hold no fluid particle
+    (`fluid_before`): those of the dry walls and the outer layers (11 % of the build at rest,
+    the same list)."""
+    cap = nbr.shape[1] - 1  # usable columns; the last is the scratch of the writes past them
     r2max = radius * radius
     npart = pos.shape[0]
     worst = np.zeros(npart, dtype=np.int64)
@@ -150,18 +155,22 @@ def build_neighbour_list(pos, kind, cell, start, n, sub, radius, nbr, count):
                 row = n[0] * (y + n[1] * z)
                 j0 = start[row + x0]
                 j1 = start[row + x1 + 1]
-                if wall and wet[j1] == wet[j0]:
-                    continue
-                for j in range(j0, j1):
-                    if wall and kind[j] != 0:
+                if wall:
+                    if wet[j1] == wet[j0]:
                         continue
-                    dx = xi - pos[j, 0]
-                    dy = yi - pos[j, 1]
-                    dz = zi - pos[j, 2]
-                    if dx * dx + dy * dy + dz * dz < r2max:
-                        if k < cap:
-                            nbr[i, k] = j
-                        k += 1
+                    for j in range(j0, j1):
+                        dx = xi - pos[j, 0]
+                        dy = yi - pos[j, 1]
+                        dz = zi - pos[j, 2]
+                        nbr[i, min(k, cap)] = j
+                        k += (dx * dx + dy * dy + dz * dz < r2max) & (kind[j] == 0)
+                else:
+                    for j in range(j0, j1):
+                        dx = xi - pos[j, 0]
+                        dy = yi - pos[j, 1]
+                        dz = zi - pos[j, 2]
+                        nbr[i, min(k, cap)] = j
+                        k += dx * dx + dy * dy + dz * dz < r2max
         count[i] = min(k, cap)
         worst[i] = k
     return worst.max()
@@ -215,7 +224,7 @@ class NeighbourSearch:
             worst = build_neighbour_list(
                 pos, kind, self.cell, self.start, g.n, g.sub, self.radius, self.nbr, self.count
             )
-            if worst <= self.nbr.shape[1]:
+            if worst <= self.nbr.shape[1] - 1:  # its last column is the build's scratch
                 return
             self.nbr = np.empty((pos.shape[0], int(worst * 1.25) + 8), dtype=np.int32)
 

@@ -32,3 +32,27 @@ def test_counting_sort_is_a_stable_permutation():
     order, start = counting_sort(cell, 5)
     np.testing.assert_array_equal(order, np.argsort(cell, kind="stable"))
     np.testing.assert_array_equal(start, [0, 1, 3, 4, 6, 6])
+
+
+def test_a_full_row_is_complete_and_one_column_short_grows():
+    # the build writes every candidate at the row's next free column (no branch on the
+    # distance), the table's last column taking the writes past a full row: a table exactly
+    # one column wider than the longest list keeps every list whole, one column narrower grows
+    rng = np.random.default_rng(4)
+    n, radius = 300, 0.2
+    pos = rng.uniform(0.0, 1.0, size=(n, 3))
+    grid = make_grid([0, 0, 0], [1, 1, 1], radius, 3)
+    kind = np.zeros(n, dtype=np.int8)
+    probe = NeighbourSearch(grid, radius, n, cap=n + 1)
+    pos = np.ascontiguousarray(pos[probe.sort_order(pos)])
+    probe.rebuild(pos, kind)
+    longest = int(probe.count.max())
+    d2 = ((pos[:, None, :] - pos[None, :, :]) ** 2).sum(axis=2)
+    for width, grows in ((longest + 1, False), (longest, True)):
+        ns = NeighbourSearch(grid, radius, n, cap=width)
+        ns.sort_order(pos)
+        ns.rebuild(pos, kind)
+        assert (ns.nbr.shape[1] > width) == grows
+        for i in range(n):
+            got = np.sort(ns.nbr[i, : ns.count[i]])
+            np.testing.assert_array_equal(got, np.flatnonzero(d2[i] < radius**2))
