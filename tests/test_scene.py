@@ -165,6 +165,8 @@ BAD = [
         [{"side": "x+", "material": {"E": 1e9, "density": 7.0}}],
         ["wall[0].thickness", "required"],
     ),
+    ("fluid.numerics.wall_alpha", 0.05, ["fluid.numerics.wall_alpha", "viscosity = 'laminar'"]),
+    ("fluid.numerics.wall_repulsion", -0.01, ["fluid.numerics.wall_repulsion", ">= 0"]),
     ("tank.initial_surface", "cosine", ["tank.initial_amplitude", "> 0"]),
     ("tank.column_length", 0.9, ["tank.column_length", "<= the tank length 0.8"]),
 ]

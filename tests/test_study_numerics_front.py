@@ -32,3 +32,19 @@ def test_the_front_keeps_the_points_none_beats():
     # (cost, error): (2, 3) is beaten by (1, 2), (3, 1) is not beaten, (4, 1) is tied-and-dearer
     pts = [(2.0, 3.0), (1.0, 2.0), (3.0, 1.0), (4.0, 1.0)]
     assert numerics_front.front(pts) == [1, 2]
+
+
+def test_every_candidate_reaches_its_scenes(tmp_path):
+    # each candidate's fields pass the scene's validation and arrive in all six cases, with
+    # the boundary layers a full kernel support needs (`layers_needed`)
+    from fsi.fluid.boundaries import layers_needed
+
+    for name, fields in numerics_front.CANDIDATES.items():
+        cases = numerics_front.cases_of(name, True, tmp_path)
+        assert len(cases) == 6, name
+        for case in cases:
+            num = case.scene.fluid.numerics
+            for key, value in fields.items():
+                assert getattr(num, key) == value, (name, case.name, key)
+            need = layers_needed(num.wall, num.h_ratio)
+            assert num.boundary_layers == need, (name, case.name)

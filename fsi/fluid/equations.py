@@ -19,6 +19,20 @@ Terms (equation numbers are the paper's; all summed over the neighbours b of a):
                          fluid at rest stays at rest; ``hydrostatic=False`` gives the original.
 - energy (11), optional: de_a/dt = ½ Σ m_b (P_a/ρ_a² + P_b/ρ_b² + Π_ab) v_ab·∇_a W_ab
 
+Two optional wall terms of fluid–boundary pairs (`wall_rates`, a pass of their own after the
+pair loop, so that the loop of every other scheme is left as it is):
+
+- wall-only artificial viscosity beside the laminar viscosity: Π_ab of Monaghan with
+  α = ``wall_alpha``, β = 0 (DualSPHysics' practice of a viscosity confined to the boundary
+  interaction); it acts on every approaching pair, sliding ones included, so it damps the
+  flow along the walls as much as the flow into them;
+- repulsive wall force (Monaghan 1994, J. Comput. Phys. 110, 399–406) between a fluid and a
+  boundary particle closer than r0 (`wall_reach`): dv_a/dt += D [(r0/r)¹² − (r0/r)⁴] r_ab/r²,
+  a conservative short-range force (no dissipation) that stops a fluid particle short of the
+  wall face where the DBC particles are not compressed enough to hold it: at the free surface
+  by a wall, where wall and liquid pressures are both about zero and a shaken contact line
+  drifts into the wall (measured: `fsi.studies.numerics_front`).
+
 Dynamic boundary particles (Crespo et al. 2007) obey the continuity equation with their fluid
 neighbours only (boundary–boundary pairs of one wall have v_ab = 0 for a rigid wall and would be
 spurious for a deforming one); they exert the pressure and viscous forces of (4) on the fluid.
@@ -50,6 +64,8 @@ class Scheme(NamedTuple):
     term), delta of δ-SPH (0: off), g gravity, hydrostatic (factor on the Δρ^H correction
     of δ-SPH: 1 on, 0 the original scheme),
     wall_visc (factor on the viscous term of fluid–boundary pairs, 1 = as fluid–fluid),
+    wall_alpha (α of the wall-only artificial viscosity beside the laminar term, 0: off),
+    wall_rep (D of the repulsive wall force [m²/s²], 0: off) and wall_r0 (its reach r0 [m]),
     kernel (registry id, `kernels`), dim (2 or 3), visc (VISC_*), energy (integrate (11))."""
 
     h: float
@@ -64,13 +80,16 @@ class Scheme(NamedTuple):
     g: float
     hydrostatic: float = 1.0
     wall_visc: float = 1.0
+    wall_alpha: float = 0.0
+    wall_rep: float = 0.0
+    wall_r0: float = 0.0
     kernel: int = 0
     dim: int = 2
     visc: int = VISC_ARTIFICIAL
     energy: bool = False
 
 
-_SCHEME_TYPES = (float,) * 12 + (int, int, int, bool)  # Scheme's fields, in order
+_SCHEME_TYPES = (float,) * 15 + (int, int, int, bool)  # Scheme's fields, in order
 
 
 def make_scheme(**kw) -> Scheme:
@@ -141,6 +160,84 @@ def density_diffusion(dhc, rho_a, rho_b, drho_h, fac, r2, inv):
 def energy_term(m_b, pterm, pi_ab, vdw):
     """½ m_b (P_a/ρ_a² + P_b/ρ_b² + Π_ab) v_ab·∇_a W_ab, one pair's share of eq. (11)."""
     return 0.5 * m_b * (pterm + pi_ab) * vdw
+
+
+def wall_reach(dx: float, dim: int) -> float:
+    """r0 of `wall_repulsion`: 1.06 (dx/2) √dim, 6 % beyond the point of the wall face farthest
+    from the first boundary layer's particles (dx/2 behind the face on a lattice of spacing
+    dx: (dx/2) √dim away, between 2 particles in 2D and 4 in 3D), so that no fluid particle
+    reaches the face unrepelled; a fluid particle on its lattice site, half a spacing in front
+    of the face, lies dx from its nearest wall particle, beyond r0 (0.75 dx in 2D, 0.92 dx in
+    3D)."""
+    return 1.06 * 0.5 * dx * math.sqrt(dim)
+
+
+@njit(cache=True, inline="always")
+def wall_repulsion(d, r02, r2):
+    """f = D [(r0/r)¹² − (r0/r)⁴] / r² for r < r0, else 0: the repulsive boundary force of
+    Monaghan (1994) between a fluid particle a and a boundary particle b, per unit mass of a:
+    dv_a/dt += f r_ab, and the wall takes −m_a f r_ab. ``d`` = D [m²/s²], ``r02`` = r0²."""
+    if r2 >= r02:
+        return 0.0
+    q4 = (r02 / r2) ** 2
+    return d * (q4 * q4 * q4 - q4) / r2
+
+
+def has_wall_terms(par) -> bool:
+    """Whether the scheme ``par`` has a wall term of `wall_rates` to add."""
+    return par.wall_alpha > 0.0 or par.wall_rep > 0.0
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def wall_rates(pos, vel, rho, mass, kind, nbr, count, par, acc, de):
+    """Add the wall terms of the fluid–boundary pairs (the module docstring: the wall-only α,
+    β = 0, and the repulsive wall force) to the rates acc[a] and, when ``par.energy``, de[a]
+    of every fluid particle a, from its neighbour list; each particle sums its own row, so
+    the rates are the same on any number of threads."""
+    h, c0, walpha, wrep = par.h, par.c0, par.wall_alpha, par.wall_rep
+    wr02 = par.wall_r0 * par.wall_r0
+    kid, dim, energy = par.kernel, par.dim, par.energy
+    eta2 = 0.01 * h * h
+    r2max = (SUPPORT * h) ** 2
+    for a in prange(pos.shape[0]):
+        if kind[a] != FLUID:
+            continue
+        ax = 0.0
+        ay = 0.0
+        az = 0.0
+        ea = 0.0
+        for k in range(count[a]):
+            b = nbr[a, k]
+            if kind[b] == FLUID:
+                continue
+            dx = pos[a, 0] - pos[b, 0]
+            dy = pos[a, 1] - pos[b, 1]
+            dz = pos[a, 2] - pos[b, 2]
+            r2 = dx * dx + dy * dy + dz * dz
+            if r2 >= r2max:
+                continue
+            if wrep > 0.0:
+                f = wall_repulsion(wrep, wr02, r2)
+                ax += f * dx
+                ay += f * dy
+                az += f * dz
+            if walpha > 0.0:
+                vr = ((vel[a, 0] - vel[b, 0]) * dx + (vel[a, 1] - vel[b, 1]) * dy
+                      + (vel[a, 2] - vel[b, 2]) * dz)  # fmt: skip
+                if vr < 0.0:
+                    fac = kernel_fac(kid, math.sqrt(r2), h, dim)
+                    mu = viscous_mu(h, vr, 1.0 / (r2 + eta2))
+                    pi = artificial_viscosity(mu, c0, 0.5 * (rho[a] + rho[b]), walpha, 0.0)
+                    m_b = mass[b]
+                    ax -= m_b * pi * fac * dx
+                    ay -= m_b * pi * fac * dy
+                    az -= m_b * pi * fac * dz
+                    if energy:
+                        ea += energy_term(m_b, 0.0, pi, fac * vr)
+        acc[a, 0] += ax
+        acc[a, 1] += ay
+        acc[a, 2] += az
+        de[a] += ea
 
 
 @njit(cache=True, parallel=True, nogil=True)
@@ -542,7 +639,7 @@ def compute_rates_sym(pos, vel, rho, p, mass, kind, par, blocks, buf, acc, drho,
 @njit(cache=True, parallel=True, nogil=True)
 def boundary_forces(ids, pos, vel, rho, p, mass, kind, nbr, count, par):
     """Force (M, 3) of the fluid on each boundary particle of ``ids``: minus the forces of (4)
-    that the particle exerts on its fluid neighbours f,
+    (and of the wall terms of `wall_rates`) that the particle exerts on its fluid neighbours f,
 
         F_b = Σ_f m_f m_b (P_f/ρ_f² + P_b/ρ_b² + Π_fb) ∇_f W_fb  (− the laminar term),
 
@@ -551,6 +648,7 @@ def boundary_forces(ids, pos, vel, rho, p, mass, kind, nbr, count, par):
     put into the fluid."""
     dhc, hydro, eta2, r2max = scheme_constants(par)
     h, c0, alpha, beta, nu, wvisc = par.h, par.c0, par.alpha, par.beta, par.nu, par.wall_visc
+    walpha, wrep, wr02 = par.wall_alpha, par.wall_rep, par.wall_r0 * par.wall_r0
     kid, dim, visc = par.kernel, par.dim, par.visc
     out = np.zeros((ids.shape[0], 3))
     for i in prange(ids.shape[0]):  # one row each: the same sums on any thread count
@@ -588,8 +686,13 @@ def boundary_forces(ids, pos, vel, rho, p, mass, kind, nbr, count, par):
                 fx -= sl * dvx
                 fy -= sl * dvy
                 fz -= sl * dvz
+                if walpha > 0.0 and vr < 0.0:  # the wall terms of `wall_rates`
+                    mu = viscous_mu(h, vr, inv)
+                    pi_fb = artificial_viscosity(mu, c0, 0.5 * (rho[f] + rho[b]), walpha, 0.0)
             pterm = pressure_term(p[f] / (rho[f] * rho[f]), pb)
             c = m_f * m_b * momentum_term(pterm, pi_fb, fac)
+            if wrep > 0.0:
+                c -= m_f * wall_repulsion(wrep, wr02, r2)
             fx += c * dx
             fy += c * dy
             fz += c * dz

@@ -33,10 +33,13 @@ from .equations import (
     VISCOSITY,
     boundary_forces,
     compute_rates_sym,
+    has_wall_terms,
     make_scheme,
     pair_blocks,
     rate_buffer,
     rate_rows,
+    wall_rates,
+    wall_reach,
 )
 from .geometry import Wall, clear_of, obstacle_shape, tank_shape
 from .integrators import INTEGRATORS, SYMPLECTIC, corrector, predictor, time_step
@@ -108,8 +111,11 @@ class FluidSolver:
             h=self.h, rho0=self.rho0, b=self.B, gamma=self.gamma, c0=self.c0, alpha=num.alpha,
             beta=num.beta_visc, nu=fluid.viscosity, delta=num.density_diffusion, g=self.g,
             hydrostatic=1.0 if ddt_hydrostatic else 0.0, wall_visc=num.wall_viscosity,
-            kernel=self.kernel.id, dim=dim, visc=self.visc, energy=self.energy,
+            wall_alpha=num.wall_alpha, wall_rep=num.wall_repulsion * self.c0**2,
+            wall_r0=wall_reach(dx, dim), kernel=self.kernel.id, dim=dim, visc=self.visc,
+            energy=self.energy,
         )  # fmt: skip
+        self.wall_terms = has_wall_terms(self.par)  # the wall α or the repulsion (`wall_rates`)
 
         # --- particles: fluid lattice in hydrostatic equilibrium, boundary layers on the
         # container's walls and in the obstacles (`geometry`)
@@ -305,6 +311,10 @@ class FluidSolver:
             self.pos, self.vel, self.rho, self.p, self.mass, self.kind, self.par, blocks, buf,
             self.acc, self.drho, self.de, self.vsig, self.npair,
         )  # fmt: skip
+        if self.wall_terms:
+            s = self.search
+            wall_rates(self.pos, self.vel, self.rho, self.mass, self.kind, s.nbr, s.count,
+                       self.par, self.acc, self.de)  # fmt: skip
         if self.mdbc:  # the wall densities are set from the ghosts, not integrated
             self.drho[self.kind != FLUID] = 0.0
 

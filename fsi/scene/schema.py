@@ -155,6 +155,13 @@ class FluidNumerics:
     # factor on the viscous term of fluid–boundary pairs: 1 = as between fluid particles (a
     # no-slip wall with the scheme's viscosity), 0 = free slip (fsi.fluid.equations)
     wall_viscosity: float = _num(1.0, ge=0.0, le=1.0)
+    # Monaghan α of the fluid–boundary pairs alone, beside the laminar viscosity (DualSPHysics'
+    # practice of a wall-only artificial viscosity): 0 = none (fsi.fluid.equations)
+    wall_alpha: float = _num(0.0, ge=0.0, le=1.0)
+    # the repulsive boundary force of Monaghan (1994), D [(r0/r)¹² − (r0/r)⁴] r/r² between a
+    # fluid and a boundary particle closer than r0 (0.75·spacing in 2D, 0.92 in 3D), with
+    # D = wall_repulsion·c0² (0 = off; 0.01 is D = g H at c0 = 10 sqrt(g H)): fsi.fluid.equations
+    wall_repulsion: float = _num(0.0, ge=0.0, le=1.0)
     beta_visc: float = _num(0.0, ge=0.0, le=2.0)  # Monaghan artificial viscosity β
     sound_speed: Any = _meta("sound_speed", "auto")  # m/s, or "auto": c0 = 10·sqrt(g·H)
     reinit: str = _choice("mls", ("mls", "shepard", "none"))

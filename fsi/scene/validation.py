@@ -145,6 +145,12 @@ def check_scene(ctx: Ctx, s: Scene) -> None:
             f"wall = 'mdbc' needs the boundary layers to cover the kernel support 2h: at "
             f"least ceil(2·h_ratio) = {need} for h_ratio = {num.h_ratio}",
         )  # fmt: skip
+    if num is not None and num.wall_alpha > 0.0 and num.viscosity != "laminar":
+        raise ctx.fail(
+            "fluid.numerics.wall_alpha", num.wall_alpha,
+            "is the walls' α beside the laminar viscosity: with viscosity = 'artificial' the "
+            "walls take alpha·wall_viscosity; set wall_alpha = 0 or viscosity = 'laminar'",
+        )  # fmt: skip
     if s.fluid is not None and s.fluid.gravity <= 0 and s.fluid.numerics.sound_speed == "auto":
         raise ctx.fail(
             "fluid.gravity",

@@ -4,7 +4,7 @@ resonance): a preset and per-field overrides, turned into `[fluid.numerics]` fie
     --preset linear   `fsi.fluid.cases.LINEAR_SLOSHING` (h = 3 dx, laminar, δ-SPH: no wall spring)
     --preset scene    the scene defaults of `fsi.scene.FluidNumerics` (h = 1.5 dx, α = 0.01, MLS)
     --h-ratio, --kernel, --viscosity, --alpha, --delta, --reinit, --wall, --wall-viscosity,
-    --shifting, --integrator   replace one field of the preset
+    --wall-alpha, --wall-repulsion, --shifting, --integrator   replace one field of the preset
     --threads         Numba threads of a run (fluid.numerics.threads)
 """
 
@@ -27,6 +27,8 @@ _FIELDS = {
     "reinit": ("reinit", str),
     "wall": ("wall", str),
     "wall_viscosity": ("wall_viscosity", float),
+    "wall_alpha": ("wall_alpha", float),
+    "wall_repulsion": ("wall_repulsion", float),
     "shifting": ("shifting", float),
     "integrator": ("integrator", str),
     "threads": ("threads", int),

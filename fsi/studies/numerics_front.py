@@ -86,6 +86,11 @@ CANDIDATES = {
     "h1.5-laminar-delta": _scheme(1.5),
     "h1.5-laminar-delta-mdbc": _scheme(1.5, wall="mdbc"),
     "h1.5-artificial-delta": _scheme(1.5, viscosity="artificial"),
+    "h3-laminar-mls-wall-alpha0.05": _scheme(3.0, density="mls", wall_alpha=0.05),
+    "h3-laminar-mls-mdbc": _scheme(3.0, density="mls", wall="mdbc"),
+    "h3-laminar-mls-repulsion": _scheme(3.0, density="mls", wall_repulsion=0.01),
+    "h2.5-laminar-mls-repulsion": _scheme(2.5, density="mls", wall_repulsion=0.01),
+    "h2-laminar-mls-repulsion": _scheme(2.0, density="mls", wall_repulsion=0.01),
 }
 
 PERIOD_TARGET = 0.005  # |T/T_theory − 1|
@@ -230,6 +235,8 @@ def row(name: str, cases: list, done: list, quick: bool) -> dict:
         "viscosity": num.get("viscosity", "artificial"),
         "density": "delta" if num.get("density_diffusion", 0.0) > 0 else num.get("reinit", "mls"),
         "wall": num.get("wall", "dbc"),
+        "wall_alpha": num.get("wall_alpha", 0.0),
+        "wall_repulsion": num.get("wall_repulsion", 0.0),
         "shifting": num.get("shifting", 0.0),
         "integrator": num.get("integrator", "predictor_corrector"),
         "period_error": slosh["error"],

@@ -14,11 +14,14 @@ from fsi.fluid.equations import (
     VISC_ARTIFICIAL,
     VISC_LAMINAR,
     artificial_viscosity,
+    boundary_forces,
     compute_rates,
     compute_rates_sym,
+    has_wall_terms,
     make_scheme,
     pair_blocks,
     rate_buffer,
+    wall_rates,
 )
 from fsi.fluid.kernels import CUBIC, WENDLAND, cubic_fac, wendland_fac
 from fsi.fluid.neighbours import NeighbourSearch, make_grid
@@ -60,6 +63,13 @@ def numpy_rates(pos, vel, rho, p, m, kind, par):
                 pi = (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rho[a] + rho[b]))
             if visc == VISC_LAMINAR:
                 acc[a] += m[b] * 4 * nu * F * r2[b] / ((rho[a] + rho[b]) * (r2[b] + eta2)) * v[b]
+                if kind[b] == BOUNDARY and vr < 0:  # the walls' own α, β = 0
+                    mu = h * vr / (r2[b] + eta2)
+                    pi = -par.wall_alpha * c0 * mu / (0.5 * (rho[a] + rho[b]))
+            if kind[b] == BOUNDARY and r2[b] < par.wall_r0**2:
+                # Monaghan (1994): D [(r0/r)^12 − (r0/r)^4] r_ab / r², per unit mass of a
+                q = par.wall_r0 / np.sqrt(r2[b])
+                acc[a] += par.wall_rep * (q**12 - q**4) / r2[b] * r[b]
             acc[a] -= m[b] * (pt + pi) * F * r[b]  # (4)
             de[a] += 0.5 * m[b] * (pt + pi) * F * vr  # (11)
             if delta > 0 and kind[b] == FLUID:
@@ -101,6 +111,79 @@ def test_rates_match_numpy(dim, kid, visc):
     np.testing.assert_allclose(acc, ra, rtol=1e-9, atol=1e-9 * np.abs(ra).max(), err_msg="dv/dt")
     np.testing.assert_allclose(drho, rd, rtol=1e-9, atol=1e-9 * np.abs(rd).max(), err_msg="drho")
     np.testing.assert_allclose(de, re, rtol=1e-9, atol=1e-9 * np.abs(re).max(), err_msg="de/dt")
+
+
+def _random_set(seed, n=60, h=0.15, dim=2, boundary=0.3):
+    rng = np.random.default_rng(seed)
+    pos = rng.uniform(0, 0.5, size=(n, 3))
+    if dim == 2:
+        pos[:, 1] = 0.0
+    vel = rng.normal(0, 0.3, size=(n, 3))
+    rho = 1000 * (1 + 0.01 * rng.normal(size=n))
+    kind = np.where(rng.uniform(size=n) < boundary, BOUNDARY, FLUID).astype(np.int8)
+    m = 0.02 * (1 + 0.1 * rng.uniform(size=n))
+    return pos, vel, rho, kind, m
+
+
+def _rates(pos, vel, rho, kind, m, **wall):
+    c0, rho0 = 10.0, 1000.0
+    b = c0**2 * rho0 / 7
+    p = b * ((rho / rho0) ** 7 - 1)
+    par = make_scheme(h=0.15, rho0=rho0, b=b, gamma=7.0, c0=c0, alpha=0.0, beta=0.0, nu=1e-3,
+                      delta=0.1, g=9.81, kernel=WENDLAND, dim=2, visc=VISC_LAMINAR,
+                      energy=True, **wall)  # fmt: skip
+    n = len(pos)
+    nbr = np.tile(np.arange(n, dtype=np.int32), (n, 1))
+    count = np.full(n, n, dtype=np.int32)
+    acc, drho, de, vs = np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.zeros(n)
+    npair = np.zeros(n, dtype=np.int64)
+    compute_rates(pos, vel, rho, p, m, kind, nbr, count, par, acc, drho, de, vs, npair)
+    if has_wall_terms(par):
+        wall_rates(pos, vel, rho, m, kind, nbr, count, par, acc, de)
+    return acc, de, (p, nbr, count, par)
+
+
+WALL = {"wall_alpha": 0.05, "wall_rep": 2.0, "wall_r0": 0.06}
+
+
+def test_wall_terms_match_numpy():
+    # the pair loop and `wall_rates`, the wall-only α and Monaghan's (1994) repulsive force,
+    # against their formulas written out in `numpy_rates`; r0 = 0.06 in a 0.5 box of 60
+    # particles: a few pairs within reach
+    pos, vel, rho, kind, m = _random_set(11)
+    acc, de, (p, _, _, par) = _rates(pos, vel, rho, kind, m, **WALL)
+    d2 = ((pos[:, None] - pos[None]) ** 2).sum(axis=2)
+    fb = (kind[:, None] == FLUID) & (kind[None, :] == BOUNDARY) & (d2 < 0.06**2)
+    assert fb.sum() >= 3, "no fluid–boundary pair within r0: the repulsion is not exercised"
+    ra, _, re = numpy_rates(pos, vel, rho, p, m, kind, par)
+    np.testing.assert_allclose(acc, ra, rtol=1e-9, atol=1e-9 * np.abs(ra).max(), err_msg="dv/dt")
+    np.testing.assert_allclose(de, re, rtol=1e-9, atol=1e-9 * np.abs(re).max(), err_msg="de/dt")
+    bare, _, _ = _rates(pos, vel, rho, kind, m)
+    assert np.abs(acc - bare).max() > 1e-3 * np.abs(bare).max(), "the wall terms changed nothing"
+
+
+def test_wall_terms_vanish_between_fluid_particles():
+    # the wall α and the repulsion act in fluid–boundary pairs only: on fluid alone the rates
+    # are bitwise those without them
+    pos, vel, rho, kind, m = _random_set(12, boundary=0.0)
+    with_wall, de_w, _ = _rates(pos, vel, rho, kind, m, **WALL)
+    bare, de, _ = _rates(pos, vel, rho, kind, m)
+    np.testing.assert_array_equal(with_wall, bare)
+    np.testing.assert_array_equal(de_w, de)
+
+
+@pytest.mark.parametrize("wall", [{}, WALL], ids=["pressure and laminar", "wall alpha, repulsion"])
+def test_wall_forces_balance_the_fluid_momentum(wall):
+    # Newton's third law pair by pair: the force the fluid feels from the walls,
+    # Σ_fluid m_a dv_a/dt (the fluid–fluid pairs cancel), is minus the force on the walls
+    # (`boundary_forces`), to round-off
+    pos, vel, rho, kind, m = _random_set(13)
+    acc, _, (p, nbr, count, par) = _rates(pos, vel, rho, kind, m, **wall)
+    ids = np.flatnonzero(kind == BOUNDARY).astype(np.int64)
+    on_walls = boundary_forces(ids, pos, vel, rho, p, m, kind, nbr, count, par).sum(axis=0)
+    on_fluid = (m[kind == FLUID, None] * acc[kind == FLUID]).sum(axis=0)
+    scale = np.abs(m[:, None] * acc).sum()
+    np.testing.assert_allclose(on_fluid + on_walls, 0.0, atol=1e-12 * scale)
 
 
 def test_artificial_viscosity_of_an_approaching_pair():
