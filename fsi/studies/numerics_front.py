@@ -24,6 +24,21 @@ H = 0.3 m):
   collapsed Δt: the tank is open at the top, so it may stop when the liquid leaves over the
   walls (its end time and the particles over the walls are reported).
 
+Where the low-dissipation schemes (laminar viscosity, MLS, no δ-SPH) let liquid into a wall,
+at 10 f1, it is the contact line: the fluid particles at the free surface by a side wall
+(z = 0.25–0.30 m, fill 0.30 m), none from the bulk. The wall then acts as a wavemaker of
+a0/ω² = 1.5 mm stroke whose waves (λ = g/(2π f²) = 1.9 cm) the spacing cannot carry, so the
+contact line climbs the wall in pulses (up to 0.46 m/s) and drifts towards it, while the wall
+particles and the liquid there both have pressures near zero: the pushes of the wall and of
+the liquid on such a particle (each up to 48 m/s²) cancel to a few m/s², no more than the
+body force of ±4.9 m/s², nothing holds it off the wall, and it crosses the face, by up to
+0.17 dx at h = 3 dx (0.21 dx at 2.5 dx, 0.06 dx at 2 dx: the Wendland gradient vanishes at
+r ≪ h, so a wall of larger h is softer at the scale of a spacing). Candidates
+that answer it (`fsi.fluid.equations`, the wall terms): Monaghan's α in the fluid–wall pairs
+alone (``wall_alpha``; it also damps the flow along the walls), mDBC's pressure from a ghost
+node (``wall = "mdbc"``) and Monaghan's (1994) repulsive wall force (``wall_repulsion``,
+conservative, within r0 = 0.75 dx of a wall particle only).
+
 The targets (the free mode within 0.5 % of the period and 3× the physical damping, forced
 peak within 5 %, stable) are checked per candidate. The cost is the CPU time
 (time.process_time of the worker, one Numba thread) of each case's time loop and its
@@ -58,7 +73,8 @@ A = 0.1  # the dam-break column's width [m]
 def _scheme(h_ratio, viscosity="laminar", density="delta", **more) -> dict:
     """[fluid.numerics] fields of a candidate: Wendland kernel, the viscosity (laminar: the
     liquid's ν, no artificial viscosity; artificial: α = 0.01), the density treatment (δ-SPH
-    δ = 0.1 or MLS re-initialisation every 30 steps) and further fields."""
+    δ = 0.1 or MLS re-initialisation every 30 steps) and further fields (``wall_alpha``: the
+    walls' own α; ``wall_repulsion`` 0.01: D = 0.01 c0² = g H of the repulsive wall force)."""
     num = {"kernel": "wendland", "h_ratio": h_ratio, "viscosity": viscosity}
     num["alpha"] = 0.0 if viscosity == "laminar" else 0.01
     if density == "delta":
