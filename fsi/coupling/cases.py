@@ -76,12 +76,13 @@ def cylinder_tank_data(
     time_step: float = 2e-4,
     scheme: str = "staggered",
     initial_state: str = "hydrostatic",
+    load: str = "pressure",
     sound_speed: float | None = None,
     excitation: dict | None = None,
 ) -> dict:
     """The scene data of the cylindrical steel tank with its side wall deformable (clamped at
     the base, free at the top, the bottom rigid), water H = 8 m deep; ``spacing`` R/6 by
-    default."""
+    default; ``load`` the scene's coupling.load."""
     c = CYLINDER
     numerics = {"spacing": spacing, "kernel": "wendland"}
     if sound_speed is not None:
@@ -95,7 +96,7 @@ def cylinder_tank_data(
                   "material": {"E": c["E"], "nu": c["nu"], "density": c["rho"]},
                   "supports": {"bottom": "clamped", "top": "free"}}],
         "structure": {"numerics": {"analysis": "dynamic", "time_step": time_step}},
-        "coupling": {"scheme": scheme, "initial_state": initial_state},
+        "coupling": {"scheme": scheme, "initial_state": initial_state, "load": load},
         "output": {"interval": 10.0},
     }  # fmt: skip
     if excitation is not None:

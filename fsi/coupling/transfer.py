@@ -5,14 +5,17 @@ curved side wall of a cylinder tank, bound along its local normal) are bound onc
 start, to material points of the wall (`Structure.bind`): each keeps its material point ξ on the
 mid-surface and its signed distance d along the reference normal n0 (the first layer sits half
 a spacing behind the wet face, which is the tank's inner face; the mid-surface is a further t/2
-out). Eq. (25): every coupling step the particle is put where that fibre point is,
+out). Eq. (25): every coupling step the particle is put at its distance d behind the fibre
+point of the wall's face nearest to it, the lever ℓ = clip(d, −t/2, t/2),
 
-    x_p = ξ + u(ξ) + d (n0 + θ(ξ) × n0),   v_p = u̇(ξ) + d θ̇(ξ) × n0,
+    x_p = ξ + d n0 + u(ξ) + ℓ θ(ξ) × n0,   v_p = u̇(ξ) + ℓ θ̇(ξ) × n0,
 
-(the beam of a 2D scene: x_p = ξ + U + d n0 + d β t0; geometry = "nonlinear": the section
-turned exactly, d (cos β n0 + sin β t0)), so the wall's rotation moves the outer layers too.
-Particles beyond an edge of the wall follow the edge (a clamped edge: they stay), so the corner
-with a rigid side does not open.
+(the beam of a 2D scene: x_p = ξ + d n0 + U + ℓ β t0; geometry = "nonlinear": the section
+turned exactly, ℓ ((cos β − 1) n0 + sin β t0)): the layers behind the face translate with it
+and do not swing with the wall's rotation on the lever d, which would give a thin wall's
+boundary layers a tangential motion it does not have and hang the liquid on the shell's small
+rotational inertia (`fsi.structure.binding`). Particles beyond an edge of the wall follow the
+edge (a clamped edge: they stay), so the corner with a rigid side does not open.
 
 Initial state. The particle tank is generated on the scene's lattice and taken as the tank whose
 walls carry their static (hydrostatic) deflection — that deflection is a fraction of a spacing
@@ -53,15 +56,15 @@ against 1–2 kPa in the liquid beside it, the liquid 1.5–2.3 Δ off the face 
 the first peak 9 % (17 % at 2.5 mm) below the published solutions. The shipped parts take the
 particle force instead (load = "particle_force", `Fluid.wall_forces`): the fluid's force on
 each of the part's particles, the force that does hold the liquid there, applied at the
-particle's material point with its lever d (`Structure.set_point_forces`: the moment d t0·F
-of the linear kinematics; the turned section's lever is d t_β·F, which the d sin β |F| of the
-difference makes a distributed moment of a few per cent of the bending moment, against the
-opening). With it the plate's first peak is 3 % above their mean. The part's particles start
-at ρ0 (they stand beyond the column, `FluidSolver` gives them no head), so at t = 0 the
-particle force on the Antoci gate is 41 % of the hydrostatic one (31.2 against 75.9 N/m); the
-liquid presses them to it in 2 ms (2L/c0 = 5 ms), after which it swings between 56 and 97 N/m
-over 2–10 ms, 82 N/m (+8 %) on average (the gate made rigid, E = 1e11 Pa: the liquid runs
-against the particles until they carry it).
+particle's material point with its lever d, inside the part (`Structure.set_point_forces`:
+the moment d t0·F of the linear kinematics; the turned section's lever is d t_β·F, which the
+d sin β |F| of the difference makes a distributed moment of a few per cent of the bending
+moment, against the opening). With it the plate's first peak is 3 % above their mean. The
+part's particles start at ρ0 (they stand beyond the column, `FluidSolver` gives them no head),
+so at t = 0 the particle force on the Antoci gate is 41 % of the hydrostatic one (31.2 against
+75.9 N/m); the liquid presses them to it in 2 ms (2L/c0 = 5 ms), after which it swings between
+56 and 97 N/m over 2–10 ms, 82 N/m (+8 %) on average (the gate made rigid, E = 1e11 Pa: the
+liquid runs against the particles until they carry it).
 """
 
 from __future__ import annotations

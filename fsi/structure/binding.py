@@ -6,12 +6,24 @@ reference normal n0 (clipped to the part), and keeps its signed distance d along
 curved part (a cylindrical tank wall) ξ is the nearest point of the mid-surface, x = ξ + d n0(ξ)
 with n0(ξ) the mesh's own unit normal there (the cross product of the geometry's tangent
 vectors at ξ, oriented like the part's reference normal): :func:`project_curved`. It moves
-with the fibre through ξ: x = x0 + u(ξ) + d θ(ξ) × n0 for a shell (the fibre displacement
-u + ζ θ × e3, :mod:`fsi.structure.kinematics`), x0 + U + d β t0 for a beam (U + ζ β t,
-:mod:`fsi.structure.beam`). Forces F at the points are, by the virtual work F·δx, the
-consistent nodal loads f_u = Iᵀ F, f_θ = Iᵀ (d n0 × F) (beam: f_β = Iᵀ (d t0·F)), I being the
-interpolation matrix of the binding (:func:`interpolation_matrix`), so the power they put into
-the structure is exactly Σ F·v of the points.
+with the fibre through ξ: x = x0 + u(ξ) + ℓ θ(ξ) × n0 for a shell (the fibre displacement
+u + ζ θ × e3, :mod:`fsi.structure.kinematics`), x0 + U + ℓ β t0 for a beam (U + ζ β t,
+:mod:`fsi.structure.beam`), where the lever ℓ = d inside the part's thickness and ℓ = ±t/2, the
+nearer face's, beyond it: the fibre ends at the faces. A tank wall's boundary particles lie
+behind its wet face, 0.5–2.5 particle spacings out (they fill the kernel support), so with the
+lever d they would carry the wall's rotation multiplied by up to 2.5 dx/t (200 on a 10 mm
+steel wall at dx = 0.83 m): a tangential motion the wall does not have, which moves the liquid
+with the lag of a partitioned step and, loaded back by d n0 × F, hangs the liquid's inertia on
+the shell's rotational inertia ρs t³/12 by the lever d². Measured on the coupled steel cylinder
+(`fsi.studies.cylinder_flexible`, c0 = 1480 m/s, R/dx = 6, Δt_s = 2e-5 s, at rest): with the
+lever d the particle-force coupling diverges within 1 ms and the pressure coupling's breathing
+grows ×20 in 10 ms; with ℓ the particle-force coupling's breathing stays below 0.05 mm, a tenth
+of the static hoop deflection, over 0.06 s (the pressure coupling still grows, ×2 in 5 ms:
+`fsi.coupling.scheme`).
+Forces F at the points are, by the virtual work F·δx, the consistent nodal loads f_u = Iᵀ F,
+f_θ = Iᵀ (ℓ n0 × F) (beam: f_β = Iᵀ (ℓ t0·F)), I being the interpolation matrix of the binding
+(:func:`interpolation_matrix`), so the power they put into the structure is exactly Σ F·v of
+the points.
 """
 
 from __future__ import annotations
@@ -27,8 +39,10 @@ class Binding:
     """Spatial points bound to material points of a part: their reference positions ``x0``
     (M,3), the material points ξ (M,3) on the mid-surface in cells ``cells``, the signed
     distance ``offset`` (M,) along the reference normal ``normal`` (M,3, towards the liquid)
-    and the reference tangent ``tangent`` (M,3; the beam's axis). A point beyond an edge keeps
-    its tangential distance from ξ and moves with the fibre at ξ."""
+    and the reference tangent ``tangent`` (M,3; the beam's axis), and the ``lever`` (M,) of the
+    fibre point it moves with: the offset clipped to the part's half thickness (module
+    docstring). A point beyond an edge keeps its tangential distance from ξ and moves with the
+    fibre at ξ."""
 
     part: str
     x0: np.ndarray
@@ -37,6 +51,7 @@ class Binding:
     offset: np.ndarray
     normal: np.ndarray
     tangent: np.ndarray
+    lever: np.ndarray
     matrix: object = None  # the sparse interpolation matrix, built on first use
 
 
@@ -70,7 +85,16 @@ def bind(part, points, offset=None) -> Binding:
         off,
         np.tile(n0, (len(xi), 1)),
         np.tile(np.asarray(m.sm.e1_ref(x[:1])[0], float), (len(xi), 1)),
+        fibre_lever(part, off),
     )
+
+
+def fibre_lever(part, offset: np.ndarray) -> np.ndarray:
+    """The lever ℓ of points at signed distances ``offset`` from the mid-surface: the offset
+    within ±t/2, the nearer face's ±t/2 beyond (module docstring)."""
+    t = part.model.mat.t
+    half = 0.5 * float(getattr(t, "value", t))
+    return np.clip(offset, -half, half)
 
 
 def _bind_curved(part, pts, offset) -> Binding:
@@ -85,7 +109,8 @@ def _bind_curved(part, pts, offset) -> Binding:
     e1 = e1 - np.sum(e1 * n0, axis=1)[:, None] * n0
     e1 /= np.linalg.norm(e1, axis=1)[:, None]
     rest = pts - xi - d[:, None] * n0
-    return Binding(part.name, xi + off[:, None] * n0 + rest, xi, cells, off, n0, e1)
+    lever = fibre_lever(part, off)
+    return Binding(part.name, xi + off[:, None] * n0 + rest, xi, cells, off, n0, e1, lever)
 
 
 #: nearest cells (by centre) searched for each point's foot on a curved part
@@ -164,7 +189,7 @@ def surface_state(part, binding: Binding, state) -> tuple[np.ndarray, np.ndarray
     ``state`` of the part; v None: the positions only (velocities None)."""
     u_d, r_d = _eval_fields(part, state[0], binding)
     u_v, r_v = (None, None) if state[1] is None else _eval_fields(part, state[1], binding)
-    d, n0, t0 = binding.offset[:, None], binding.normal, binding.tangent
+    d, n0, t0 = binding.lever[:, None], binding.normal, binding.tangent
     if part.model.cell == "interval":  # beam in the x-z plane: U = (u_x, u_z), β scalar
 
         def plane(u):
@@ -189,7 +214,7 @@ def point_loads(part, binding: Binding, forces) -> tuple[np.ndarray, np.ndarray]
     if binding.matrix is None:
         binding.matrix = interpolation_matrix(part, binding)
     F = np.asarray(forces, dtype=float)
-    d = binding.offset
+    d = binding.lever
     if part.model.cell == "interval":
         g = [F[:, 0], F[:, 2], d * np.sum(binding.tangent * F, axis=1)]
     else:

@@ -44,6 +44,39 @@ def test_binding_on_the_cylinder_is_the_radial_projection():
     np.testing.assert_allclose(above.x0[0], [0.0, 4.8, C["height"] + 0.3], atol=1e-9)
 
 
+def test_points_behind_the_wall_move_with_its_outer_face():
+    """A point beyond the wall's thickness (the boundary particles' layers, up to 2.5 dx behind
+    the wet face) moves as the fibre's end on the nearer face, u + (±t/2) θ × n0, not on its
+    own lever d (fsi.structure.binding): for any wall state, the point 2 m out and the point
+    on the outer face at its foot have the same displacement (to 1e-9: the foot found again by
+    the projection), and a point
+    inside the thickness (d = t/4, towards the liquid) keeps its own lever."""
+    from dolfinx import fem
+
+    from fsi.structure.binding import bind, surface_state
+    from fsi.structure.parts import wall_part
+
+    scene = cylinder_tank_scene()
+    part = wall_part(scene.walls[0], scene, "reduced", fake_fluid=True)
+    rm, t = C["R"] + C["t"] / 2, C["t"]
+    th, z = np.radians([10.0, 100.0, 250.0]), np.array([1.0, 4.0, 7.5])
+    radial = np.column_stack([np.cos(th), np.sin(th), 0 * th])
+    foot = np.column_stack([rm * radial[:, :2], z])
+    far = bind(part, foot + 2.0 * radial)
+    face, inner = (bind(part, far.xi, offset=d) for d in (-t / 2, t / 4))
+    rng = np.random.default_rng(3)
+    state = (rng.standard_normal(fem.Function(part.model.V).x.array.size), None)
+    moved = {k: surface_state(part, b, state)[0] - b.x0 for k, b in
+             {"far": far, "face": face, "inner": inner}.items()}  # fmt: skip
+    scale = np.abs(moved["face"]).max()
+    assert np.abs(moved["far"] - moved["face"]).max() < 1e-9 * scale, (
+        "a point behind the wall swings on its own lever"
+    )
+    assert np.abs(moved["inner"] - moved["face"]).max() > 1e-6 * np.abs(moved["face"]).max(), (
+        "a point inside the thickness lost its lever"
+    )
+
+
 def _at_rest(elements: int, grading: float, duration: float) -> tuple[np.ndarray, float]:
     """The coupled tank at rest (hydrostatic initial state, R/dx = 6), sampled every 2 ms from
     0.02 s to ``duration``: (the time-mean hoop force N_θ over N_θ = p R of the membrane
