@@ -18,11 +18,26 @@ One structure step t_n → t_{n+1} = t_n + Δt_s (the structure's own step, scen
 - ``staggered`` (conventional serial staggering, CSS): the wall is predicted at t_{n+1} by
   d^P = d_n + Δt v_n + Δt²/2 a_n, v^P = v_n + Δt a_n; the fluid sub-cycles to t_{n+1} with its
   wall particles moved along the straight line between the wall at t_n and the prediction
-  (eq. 25 at every sub-step); the wet-face pressure is sampled after every sub-step and its
+  (eq. 25 at every sub-step) at that chord's velocity (x^P − x_n)/Δt (below); the wet-face
+  pressure is sampled after every sub-step and its
   time average over the step (trapezoidal rule) P̄ is the load of the structure's Newmark step
   to t_{n+1}, f = −Q·P̄. One fluid pass per structure step: cheap, and stable as long as the
   weak compressibility keeps the added mass small over a step (`shared/reference/added_mass.md`:
   the group ρf c0 Δt / (ρs t)); the default.
+
+The wall particles' velocity. The fluid's integrator holds the wall particles where they were
+put for a whole sub-step and reads their velocity in the continuity equation (5) and the
+viscous term; the liquid is compressed by the wall motion it integrates, Σ v Δt_f. They are
+given the velocity of the chord they move along, so that this sum is the wall's displacement
+over the structure step. The wall's own velocity interpolated between v_n and v^P instead
+gives the particle placed at t_n the velocity v_n for a step in which the wall moves by
+Δt (v_n + v^P)/2: the liquid is compressed half a structure step late, which on a liquid
+spring stiffer than the wall is negative damping. Measured on the steel cylinder
+(`fsi.studies.cylinder_flexible`, c0 = 1480 m/s, Δt_s = 2e-5 s, one fluid step per structure
+step, particle-force load, 0.1 g pulse): with the interpolated velocity the wall's 600–850 Hz
+wet modes grow ×2 every 10 ms (the high-frequency part of the wall load F_x from 1 kN rms to
+1.3 MN by 0.11 s); with the chord's velocity it stays at 1–2 kN rms over 0.1 s, the level of
+the same tank with a wall 100 times stiffer.
 
 The load on the wall (``coupling.load``): "pressure", the paper's transfer (eqs. 26–28): the
 wet-face pressure sampled from the fluid, f = −Q·P; or "particle_force", the fluid's force on
@@ -32,7 +47,11 @@ the interpolation that moves the particle (`Structure.set_point_forces`): then t
 fluid receives from the wall particles and the power the structure receives from the fluid
 are the same sum Σ F·v, step by step — the transfer is conservative, whereas the sampled
 pressure and the wall particles' force differ by the wall's discretisation error (5 % at
-H/dx = 15, first order in dx; `tests/coupling`) and can feed energy into the wall.
+H/dx = 15, first order in dx; `tests/coupling`) and can feed energy into the wall. Measured on
+the steel cylinder at c0 = 1480 m/s (the liquid's breathing stiffness ρ c0² 2/R ten times the
+wall's hoop stiffness E t/R²): with the pressure load the wall's displacement grows ×2 to ×4
+every 10 ms, at rest and after a pulse, whichever velocity the wall particles carry; with the
+particle force it stays bounded (`fsi.studies.cylinder_flexible` takes it).
 
 The structure's Newmark step must damp its unresolved high modes (the shear and membrane modes
 of the shell, ω Δt_s ≫ 1): the average-acceleration rule (γ = ½) keeps them undamped, their
@@ -161,7 +180,7 @@ class CoupledScheme:
             c = time.perf_counter()
             a = (fl.time - t0) / dt
             for w in self.wet:
-                displacement_to_fluid(fl, w, *m0[w.side].wall_towards(m1[w.side], a))
+                displacement_to_fluid(fl, w, *m0[w.side].wall_towards(m1[w.side], a, dt))
             spent[0] += time.perf_counter() - c
 
         def after(fl):

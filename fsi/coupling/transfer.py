@@ -118,29 +118,31 @@ class WetSide:
 
 @dataclass
 class SurfaceMotion:
-    """Positions and velocities of a side's particles and pressure points at one instant."""
+    """Positions of a side's particles and pressure points at one instant."""
 
     x: np.ndarray
-    v: np.ndarray
     xp: np.ndarray
 
     @classmethod
     def of(cls, structure: Structure, wet: WetSide, state, reference=None) -> SurfaceMotion:
-        """The motion of a part state; with ``reference`` (the static state's motion) the
-        positions are taken relative to it, x0 + (x − x_ref) (module docstring). The pressure
-        points need their positions only."""
-        x, v = structure.surface_state(wet.particles, state)
+        """The positions of a part state (d, v); with ``reference`` (the static state's
+        motion) taken relative to it, x0 + (x − x_ref) (module docstring)."""
+        x, _ = structure.surface_state(wet.particles, (state[0], None))
         xp, _ = structure.surface_state(wet.pressure_points, (state[0], None))
         if reference is not None:
             x = x - reference.x + wet.particles.x0
             xp = xp - reference.xp + wet.pressure_points.x0
-        return cls(x, v, xp)
+        return cls(x, xp)
 
-    def wall_towards(self, other: SurfaceMotion, a: float) -> tuple[np.ndarray, np.ndarray]:
-        """The particles' (x, v) linearly interpolated, (1 − a)·self + a·other (the wall
-        inside a structure step)."""
-        b = 1.0 - a
-        return b * self.x + a * other.x, b * self.v + a * other.v
+    def wall_towards(
+        self, other: SurfaceMotion, a: float, dt: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The particles inside a structure step of length ``dt`` from this motion to
+        ``other``, at the fraction ``a`` of it: on the chord, (1 − a)·self + a·other, with the
+        chord's velocity (other − self)/dt, the rate of the motion they are given, so that the
+        wall motion the liquid integrates over the step (continuity, eq. 5) is the wall's
+        (`fsi.coupling.scheme`)."""
+        return (1.0 - a) * self.x + a * other.x, (other.x - self.x) / dt
 
     def points_towards(self, other: SurfaceMotion, a: float) -> np.ndarray:
         """The pressure points' positions, interpolated as in `wall_towards`."""
