@@ -201,8 +201,9 @@ class CoupledModel:
         sides = [w.side for w in scene.walls]
         both = [wp.name for wp in scene.wet_parts]  # wet on both faces (fsi.coupling.transfer)
         self.scheme = CoupledScheme(
-            self.fluid.fluid, structure, sides + both, scene.coupling, both=both, h=scene.derived.h
-        )
+            self.fluid.fluid, structure, sides + both, scene.coupling, both=both,
+            h=scene.derived.h, spacing=scene.fluid.numerics.spacing,
+        )  # fmt: skip
         self.structure = StructureModel(
             scene, structure, initial=lambda _: self.scheme.initialise()
         )

@@ -69,8 +69,9 @@ class Structure(Protocol):
     @property
     def time_step(self) -> float: ...
 
-    def bind(self, points, part=None, offset=None) -> Bound:
-        """Bind spatial points to material points of a part."""
+    def bind(self, points, part=None, offset=None, patch=None) -> Bound:
+        """Bind spatial points to material points of a part (``patch``: each moving with, and
+        loading, the square of that side about its foot)."""
 
     def pressure_binding(self, part=None) -> Bound:
         """The points where the part takes its pressure (the wet face), bound."""

@@ -42,8 +42,11 @@ the same tank with a wall 100 times stiffer.
 The load on the wall (``coupling.load``): "pressure", the paper's transfer (eqs. 26–28): the
 wet-face pressure sampled from the fluid, f = −Q·P; or "particle_force", the fluid's force on
 each wall particle (`Fluid.wall_forces`, the reaction of what the particle exerts on the fluid
-in eq. 4) applied at the particle's material point as consistent nodal loads, the transpose of
-the interpolation that moves the particle (`Structure.set_point_forces`): then the power the
+in eq. 4) spread, on a tank wall, over the patch of one particle spacing square about the
+particle's material point (`fsi.structure.binding.patch_matrix`: a thin wall's bending length
+can be far below the spacing, and loaded at points it dimples under each particle) as consistent
+nodal loads, the transpose of the interpolation that moves the particle with the patch's mean
+motion (`Structure.set_point_forces`): then the power the
 fluid receives from the wall particles and the power the structure receives from the fluid
 are the same sum Σ F·v, step by step — the transfer is conservative, whereas the sampled
 pressure and the wall particles' force differ by the wall's discretisation error (5 % at
@@ -101,10 +104,13 @@ class CouplingDivergedError(RuntimeError):
 class CoupledScheme:
     """The coupled fluid + structure of a scene; `step` advances one structure step."""
 
-    def __init__(self, fluid: Fluid, structure: Structure, sides, config, both=(), h=0.0):
+    def __init__(
+        self, fluid: Fluid, structure: Structure, sides, config, both=(), h=0.0, spacing=None
+    ):
         """``sides``: the wet parts by name (a tank side, or a [[wet_part]]); ``both``: those of
         them wet on both faces, loaded by the pressure jump and sampled the smoothing length
-        ``h`` off their faces (`transfer.WetSide`)."""
+        ``h`` off their faces (`transfer.WetSide`); ``spacing``: the particle spacing, the
+        side of the wall patch each particle stands for under load = "particle_force"."""
         if not isinstance(fluid, Fluid) or not isinstance(structure, Structure):
             raise TypeError("CoupledScheme needs a coupling.Fluid and a coupling.Structure")
         self.fluid, self.structure, self.config = fluid, structure, config
@@ -114,9 +120,10 @@ class CoupledScheme:
         self.setup_s: dict = {}
         self.iterations: list[int] = []
         t0 = time.perf_counter()
+        patch = spacing if config.load == "particle_force" else None
         self.wet = [
-            WetSide.build(fluid, structure, s, 2, h) if s in both else WetSide.build(
-                fluid, structure, s) for s in sides
+            WetSide.build(fluid, structure, s, 2 if s in both else 1, h if s in both else 0.0,
+                          patch) for s in sides
         ]  # fmt: skip
         self._p_last, self._ref = {}, {}
         self.timers["transfer"] += time.perf_counter() - t0

@@ -15,7 +15,11 @@ turned exactly, ℓ ((cos β − 1) n0 + sin β t0)): the layers behind the face
 and do not swing with the wall's rotation on the lever d, which would give a thin wall's
 boundary layers a tangential motion it does not have and hang the liquid on the shell's small
 rotational inertia (`fsi.structure.binding`). Particles beyond an edge of the wall follow the
-edge (a clamped edge: they stay), so the corner with a rigid side does not open.
+edge (a clamped edge: they stay), so the corner with a rigid side does not open. Under
+load = "particle_force" each particle of a tank wall stands for the wall patch of one particle
+spacing square about its foot: it moves with the patch's mean motion and its force loads the
+patch, the transpose (`fsi.structure.binding.patch_matrix`), so the liquid meets the wall's
+compliance under a distributed load, not the dimple a point load makes in a thin wall.
 
 Initial state. The particle tank is generated on the scene's lattice and taken as the tank whose
 walls carry their static (hydrostatic) deflection — that deflection is a fraction of a spacing
@@ -57,7 +61,9 @@ the first peak 9 % (17 % at 2.5 mm) below the published solutions. The shipped p
 particle force instead (load = "particle_force", `Fluid.wall_forces`): the fluid's force on
 each of the part's particles, the force that does hold the liquid there, applied at the
 particle's material point with its lever d, inside the part (`Structure.set_point_forces`:
-the moment d t0·F of the linear kinematics; the turned section's lever is d t_β·F, which the
+the moment d t0·F of the linear kinematics; at its foot, not spread over a patch as on a tank
+wall: the part is several spacings thick, `fsi check`, so its bending length exceeds the
+spacing; the turned section's lever is d t_β·F, which the
 d sin β |F| of the difference makes a distributed moment of a few per cent of the bending
 moment, against the opening). With it the plate's first peak is 3 % above their mean. The
 part's particles start at ρ0 (they stand beyond the column, `FluidSolver` gives them no head),
@@ -92,10 +98,18 @@ class WetSide:
 
     @classmethod
     def build(
-        cls, fluid: Fluid, structure: Structure, side: str, faces: int = 1, standoff: float = 0.0
+        cls,
+        fluid: Fluid,
+        structure: Structure,
+        side: str,
+        faces: int = 1,
+        standoff: float = 0.0,
+        patch: float | None = None,
     ) -> WetSide:
         """``faces`` = 2: wet on both faces, each sampled ``standoff`` (h) off its face into
-        the liquid (module docstring)."""
+        the liquid (module docstring); ``patch``: each particle of a wall (``faces`` = 1) moves
+        with, and loads, the square of that side about its foot (the particle spacing, load =
+        "particle_force")."""
         ids = fluid.wall_particles(side)
         if len(ids) == 0:
             raise ValueError(f"the fluid has no boundary particles on side {side!r}")
@@ -105,7 +119,8 @@ class WetSide:
             mid = np.concatenate([face.xi, face.xi])
             off = face.offset + standoff
             face = structure.bind(mid, side, offset=np.concatenate([off, -off]))
-        return cls(side, ids, structure.bind(pos, side), face, faces)
+        patch = patch if faces == 1 else None
+        return cls(side, ids, structure.bind(pos, side, patch=patch), face, faces)
 
     def load(self, p: np.ndarray) -> np.ndarray:
         """The pressure the part takes from the sampled face pressures: p itself, or the jump

@@ -55,12 +55,67 @@ class Binding:
     matrix: object = None  # the sparse interpolation matrix, built on first use
 
 
-def bind(part, points, offset=None) -> Binding:
+def bind(part, points, offset=None, patch=None) -> Binding:
     """Bind spatial points (M,3) to material points of a part: each is projected along the
     reference normal n0 onto the mid-surface (clipped to the part, so points beyond an edge
     follow the edge) and keeps its signed distance d along n0 (``offset``: given instead, a
     number or (M,) array); on a curved part onto its nearest point, along the local normal
-    (:func:`project_curved`)."""
+    (:func:`project_curved`). ``patch`` [m]: each point stands for the square of that side
+    about its foot (a segment on a beam) and moves with the patch's mean motion
+    (:func:`patch_matrix`)."""
+    b = _bind(part, points, offset)
+    if patch is not None:
+        b.matrix = patch_matrix(part, b, patch)
+    return b
+
+
+#: sample points along each side of a point's patch (:func:`patch_matrix`)
+PATCH_SAMPLES = 3
+
+
+def patch_matrix(part, b: Binding, size: float, k: int = PATCH_SAMPLES):
+    """The interpolation matrix of points that stand for the square patches of side ``size``
+    about their feet (tangents t1 = ``b.tangent``, t2 = n0 × t1; a segment along t1 on a beam):
+    the mean of the matrix rows of the patch's k × k sample points, the centres of its k × k
+    sub-squares, each found on the mid-surface again (clipped to the part).
+
+    A force F at a point then loads the wall as the traction F/size² spread over the patch
+    (midpoint rule), and the point moves with the patch's mean displacement: the transpose of
+    that load, so the power Σ F·v is the same on both sides. Why: the boundary particles of a
+    tank wall stand a particle spacing apart, and a thin wall's bending length
+    √(R t)/(3(1 − ν²))^¼ (0.17 m for the 10 mm steel cylinder of R = 5 m) can be much smaller:
+    loaded at the particles' feet, a fine enough shell mesh dimples under each particle and the
+    particles, which read the wall at their feet, see the dimples' compliance, not the wall's.
+    Measured on that tank coupled at R/dx = 6 (`fsi.studies.cylinder_flexible`, the wall
+    load's free vibration after a base pulse): with the particles at their feet 1.6 % below
+    the potential flow's impulsive frequency on 40 x 13 cells and 10 % below on 48 x 16 (whose
+    nodes stand 0.33 m apart around), with the patches 2.4 % below on 48 x 16; the mean hoop
+    force at z = 2 m at rest 10.6 % and 3.1 % above the membrane p R."""
+    import scipy.sparse as sp
+
+    s = ((np.arange(k) + 0.5) / k - 0.5) * size
+    t1 = b.tangent
+    if part.model.cell == "interval":
+        shifts = [a * t1 for a in s]
+    else:
+        t2 = np.cross(b.normal, t1)
+        shifts = [a * t1 + c * t2 for a in s for c in s]
+    n, npts = len(shifts), len(b.xi)
+    samples = _bind(part, np.concatenate([b.xi + d for d in shifts]), 0.0)  # row q·M + i
+    matrix = interpolation_matrix(part, samples)  # rows c·(n M) + q·M + i
+    ncomp = matrix.shape[0] // (n * npts)
+    rows = np.arange(ncomp * npts)
+    comp, i = np.divmod(rows, npts)
+    cols = comp[:, None] * n * npts + np.arange(n)[None, :] * npts + i[:, None]
+    mean = sp.csr_matrix(
+        (np.full(cols.size, 1.0 / n), (np.repeat(rows, n), cols.ravel())),
+        shape=(ncomp * npts, ncomp * n * npts),
+    )
+    return (mean @ matrix).tocsr()
+
+
+def _bind(part, points, offset=None) -> Binding:
+    """:func:`bind` of points at their feet."""
     m = part.model
     pts = np.atleast_2d(np.asarray(points, dtype=float))
     x = m.mesh.geometry.x

@@ -169,10 +169,10 @@ class ShellSolver:
             v[:, AXES[ax]] = nm.v.array[d]
         return X + u, v
 
-    def bind(self, points, part: str | None = None, offset=None) -> Binding:
-        """Bind spatial points (M,3) to material points of a flat part
-        (:func:`fsi.structure.binding.bind`)."""
-        return bound.bind(self._part(part), points, offset)
+    def bind(self, points, part: str | None = None, offset=None, patch=None) -> Binding:
+        """Bind spatial points (M,3) to material points of a part, each standing for the
+        square of side ``patch`` about its foot if given (:func:`fsi.structure.binding.bind`)."""
+        return bound.bind(self._part(part), points, offset, patch)
 
     def pressure_binding(self, part: str | None = None) -> Binding:
         """The dof points of the part's pressure space, bound with the offset t/2 towards the

@@ -232,12 +232,14 @@ def test_paper_tank_static_state_matches_the_structure_alone():
         assert abs(got["max_deflection_at"][2] - ref["max_deflection_at"][2]) < 0.6
 
 
+@pytest.mark.parametrize("patch", [None, 0.05])
 @pytest.mark.parametrize("dim", [2, 3])
-def test_particle_forces_do_the_work_of_the_particles(dim):
+def test_particle_forces_do_the_work_of_the_particles(dim, patch):
     """load = "particle_force": the nodal loads of forces F at bound points are the transpose
     of the map that moves the points, so for any wall velocity v̇ the power f·ḋ the structure
     receives equals Σ F·v of the points (to round-off) — the transfer neither makes nor loses
-    energy."""
+    energy; so too with each point standing for the wall patch of the particle spacing about
+    its foot (``patch``), whose mean motion a rigid translation of the wall leaves exact."""
     from fsi.structure.solver import ShellSolver
 
     if dim == 2:
@@ -258,7 +260,7 @@ def test_particle_forces_do_the_work_of_the_particles(dim):
     x = scene.tank.length + np.array([0.025, 0.075])
     pts = np.array([[xi, rng.uniform(0, 0.4) if dim == 3 else 0.0, rng.uniform(-0.05, 0.55)]
                     for xi in x for _ in range(40)])  # fmt: skip
-    b = s.bind(pts, "x+")
+    b = s.bind(pts, "x+", patch=patch)
     n = s.parts[0].integrator.d.array.size
     vel = rng.standard_normal(n)
     _, v_pts = s.surface_state(b, (np.zeros(n), vel))
@@ -270,6 +272,12 @@ def test_particle_forces_do_the_work_of_the_particles(dim):
     work_points = np.sum(F * v_pts)
     assert abs(work_structure - work_points) < 1e-10 * np.abs(F * v_pts).sum()
     assert np.allclose(s.interface_force("x+")["nodal"], F.sum(axis=0))
+    V = s.parts[0].model.V
+    translation = np.zeros(n)
+    translation[np.asarray(V.sub(0).sub(0).collapse()[1])] = 1.0  # u_x = 1 everywhere
+    x, _ = s.surface_state(b, (translation, None))
+    np.testing.assert_allclose(x - b.x0, np.tile([1.0, 0.0, 0.0], (len(pts), 1)), atol=1e-9,
+                               err_msg="a rigid translation does not move the points")  # fmt: skip
 
 
 def test_particle_force_load_on_the_elastic_plate(tmp_path):
