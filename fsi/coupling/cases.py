@@ -77,12 +77,14 @@ def cylinder_tank_data(
     scheme: str = "staggered",
     initial_state: str = "hydrostatic",
     load: str = "pressure",
+    newmark_gamma: float | None = None,
     sound_speed: float | None = None,
     excitation: dict | None = None,
 ) -> dict:
     """The scene data of the cylindrical steel tank with its side wall deformable (clamped at
     the base, free at the top, the bottom rigid), water H = 8 m deep; ``spacing`` R/6 by
-    default; ``load`` the scene's coupling.load."""
+    default; ``load`` the scene's coupling.load; ``newmark_gamma`` γ with β = (γ + ½)²/4
+    (None: the coupled default)."""
     c = CYLINDER
     numerics = {"spacing": spacing, "kernel": "wendland"}
     if sound_speed is not None:
@@ -99,6 +101,10 @@ def cylinder_tank_data(
         "coupling": {"scheme": scheme, "initial_state": initial_state, "load": load},
         "output": {"interval": 10.0},
     }  # fmt: skip
+    if newmark_gamma is not None:
+        data["structure"]["numerics"].update(
+            newmark_gamma=newmark_gamma, newmark_beta=(newmark_gamma + 0.5) ** 2 / 4
+        )
     if excitation is not None:
         data["excitation"] = excitation
     return data

@@ -10,28 +10,52 @@ impulsive period: the pulse's spectrum lies mostly below 2/T_p = 40 Hz), then vi
 
 Sound speed. The liquid's acoustic cos θ mode, f_ac = (c0/2π) √((j'11/R)² + (π/2H)²), should lie
 well above the impulsive frequency (13 Hz), or the added mass grows (by about (f/f_ac)²):
-c0 = 1480 m/s, water's, puts it at 98 Hz (the wet frequency −0.6 %), 1000 m/s at 66 Hz
-(−1.2 %). Measured here: those runs do not stay bounded. The wall's axisymmetric (breathing)
-displacement grows from t ≈ 0.02 s, to centimetres by 0.04–0.06 s: staggered at c0 = 1480 m/s,
-Δt_s = 2e-5 s (ρ c0 Δt_s/(ρs t) = 0.38) and at 1000 m/s, 1e-5 s (0.13), and implicit
-(Aitken, 3 iterations a step, converged) at 1000 m/s, 1e-4 s, so it is not the partitioned
-step's added-mass instability alone; the tank at rest grows the same way (no pulse), a wall
-100 times stiffer does not. At c0 = 300 m/s, Δt_s = 2e-5 s (0.076) the run stays
-bounded; f_ac is then 19.9 Hz, close enough to the impulsive mode that the liquid's
-compressibility lowers its frequency by 13 %, so the coupled frequency is compared with the
-potential-flow solution at the same c0 (κ = ω/c0, `fsi.coupling.cylinder_added_mass`; 11.30 Hz
-on the run's own shell mesh), and the code's incompressible formula through the ratio of the
-incompressible to the compressible potential-flow frequency (the code itself cannot see c0).
+c0 = 1480 m/s, water's (the default), puts it at 98 Hz (the wet frequency −0.5 %); at
+c0 = 300 m/s it is 19.9 Hz and the wet frequency 13 % lower. The coupled frequency is compared
+with the potential-flow solution at the run's c0 (κ = ω/c0, `fsi.coupling.cylinder_added_mass`,
+on the run's own shell mesh) and with the code's incompressible formula, also carried to c0 by
+the ratio of the compressible to the incompressible potential-flow frequency (the code cannot
+see c0).
+
+At water's sound speed the liquid's breathing stiffness ρ c0² 2/R (8.8e8 Pa/m) is ten times the
+wall's hoop stiffness E t/R² (8.4e7 Pa/m), and three things of the transfer that a softer liquid
+forgives matter (each measured on this tank, Δt_s = 2e-5 s, staggered): the wall particles
+move with the wall's face, not on the lever of their distance behind it
+(`fsi.structure.binding`: with it the run diverges within 1 ms); they carry the velocity of
+the chord they move along in a structure step (`fsi.coupling.scheme`: with the wall's velocity
+interpolated instead, its 600–850 Hz wet modes grow ×2 every 10 ms); and the load is the
+particle force (``--load``, coupling.load = "particle_force": the sampled pressure is not the
+transpose of the particles' motion and feeds the wall, which grows ×2–×4 every 10 ms), each
+particle standing for the wall patch of one spacing square (`patch_matrix`: at its foot, on
+48 x 16 cells, the wall dimples under each particle, the bending length 0.17 m against the
+spacing 0.83 m, and the frequency reads 10 % low). The wall's Newmark step is γ = 0.75,
+β = (γ + ½)²/4 (``--newmark-gamma``): its numerical damping ratio (γ − ½) ω Δt_s / 2 is 2e-4 at
+the impulsive mode and 1 % at the 610 Hz wet mode, which with the coupled default γ = 0.6
+(0.4 %) grows slowly after the pulse (the wall load's part above 40 Hz 2 kN rms at 0.05 s,
+8 kN at 0.2 s, 21 kN at 0.25 s; with γ = 0.75 it stays at 1–2 kN over the 0.3 s, and the
+fitted frequencies agree to 0.1 %).
+
+Measured (R/dx = 6, 1330 + 1676 particles, 48 x 16 quadratic cells graded 10:1, 19008 dofs,
+c0 = 1480 m/s, Δt_s = 2e-5 s, 0.1 g pulse, 0.3 s; `benchmarks/results/cylinder_flexible`):
+the free vibration of u_c at 12.28 Hz (damping 4.9 %), of the wall load at 12.50 Hz, against
+the potential flow's 12.81 Hz at c0 (−4.1 %, −2.4 %; 12.88 Hz incompressible) and the code's
+13.30 Hz (−7.7 %; the potential flow itself is 3.7 % below the code on this mesh). Peaks over
+the pulse and the first free period against the code's rigid impulsive pressure times S(t):
+wall load 0.88, overturning moment of the wall pressure 1.04, cos θ hoop force at z = 2 m
+0.91 (3.0 MPa of hoop stress against the code's 3.3 MPa, on 30.3 MPa at rest, the membrane
+p R/t 29.4 MPa: +3.1 %).
 
 Measured: the cos θ part u_c = (u_x(R, 0, z) + u_x(−R, 0, z))/2 of the wall's radial
 displacement at the surface level z = H, from which the free vibration's frequency is fitted
-(low-passed at 25 Hz, zero phase: the liquid's higher acoustic modes ring at 50–80 Hz; then a damped
-cosine plus a linear drift, for the slow sloshing, least squares over the free part);
+(low-passed at 25 Hz, zero phase: the liquid's higher acoustic modes ring above it; then a
+damped cosine plus a linear drift, for the slow sloshing, least squares over the free part);
 the liquid's load on the wall along x (base shear of the wall) and its overturning moment about
-the base; the hoop force at θ = π (the wall that pushes the liquid) at z = 2 m, less its
-static value. The code's counterparts (EN 1998-4 A.3.2.2, Malhotra et al. 2000): the rigid
-tank's impulsive pressure C_i(1, ζ) ρ H cos θ (eq. A.2) times the pseudo-acceleration S(t) of
-the impulsive mode (an undamped oscillator at the reference frequency under the pulse):
+the base; the hoop force's cos θ part at θ = π (the wall that pushes the liquid), averaged
+over the band |z − 2 m| < dx/2, less its value at rest, and its mean at rest against the
+membrane ρ g (H − z) R (hoop stress N/t). The code's counterparts (EN 1998-4 A.3.2.2,
+Malhotra et al. 2000): the rigid tank's impulsive pressure C_i(1, ζ) ρ H cos θ (eq. A.2)
+times the pseudo-acceleration S(t) of the impulsive mode (an undamped oscillator at the
+reference frequency under the pulse):
 base shear m_i S(t), overturning moment of the wall pressure I_w S(t),
 I_w = π ρ R H³ ∫ C_i(1, ζ) ζ dζ, hoop force C_i(1, ζ) ρ H R S(t); their peaks compared over
 the pulse and the first free period.
@@ -71,8 +95,12 @@ def pulse(a0: float, length: float, duration: float) -> tuple[np.ndarray, np.nda
 class WallHistory:
     """The wall's quantities of the coupled model (a quantity to record): the radial
     displacement at θ = 0 and π at the liquid's level and the wall's top, the liquid's load F_x
-    on the wall, its overturning moment about the base −∫ p e3_x z dA, and the hoop force at
-    (−R_m, 0, Z_HOOP)."""
+    on the wall, its overturning moment about the base (load = "pressure": −∫ p e3_x z dA;
+    "particle_force": Σ z F_x over the wall particles, the load the wall takes), and the hoop
+    force N_θ(θ) ≈ N0 + N1 cos θ about Z_HOOP: its mean N0 and cos θ coefficient N1 over the
+    band |z − Z_HOOP| < dx/2, the fluid's particle spacing (the particle forces are point
+    loads a spacing apart, between which the local membrane force swings by tens of per cent:
+    −30 % at a point on 40 x 13 cells)."""
 
     def __call__(self, model) -> list:
         import ufl
@@ -80,27 +108,34 @@ class WallHistory:
 
         part = model.scheme.structure.parts[0]
         m = part.model
-        if not hasattr(self, "_d"):  # the forms and the expression compiled once, on the first call
+        pressure = model.scene.coupling.load == "pressure"
+        if not hasattr(self, "_d"):  # the forms compiled once, on the first call
             self._d = fem.Function(m.V)
             x = ufl.SpatialCoordinate(m.mesh)
-            self._moment = fem.form(-part.pressure * m.e3[0] * x[2] * m.dx_load)
-            N = m.stresses(self._d)[0]
-            W = fem.VectorFunctionSpace(m.mesh, ("DG", 1), dim=3)
-            self._n = fem.Function(W)
-            self._n_expr = fem.Expression(
-                ufl.as_vector([N[0, 0], N[1, 1], N[0, 1]]), W.element.interpolation_points()
-            )
+            if pressure:
+                self._moment = fem.form(-part.pressure * m.e3[0] * x[2] * m.dx_load)
+            half = 0.5 * model.scene.fluid.numerics.spacing
+            band = ufl.conditional(ufl.lt(abs(x[2] - Z_HOOP), half), 1.0, 0.0)
+            cos = x[0] / ufl.sqrt(x[0] ** 2 + x[1] ** 2)
+            hoop = m.stresses(self._d)[0][1, 1]
+            dx = ufl.dx(domain=m.mesh, metadata={"quadrature_degree": 2 * m.degree + 2})
+            self._hoop = [fem.form(hoop * band * dx), fem.form(hoop * cos * band * dx)]
+            self._norm = [fem.assemble_scalar(fem.form(w * band * dx)) for w in (1.0, cos * cos)]
         part.integrator.d.copy(self._d.vector)
         self._d.x.scatter_forward()
-        self._n.interpolate(self._n_expr)
         rm = C["R"] + C["t"] / 2
         pts = np.array([[rm, 0, C["H"]], [-rm, 0, C["H"]], [rm, 0, C["height"]],
                         [-rm, 0, C["height"]]])  # fmt: skip
         u = m.deflection(self._d, pts)
-        hoop = float(m.evaluate(self._n, np.array([[-rm, 0.0, Z_HOOP]]))[0, 1])
-        fx = float(model.scheme.forces()["wall"]["integral"][0])
-        my = float(fem.assemble_scalar(self._moment))
-        return [*u[:, 0].tolist(), fx, my, hoop]
+        hoop = [fem.assemble_scalar(f) / n for f, n in zip(self._hoop, self._norm, strict=True)]
+        if pressure:
+            fx = float(model.scheme.forces()["wall"]["integral"][0])
+            my = float(fem.assemble_scalar(self._moment))
+        else:
+            fluid, ids = model.fluid.fluid, model.scheme.wet[0].ids
+            f, xp = fluid.wall_forces(ids), fluid.wall_positions(ids)[0]
+            fx, my = float(f[:, 0].sum()), float(xp[:, 2] @ f[:, 0])
+        return [*u[:, 0].tolist(), fx, my, *hoop]
 
 
 def run(args, record) -> dict:
@@ -112,7 +147,8 @@ def run(args, record) -> dict:
 
     scene = cylinder_tank_scene(
         spacing=C["R"] / args.radius_cells, duration=args.duration, elements=args.elements,
-        grading=10.0, time_step=args.time_step, sound_speed=args.sound_speed,
+        grading=10.0, time_step=args.time_step, sound_speed=args.sound_speed, load=args.load,
+        newmark_gamma=args.newmark_gamma,
         excitation={"kind": "record", "record": str(record), "direction": "x"},
     )  # fmt: skip
     t0 = time.perf_counter()
@@ -137,7 +173,7 @@ def run(args, record) -> dict:
 
 
 def static_hoop() -> float:
-    """The hoop force at (−R_m, 0, Z_HOOP) of the liquid at rest: ρ g (H − z) R (membrane)."""
+    """The hoop force at Z_HOOP of the liquid at rest: ρ g (H − z) R (membrane)."""
     return RHO * G * (C["H"] - Z_HOOP) * C["R"]
 
 
@@ -229,7 +265,15 @@ def code_histories(t, ts, acc, f_imp) -> dict:
 def main(argv: list[str] | None = None) -> int:
     ap = study_parser(__name__, "0.15 s instead of 0.3 s (one period after the pulse)")
     ap.add_argument("--radius-cells", type=float, default=6.0, help="R/dx")
-    ap.add_argument("--sound-speed", type=float, default=300.0, help="c0 [m/s]")
+    ap.add_argument("--sound-speed", type=float, default=1480.0, help="c0 [m/s]")
+    ap.add_argument(
+        "--load", choices=("particle_force", "pressure"), default="particle_force",
+        help="coupling.load (module docstring)",
+    )  # fmt: skip
+    ap.add_argument(
+        "--newmark-gamma", type=float, default=0.75,
+        help="the wall's Newmark γ, β = (γ + ½)²/4 (module docstring)",
+    )  # fmt: skip
     ap.add_argument("--time-step", type=float, default=2e-5, help="structure Δt_s [s]")
     ap.add_argument("--duration", type=float, default=0.3, help="[s]")
     ap.add_argument("--pulse", type=float, default=0.05, help="T_p [s]")
@@ -267,9 +311,11 @@ def main(argv: list[str] | None = None) -> int:
     f = fit["frequency_Hz"]
     err = {k.replace("_Hz", ""): f / v - 1 for k, v in ref.items()}
     code = code_histories(t, ts, acc, ref["added_mass_at_c0_Hz"])
-    # the wall load and moment of the liquid at rest vanish (axisymmetric); the hoop force
+    # the wall load and moment of the liquid at rest vanish (axisymmetric); the hoop force's
+    # cos θ part at θ = π, −N1 (which the liquid's axisymmetric settling leaves out), less its
+    # value at rest
     # less its value at rest (the first sample, 0.5 ms into the pulse)
-    dyn = {"shear": rows[:, 5], "moment": rows[:, 6], "hoop": rows[:, 7] - rows[0, 7]}
+    dyn = {"shear": rows[:, 5], "moment": rows[:, 6], "hoop": rows[0, 8] - rows[:, 8]}
     # the peaks over the pulse and the first free period (the code's history is a forced
     # response of one mode; the run's later part carries the acoustic modes as well)
     first = t <= args.pulse + 1.0 / ref["added_mass_at_c0_Hz"]
@@ -286,6 +332,8 @@ def main(argv: list[str] | None = None) -> int:
         "tank": C,
         "radius_cells": args.radius_cells,
         "sound_speed": args.sound_speed,
+        "load": args.load,
+        "newmark_gamma": args.newmark_gamma,
         "structure_time_step": args.time_step,
         "pulse": {"T_p": args.pulse, "a0_g": args.amplitude_g},
         "particles": res["particles"],
@@ -297,10 +345,17 @@ def main(argv: list[str] | None = None) -> int:
         "frequency_error": err,
         "peaks": peaks,
         "static_hoop_at_z": {"z": Z_HOOP, "coupled": float(rows[0, 7]), "membrane": static_hoop()},
+        "hoop_stress_MPa": {
+            "z": Z_HOOP,
+            "static": 1e-6 * float(rows[0, 7]) / C["t"],
+            "dynamic_peak": 1e-6 * peaks["hoop"]["coupled"] / C["t"],
+            "code_dynamic_peak": 1e-6 * peaks["hoop"]["code"] / C["t"],
+        },
     }
     write_json(args.out / "cylinder_flexible.json", out)
     header = ["t", "ux_R_H", "ux_-R_H", "ux_R_top", "ux_-R_top", "Fx_wall", "My_wall",
-              "N_theta_pi_2m", "code_shear", "code_moment", "code_hoop"]  # fmt: skip
+              "N_theta_mean_2m", "N_theta_cos_2m", "code_shear", "code_moment",
+              "code_hoop"]  # fmt: skip
     table = np.column_stack([rows, code["shear"], code["moment"], code["hoop"]])
     write_csv(args.out / "cylinder_flexible.csv", table.tolist(), header)
     print(f"flexible cylinder R = {C['R']} m, H = {C['H']} m, t = {1e3 * C['t']:.0f} mm, R/dx = "
@@ -315,6 +370,9 @@ def main(argv: list[str] | None = None) -> int:
     for k, v in peaks.items():
         c, r = v["code"], v["ratio"]
         print(f"  peak {k:6s} coupled {v['coupled']:.4g}  code {c:.4g}  ratio {r:.3f}")
+    hs = out["hoop_stress_MPa"]
+    print(f"  hoop stress at θ = π, z = {Z_HOOP:g} m: static {hs['static']:.2f} MPa, impulsive "
+          f"peak {hs['dynamic_peak']:.2f} MPa (code {hs['code_dynamic_peak']:.2f})")  # fmt: skip
     _plot(t, u_c, u_top, dyn, code, f, ref, args.out / "cylinder_flexible.png")
     print(f"wrote {args.out}/cylinder_flexible.{{json,csv,png}}")
     return 0
@@ -336,7 +394,7 @@ def _saved(args) -> dict:
     )  # fmt: skip
     model = wall_part(scene.walls[0], scene, "reduced", fake_fluid=True).model
     return {
-        "rows": table[:, :8],
+        "rows": table[:, :9],
         "particles": old["particles"],
         "dofs": old["shell_dofs"],
         "setup_s": old["setup_s"],
@@ -356,7 +414,7 @@ def _plot(t, u_c, u_top, dyn, code, f, ref, path):
     panels = (
         (ax[0, 1], "shear", "wall load F_x [N]"),
         (ax[1, 0], "moment", "overturning moment of the wall pressure [N m]"),
-        (ax[1, 1], "hoop", f"dynamic hoop force at θ = π, z = {Z_HOOP} m [N/m]"),
+        (ax[1, 1], "hoop", f"cos θ hoop force at θ = π, z = {Z_HOOP} m [N/m]"),
     )
     for a, k, lab in panels:
         a.plot(t, dyn[k], label="coupled")

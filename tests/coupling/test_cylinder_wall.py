@@ -131,6 +131,94 @@ def test_coupled_tank_at_rest_base_moment():
     assert abs(m0 - 1) < 0.05, f"base moment {m0:.4f} of the classical M0"
 
 
+def _water_sound_speed(duration: float, record=None) -> dict:
+    """The coupled steel tank at c0 = 1480 m/s (water's; the liquid's breathing stiffness
+    ρ c0² 2/R = 8.8e8 Pa/m ten times the wall's hoop stiffness E t/R² = 8.4e7 Pa/m), R/dx = 6,
+    the study's load (particle force) and Δt_s = 2e-5 s, on 40 x 13 cells, from the
+    hydrostatic state; ``record``: a base acceleration record along x. Sampled every 12 steps
+    (0.24 ms):
+    the breathing (the mean over θ of the radial displacement from the static state) on the
+    ring of nodes nearest z = H/2, the wall load F_x, and the static hoop deflection
+    ρ g (H − z) R²/(E t) at that ring."""
+    from dolfinx import fem
+
+    from fsi.driver import CoupledModel
+
+    excitation = None if record is None else {"kind": "record", "record": str(record),
+                                              "direction": "x"}  # fmt: skip
+    scene = cylinder_tank_scene(
+        spacing=C["R"] / 6, duration=duration, elements=256, grading=10.0, time_step=2e-5,
+        sound_speed=1480.0, load="particle_force", excitation=excitation,
+    )  # fmt: skip
+    model = CoupledModel(scene)
+    part = model.scheme.structure.parts[0]
+    m, d = part.model, fem.Function(part.model.V)
+    x = m.mesh.geometry.x
+    z = x[np.argmin(np.abs(x[:, 2] - C["H"] / 2)), 2]
+    ring = x[np.abs(x[:, 2] - z) < 1e-9]
+    radial = ring / np.hypot(ring[:, 0], ring[:, 1])[:, None]
+    radial[:, 2] = 0.0
+
+    def breathing() -> float:
+        part.integrator.d.copy(d.vector)
+        d.x.scatter_forward()
+        return float(np.mean(np.sum(m.deflection(d, ring) * radial, axis=1)))
+
+    b0, rows = breathing(), []
+    ids = model.scheme.wet[0].ids
+    while model.time < duration - 1e-9:
+        for _ in range(12):
+            model.step()
+        f = model.fluid.fluid.wall_forces(ids)
+        rows.append((model.time, breathing() - b0, f[:, 0].sum()))
+    static = RHO_G * (C["H"] - z) * C["R"] ** 2 / (C["E"] * C["t"])
+    return {"rows": np.array(rows), "static": static, "z": z}
+
+
+@pytest.mark.slow
+def test_steel_tank_at_water_sound_speed_stays_at_rest():
+    """At rest the coupled tank stays in its static state: the breathing below a quarter of the
+    static hoop deflection (0.50 mm at the ring, z = 3.75 m) over 0.03 s. The liquid starts in
+    equilibrium with the deflected wall; what moves it is the coarse lattice settling, a few per
+    cent of the load (measured: 0.017 mm, 3.4 %; 33 s, most of it binding the 9 sample points
+    of each particle's patch). The wall particles swinging on the lever of their distance
+    behind a 10 mm wall (fsi.structure.binding) made the particle-force coupling diverge
+    within 1 ms and the pressure coupling's breathing pass the static deflection by 0.025 s."""
+    res = _water_sound_speed(0.03)
+    b = res["rows"][:, 1]
+    assert len(b) == 125, "the samples were not taken"
+    assert np.abs(b).max() < 0.25 * res["static"], (
+        f"breathing {1e3 * np.abs(b).max():.4f} mm against the static {1e3 * res['static']:.3f} mm"
+    )
+
+
+@pytest.mark.slow
+def test_steel_tank_at_water_sound_speed_rings_no_higher_after_a_pulse(tmp_path):
+    """After a 0.1 g sin² base pulse of 0.05 s (the study's), the wall load's high-frequency
+    part (F_x less its 2.2 ms running mean: above about 400 Hz, the wet shell–acoustic modes;
+    the impulsive mode is 12.5 Hz) stays below 1 % of the code's impulsive base shear m_i S
+    (6.6e5 N, EN 1998-4 A.3.2.2 at the potential-flow frequency) over 0.06–0.1 s, a few times
+    the liquid's own acoustic noise (0.6–2.9 kN rms in the same tank with a wall 100 times
+    stiffer): measured 2.0 kN over 0.06–0.08 s and 4.6 kN over 0.08–0.1 s (the coupled
+    default Newmark γ = 0.6; 90 s). With the wall particles given the wall's velocity
+    interpolated instead of their chord's (fsi.coupling.scheme), which compresses the liquid
+    half a structure step late, it grew ×2 every 10 ms (the particles loading the wall at
+    their feet): 63 kN by 0.07 s, 540 kN by 0.09 s."""
+    from fsi.studies.cylinder_flexible import code_histories, pulse
+
+    ts, acc = pulse(0.1 * 9.81, 0.05, 0.1)
+    record = tmp_path / "pulse.csv"
+    np.savetxt(record, np.column_stack([ts, acc]), delimiter=",")
+    rows = _water_sound_speed(0.1, record)["rows"]
+    t, fx = rows[:, 0], rows[:, 2]
+    mean = np.convolve(fx, np.ones(9) / 9, mode="same")
+    late = (t > 0.06) & (t < 0.1 - 1.2e-3)  # clear of the running mean's end
+    rms = float(np.sqrt(np.mean((fx - mean)[late] ** 2)))
+    shear = np.abs(code_histories(t, ts, acc, 12.5)["shear"]).max()  # potential flow: 12.5 Hz
+    assert rms < 0.01 * shear, f"wall load rings at {rms / 1e3:.1f} kN rms"
+    assert np.abs(fx).max() > 0.5 * shear, "the pulse did not load the wall"
+
+
 @pytest.mark.parametrize(
     ("change", "field"),
     [
