@@ -18,21 +18,43 @@ One structure step t_n → t_{n+1} = t_n + Δt_s (the structure's own step, scen
 - ``staggered`` (conventional serial staggering, CSS): the wall is predicted at t_{n+1} by
   d^P = d_n + Δt v_n + Δt²/2 a_n, v^P = v_n + Δt a_n; the fluid sub-cycles to t_{n+1} with its
   wall particles moved along the straight line between the wall at t_n and the prediction
-  (eq. 25 at every sub-step); the wet-face pressure is sampled after every sub-step and its
+  (eq. 25 at every sub-step) at that chord's velocity (x^P − x_n)/Δt (below); the wet-face
+  pressure is sampled after every sub-step and its
   time average over the step (trapezoidal rule) P̄ is the load of the structure's Newmark step
   to t_{n+1}, f = −Q·P̄. One fluid pass per structure step: cheap, and stable as long as the
   weak compressibility keeps the added mass small over a step (`shared/reference/added_mass.md`:
   the group ρf c0 Δt / (ρs t)); the default.
 
+The wall particles' velocity. The fluid's integrator holds the wall particles where they were
+put for a whole sub-step and reads their velocity in the continuity equation (5) and the
+viscous term; the liquid is compressed by the wall motion it integrates, Σ v Δt_f. They are
+given the velocity of the chord they move along, so that this sum is the wall's displacement
+over the structure step. The wall's own velocity interpolated between v_n and v^P instead
+gives the particle placed at t_n the velocity v_n for a step in which the wall moves by
+Δt (v_n + v^P)/2: the liquid is compressed half a structure step late, which on a liquid
+spring stiffer than the wall is negative damping. Measured on the steel cylinder
+(`fsi.studies.cylinder_flexible`, c0 = 1480 m/s, Δt_s = 2e-5 s, one fluid step per structure
+step, particle-force load, 0.1 g pulse): with the interpolated velocity the wall's 600–850 Hz
+wet modes grow ×2 every 10 ms (the high-frequency part of the wall load F_x from 1 kN rms to
+1.3 MN by 0.11 s); with the chord's velocity it stays at 1–2 kN rms over 0.1 s, the level of
+the same tank with a wall 100 times stiffer.
+
 The load on the wall (``coupling.load``): "pressure", the paper's transfer (eqs. 26–28): the
 wet-face pressure sampled from the fluid, f = −Q·P; or "particle_force", the fluid's force on
 each wall particle (`Fluid.wall_forces`, the reaction of what the particle exerts on the fluid
-in eq. 4) applied at the particle's material point as consistent nodal loads, the transpose of
-the interpolation that moves the particle (`Structure.set_point_forces`): then the power the
+in eq. 4) spread, on a tank wall, over the patch of one particle spacing square about the
+particle's material point (`fsi.structure.binding.patch_matrix`: a thin wall's bending length
+can be far below the spacing, and loaded at points it dimples under each particle) as consistent
+nodal loads, the transpose of the interpolation that moves the particle with the patch's mean
+motion (`Structure.set_point_forces`): then the power the
 fluid receives from the wall particles and the power the structure receives from the fluid
 are the same sum Σ F·v, step by step — the transfer is conservative, whereas the sampled
 pressure and the wall particles' force differ by the wall's discretisation error (5 % at
-H/dx = 15, first order in dx; `tests/coupling`) and can feed energy into the wall.
+H/dx = 15, first order in dx; `tests/coupling`) and can feed energy into the wall. Measured on
+the steel cylinder at c0 = 1480 m/s (the liquid's breathing stiffness ρ c0² 2/R ten times the
+wall's hoop stiffness E t/R²): with the pressure load the wall's displacement grows ×2 to ×4
+every 10 ms, at rest and after a pulse, whichever velocity the wall particles carry; with the
+particle force it stays bounded (`fsi.studies.cylinder_flexible` takes it).
 
 The structure's Newmark step must damp its unresolved high modes (the shear and membrane modes
 of the shell, ω Δt_s ≫ 1): the average-acceleration rule (γ = ½) keeps them undamped, their
@@ -83,12 +105,15 @@ class CoupledScheme:
     """The coupled fluid + structure of a scene; `step` advances one structure step."""
 
     def __init__(
-        self, fluid: Fluid, structure: Structure, sides, config, both=(), h=0.0, joins=None
-    ):
+        self, fluid: Fluid, structure: Structure, sides, config, both=(), h=0.0, spacing=None,
+        joins=None,
+    ):  # fmt: skip
         """``sides``: the wet parts by name (a tank side, or a [[wet_part]]); ``both``: those of
         them wet on both faces, loaded by the pressure jump and sampled the smoothing length
-        ``h`` off their faces (`transfer.WetSide`); ``joins``: {part: the fluid's tank sides it
-        carries} for a part that carries several (a cylinder tank's wall and bottom)."""
+        ``h`` off their faces (`transfer.WetSide`); ``spacing``: the particle spacing, the
+        side of the wall patch each particle stands for under load = "particle_force";
+        ``joins``: {part: the fluid's tank sides it carries} for a part that carries several
+        (a cylinder tank's wall and bottom)."""
         joins = joins or {}
         if not isinstance(fluid, Fluid) or not isinstance(structure, Structure):
             raise TypeError("CoupledScheme needs a coupling.Fluid and a coupling.Structure")
@@ -99,9 +124,10 @@ class CoupledScheme:
         self.setup_s: dict = {}
         self.iterations: list[int] = []
         t0 = time.perf_counter()
+        patch = spacing if config.load == "particle_force" else None
         self.wet = [
-            WetSide.build(fluid, structure, s, 2, h) if s in both else WetSide.build(
-                fluid, structure, s, fluid_sides=joins.get(s, ())) for s in sides
+            WetSide.build(fluid, structure, s, 2 if s in both else 1, h if s in both else 0.0,
+                          patch, fluid_sides=joins.get(s, ())) for s in sides
         ]  # fmt: skip
         self._p_last, self._ref = {}, {}
         self.timers["transfer"] += time.perf_counter() - t0
@@ -165,7 +191,7 @@ class CoupledScheme:
             c = time.perf_counter()
             a = (fl.time - t0) / dt
             for w in self.wet:
-                displacement_to_fluid(fl, w, *m0[w.side].wall_towards(m1[w.side], a))
+                displacement_to_fluid(fl, w, *m0[w.side].wall_towards(m1[w.side], a, dt))
             spent[0] += time.perf_counter() - c
 
         def after(fl):

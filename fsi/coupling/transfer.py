@@ -6,14 +6,21 @@ the bottom joined in one shell, the particles of both) are bound once, at the st
 material points of the wall (`Structure.bind`): each keeps its material point ξ on the
 mid-surface and its signed distance d along the reference normal n0 (the first layer sits half
 a spacing behind the wet face, which is the tank's inner face; the mid-surface is a further t/2
-out). Eq. (25): every coupling step the particle is put where that fibre point is,
+out). Eq. (25): every coupling step the particle is put at its distance d behind the fibre
+point of the wall's face nearest to it, the lever ℓ = clip(d, −t/2, t/2),
 
-    x_p = ξ + u(ξ) + d (n0 + θ(ξ) × n0),   v_p = u̇(ξ) + d θ̇(ξ) × n0,
+    x_p = ξ + d n0 + u(ξ) + ℓ θ(ξ) × n0,   v_p = u̇(ξ) + ℓ θ̇(ξ) × n0,
 
-(the beam of a 2D scene: x_p = ξ + U + d n0 + d β t0; geometry = "nonlinear": the section
-turned exactly, d (cos β n0 + sin β t0)), so the wall's rotation moves the outer layers too.
-Particles beyond an edge of the wall follow the edge (a clamped edge: they stay), so the corner
-with a rigid side does not open.
+(the beam of a 2D scene: x_p = ξ + d n0 + U + ℓ β t0; geometry = "nonlinear": the section
+turned exactly, ℓ ((cos β − 1) n0 + sin β t0)): the layers behind the face translate with it
+and do not swing with the wall's rotation on the lever d, which would give a thin wall's
+boundary layers a tangential motion it does not have and hang the liquid on the shell's small
+rotational inertia (`fsi.structure.binding`). Particles beyond an edge of the wall follow the
+edge (a clamped edge: they stay), so the corner with a rigid side does not open. Under
+load = "particle_force" each particle of a tank wall stands for the wall patch of one particle
+spacing square about its foot: it moves with the patch's mean motion and its force loads the
+patch, the transpose (`fsi.structure.binding.patch_matrix`), so the liquid meets the wall's
+compliance under a distributed load, not the dimple a point load makes in a thin wall.
 
 Initial state. The particle tank is generated on the scene's lattice and taken as the tank whose
 walls carry their static (hydrostatic) deflection — that deflection is a fraction of a spacing
@@ -54,15 +61,17 @@ against 1–2 kPa in the liquid beside it, the liquid 1.5–2.3 Δ off the face 
 the first peak 9 % (17 % at 2.5 mm) below the published solutions. The shipped parts take the
 particle force instead (load = "particle_force", `Fluid.wall_forces`): the fluid's force on
 each of the part's particles, the force that does hold the liquid there, applied at the
-particle's material point with its lever d (`Structure.set_point_forces`: the moment d t0·F
-of the linear kinematics; the turned section's lever is d t_β·F, which the d sin β |F| of the
-difference makes a distributed moment of a few per cent of the bending moment, against the
-opening). With it the plate's first peak is 3 % above their mean. The part's particles start
-at ρ0 (they stand beyond the column, `FluidSolver` gives them no head), so at t = 0 the
-particle force on the Antoci gate is 41 % of the hydrostatic one (31.2 against 75.9 N/m); the
-liquid presses them to it in 2 ms (2L/c0 = 5 ms), after which it swings between 56 and 97 N/m
-over 2–10 ms, 82 N/m (+8 %) on average (the gate made rigid, E = 1e11 Pa: the liquid runs
-against the particles until they carry it).
+particle's material point with its lever d, inside the part (`Structure.set_point_forces`:
+the moment d t0·F of the linear kinematics; at its foot, not spread over a patch as on a tank
+wall: the part is several spacings thick, `fsi check`, so its bending length exceeds the
+spacing; the turned section's lever is d t_β·F, which the
+d sin β |F| of the difference makes a distributed moment of a few per cent of the bending
+moment, against the opening). With it the plate's first peak is 3 % above their mean. The
+part's particles start at ρ0 (they stand beyond the column, `FluidSolver` gives them no head),
+so at t = 0 the particle force on the Antoci gate is 41 % of the hydrostatic one (31.2 against
+75.9 N/m); the liquid presses them to it in 2 ms (2L/c0 = 5 ms), after which it swings between
+56 and 97 N/m over 2–10 ms, 82 N/m (+8 %) on average (the gate made rigid, E = 1e11 Pa: the
+liquid runs against the particles until they carry it).
 """
 
 from __future__ import annotations
@@ -90,13 +99,21 @@ class WetSide:
 
     @classmethod
     def build(
-        cls, fluid: Fluid, structure: Structure, side: str, faces: int = 1, standoff: float = 0.0,
+        cls,
+        fluid: Fluid,
+        structure: Structure,
+        side: str,
+        faces: int = 1,
+        standoff: float = 0.0,
+        patch: float | None = None,
         fluid_sides: tuple = (),
-    ) -> WetSide:  # fmt: skip
+    ) -> WetSide:
         """``faces`` = 2: wet on both faces, each sampled ``standoff`` (h) off its face into
-        the liquid (module docstring); ``fluid_sides``: the fluid's tank sides whose boundary
-        particles the part carries, when they are several (a cylinder tank's wall and bottom
-        as one shell; default: ``side`` alone)."""
+        the liquid (module docstring); ``patch``: each particle of a wall (``faces`` = 1) moves
+        with, and loads, the square of that side about its foot (the particle spacing, load =
+        "particle_force"); ``fluid_sides``: the fluid's tank sides whose boundary particles
+        the part carries, when they are several (a cylinder tank's wall and bottom as one
+        shell; default: ``side`` alone)."""
         ids = np.concatenate([fluid.wall_particles(s) for s in fluid_sides or (side,)])
         if len(ids) == 0:
             raise ValueError(f"the fluid has no boundary particles on side {side!r}")
@@ -106,7 +123,8 @@ class WetSide:
             mid = np.concatenate([face.xi, face.xi])
             off = face.offset + standoff
             face = structure.bind(mid, side, offset=np.concatenate([off, -off]))
-        return cls(side, ids, structure.bind(pos, side), face, faces)
+        patch = patch if faces == 1 else None
+        return cls(side, ids, structure.bind(pos, side, patch=patch), face, faces)
 
     def load(self, p: np.ndarray) -> np.ndarray:
         """The pressure the part takes from the sampled face pressures: p itself, or the jump
@@ -119,29 +137,31 @@ class WetSide:
 
 @dataclass
 class SurfaceMotion:
-    """Positions and velocities of a side's particles and pressure points at one instant."""
+    """Positions of a side's particles and pressure points at one instant."""
 
     x: np.ndarray
-    v: np.ndarray
     xp: np.ndarray
 
     @classmethod
     def of(cls, structure: Structure, wet: WetSide, state, reference=None) -> SurfaceMotion:
-        """The motion of a part state; with ``reference`` (the static state's motion) the
-        positions are taken relative to it, x0 + (x − x_ref) (module docstring). The pressure
-        points need their positions only."""
-        x, v = structure.surface_state(wet.particles, state)
+        """The positions of a part state (d, v); with ``reference`` (the static state's
+        motion) taken relative to it, x0 + (x − x_ref) (module docstring)."""
+        x, _ = structure.surface_state(wet.particles, (state[0], None))
         xp, _ = structure.surface_state(wet.pressure_points, (state[0], None))
         if reference is not None:
             x = x - reference.x + wet.particles.x0
             xp = xp - reference.xp + wet.pressure_points.x0
-        return cls(x, v, xp)
+        return cls(x, xp)
 
-    def wall_towards(self, other: SurfaceMotion, a: float) -> tuple[np.ndarray, np.ndarray]:
-        """The particles' (x, v) linearly interpolated, (1 − a)·self + a·other (the wall
-        inside a structure step)."""
-        b = 1.0 - a
-        return b * self.x + a * other.x, b * self.v + a * other.v
+    def wall_towards(
+        self, other: SurfaceMotion, a: float, dt: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The particles inside a structure step of length ``dt`` from this motion to
+        ``other``, at the fraction ``a`` of it: on the chord, (1 − a)·self + a·other, with the
+        chord's velocity (other − self)/dt, the rate of the motion they are given, so that the
+        wall motion the liquid integrates over the step (continuity, eq. 5) is the wall's
+        (`fsi.coupling.scheme`)."""
+        return (1.0 - a) * self.x + a * other.x, (other.x - self.x) / dt
 
     def points_towards(self, other: SurfaceMotion, a: float) -> np.ndarray:
         """The pressure points' positions, interpolated as in `wall_towards`."""

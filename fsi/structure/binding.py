@@ -7,12 +7,24 @@ and keeps its signed distance d along n0. On a curved part (a cylindrical tank w
 wall and bottom of a tank as one folded shell) ξ is the nearest point of the mid-surface,
 x = ξ + d n0(ξ) with n0(ξ) the mesh's own unit normal there (the cross product of the
 geometry's tangent vectors at ξ, oriented like its cell's normal): :func:`project_curved`.
-It moves with the fibre through ξ: x = x0 + u(ξ) + d θ(ξ) × n0 for a shell (the fibre displacement
-u + ζ θ × e3, :mod:`fsi.structure.kinematics`), x0 + U + d β t0 for a beam (U + ζ β t,
-:mod:`fsi.structure.beam`). Forces F at the points are, by the virtual work F·δx, the
-consistent nodal loads f_u = Iᵀ F, f_θ = Iᵀ (d n0 × F) (beam: f_β = Iᵀ (d t0·F)), I being the
-interpolation matrix of the binding (:func:`interpolation_matrix`), so the power they put into
-the structure is exactly Σ F·v of the points.
+It moves with the fibre through ξ: x = x0 + u(ξ) + ℓ θ(ξ) × n0 for a shell (the fibre
+displacement u + ζ θ × e3, :mod:`fsi.structure.kinematics`), x0 + U + ℓ β t0 for a beam
+(U + ζ β t, :mod:`fsi.structure.beam`), where the lever ℓ = d inside the part's thickness and
+ℓ = ±t/2, the nearer face's, beyond it: the fibre ends at the faces. A tank wall's boundary
+particles lie behind its wet face, 0.5–2.5 particle spacings out (they fill the kernel
+support), so with the lever d they would carry the wall's rotation multiplied by up to
+2.5 dx/t (200 on a 10 mm steel wall at dx = 0.83 m): a tangential motion the wall does not
+have, which moves the liquid with the lag of a partitioned step and, loaded back by
+d n0 × F, hangs the liquid's inertia on the shell's rotational inertia ρs t³/12 by the lever
+d². Measured on the coupled steel cylinder (`fsi.studies.cylinder_flexible`, c0 = 1480 m/s,
+R/dx = 6, Δt_s = 2e-5 s, at rest): with the lever d the particle-force coupling diverges
+within 1 ms and the pressure coupling's breathing grows ×20 in 10 ms; with ℓ the
+particle-force coupling's breathing stays below 0.05 mm, a tenth of the static hoop
+deflection, over 0.06 s (the pressure coupling still grows, ×2 in 5 ms: `fsi.coupling.scheme`).
+Forces F at the points are, by the virtual work F·δx, the consistent nodal loads f_u = Iᵀ F,
+f_θ = Iᵀ (ℓ n0 × F) (beam: f_β = Iᵀ (ℓ t0·F)), I being the interpolation matrix of the binding
+(:func:`interpolation_matrix`), so the power they put into the structure is exactly Σ F·v of
+the points.
 """
 
 from __future__ import annotations
@@ -28,8 +40,10 @@ class Binding:
     """Spatial points bound to material points of a part: their reference positions ``x0``
     (M,3), the material points ξ (M,3) on the mid-surface in cells ``cells``, the signed
     distance ``offset`` (M,) along the reference normal ``normal`` (M,3, towards the liquid)
-    and the reference tangent ``tangent`` (M,3; the beam's axis). A point beyond an edge keeps
-    its tangential distance from ξ and moves with the fibre at ξ."""
+    and the reference tangent ``tangent`` (M,3; the beam's axis), and the ``lever`` (M,) of the
+    fibre point it moves with: the offset clipped to the part's half thickness (module
+    docstring). A point beyond an edge keeps its tangential distance from ξ and moves with the
+    fibre at ξ."""
 
     part: str
     x0: np.ndarray
@@ -38,15 +52,71 @@ class Binding:
     offset: np.ndarray
     normal: np.ndarray
     tangent: np.ndarray
+    lever: np.ndarray
     matrix: object = None  # the sparse interpolation matrix, built on first use
 
 
-def bind(part, points, offset=None) -> Binding:
+def bind(part, points, offset=None, patch=None) -> Binding:
     """Bind spatial points (M,3) to material points of a part: each is projected along the
     reference normal n0 onto the mid-surface (clipped to the part, so points beyond an edge
     follow the edge) and keeps its signed distance d along n0 (``offset``: given instead, a
     number or (M,) array); on a curved part onto its nearest point, along the local normal
-    (:func:`project_curved`)."""
+    (:func:`project_curved`). ``patch`` [m]: each point stands for the square of that side
+    about its foot (a segment on a beam) and moves with the patch's mean motion
+    (:func:`patch_matrix`)."""
+    b = _bind(part, points, offset)
+    if patch is not None:
+        b.matrix = patch_matrix(part, b, patch)
+    return b
+
+
+#: sample points along each side of a point's patch (:func:`patch_matrix`)
+PATCH_SAMPLES = 3
+
+
+def patch_matrix(part, b: Binding, size: float, k: int = PATCH_SAMPLES):
+    """The interpolation matrix of points that stand for the square patches of side ``size``
+    about their feet (tangents t1 = ``b.tangent``, t2 = n0 × t1; a segment along t1 on a beam):
+    the mean of the matrix rows of the patch's k × k sample points, the centres of its k × k
+    sub-squares, each found on the mid-surface again (clipped to the part).
+
+    A force F at a point then loads the wall as the traction F/size² spread over the patch
+    (midpoint rule), and the point moves with the patch's mean displacement: the transpose of
+    that load, so the power Σ F·v is the same on both sides. Why: the boundary particles of a
+    tank wall stand a particle spacing apart, and a thin wall's bending length
+    √(R t)/(3(1 − ν²))^¼ (0.17 m for the 10 mm steel cylinder of R = 5 m) can be much smaller:
+    loaded at the particles' feet, a fine enough shell mesh dimples under each particle and the
+    particles, which read the wall at their feet, see the dimples' compliance, not the wall's.
+    Measured on that tank coupled at R/dx = 6 (`fsi.studies.cylinder_flexible`, the wall
+    load's free vibration after a base pulse): with the particles at their feet 1.6 % below
+    the potential flow's impulsive frequency on 40 x 13 cells and 10 % below on 48 x 16 (whose
+    nodes stand 0.33 m apart around), with the patches 2.4 % below on 48 x 16; the mean hoop
+    force at z = 2 m at rest 10.6 % and 3.1 % above the membrane p R."""
+    import scipy.sparse as sp
+
+    s = ((np.arange(k) + 0.5) / k - 0.5) * size
+    t1 = b.tangent
+    if part.model.cell == "interval":
+        shifts = [a * t1 for a in s]
+    else:
+        t2 = np.cross(b.normal, t1)
+        shifts = [a * t1 + c * t2 for a in s for c in s]
+    n, npts = len(shifts), len(b.xi)
+    samples = _bind(part, np.concatenate([b.xi + d for d in shifts]), 0.0)  # row q·M + i
+    matrix = interpolation_matrix(part, samples)  # rows c·(n M) + q·M + i
+    ncomp = matrix.shape[0] // (n * npts)
+    rows = np.arange(ncomp * npts)
+    comp, i = np.divmod(rows, npts)
+    cols = comp[:, None] * n * npts + np.arange(n)[None, :] * npts + i[:, None]
+    mean = sp.csr_matrix(
+        (np.full(cols.size, 1.0 / n), (np.repeat(rows, n), cols.ravel())),
+        shape=(ncomp * npts, ncomp * n * npts),
+    )
+    return (mean @ matrix).tocsr()
+
+
+def _bind(part, points, offset=None) -> Binding:
+    """:func:`bind` of points at their feet."""
     m = part.model
     pts = np.atleast_2d(np.asarray(points, dtype=float))
     x = m.mesh.geometry.x
@@ -71,6 +141,7 @@ def bind(part, points, offset=None) -> Binding:
         off,
         np.tile(n0, (len(xi), 1)),
         np.tile(np.asarray(m.sm.e1_ref(x[:1])[0], float), (len(xi), 1)),
+        fibre_lever(part, off),
     )
 
 
@@ -96,6 +167,14 @@ def _feet_on_disc(m, xi) -> list[np.ndarray]:
     return cells
 
 
+def fibre_lever(part, offset: np.ndarray) -> np.ndarray:
+    """The lever ℓ of points at signed distances ``offset`` from the mid-surface: the offset
+    within ±t/2, the nearer face's ±t/2 beyond (module docstring)."""
+    t = part.model.mat.t
+    half = 0.5 * float(getattr(t, "value", t))
+    return np.clip(offset, -half, half)
+
+
 def _bind_curved(part, pts, offset) -> Binding:
     """:func:`bind` on a curved part: ξ the nearest point of the mid-surface, n0 its normal
     there, d = (x − ξ)·n0 (``offset`` given: instead); a point whose foot lies beyond an edge
@@ -116,7 +195,8 @@ def _bind_curved(part, pts, offset) -> Binding:
         size[fold] = np.linalg.norm(e1[fold], axis=1)
     e1 /= size[:, None]
     rest = pts - xi - d[:, None] * n0
-    return Binding(part.name, xi + off[:, None] * n0 + rest, xi, cells, off, n0, e1)
+    lever = fibre_lever(part, off)
+    return Binding(part.name, xi + off[:, None] * n0 + rest, xi, cells, off, n0, e1, lever)
 
 
 #: nearest cells (by centre) searched for each point's foot on a curved part
@@ -220,7 +300,7 @@ def surface_state(part, binding: Binding, state) -> tuple[np.ndarray, np.ndarray
     ``state`` of the part; v None: the positions only (velocities None)."""
     u_d, r_d = _eval_fields(part, state[0], binding)
     u_v, r_v = (None, None) if state[1] is None else _eval_fields(part, state[1], binding)
-    d, n0, t0 = binding.offset[:, None], binding.normal, binding.tangent
+    d, n0, t0 = binding.lever[:, None], binding.normal, binding.tangent
     if part.model.cell == "interval":  # beam in the x-z plane: U = (u_x, u_z), β scalar
 
         def plane(u):
@@ -245,7 +325,7 @@ def point_loads(part, binding: Binding, forces) -> tuple[np.ndarray, np.ndarray]
     if binding.matrix is None:
         binding.matrix = interpolation_matrix(part, binding)
     F = np.asarray(forces, dtype=float)
-    d = binding.offset
+    d = binding.lever
     if part.model.cell == "interval":
         g = [F[:, 0], F[:, 2], d * np.sum(binding.tangent * F, axis=1)]
     else:
