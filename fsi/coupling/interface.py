@@ -21,6 +21,7 @@ class Bound(Protocol):
     """Points bound to material points of a structural part (`Structure.bind`)."""
 
     x0: np.ndarray  # (M, 3) reference positions of the points
+    offset: np.ndarray  # (M,) their signed distances from the mid-surface along its normal
 
 
 @runtime_checkable
@@ -42,9 +43,11 @@ class Fluid(Protocol):
     def set_wall_motion(self, indices, positions, velocities) -> None:
         """Move those particles (held until set again): eq. (25)."""
 
-    def sample_pressure(self, points, radius=None, order=None) -> np.ndarray:
+    def sample_pressure(self, points, radius=None, order=None, shift=None) -> np.ndarray:
         """Pressure at points from the fluid particles within ``radius`` (default 2h): eq. (27);
-        ``order`` as `fsi.coupling.transfer.PRESSURE_ORDER`."""
+        ``order`` as `fsi.coupling.transfer.PRESSURE_ORDER`; ``shift`` (M, 3): the average
+        about each point carried along the body-force gradient to the point + shift (a wet
+        face's pressure from a sample standing off it)."""
 
     def wall_forces(self, ids) -> np.ndarray:
         """Force (M, 3) of the fluid on each of those particles (load = "particle_force")."""

@@ -124,7 +124,8 @@ class CoupledScheme:
         "pressure"; {side: the wet-face points}), or the fluid's force on each wall particle
         (load = "particle_force")."""
         if self.config.load == "pressure":
-            p = pressures_from_fluid(fluid, points, self.order)
+            shifts = {w.side: w.face_shift(points[w.side]) for w in self.wet}
+            p = pressures_from_fluid(fluid, points, self.order, shifts)
             return {w.side: w.load(p[w.side]) for w in self.wet}
         return {w.side: fluid.wall_forces(w.ids) for w in self.wet}
 

@@ -43,8 +43,28 @@ on each face: the load −Q·p⁺ of the "+" face plus +Q·p⁻ of the other, wh
 the point, lies beyond the kernel support 2h whenever t ≥ h: sampled on the face itself, a
 liquid particle of the far side that comes a little closer to its face than Δ/2 enters the
 normalised average with the full weight of its pressure (measured on the Antoci gate at Δ = 2 mm,
-t = 5 mm, 2h = 6 mm: the jump then collapses as the gate opens and it swings back shut). Each
-face's sample is clipped at zero before the difference, as for a wall.
+t = 5 mm, 2h = 6 mm: the jump then collapses as the gate opens and it swings back shut). The
+sample, the body-force-corrected average about its point, is carried back to its face along
+that gradient: P + ρ0 b·s with s = ∓h n the step back along the fibre's current direction
+(`WetSide.face_shift`, `fsi.fluid.probes.interpolate`). Without it a liquid at rest in a tank
+accelerated along n0, or about a part inclined under gravity (b·n ≠ 0), would load the part
+with the jump ρ0 |b·n| (t + 2h), not the ρ0 |b·n| t of the volume it displaces (the buoyancy;
+2.5 times it at t = 2 cm, h = 1.5 cm); a vertical part under gravity alone is not changed.
+Each face's sample is clipped at zero before the difference, as for a wall.
+
+A 3D part (the flat plate of `fsi.structure.wet_parts`) takes the jump the same way: the
+Q1 pressure dofs of its mid-surface are sampled at ±(t/2 + h) along n0 and the load is
+f = −Q·(p⁺ − p⁻) over the mid-surface; a dry sample (no liquid within 2h) reads 0, so a plate
+wet on one face takes that face's pressure alone. The load covers the whole mid-surface, so
+the tank's particles in the plate's shadow (`fsi.fluid.wet_parts`) carry none of it. Staggered,
+the pressure's answer to the plate's own motion — the acoustic load ρf c0 v on each wet face —
+reaches the plate a step late, and the group ρf c0 Δt_s / (ρs t) decides its stability (van
+Brummelen 2009: for a compressible fluid the added mass of a step grows with Δt). Measured on
+the plate of scenes/gate_3d.toml wet on both faces (ρs t = 20 kg/m², c0 = 10.85 m/s, Δ = 10 mm):
+at Δt_s = 0.5 ms (group 0.27) its net load stays at −0.0003 N over 0.3–0.6 s; at 0.8, 0.95 and
+1 ms (0.43, 0.52, 0.54) both faces' pressures and their jump grow (at 1 ms the tip leans 1 mm,
+half the one-sided deflection, by 0.6 s), where the particle force is stable at 1 ms. So
+`fsi check` holds a 3D part under the pressure jump to the group `PRESSURE_JUMP_GROUP`.
 
 The sampled jump reads low once an impact has pressed the part's boundary particles: dynamic
 boundary particles (Crespo et al. 2007) keep the density the liquid pressed into them, and
@@ -78,6 +98,17 @@ from .interface import Fluid, Structure
 PRESSURE_ORDER = {"mls": 1, "shepard": 0, "body_average": 2}
 
 
+#: the largest ρf c0 Δt_s / (ρs t) of a 3D wet part under the pressure jump (module docstring:
+#: stable at 0.27, unstable from 0.43 on)
+PRESSURE_JUMP_GROUP = 0.3
+
+
+def acoustic_group(rho_f: float, c0: float, dt: float, rho_s: float, thickness: float) -> float:
+    """ρf c0 Δt_s / (ρs t): the acoustic load's impulse over a structure step against the
+    plate's mass per area (module docstring)."""
+    return rho_f * c0 * dt / (rho_s * thickness)
+
+
 @dataclass
 class WetSide:
     """One deformable side: its particle ids and bindings, and its pressure points."""
@@ -87,6 +118,7 @@ class WetSide:
     particles: object  # Binding of the boundary particles
     pressure_points: object  # Binding of the pressure dofs (wet face; both faces: "+" then "−")
     faces: int = 1  # 2: wet on both faces, the load is the jump p⁺ − p⁻
+    standoff: float = 0.0  # h: how far each face's sample stands off its face
 
     @classmethod
     def build(
@@ -106,7 +138,19 @@ class WetSide:
             mid = np.concatenate([face.xi, face.xi])
             off = face.offset + standoff
             face = structure.bind(mid, side, offset=np.concatenate([off, -off]))
-        return cls(side, ids, structure.bind(pos, side), face, faces)
+        return cls(side, ids, structure.bind(pos, side), face, faces, standoff)
+
+    def face_shift(self, xp: np.ndarray) -> np.ndarray | None:
+        """From each sample at xp (the "+" face's, then the "−" face's) back to its face: the
+        same fibre at t/2 instead of t/2 + h, −h n⁺ and +h n⁺ with n⁺ = (x⁺ − x⁻) / (t + 2h)
+        the fibre's current direction (module docstring); None on a wall (sampled on the
+        face)."""
+        if self.faces == 1:
+            return None
+        n = len(xp) // 2
+        r = self.standoff / (2.0 * self.pressure_points.offset[:n])
+        back = -r[:, None] * (xp[:n] - xp[n:])
+        return np.concatenate([back, -back])
 
     def load(self, p: np.ndarray) -> np.ndarray:
         """The pressure the part takes from the sampled face pressures: p itself, or the jump
@@ -153,18 +197,30 @@ def displacement_to_fluid(fluid: Fluid, wet: WetSide, x: np.ndarray, v: np.ndarr
     fluid.set_wall_motion(wet.ids, x, v)
 
 
-def pressures_from_fluid(fluid: Fluid, points: dict, order: int = 1) -> dict:
+def pressures_from_fluid(fluid: Fluid, points: dict, order: int = 1, shifts=None) -> dict:
     """The wet-face pressures of several sides in one sampling pass: {side: pressures} at
-    {side: wet-face points (M, 3)}."""
+    {side: sample points (M, 3)}, each carried by {side: shift (M, 3) or None} to its face
+    (`WetSide.face_shift`)."""
     sides = list(points)
-    p = wet_face_pressure(fluid, np.concatenate([points[k] for k in sides]), order)
+    shifts = shifts or {}
+    moved = [shifts.get(k) for k in sides]
+    shift = None
+    if any(m is not None for m in moved):
+        shift = np.concatenate(
+            [
+                np.zeros_like(points[k]) if m is None else m
+                for k, m in zip(sides, moved, strict=True)
+            ]
+        )
+    p = wet_face_pressure(fluid, np.concatenate([points[k] for k in sides]), order, shift)
     cuts = np.cumsum([len(points[k]) for k in sides])[:-1]
     return dict(zip(sides, np.split(p, cuts), strict=True))
 
 
-def wet_face_pressure(fluid: Fluid, points: np.ndarray, order: int = 1) -> np.ndarray:
-    """Fluid pressure [Pa] at wet-face points (particles within 2h; eq. 27), never
-    below zero: the liquid pushes the wall but does not pull it (as the wall particles' own
-    pressure, `fsi.fluid.eos.pressures`); near the free surface the corrected interpolation
-    extrapolates the linear profile to negative values within 2h above it."""
-    return np.maximum(fluid.sample_pressure(points, order=order), 0.0)
+def wet_face_pressure(fluid: Fluid, points: np.ndarray, order: int = 1, shift=None) -> np.ndarray:
+    """Fluid pressure [Pa] at wet-face points (particles within 2h; eq. 27; ``shift``: carried
+    from the points to the faces, `WetSide.face_shift`), never below zero: the liquid pushes
+    the wall but does not pull it (as the wall particles' own pressure,
+    `fsi.fluid.eos.pressures`); near the free surface the corrected interpolation extrapolates
+    the linear profile to negative values within 2h above it."""
+    return np.maximum(fluid.sample_pressure(points, order=order, shift=shift), 0.0)

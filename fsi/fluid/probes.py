@@ -69,12 +69,13 @@ def cell_range(q, r, cells, k):
 
 @njit(cache=True)
 def _interp_one(
-    q, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0, body
+    q, s, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0, body
 ):
     """(value, colour) at point q (3,): MLS-corrected (order 1) or Shepard (order 0) sum of the
-    particle values carried to q with the gradient ρ0 b (``body`` = 0: the values themselves),
+    particle values carried to q + s with the gradient ρ0 b (``body`` = 0: the values
+    themselves; s (3,) = 0: to the point itself),
 
-        value_b = vals_b + ρ0 b·(q − r_b),
+        value_b = vals_b + ρ0 b·(q + s − r_b),
 
     from the fluid particles within ``radius`` of q (the fields of `Stencil`, `Sources`,
     `Cells` passed one by one: see `interpolate`)."""
@@ -102,7 +103,9 @@ def _interp_one(
                 if d2 >= r2:
                     continue
                 w = kernel_w(kid, math.sqrt(d2), h, dim) * vol[b]
-                val = vals[b] + rho0 * (body[0] * dx + body[1] * dy + body[2] * dz)
+                val = vals[b] + rho0 * (
+                    body[0] * (dx + s[0]) + body[1] * (dy + s[1]) + body[2] * (dz + s[2])
+                )
                 nf += 1
                 num += val * w
                 den += w
@@ -128,7 +131,7 @@ def _interp_one(
     return s, den
 
 
-def interpolate(points, vals, src: Sources, st: Stencil, cells, order, rho0, body, out):
+def interpolate(points, vals, src: Sources, st: Stencil, cells, order, rho0, body, out, shift=None):
     """out[k] = interpolated ``vals`` at points[k] (see module docstring and `_interp_one`).
 
     ``order`` 0 with ``body`` = g plus the excitation's body force (the tank frame) is the
@@ -139,24 +142,28 @@ def interpolate(points, vals, src: Sources, st: Stencil, cells, order, rho0, bod
     exact for a liquid at rest in the (uniformly accelerated) tank, and an average rather than
     an extrapolation where the kernel support is cut by a wall (the MLS-corrected sample
     amplifies the particle noise there); 0 where no fluid particle is within ``st.radius``.
+    ``shift`` (M, 3): the average taken about q but carried to q + shift[k] (the pressure at a
+    wet face from a sample standing off it, `fsi.coupling.transfer`), P(q) + ρ0 b·shift where
+    the point is wet; default none.
 
     The records are unpacked here, in Python: the parallel loop compiled with them as
     arguments (Numba 0.56) ran the MLS sum 13 % slower than with the same fields flat."""
+    shift = np.zeros_like(points) if shift is None else np.ascontiguousarray(shift, np.float64)
     _interpolate(
-        points, st.radius, st.reach, st.h, src.pos, vals, src.vol, src.kind, cells.start,
+        points, shift, st.radius, st.reach, st.h, src.pos, vals, src.vol, src.kind, cells.start,
         cells.lo, cells.cs, cells.n, st.kid, st.dim, order, rho0, body, out,
     )  # fmt: skip
 
 
 @njit(cache=True, parallel=True, nogil=True)
 def _interpolate(
-    points, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0, body,
-    out,
+    points, shift, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0,
+    body, out,
 ):  # fmt: skip
     for k in prange(points.shape[0]):
         out[k] = _interp_one(
-            points[k], radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order,
-            rho0, body,
+            points[k], shift[k], radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid,
+            dim, order, rho0, body,
         )[0]  # fmt: skip
 
 

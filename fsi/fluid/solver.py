@@ -442,13 +442,16 @@ class FluidSolver:
         )  # fmt: skip
         return out
 
-    def sample_pressure(self, points, radius: float | None = None, order: int | None = None):
+    def sample_pressure(
+        self, points, radius: float | None = None, order: int | None = None, shift=None
+    ):
         """Pressure [Pa] at points (M, 3) from the fluid particles within ``radius`` (default
         2h; the kernel is W(·, h) whatever the radius), 0 at dry points: ``order`` 1
         MLS-corrected kernel interpolation with Shepard fallback, 0 Shepard (the
         kernel-weighted average of eq. 27), 2 that average with each particle's pressure
         carried to the point by the body-force gradient (`probes.interpolate` with the body
-        force; the coupling's default)."""
+        force; the coupling's default), or with ``shift`` (M, 3) to the point + shift (order 2
+        only: the others carry no gradient)."""
         pts = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
         if self.dim == 2:
             pts = pts.copy()
@@ -459,7 +462,8 @@ class FluidSolver:
         eos.fluid_pressures(self.rho, self.kind, self.rho0, self.B, self.gamma, p)
         common = (pts, p, src, self._stencil(float(radius or self.radius)))
         if order == 2:
-            interpolate(*common, self.search.cells, 0, self.rho0, self._body(self.time), out)
+            body = self._body(self.time)
+            interpolate(*common, self.search.cells, 0, self.rho0, body, out, shift)
         else:
             order = self.probe_order if order is None else order
             interpolate(*common, self.search.cells, order, 0.0, np.zeros(3), out)

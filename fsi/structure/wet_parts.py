@@ -22,8 +22,11 @@ forces on the part's particles act instead, in their own directions (`fsi.coupli
 3D scenes: a Reissner–Mindlin shell (:class:`~fsi.structure.shell.ShellModel`) on the flat
 vertical rectangle with the opposite corners ``start`` and ``end``, normal to x or to y; its
 reference normal n0 is +e_x or +e_y (the "+" face), its edges "bottom", "top", "left", "right"
-(:func:`plate_part`). The fluid's forces on the particles that fill its thickness load it as
-consistent nodal loads, moment d n0 × F included (`fsi.structure.binding`).
+(:func:`plate_part`). Under load = "particle_force" the fluid's forces on the particles that
+fill its thickness load it as consistent nodal loads, moment d n0 × F included
+(`fsi.structure.binding`); under "pressure" the jump p⁺ − p⁻ at the dofs of its Q1 pressure
+space, f = −∫ (p⁺ − p⁻) n0·δu dA (eq. 28 on each face), a dead load along the reference normal
+as on the tank walls (`fsi.coupling.transfer`).
 """
 
 from __future__ import annotations

@@ -47,9 +47,19 @@ import numpy as np
 
 #: the shipped scene (package copy of scenes/gate_3d.toml)
 NAME = "gate_3d"
-#: the plate's mid-surface at x = 0.12 m in the case wet on both faces: 0.11 m of water on one
+#: the plate's mid-surface at x = 0.12 m in the cases wet on both faces: 0.11 m of water on one
 #: side, 0.17 m on the other (not mirror images, so a zero net force is not one by symmetry)
 BOTH_FACES_X = 0.12
+#: the submerged plate's height [m]: its free top 0.04 m under the surface of the 0.12 m of water
+SUBMERGED_HEIGHT = 0.08
+#: "weir": water on one face; "both_faces": the same depth on both, the plate through the
+#: surface; "submerged": the same, the plate's top under water
+CASES = ("weir", "both_faces", "submerged")
+#: the coupling loads compared (`fsi.coupling.scheme.LOADS`)
+LOADS = ("particle_force", "pressure")
+#: the structure step [s] under load = "pressure": the group ρf c0 Δt_s / (ρs t) at 0.27, below
+#: the bound that `fsi check` holds the pressure jump on a 3D part to (fsi/coupling/transfer.py)
+PRESSURE_TIME_STEP = 5.0e-4
 
 
 def scene_data() -> dict:
@@ -57,52 +67,77 @@ def scene_data() -> dict:
     return tomllib.loads((files("fsi.studies") / f"{NAME}.toml").read_text())
 
 
-def scene(spacing: float | None = None, duration: float = 0.6, both: bool = False):
-    """The weir (or, ``both``, the plate wet on both faces to the same depth)."""
+def scene(spacing=None, duration: float = 0.6, case: str = "weir", load: str = "particle_force"):
+    """The weir, or the plate wet on both faces to the same depth (``case`` of `CASES`), under
+    the coupling ``load`` (the pressure jump at the structure step `PRESSURE_TIME_STEP`)."""
     import fsi.scene as scenes
 
     data = scene_data()
     data["scene"]["duration"] = duration
     if spacing is not None:
         data["fluid"]["numerics"]["spacing"] = spacing
-    if both:
+    data["coupling"]["load"] = load
+    if load == "pressure":
+        data["structure"]["numerics"]["time_step"] = PRESSURE_TIME_STEP
+    if case != "weir":
         data["tank"].pop("column_length")
-        wp = data["wet_part"][0]
-        wp["start"][0] = wp["end"][0] = BOTH_FACES_X
-        data["probe"][0]["position"][0] = BOTH_FACES_X
+        wp, probe = data["wet_part"][0], data["probe"][0]["position"]
+        wp["start"][0] = wp["end"][0] = probe[0] = BOTH_FACES_X
+        if case == "submerged":
+            wp["end"][2] = probe[2] = SUBMERGED_HEIGHT
     return scenes.from_dict(data)
 
 
 def references(sc) -> dict:
-    """The hydrostatic force [N] and moment [N m] on the wet face and the strip's tip
-    deflection [m] (module docstring)."""
+    """The hydrostatic force [N] and moment [N m] on one wetted face and the strip's tip
+    deflection [m] under it (module docstring)."""
     fl, tank, wp = sc.fluid, sc.tank, sc.wet_parts[0]
     rg, d = fl.density * fl.gravity, tank.fill_depth
     width = abs(wp.end[1] - wp.start[1])
     span = abs(wp.end[2] - wp.start[2])
+    a = min(d, span)  # the wetted height
     E, nu, t = wp.material.E, wp.material.nu, wp.thickness
     D = E * t**3 / (12.0 * (1.0 - nu**2))
     G = E / (2.0 * (1.0 + nu))
-    bending = rg * d**4 * (d / 30.0 + (span - d) / 24.0) / D
-    shear = rg * d**3 / (6.0 * (5.0 / 6.0) * G * t)
+    bending = rg * (span * d * a**3 - (d + 3.0 * span) * a**4 / 4.0 + a**5 / 5.0) / (6.0 * D)
+    shear = rg * (d * a**2 / 2.0 - a**3 / 3.0) / ((5.0 / 6.0) * G * t)
     return {
-        "force_N": 0.5 * rg * d**2 * width,
-        "moment_Nm": rg * d**3 * width / 6.0,
+        "force_N": rg * width * (d * a - a**2 / 2.0),
+        "moment_Nm": rg * width * (d * a**2 / 2.0 - a**3 / 3.0),
         "tip_m": bending + shear,
         "tip_bending_m": bending,
     }
 
 
 class PlateLoad:
-    """The fluid's force on the part's particles (x), its moment about the floor Σ F_x z and
-    the tip probe (a quantity to record)."""
+    """The load the plate takes along x, its moment about the floor and the tip probe (a
+    quantity to record): under load = "particle_force" the fluid's force on the part's
+    particles, Σ F_x and Σ F_x z; under "pressure" the jump's resultant ∫ −(p⁺ − p⁻) n0_x dA
+    and ∫ −(p⁺ − p⁻) n0_x z dA on the mid-surface."""
+
+    _moment = None  # the moment's form, built on first use
 
     def __call__(self, model) -> list:
+        tip = float(model.structure.probe_values()["tip_x"])
+        if model.scene.coupling.load == "pressure":
+            return [*self.jump(model.structure.structure, model.scheme.wet[0].side), tip]
         fl, wet = model.fluid.fluid, model.scheme.wet[0]
         F = fl.wall_forces(wet.ids)
         x, _ = fl.wall_positions(wet.ids)
-        tip = float(model.structure.probe_values()["tip_x"])
         return [float(F[:, 0].sum()), float(np.sum(F[:, 0] * x[:, 2])), tip]
+
+    def jump(self, structure, name) -> tuple[float, float]:
+        """(force, moment) of the pressure the part holds."""
+        import ufl
+        from dolfinx import fem
+
+        part = structure._part(name)
+        if self._moment is None:
+            z = ufl.SpatialCoordinate(part.model.mesh)[2]
+            n = part.model.e3[0]
+            self._moment = fem.form(-part.pressure * n * z * part.model.dx_load)
+        force = structure.interface_force(name)["integral"][0]
+        return float(force), float(fem.assemble_scalar(self._moment))
 
 
 def history(sc) -> dict:
@@ -139,6 +174,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = study_parser(__name__, "one spacing (10 mm)")
     ap.add_argument("--spacings", default=None, help="comma-separated [m] (default 0.01,0.005)")
     ap.add_argument("--duration", type=float, default=0.6, help="[s] (the means over [T/2, T])")
+    ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated of {CASES}")
+    ap.add_argument("--loads", default=",".join(LOADS), help=f"comma-separated of {LOADS}")
     args = ap.parse_args(argv)
     spacings = (
         [float(v) for v in args.spacings.split(",")] if args.spacings
@@ -147,40 +184,46 @@ def main(argv: list[str] | None = None) -> int:
     T = args.duration
     rows = []
     for dx in spacings:
-        for both in (False, True):
-            sc = scene(dx, T, both)
-            ref = references(sc)
-            h = history(sc)
-            mean = means(h, 0.5 * T)
-            row = {"case": "both_faces" if both else "weir", "spacing_m": dx,
-                   "depth_over_spacing": sc.tank.fill_depth / dx, "particles": h["particles"],
-                   "wet_particles": h["wet_particles"], "cpu_s": h["cpu_s"],
-                   "mean_force_N": mean["force"], "mean_moment_Nm": mean["moment"],
-                   "mean_tip_m": mean["tip"],
-                   **{f"reference_{k}": v for k, v in ref.items()}}  # fmt: skip
-            if both:
-                row["net_force_over_one_face"] = mean["force"] / ref["force_N"]
-                row["net_moment_over_one_face"] = mean["moment"] / ref["moment_Nm"]
-                row["tip_over_one_face"] = mean["tip"] / ref["tip_m"]
-                print(f"both faces, dx = {dx * 1e3:g} mm ({row['particles']} particles, "
-                      f"{h['cpu_s']:.0f} s CPU): net force {mean['force']:+.4f} N = "
-                      f"{row['net_force_over_one_face']:+.2%} of one face's {ref['force_N']:.3f} N,"
-                      f" moment {row['net_moment_over_one_face']:+.2%}, tip "
-                      f"{mean['tip'] * 1e3:+.4f} mm ({row['tip_over_one_face']:+.2%})")  # fmt: skip
-            else:
-                for k, r in (("force", "force_N"), ("moment", "moment_Nm"), ("tip", "tip_m")):
-                    row[f"error_{k}"] = mean[k] / ref[r] - 1.0
-                print(f"weir, dx = {dx * 1e3:g} mm (d/dx = {row['depth_over_spacing']:.0f}, "
-                      f"{row['particles']} particles, {row['wet_particles']} on the plate, "
-                      f"{h['cpu_s']:.0f} s CPU): force {mean['force']:.4f} N vs "
-                      f"{ref['force_N']:.4f} ({row['error_force']:+.2%}), moment "
-                      f"{mean['moment']:.5f} N m vs {ref['moment_Nm']:.5f} "
-                      f"({row['error_moment']:+.2%}), tip {mean['tip'] * 1e3:.4f} mm vs "
-                      f"{ref['tip_m'] * 1e3:.4f} ({row['error_tip']:+.2%})")  # fmt: skip
-            rows.append(row)
+        for case in args.cases.split(","):
+            for load in args.loads.split(","):
+                rows.append(run_case(dx, T, case, load))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "wet_part_3d.json", {"scene": f"scenes/{NAME}.toml", "duration_s": T,
                                           "mean_from_s": 0.5 * T, "load": os.getloadavg(),
                                           "rows": rows})  # fmt: skip
     return 0
+
+
+def run_case(dx: float, T: float, case: str, load: str) -> dict:
+    """One row of the study: the run's means against the references, printed."""
+    sc = scene(dx, T, case, load)
+    ref = references(sc)
+    h = history(sc)
+    mean = means(h, 0.5 * T)
+    row = {"case": case, "load": load, "spacing_m": dx, "time_step_s": sc.structure.time_step,
+           "depth_over_spacing": sc.tank.fill_depth / dx, "particles": h["particles"],
+           "wet_particles": h["wet_particles"], "cpu_s": h["cpu_s"],
+           "mean_force_N": mean["force"], "mean_moment_Nm": mean["moment"],
+           "mean_tip_m": mean["tip"], **{f"reference_{k}": v for k, v in ref.items()}}  # fmt: skip
+    head = f"{case} [{load}], dx = {dx * 1e3:g} mm"
+    if case != "weir":
+        row["net_force_over_one_face"] = mean["force"] / ref["force_N"]
+        row["net_moment_over_one_face"] = mean["moment"] / ref["moment_Nm"]
+        row["tip_over_one_face"] = mean["tip"] / ref["tip_m"]
+        print(f"{head} ({row['particles']} particles, {h['cpu_s']:.0f} s CPU): net force "
+              f"{mean['force']:+.4f} N = {row['net_force_over_one_face']:+.2%} of one face's "
+              f"{ref['force_N']:.3f} N, moment {row['net_moment_over_one_face']:+.2%} of "
+              f"{ref['moment_Nm']:.4f} N m, tip {mean['tip'] * 1e3:+.4f} mm "
+              f"({row['tip_over_one_face']:+.2%} of {ref['tip_m'] * 1e3:.4f})",
+              flush=True)  # fmt: skip
+        return row
+    for k, r in (("force", "force_N"), ("moment", "moment_Nm"), ("tip", "tip_m")):
+        row[f"error_{k}"] = mean[k] / ref[r] - 1.0
+    print(f"{head} (d/dx = {row['depth_over_spacing']:.0f}, {row['particles']} particles, "
+          f"{row['wet_particles']} on the plate, {h['cpu_s']:.0f} s CPU): force "
+          f"{mean['force']:.4f} N vs {ref['force_N']:.4f} ({row['error_force']:+.2%}), moment "
+          f"{mean['moment']:.5f} N m vs {ref['moment_Nm']:.5f} ({row['error_moment']:+.2%}), tip "
+          f"{mean['tip'] * 1e3:.4f} mm vs {ref['tip_m'] * 1e3:.4f} ({row['error_tip']:+.2%})",
+          flush=True)  # fmt: skip
+    return row

@@ -142,23 +142,75 @@ def _data() -> dict:
         (lambda d: d["wet_part"][0].update(thickness=0.01), "wet_part[0].thickness", "at least"),
         (lambda d: d["wet_part"][0].update(start=[0.16, -0.05, 0.0]), "wet_part[0].start",
          "cuts a wall"),
-        (lambda d: d["coupling"].update(load="pressure"), "coupling.load", "particle_force"),
+        (lambda d: d["coupling"].update(load="pressure"), "structure.numerics.time_step",
+         "at most 0.000553 s"),
         (lambda d: d["fluid"]["numerics"].update(wall="mdbc", boundary_layers=3),
          "fluid.numerics.wall", "dbc"),
     ],
 )  # fmt: skip
 def test_fsi_check_refuses(change, field, words):
     """An oblique or a horizontal plate, one narrower than two spacings, a 2D end's name as a
-    support, no support, a plate too thin for the kernel, one cutting a side wall, and what a
-    3D wet part does not honour (the pressure-jump load, mDBC): refused with the field named
-    and the allowed values or the reason."""
+    support, no support, a plate too thin for the kernel, one cutting a side wall, the pressure
+    jump at the scene's structure step (ρf c0 Δt_s / (ρs t) = 1000 × 10.85 × 1e-3 / 20 = 0.54
+    against the bound 0.3 of fsi/coupling/transfer.py: Δt_s ≤ 0.553 ms), and what a 3D wet part
+    does not honour (mDBC): refused with the field named and the allowed values or the
+    reason."""
     data = _data()
     change(data)
     assert words in _refused(data, field)
 
 
-def _mean_case(both: bool):
-    sc = study.scene(None, 0.6, both)
+@pytest.mark.parametrize("case", ["weir", "submerged"])
+def test_pressure_jump_at_rest(case):
+    """load = "pressure" at the hydrostatic initial state (no time step), the structure step
+    0.5 ms that `fsi check` takes: each sample of each face, h off it, reads ρ g (d − z)⁺ (every
+    particle starts at its hydrostatic pressure, and the coupling's average carries each one's
+    pressure to the sample along the body-force gradient, fsi/coupling/transfer.py), a sample
+    in the dry reads zero, and the Q1 interpolant of the jump is exact since the free surface
+    z = d = 0.12 m is a row of pressure dofs (every 0.02 m). So, to round-off:
+
+    - the weir: the dry face's samples all zero, each sample carried back to its face by h
+      along the normal (fsi/coupling/transfer.py), the jump's resultant ρ g d² W / 2 along +x
+      (towards the dry side) and its moment about the floor ρ g d³ W / 6; and its static tip
+      within 0.5 % of the Mindlin cantilever strip's (fsi/studies/wet_part_3d.py; the shell's
+      4 × 8 quadratic cells: measured +0.001 %);
+    - the plate submerged with the same water on both faces: no net load (|F| < 1e-9 of one
+      face's ρ g W (d L − L² / 2))."""
+    from fsi.coupling.transfer import pressures_from_fluid
+    from fsi.driver import CoupledModel
+
+    sc = study.scene(None, 0.6, case, "pressure")
+    ref = study.references(sc)
+    m = CoupledModel(sc)
+    s = m.structure.structure
+    force, moment = study.PlateLoad().jump(s, "weir")
+    if case == "submerged":
+        assert abs(force) < 1e-9 * ref["force_N"], force
+        assert abs(moment) < 1e-9 * ref["moment_Nm"], moment
+        return
+    wet = m.scheme.wet[0]
+    faces = pressures_from_fluid(m.fluid.fluid, {"w": wet.pressure_points.x0}, m.scheme.order)
+    n = len(faces["w"]) // 2  # the "+" face's samples (+x, downstream, dry), then the "−" face's
+    assert np.all(wet.pressure_points.x0[:n, 0] > wp_x(sc)), "the + samples lie downstream"
+    assert np.all(faces["w"][:n] == 0.0), "the dry face reads no pressure"
+    assert faces["w"][n:].max() > 0.0
+    # each sample is carried back to its face, h along −n⁺ for the "+" face, +n⁺ for the other
+    back = np.zeros((2 * n, 3))
+    back[:n, 0], back[n:, 0] = -sc.derived.h, sc.derived.h
+    assert np.allclose(wet.face_shift(wet.pressure_points.x0), back, rtol=0.0, atol=1e-15)
+    assert abs(force / ref["force_N"] - 1.0) < 1e-9, force
+    assert abs(moment / ref["moment_Nm"] - 1.0) < 1e-9, moment
+    tip = s.probe_values()["tip_x"]
+    assert abs(tip / ref["tip_m"] - 1.0) < 0.005, tip
+
+
+def wp_x(sc) -> float:
+    """The x of the first wet part's mid-surface."""
+    return sc.wet_parts[0].start[0]
+
+
+def _mean_case(case: str, load: str = "particle_force"):
+    sc = study.scene(None, 0.6, case, load)
     ref = study.references(sc)
     h = study.history(sc)
     return sc, ref, study.means(h, 0.3)
@@ -181,7 +233,7 @@ def test_weir_at_rest_against_hydrostatics_and_the_strip():
     Measured: −0.09 %, −1.73 %, −0.01 %; at Δ = 5 mm −0.66 %, −1.78 %, −1.63 %, the load's
     centroid 0.66 mm (Δ/15) below d/3 at 10 mm, 0.45 mm at 5 mm
     (benchmarks/results/wet_part_3d/)."""
-    _, ref, mean = _mean_case(False)
+    _, ref, mean = _mean_case("weir")
     errors = {
         "force": mean["force"] / ref["force_N"] - 1.0,
         "moment": mean["moment"] / ref["moment_Nm"] - 1.0,
@@ -201,7 +253,7 @@ def test_plate_wet_on_both_faces_takes_no_net_load():
     of ρ g d³ W / 6, its tip within 3 % of the one-sided strip's deflection (a conservation
     check: the two faces carry the same hydrostatic column, the residual is the two sides'
     slight sloshing after the start). Measured: −0.18 %, −0.42 %, +1.05 %."""
-    _, ref, mean = _mean_case(True)
+    _, ref, mean = _mean_case("both_faces")
     print(mean, ref)
     assert abs(mean["force"]) < 0.01 * ref["force_N"]
     assert abs(mean["moment"]) < 0.02 * ref["moment_Nm"]
