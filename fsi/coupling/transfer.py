@@ -64,7 +64,15 @@ the plate of scenes/gate_3d.toml wet on both faces (ρs t = 20 kg/m², c0 = 10.8
 at Δt_s = 0.5 ms (group 0.27) its net load stays at −0.0003 N over 0.3–0.6 s; at 0.8, 0.95 and
 1 ms (0.43, 0.52, 0.54) both faces' pressures and their jump grow (at 1 ms the tip leans 1 mm,
 half the one-sided deflection, by 0.6 s), where the particle force is stable at 1 ms. So
-`fsi check` holds a 3D part under the pressure jump to the group `PRESSURE_JUMP_GROUP`.
+`fsi check` holds a 3D part under the pressure jump to the group `PRESSURE_JUMP_GROUP`. Even
+so, the jump pumps the plate's unresolved modes, which no sampled pressure resolves: measured
+on the weir at Δ = 5 mm, Δt_s = 0.5 ms, the liquid layer at its face near the surface pressed
+to 640 Pa against 120 Pa hydrostatic, and over 0.3–0.6 s the jump's resultant read +3.3 %, its
+moment +12.5 %, the tip +23 % (at Δ = 10 mm +2.1 %); with stiffness-proportional Rayleigh
+damping β = 1e-4 s (ζ = β ω / 2: 0.2 % at the 6 Hz first mode, 68 % at c0/Δ = 2.2 kHz) the
+resultant −0.9 %, the tip −0.5 %, the profile hydrostatic. So `fsi check` asks a 3D part
+under the jump for a ``rayleigh_beta`` > 0 too; the particle force, which gives the plate
+back what its particles give the liquid, needs neither.
 
 The sampled jump reads low once an impact has pressed the part's boundary particles: dynamic
 boundary particles (Crespo et al. 2007) keep the density the liquid pressed into them, and

@@ -475,11 +475,19 @@ def _refuse_hard_support(ctx: Ctx, cond, path: str) -> None:
 
 def _check_pressure_jump_step(ctx: Ctx, s: Scene) -> None:
     """The staggered pressure jump on a 3D [[wet_part]] is stable only for a structure step
-    with ρf c0 Δt_s / (ρs t) ≤ `PRESSURE_JUMP_GROUP` (fsi.coupling.transfer)."""
+    with ρf c0 Δt_s / (ρs t) ≤ `PRESSURE_JUMP_GROUP`, and right only with the plate's
+    unresolved modes damped (fsi.coupling.transfer)."""
     from fsi.coupling.transfer import PRESSURE_JUMP_GROUP, acoustic_group
     from fsi.fluid.scales import sound_speed
 
     fl, dt = s.fluid, s.structure.time_step
+    if not s.structure.rayleigh_beta > 0.0:
+        raise ctx.fail(
+            "structure.numerics.rayleigh_beta", s.structure.rayleigh_beta,
+            "the pressure jump on a 3D wet part pumps the plate's unresolved modes: damp them "
+            "with a stiffness-proportional rayleigh_beta > 0 (1e-4 s on scenes/gate_3d.toml, "
+            "fsi/coupling/transfer.py) or use coupling.load = 'particle_force'",
+        )  # fmt: skip
     c0 = sound_speed(fl.numerics.sound_speed, fl.gravity, s.tank.fill_depth)
     for w in s.wet_parts:
         group = acoustic_group(fl.density, c0, dt, w.material.density, w.thickness)

@@ -4,27 +4,34 @@ The weir of scenes/gate_3d.toml: a flat elastic plate (a [[wet_part]] of a 3D sc
 Reissner–Mindlin shell whose thickness is filled with boundary particles bound to its
 mid-surface) standing across the whole width W of a box tank, clamped at the floor, free at its
 sides and its top (height L), water of depth d on one side, the other dry; loaded by the fluid's
-force on its particles (load = "particle_force"). Rayleigh mass damping (α = 20 1/s) lets it
+force on its particles (load = "particle_force", the scene's) or by the jump p⁺ − p⁻ of the
+pressure sampled h off each face (load = "pressure", at the structure step 0.5 ms and with the
+stiffness damping β = 1e-4 s that `fsi check` asks of it: fsi/coupling/transfer.py). Rayleigh
+mass damping (α = 20 1/s) lets it
 settle on its static deflection, which mass damping leaves unchanged; the means are taken over
 [T/2, T] (T = 0.6 s: the wet first mode, about 6 Hz, decays by e^−ζωt, 1/(ζω) ≈ 0.1 s).
 
     fsi study wet_part_3d --out benchmarks/results/wet_part_3d [--quick] [--spacings ...]
+        [--cases weir,both_faces,submerged] [--loads particle_force,pressure]
 
 References (independent of the run):
 
 - the force on the plate, hydrostatics: F = ∫_0^d ρ g (d − z) W dz = ρ g d² W / 2, and its
-  moment about the floor M = ∫_0^d ρ g (d − z) z W dz = ρ g d³ W / 6;
+  moment about the floor M = ∫_0^d ρ g (d − z) z W dz = ρ g d³ W / 6 (a plate of height
+  L < d, wet to its top a = min(d, L): F = ρ g W (d a − a²/2), M = ρ g W (d a²/2 − a³/3));
 - the tip deflection of the strip clamped at z = 0 under q(z) = ρ g (d − z) (z < d), per unit
   width, of bending stiffness D = E t³ / (12 (1 − ν²)): over 0 ≤ z ≤ d the cantilever under a
   triangular load of root value q0 = ρ g d deflects w(d) = q0 d⁴ / (30 D) and turns
   w'(d) = q0 d³ / (24 D) (e.g. Roark, Table 8.1 case 2d, or the integration of D w'''' = q),
   above d it is straight, so w(L) = ρ g d⁴ (d/30 + (L − d)/24) / D; the Mindlin shear adds
-  ∫_0^d V/(k_s G t) dz = ρ g d³ / (6 k_s G t) (k_s = 5/6: 2 % at t/L = 1/8). With ν = 0 the
+  ∫_0^d V/(k_s G t) dz = ρ g d³ / (6 k_s G t) (k_s = 5/6: 2 % at t/L = 1/8). In general (the
+  unit load at s deflects the tip by s² (3L − s) / (6 D)), w(L) = ρ g [L d a³ − (d + 3L) a⁴/4
+  + a⁵/5] / (6 D) + ρ g (d a²/2 − a³/3) / (k_s G t), the same for a = d. With ν = 0 the
   plate with free sides bends as the strip (no anticlastic stiffening, M_y = D (κ_y + ν κ_x)
   = 0 gives κ_y = 0).
 - water on both faces at the same depth (the plate 0.11 m from one end of the 0.3 m tank,
-  submerged ends): the net force and moment vanish; held to a small fraction of the one-sided
-  force.
+  through the surface, "both_faces"; or 0.08 m high, its free top 0.04 m under water,
+  "submerged"): the net force and moment vanish; held to a small fraction of one face's.
 
 The spacings divide the column's length, the plate's thickness, width and height (10 and 5 mm),
 so that the liquid starts half a spacing from the upstream face, as from a tank wall. At
@@ -32,8 +39,10 @@ so that the liquid starts half a spacing from the upstream face, as from a tank 
 force on the weir still swung between 5.2 and 7.9 N over 0.05–0.3 s and its mean over 0.3–0.6 s
 was 9.8 % low (the tip 8.5 %), a start-up wave, not a bias of the transfer.
 
-Prints, per spacing, the mean force, moment and tip deflection against the references with
-their errors; writes them to --out (wet_part_3d.json, printed.txt is the shell's tee).
+Prints, per spacing, case and load, the mean force, moment and tip deflection against the
+references with their errors (under "pressure" the jump's resultant on the mid-surface, under
+"particle_force" the force on the particles); writes them to --out (wet_part_3d.json,
+printed.txt is the shell's tee).
 """
 
 from __future__ import annotations
@@ -60,6 +69,10 @@ LOADS = ("particle_force", "pressure")
 #: the structure step [s] under load = "pressure": the group ρf c0 Δt_s / (ρs t) at 0.27, below
 #: the bound that `fsi check` holds the pressure jump on a 3D part to (fsi/coupling/transfer.py)
 PRESSURE_TIME_STEP = 5.0e-4
+#: the stiffness-proportional Rayleigh damping [s] under load = "pressure": it damps the plate's
+#: unresolved modes, which the staggered jump pumps, and leaves the 6 Hz mode (ζ = β ω / 2 =
+#: 0.2 %) and the statics alone (fsi/coupling/transfer.py)
+PRESSURE_DAMPING = 1.0e-4
 
 
 def scene_data() -> dict:
@@ -69,7 +82,8 @@ def scene_data() -> dict:
 
 def scene(spacing=None, duration: float = 0.6, case: str = "weir", load: str = "particle_force"):
     """The weir, or the plate wet on both faces to the same depth (``case`` of `CASES`), under
-    the coupling ``load`` (the pressure jump at the structure step `PRESSURE_TIME_STEP`)."""
+    the coupling ``load`` (the pressure jump at the structure step `PRESSURE_TIME_STEP` with
+    the damping `PRESSURE_DAMPING`)."""
     import fsi.scene as scenes
 
     data = scene_data()
@@ -79,6 +93,7 @@ def scene(spacing=None, duration: float = 0.6, case: str = "weir", load: str = "
     data["coupling"]["load"] = load
     if load == "pressure":
         data["structure"]["numerics"]["time_step"] = PRESSURE_TIME_STEP
+        data["structure"]["numerics"]["rayleigh_beta"] = PRESSURE_DAMPING
     if case != "weir":
         data["tank"].pop("column_length")
         wp, probe = data["wet_part"][0], data["probe"][0]["position"]

@@ -142,8 +142,12 @@ def _data() -> dict:
         (lambda d: d["wet_part"][0].update(thickness=0.01), "wet_part[0].thickness", "at least"),
         (lambda d: d["wet_part"][0].update(start=[0.16, -0.05, 0.0]), "wet_part[0].start",
          "cuts a wall"),
-        (lambda d: d["coupling"].update(load="pressure"), "structure.numerics.time_step",
-         "at most 0.000553 s"),
+        (lambda d: (d["coupling"].update(load="pressure"),
+                    d["structure"]["numerics"].update(rayleigh_beta=1e-4)),
+         "structure.numerics.time_step", "at most 0.000553 s"),
+        (lambda d: (d["coupling"].update(load="pressure"),
+                    d["structure"]["numerics"].update(time_step=5e-4)),
+         "structure.numerics.rayleigh_beta", "unresolved modes"),
         (lambda d: d["fluid"]["numerics"].update(wall="mdbc", boundary_layers=3),
          "fluid.numerics.wall", "dbc"),
     ],
@@ -152,9 +156,9 @@ def test_fsi_check_refuses(change, field, words):
     """An oblique or a horizontal plate, one narrower than two spacings, a 2D end's name as a
     support, no support, a plate too thin for the kernel, one cutting a side wall, the pressure
     jump at the scene's structure step (ρf c0 Δt_s / (ρs t) = 1000 × 10.85 × 1e-3 / 20 = 0.54
-    against the bound 0.3 of fsi/coupling/transfer.py: Δt_s ≤ 0.553 ms), and what a 3D wet part
-    does not honour (mDBC): refused with the field named and the allowed values or the
-    reason."""
+    against the bound 0.3 of fsi/coupling/transfer.py: Δt_s ≤ 0.553 ms) or without the
+    stiffness damping of the plate's unresolved modes, and what a 3D wet part does not honour
+    (mDBC): refused with the field named and the allowed values or the reason."""
     data = _data()
     change(data)
     assert words in _refused(data, field)
@@ -162,12 +166,13 @@ def test_fsi_check_refuses(change, field, words):
 
 @pytest.mark.parametrize("case", ["weir", "submerged"])
 def test_pressure_jump_at_rest(case):
-    """load = "pressure" at the hydrostatic initial state (no time step), the structure step
-    0.5 ms that `fsi check` takes: each sample of each face, h off it, reads ρ g (d − z)⁺ (every
-    particle starts at its hydrostatic pressure, and the coupling's average carries each one's
-    pressure to the sample along the body-force gradient, fsi/coupling/transfer.py), a sample
-    in the dry reads zero, and the Q1 interpolant of the jump is exact since the free surface
-    z = d = 0.12 m is a row of pressure dofs (every 0.02 m). So, to round-off:
+    """load = "pressure" at the hydrostatic initial state (no time step; the structure step
+    0.5 ms and the damping β = 1e-4 s that `fsi check` takes): each sample of each face, h off
+    it, reads ρ g (d − z)⁺ (every particle starts at its hydrostatic pressure, and the
+    coupling's average carries each one's pressure to the sample along the body-force
+    gradient, fsi/coupling/transfer.py), a sample in the dry reads zero, and the Q1
+    interpolant of the jump is exact since the free surface z = d = 0.12 m is a row of
+    pressure dofs (every 0.02 m). So, to round-off:
 
     - the weir: the dry face's samples all zero, each sample carried back to its face by h
       along the normal (fsi/coupling/transfer.py), the jump's resultant ρ g d² W / 2 along +x
@@ -191,7 +196,8 @@ def test_pressure_jump_at_rest(case):
     wet = m.scheme.wet[0]
     faces = pressures_from_fluid(m.fluid.fluid, {"w": wet.pressure_points.x0}, m.scheme.order)
     n = len(faces["w"]) // 2  # the "+" face's samples (+x, downstream, dry), then the "−" face's
-    assert np.all(wet.pressure_points.x0[:n, 0] > wp_x(sc)), "the + samples lie downstream"
+    x_mid = sc.wet_parts[0].start[0]
+    assert np.all(wet.pressure_points.x0[:n, 0] > x_mid), "the + samples lie downstream"
     assert np.all(faces["w"][:n] == 0.0), "the dry face reads no pressure"
     assert faces["w"][n:].max() > 0.0
     # each sample is carried back to its face, h along −n⁺ for the "+" face, +n⁺ for the other
@@ -202,11 +208,6 @@ def test_pressure_jump_at_rest(case):
     assert abs(moment / ref["moment_Nm"] - 1.0) < 1e-9, moment
     tip = s.probe_values()["tip_x"]
     assert abs(tip / ref["tip_m"] - 1.0) < 0.005, tip
-
-
-def wp_x(sc) -> float:
-    """The x of the first wet part's mid-surface."""
-    return sc.wet_parts[0].start[0]
 
 
 def _mean_case(case: str, load: str = "particle_force"):
