@@ -63,16 +63,21 @@ Brummelen 2009: for a compressible fluid the added mass of a step grows with Δt
 the plate of scenes/gate_3d.toml wet on both faces (ρs t = 20 kg/m², c0 = 10.85 m/s, Δ = 10 mm):
 at Δt_s = 0.5 ms (group 0.27) its net load stays at −0.0003 N over 0.3–0.6 s; at 0.8, 0.95 and
 1 ms (0.43, 0.52, 0.54) both faces' pressures and their jump grow (at 1 ms the tip leans 1 mm,
-half the one-sided deflection, by 0.6 s), where the particle force is stable at 1 ms. So
-`fsi check` holds a 3D part under the pressure jump to the group `PRESSURE_JUMP_GROUP`. Even
-so, the jump pumps the plate's unresolved modes, which no sampled pressure resolves: measured
-on the weir at Δ = 5 mm, Δt_s = 0.5 ms, the liquid layer at its face near the surface pressed
-to 640 Pa against 120 Pa hydrostatic, and over 0.3–0.6 s the jump's resultant read +3.3 %, its
-moment +12.5 %, the tip +23 % (at Δ = 10 mm +2.1 %); with stiffness-proportional Rayleigh
+half the one-sided deflection, by 0.6 s), where the particle force is stable at 1 ms. Even at
+a stable step the jump pumps the plate's unresolved modes, which no sampled pressure resolves:
+measured on the weir at Δ = 5 mm, Δt_s = 0.5 ms, the liquid layer at its face near the surface
+pressed to 640 Pa against 120 Pa hydrostatic, and over 0.3–0.6 s the jump's resultant read
++3.3 %, its moment +12.5 %, the tip +23 % (at Δ = 10 mm +2.1 %); with stiffness-proportional
+Rayleigh
 damping β = 1e-4 s (ζ = β ω / 2: 0.2 % at the 6 Hz first mode, 68 % at c0/Δ = 2.2 kHz) the
-resultant −0.9 %, the tip −0.5 %, the profile hydrostatic. So `fsi check` asks a 3D part
-under the jump for a ``rayleigh_beta`` > 0 too; the particle force, which gives the plate
-back what its particles give the liquid, needs neither.
+resultant −0.9 %, the tip −0.5 %, the profile hydrostatic. With both (0.5 ms, β = 1e-4 s)
+the weir and the submerged plate stay at rest at Δ = 10 and 5 mm (fsi/studies/wet_part_3d.py),
+but the plate through the surface wet on both faces at Δ = 5 mm sways from 0.2 s on with a
+growing amplitude (net load ±0.86 N, the tip ±0.4 mm by 0.6 s, the liquid by its faces near
+the surface between −380 and +590 Pa against 100 Pa hydrostatic). So `fsi check` refuses the
+pressure jump on a 3D part until that is understood, and the shipped load is the particle
+force, which gives the plate back what its particles give the liquid and needs neither the
+short step nor the damping; the study and the tests run the jump past the check.
 
 The sampled jump reads low once an impact has pressed the part's boundary particles: dynamic
 boundary particles (Crespo et al. 2007) keep the density the liquid pressed into them, and
@@ -104,17 +109,6 @@ from .interface import Fluid, Structure
 #: scene coupling.pressure -> order of `Fluid.sample_pressure` (1 MLS-corrected, 0 Shepard,
 #: 2 Shepard with the body-force gradient)
 PRESSURE_ORDER = {"mls": 1, "shepard": 0, "body_average": 2}
-
-
-#: the largest ρf c0 Δt_s / (ρs t) of a 3D wet part under the pressure jump (module docstring:
-#: stable at 0.27, unstable from 0.43 on)
-PRESSURE_JUMP_GROUP = 0.3
-
-
-def acoustic_group(rho_f: float, c0: float, dt: float, rho_s: float, thickness: float) -> float:
-    """ρf c0 Δt_s / (ρs t): the acoustic load's impulse over a structure step against the
-    plate's mass per area (module docstring)."""
-    return rho_f * c0 * dt / (rho_s * thickness)
 
 
 @dataclass

@@ -473,35 +473,6 @@ def _refuse_hard_support(ctx: Ctx, cond, path: str) -> None:
         )
 
 
-def _check_pressure_jump_step(ctx: Ctx, s: Scene) -> None:
-    """The staggered pressure jump on a 3D [[wet_part]] is stable only for a structure step
-    with ρf c0 Δt_s / (ρs t) ≤ `PRESSURE_JUMP_GROUP`, and right only with the plate's
-    unresolved modes damped (fsi.coupling.transfer)."""
-    from fsi.coupling.transfer import PRESSURE_JUMP_GROUP, acoustic_group
-    from fsi.fluid.scales import sound_speed
-
-    fl, dt = s.fluid, s.structure.time_step
-    if not s.structure.rayleigh_beta > 0.0:
-        raise ctx.fail(
-            "structure.numerics.rayleigh_beta", s.structure.rayleigh_beta,
-            "the pressure jump on a 3D wet part pumps the plate's unresolved modes: damp them "
-            "with a stiffness-proportional rayleigh_beta > 0 (1e-4 s on scenes/gate_3d.toml, "
-            "fsi/coupling/transfer.py) or use coupling.load = 'particle_force'",
-        )  # fmt: skip
-    c0 = sound_speed(fl.numerics.sound_speed, fl.gravity, s.tank.fill_depth)
-    for w in s.wet_parts:
-        group = acoustic_group(fl.density, c0, dt, w.material.density, w.thickness)
-        if group > PRESSURE_JUMP_GROUP * (1.0 + 1e-9):
-            limit = dt * PRESSURE_JUMP_GROUP / group
-            raise ctx.fail(
-                "structure.numerics.time_step", dt,
-                f"the pressure jump on the 3D wet part {w.name!r} needs rho_f c0 dt / (rho_s t) "
-                f"<= {PRESSURE_JUMP_GROUP:g} (it is {group:.3g}: the staggered load grows "
-                f"unstable beyond); use a time_step of at most {limit:.3g} s or "
-                "coupling.load = 'particle_force'",
-            )  # fmt: skip
-
-
 def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
     """Each [[wet_part]] (fsi.coupling.transfer): a 2D beam or a 3D flat vertical plate with a
     support, thick enough that neither the kernel nor the pressure sample reaches across it,
@@ -520,8 +491,15 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
             "a [[wet_part]] turns by tens of degrees and mDBC's normals do not turn with it: "
             "use 'dbc'",
         )  # fmt: skip
-    if dim == 3 and s.coupling.load == "pressure":
-        _check_pressure_jump_step(ctx, s)
+    if dim == 3 and s.coupling.load != "particle_force":
+        raise ctx.fail(
+            "coupling.load", s.coupling.load,
+            "a 3D [[wet_part]] is loaded by the fluid's force on its particles: use "
+            "'particle_force' (the staggered pressure jump across a 3D plate is not stable: the "
+            "plate of scenes/gate_3d.toml wet on both faces through the surface sways with a "
+            "growing amplitude from 0.2 s at a spacing of 5 mm even at a 0.5 ms structure step "
+            "with rayleigh_beta = 1e-4 s; fsi/coupling/transfer.py)",
+        )  # fmt: skip
     reserved = {*SIDES_3D, "wall", "obstacle"}
     names = [w.name for w in s.wet_parts]
     container = tank_shape(t, dim, dx)

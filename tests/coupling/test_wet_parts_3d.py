@@ -143,22 +143,18 @@ def _data() -> dict:
         (lambda d: d["wet_part"][0].update(start=[0.16, -0.05, 0.0]), "wet_part[0].start",
          "cuts a wall"),
         (lambda d: (d["coupling"].update(load="pressure"),
-                    d["structure"]["numerics"].update(rayleigh_beta=1e-4)),
-         "structure.numerics.time_step", "at most 0.000553 s"),
-        (lambda d: (d["coupling"].update(load="pressure"),
-                    d["structure"]["numerics"].update(time_step=5e-4)),
-         "structure.numerics.rayleigh_beta", "unresolved modes"),
+                    d["structure"]["numerics"].update(time_step=5e-4, rayleigh_beta=1e-4)),
+         "coupling.load", "not stable"),
         (lambda d: d["fluid"]["numerics"].update(wall="mdbc", boundary_layers=3),
          "fluid.numerics.wall", "dbc"),
     ],
 )  # fmt: skip
 def test_fsi_check_refuses(change, field, words):
     """An oblique or a horizontal plate, one narrower than two spacings, a 2D end's name as a
-    support, no support, a plate too thin for the kernel, one cutting a side wall, the pressure
-    jump at the scene's structure step (ρf c0 Δt_s / (ρs t) = 1000 × 10.85 × 1e-3 / 20 = 0.54
-    against the bound 0.3 of fsi/coupling/transfer.py: Δt_s ≤ 0.553 ms) or without the
-    stiffness damping of the plate's unresolved modes, and what a 3D wet part does not honour
-    (mDBC): refused with the field named and the allowed values or the reason."""
+    support, no support, a plate too thin for the kernel, one cutting a side wall, and what a
+    3D wet part does not honour reliably (the pressure jump, unstable on the plate wet on both
+    faces at Δ = 5 mm even at the short step with the damping, fsi/coupling/transfer.py; mDBC):
+    refused with the field named and the allowed values or the reason."""
     data = _data()
     change(data)
     assert words in _refused(data, field)
@@ -166,8 +162,9 @@ def test_fsi_check_refuses(change, field, words):
 
 @pytest.mark.parametrize("case", ["weir", "submerged"])
 def test_pressure_jump_at_rest(case):
-    """load = "pressure" at the hydrostatic initial state (no time step; the structure step
-    0.5 ms and the damping β = 1e-4 s that `fsi check` takes): each sample of each face, h off
+    """load = "pressure" (set past `fsi check`, which refuses it on a 3D part; the study's
+    structure step 0.5 ms and damping β = 1e-4 s) at the hydrostatic initial state (no time
+    step): each sample of each face, h off
     it, reads ρ g (d − z)⁺ (every particle starts at its hydrostatic pressure, and the
     coupling's average carries each one's pressure to the sample along the body-force
     gradient, fsi/coupling/transfer.py), a sample in the dry reads zero, and the Q1
@@ -264,8 +261,8 @@ def test_plate_wet_on_both_faces_takes_no_net_load():
 @pytest.mark.slow
 def test_weir_takes_the_pressure_jump_of_hydrostatics():
     """The weir of scenes/gate_3d.toml under load = "pressure" (the jump p⁺ − p⁻ sampled h off
-    each face, at the structure step 0.5 ms and the damping β = 1e-4 s that `fsi check` asks
-    of it; fsi/coupling/transfer.py), Δ = 10 mm, the means over 0.3–0.6 s (about 10 s CPU),
+    each face, set past `fsi check`, at the structure step 0.5 ms and the damping β = 1e-4 s it
+    needs; fsi/coupling/transfer.py), Δ = 10 mm, the means over 0.3–0.6 s (about 10 s CPU),
     against the same references as the particle force:
 
     - the jump's resultant on the mid-surface within 3 % of ρ g d² W / 2: the free surface is
