@@ -74,10 +74,11 @@ resultant −0.9 %, the tip −0.5 %, the profile hydrostatic. With both (0.5 ms
 the weir and the submerged plate stay at rest at Δ = 10 and 5 mm (fsi/studies/wet_part_3d.py),
 but the plate through the surface wet on both faces at Δ = 5 mm sways from 0.2 s on with a
 growing amplitude (net load ±0.86 N, the tip ±0.4 mm by 0.6 s, the liquid by its faces near
-the surface between −380 and +590 Pa against 100 Pa hydrostatic). So `fsi check` refuses the
-pressure jump on a 3D part until that is understood, and the shipped load is the particle
-force, which gives the plate back what its particles give the liquid and needs neither the
-short step nor the damping; the study and the tests run the jump past the check.
+the surface between −380 and +590 Pa against 100 Pa hydrostatic; at Δt_s = 0.25 ms, group
+0.135, the sway starts later, from 0.4 s, and grows to ±0.23 N by 0.6 s). So `fsi check`
+refuses the pressure jump on a 3D part until that is understood, and the shipped load is the
+particle force, which gives the plate back what its particles give the liquid and needs
+neither the short step nor the damping; the study and the tests run the jump past the check.
 
 The sampled jump reads low once an impact has pressed the part's boundary particles: dynamic
 boundary particles (Crespo et al. 2007) keep the density the liquid pressed into them, and
