@@ -501,7 +501,10 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
         raise ctx.fail(
             "coupling.load", s.coupling.load,
             "a 3D [[wet_part]] is loaded by the fluid's force on its particles: use "
-            "'particle_force' (the pressure jump across a 3D plate is not implemented)",
+            "'particle_force' (the staggered pressure jump across a 3D plate is not stable: the "
+            "plate of scenes/gate_3d.toml wet on both faces through the surface sways with a "
+            "growing amplitude from 0.2 s at a spacing of 5 mm even at a 0.5 ms structure step "
+            "with rayleigh_beta = 1e-4 s; fsi/coupling/transfer.py)",
         )  # fmt: skip
     reserved = {*SIDES_3D, "wall", "obstacle"}
     names = [w.name for w in s.wet_parts]
