@@ -214,6 +214,20 @@ def _mean_case(case: str, load: str = "particle_force"):
     return sc, ref, study.means(h, 0.3)
 
 
+def _assert_weir_within(ref: dict, mean: dict) -> None:
+    """The weir's mean force, moment and tip within 3, 4 and 4 % of the hydrostatic force, its
+    moment and the cantilever strip's tip (the bounds and their reasons: the tests' docstrings)."""
+    errors = {
+        "force": mean["force"] / ref["force_N"] - 1.0,
+        "moment": mean["moment"] / ref["moment_Nm"] - 1.0,
+        "tip": mean["tip"] / ref["tip_m"] - 1.0,
+    }
+    print({k: f"{v:+.2%}" for k, v in errors.items()})
+    assert abs(errors["force"]) < 0.03
+    assert abs(errors["moment"]) < 0.04
+    assert abs(errors["tip"]) < 0.04
+
+
 @pytest.mark.slow
 def test_weir_at_rest_against_hydrostatics_and_the_strip():
     """The weir of scenes/gate_3d.toml at Δ = 10 mm (d = 12 Δ, W = 10 Δ), the means over
@@ -231,16 +245,7 @@ def test_weir_at_rest_against_hydrostatics_and_the_strip():
     Measured: −0.09 %, −1.73 %, −0.01 %; at Δ = 5 mm −0.66 %, −1.78 %, −1.63 %, the load's
     centroid 0.66 mm (Δ/15) below d/3 at 10 mm, 0.45 mm at 5 mm
     (benchmarks/results/wet_part_3d/)."""
-    _, ref, mean = _mean_case("weir")
-    errors = {
-        "force": mean["force"] / ref["force_N"] - 1.0,
-        "moment": mean["moment"] / ref["moment_Nm"] - 1.0,
-        "tip": mean["tip"] / ref["tip_m"] - 1.0,
-    }
-    print({k: f"{v:+.2%}" for k, v in errors.items()})
-    assert abs(errors["force"]) < 0.03
-    assert abs(errors["moment"]) < 0.04
-    assert abs(errors["tip"]) < 0.04
+    _assert_weir_within(*_mean_case("weir")[1:])
 
 
 @pytest.mark.slow
@@ -274,16 +279,7 @@ def test_weir_takes_the_pressure_jump_of_hydrostatics():
 
     Measured: −0.75 %, +0.24 %, +1.33 %; at Δ = 5 mm −0.88 %, −0.76 %, −0.53 %
     (benchmarks/results/wet_part_3d/)."""
-    _, ref, mean = _mean_case("weir", "pressure")
-    errors = {
-        "force": mean["force"] / ref["force_N"] - 1.0,
-        "moment": mean["moment"] / ref["moment_Nm"] - 1.0,
-        "tip": mean["tip"] / ref["tip_m"] - 1.0,
-    }
-    print({k: f"{v:+.2%}" for k, v in errors.items()})
-    assert abs(errors["force"]) < 0.03
-    assert abs(errors["moment"]) < 0.04
-    assert abs(errors["tip"]) < 0.04
+    _assert_weir_within(*_mean_case("weir", "pressure")[1:])
 
 
 @pytest.mark.slow
