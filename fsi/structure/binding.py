@@ -32,7 +32,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from dolfinx import fem
 
 
 @dataclass
@@ -237,19 +236,9 @@ def project_curved(model, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     for pairs in np.split(order, cuts):
         c = flat[pairs[0]]
         p = points[pairs // k]
-        try:
-            q, n = _feet(cmap, x[nodes[c]], n_cell[c], centre[c], p, tri)
-        except RuntimeError:  # a far cell for one of them: those points one by one
-            for pair, pt in zip(pairs, p, strict=True):
-                try:
-                    qi, ni = _feet(cmap, x[nodes[c]], n_cell[c], centre[c], pt[None], tri)
-                except RuntimeError:  # a far cell, whose foot is not this point's
-                    continue
-                feet.reshape(-1, 3)[pair], normals.reshape(-1, 3)[pair] = qi[0], ni[0]
-                dist.reshape(-1)[pair] = np.linalg.norm(pt - qi[0])
-            continue
-        feet.reshape(-1, 3)[pairs], normals.reshape(-1, 3)[pairs] = q, n
-        dist.reshape(-1)[pairs] = np.linalg.norm(p - q, axis=1)
+        q, n, ok = _feet_or_none(cmap, x[nodes[c]], n_cell[c], centre[c], p, tri)
+        feet.reshape(-1, 3)[pairs[ok]], normals.reshape(-1, 3)[pairs[ok]] = q[ok], n[ok]
+        dist.reshape(-1)[pairs[ok]] = np.linalg.norm(p[ok] - q[ok], axis=1)
     best = np.argmin(dist, axis=1)  # the first of equal distances: the nearer centre
     rows = np.arange(m)
     if not np.all(np.isfinite(dist[rows, best])):
@@ -261,6 +250,25 @@ def project_curved(model, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     # `cell_frames`): at a fold the reference normal at ξ may be the other cell's
     n0 *= np.where(np.sum(n0 * n_cell[cells], axis=1) < 0, -1.0, 1.0)[:, None]
     return xi, cells, n0
+
+
+def _feet_or_none(cmap, g, n, centre, p, triangle: bool):
+    """(q, normals, ok) of :func:`_feet` for the points p (N,3) of one cell; ok False where
+    the pull-back does not converge (a far cell, whose foot is not that point's). DOLFINx's
+    pull-back raises for the whole batch when one point fails and treats each point on its
+    own, so the batch is halved until the points that fail stand alone: about 2 log2 N calls
+    for a failing point instead of N, and the same feet to the bit."""
+    q, nq, ok = np.empty_like(p), np.empty_like(p), np.ones(len(p), dtype=bool)
+    try:
+        q[:], nq[:] = _feet(cmap, g, n, centre, p, triangle)
+    except RuntimeError:
+        if len(p) == 1:
+            ok[0] = False
+        else:
+            half = len(p) // 2
+            for part in (slice(0, half), slice(half, None)):
+                q[part], nq[part], ok[part] = _feet_or_none(cmap, g, n, centre, p[part], triangle)
+    return q, nq, ok
 
 
 def _feet(cmap, g, n, centre, p, triangle: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -348,17 +356,25 @@ def interpolation_matrix(part, b: Binding):
     """The sparse matrix I ((n_u + n_rot)·M × N) with I @ w = every displacement and rotation
     component at the M bound points, for a mixed-space array w of N dofs.
 
-    Built once per binding by evaluating each basis function of each collapsed scalar subspace
-    at the points of the cells in its support (DOLFINx 0.5 has no point interpolation matrix),
-    so a coupling step costs one sparse product, not 2(n_u + n_rot) `Function.eval` calls."""
+    Built once per binding (DOLFINx 0.5 has no point interpolation matrix): each point is
+    pulled back to the reference coordinates X of its cell (cell by cell, all of a cell's
+    points in one call), and the basis functions of the collapsed scalar subspaces are
+    tabulated there by basix, the element DOLFINx itself builds for the space (the same
+    interpolation points; Lagrange without dof transformations, so the tabulated order is the
+    cell's dof order). A coupling step then costs one sparse product, not 2(n_u + n_rot)
+    `Function.eval` calls."""
     import scipy.sparse as sp
 
+    from .meshing import cell_nodes
+
     m = part.model
+    msh = m.mesh
     npts = len(b.xi)
-    by_cell: dict[int, list[int]] = {}
-    for i, c in enumerate(b.cells):
-        by_cell.setdefault(int(c), []).append(i)
-    by_cell = {c: np.asarray(ix) for c, ix in by_cell.items()}
+    gnodes = cell_nodes(msh)
+    X = np.empty((npts, msh.topology.dim))
+    order = np.argsort(b.cells, kind="stable")
+    for ix in np.split(order, np.flatnonzero(np.diff(b.cells[order])) + 1):
+        X[ix] = msh.geometry.cmap.pull_back(b.xi[ix], msh.geometry.x[gnodes[b.cells[ix[0]]]])
     subs = [(0, c) for c in range(len(m.components))]
     rot = m.V.sub(1)
     nrot = rot.num_sub_spaces
@@ -366,23 +382,30 @@ def interpolation_matrix(part, b: Binding):
     rows, cols, vals = [], [], []
     for k, (a, c) in enumerate(subs):
         Vs, smap = (m.V.sub(a) if c is None else m.V.sub(a).sub(c)).collapse()
-        smap = np.asarray(smap)
-        f = fem.Function(Vs)
-        support: dict[int, list[int]] = {}
-        for cell in by_cell:
-            for j in Vs.dofmap.cell_dofs(cell):
-                support.setdefault(int(j), []).append(cell)
-        for j, cells in support.items():
-            ix = np.concatenate([by_cell[c_] for c_ in cells])
-            f.x.array[j] = 1.0
-            v = np.asarray(f.eval(b.xi[ix], b.cells[ix])).reshape(-1)
-            f.x.array[j] = 0.0
-            keep = v != 0.0
-            rows.append(k * npts + ix[keep])
-            cols.append(np.full(int(keep.sum()), smap[j]))
-            vals.append(v[keep])
+        phi = _basis(Vs).tabulate(0, X)[0, :, :, 0]  # (M, dofs of a cell)
+        dofs = np.asarray(smap)[Vs.dofmap.list.array.reshape(-1, phi.shape[1])[b.cells]]
+        keep = phi != 0.0
+        rows.append(np.broadcast_to(k * npts + np.arange(npts)[:, None], phi.shape)[keep])
+        cols.append(dofs[keep])
+        vals.append(phi[keep])
     n = m.V.dofmap.index_map.size_local * m.V.dofmap.index_map_bs
     return sp.csr_matrix(
         (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
         shape=(len(subs) * npts, n),
     )
+
+
+def _basis(Vs):
+    """The basix element of the scalar Lagrange space ``Vs``, checked to be DOLFINx's own."""
+    import basix
+
+    e = Vs.ufl_element()
+    cell = getattr(basix.CellType, Vs.mesh.topology.cell_name())
+    el = basix.create_element(
+        basix.ElementFamily.P, cell, e.degree(), basix.LagrangeVariant.gll_warped
+    )
+    if Vs.element.needs_dof_transformations or not np.allclose(
+        el.points, Vs.element.interpolation_points(), rtol=0.0, atol=1e-14
+    ):
+        raise ValueError(f"the binding tabulates Lagrange elements only, not {e}")
+    return el
