@@ -188,28 +188,71 @@ def has_wall_terms(par) -> bool:
     return par.wall_alpha > 0.0 or par.wall_rep > 0.0
 
 
+@njit(cache=True, parallel=True, nogil=True)
+def _wall_rows(nbr, count, kind, wstart, partners, fill):
+    """Not ``fill``: wstart[a + 1] = the number of boundary particles in fluid particle a's
+    list. ``fill``: those into partners[wstart[a]:wstart[a + 1]], in list order."""
+    for a in prange(count.shape[0]):
+        if kind[a] != FLUID:
+            continue
+        j = wstart[a] if fill else 0
+        for k in range(count[a]):
+            b = nbr[a, k]
+            if kind[b] != FLUID:
+                if fill:
+                    partners[j] = b
+                j += 1
+        if not fill:
+            wstart[a + 1] = j
+
+
+@njit(cache=True, nogil=True)
+def wall_pairs(nbr, count, kind):
+    """The fluid–boundary pairs of a neighbour list, for `wall_rates`: (rows, wstart, partners)
+    with rows the fluid particles that have a boundary particle in their list (ascending) and
+    row i's boundary partners partners[wstart[i]:wstart[i + 1]], in list order. Made once per
+    list: the wall terms then visit the particles near a wall only, not every list."""
+    n = count.shape[0]
+    cnt = np.zeros(n + 1, dtype=np.int64)
+    _wall_rows(nbr, count, kind, cnt, np.empty(0, dtype=np.int64), False)
+    m = 0
+    for a in range(n):
+        m += cnt[a + 1] > 0
+        cnt[a + 1] += cnt[a]
+    partners = np.empty(cnt[n], dtype=np.int64)
+    _wall_rows(nbr, count, kind, cnt, partners, True)
+    rows = np.empty(m, dtype=np.int64)
+    wstart = np.empty(m + 1, dtype=np.int64)
+    i = 0
+    for a in range(n):
+        if cnt[a + 1] > cnt[a]:
+            rows[i] = a
+            wstart[i] = cnt[a]
+            i += 1
+    wstart[m] = cnt[n]
+    return rows, wstart, partners
+
+
 @njit(cache=True, parallel=True, fastmath=True)
-def wall_rates(pos, vel, rho, mass, kind, nbr, count, par, acc, de):
+def wall_rates(pos, vel, rho, mass, pairs, par, acc, de):
     """Add the wall terms of the fluid–boundary pairs (the module docstring: the wall-only α,
     β = 0, and the repulsive wall force) to the rates acc[a] and, when ``par.energy``, de[a]
-    of every fluid particle a, from its neighbour list; each particle sums its own row, so
-    the rates are the same on any number of threads."""
+    of the fluid particles a near a wall, over the pairs of `wall_pairs`; each particle sums
+    its own row in list order, so the rates are the same on any number of threads."""
     h, c0, walpha, wrep = par.h, par.c0, par.wall_alpha, par.wall_rep
     wr02 = par.wall_r0 * par.wall_r0
     kid, dim, energy = par.kernel, par.dim, par.energy
     eta2 = 0.01 * h * h
     r2max = (SUPPORT * h) ** 2
-    for a in prange(pos.shape[0]):
-        if kind[a] != FLUID:
-            continue
+    rows, wstart, partners = pairs
+    for i in prange(rows.shape[0]):
+        a = rows[i]
         ax = 0.0
         ay = 0.0
         az = 0.0
         ea = 0.0
-        for k in range(count[a]):
-            b = nbr[a, k]
-            if kind[b] == FLUID:
-                continue
+        for k in range(wstart[i], wstart[i + 1]):
+            b = partners[k]
             dx = pos[a, 0] - pos[b, 0]
             dy = pos[a, 1] - pos[b, 1]
             dz = pos[a, 2] - pos[b, 2]

@@ -38,6 +38,7 @@ from .equations import (
     pair_blocks,
     rate_buffer,
     rate_rows,
+    wall_pairs,
     wall_rates,
     wall_reach,
 )
@@ -185,6 +186,7 @@ class FluidSolver:
         self.vsig = np.zeros(n)
         self._blocks = None  # the pair loop's fixed blocks (`pair_blocks`), from the list
         self._buf = np.empty((0, 0))  # and its accumulator (`rate_buffer`), grown when short
+        self._wall_pairs = None  # the list's fluid–boundary pairs (`wall_pairs`), with them
         self.pos0 = np.empty_like(self.pos)
         self.vel0 = np.empty_like(self.vel)
         self.rho_n = np.empty(n)
@@ -313,18 +315,20 @@ class FluidSolver:
             self.acc, self.drho, self.de, self.vsig, self.npair,
         )  # fmt: skip
         if self.wall_terms:
-            s = self.search
-            wall_rates(self.pos, self.vel, self.rho, self.mass, self.kind, s.nbr, s.count,
-                       self.par, self.acc, self.de)  # fmt: skip
+            wall_rates(self.pos, self.vel, self.rho, self.mass, self._wall_pairs, self.par,
+                       self.acc, self.de)  # fmt: skip
         if self.mdbc:  # the wall densities are set from the ghosts, not integrated
             self.drho[self.kind != FLUID] = 0.0
 
     def _pair_blocks(self):
         """(blocks, accumulator) of the symmetric pair loop: the fixed blocks of the current
-        neighbour list (made again after each rebuild) and a buffer large enough for them."""
+        neighbour list (made again after each rebuild) and a buffer large enough for them;
+        with them the list's fluid–boundary pairs when the scheme has wall terms."""
         if self._blocks is None:
             s = self.search
             self._blocks = pair_blocks(s.nbr, s.count, self.kind)
+            if self.wall_terms:
+                self._wall_pairs = wall_pairs(s.nbr, s.count, self.kind)
             if self._buf.shape[0] < rate_rows(self._blocks, self.pos.shape[0]):
                 self._buf = rate_buffer(self._blocks, self.pos.shape[0], spare=0.25)
         return self._blocks, self._buf

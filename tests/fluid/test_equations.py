@@ -21,6 +21,7 @@ from fsi.fluid.equations import (
     make_scheme,
     pair_blocks,
     rate_buffer,
+    wall_pairs,
     wall_rates,
 )
 from fsi.fluid.kernels import CUBIC, WENDLAND, cubic_fac, wendland_fac
@@ -139,11 +140,28 @@ def _rates(pos, vel, rho, kind, m, **wall):
     npair = np.zeros(n, dtype=np.int64)
     compute_rates(pos, vel, rho, p, m, kind, nbr, count, par, acc, drho, de, vs, npair)
     if has_wall_terms(par):
-        wall_rates(pos, vel, rho, m, kind, nbr, count, par, acc, de)
+        wall_rates(pos, vel, rho, m, wall_pairs(nbr, count, kind), par, acc, de)
     return acc, de, (p, nbr, count, par)
 
 
 WALL = {"wall_alpha": 0.05, "wall_rep": 2.0, "wall_r0": 0.06}
+
+
+def test_wall_pairs_are_each_fluid_rows_boundary_entries_in_list_order():
+    # the fluid–boundary pairs `wall_rates` visits, against the same selection written out:
+    # every fluid particle with a boundary particle in its (shuffled) list, those entries in
+    # the list's order; no boundary row, no fluid partner
+    pos, vel, rho, kind, m = _random_set(5)
+    n = len(pos)
+    rng = np.random.default_rng(2)
+    count = rng.integers(0, n, n).astype(np.int32)
+    nbr = np.array([rng.permutation(n) for _ in range(n)], dtype=np.int32)
+    rows, wstart, partners = wall_pairs(nbr, count, kind)
+    want = {a: [b for b in nbr[a, : count[a]] if kind[b] != FLUID] for a in range(n)}
+    want = {a: v for a, v in want.items() if kind[a] == FLUID and v}
+    assert rows.tolist() == sorted(want)
+    for i, a in enumerate(rows):
+        assert partners[wstart[i] : wstart[i + 1]].tolist() == want[a]
 
 
 def test_wall_terms_match_numpy():
