@@ -10,7 +10,12 @@ H = 0.3 m):
   ratio ζ against the laminar Stokes-layer estimate for water (0.043 %);
 - ``forced``: sloshing from rest at ω/ω1 = 0.8 for 10 s, linear peak run-up 1 % of H
   (`fsi.studies.forced_response`): the peak error of the antisymmetric gauge part against the
-  modal potential solution;
+  modal potential solution (the target's measure), and beside it ("modal") the peak error of
+  the particles' own wall elevation over the odd modes 1 … 9 against the theory's same sum.
+  The peak run-up is 3 mm, 0.15 dx: the gauge reads a surface that far inside a spacing
+  through its kernel sums, a reading whose error depends on h, whereas the modal elevation is
+  a volume integral of the particles' positions (the two differ by −8 to +14 points across
+  the candidates at dx = 0.02 m);
 - ``hydrostatic``: the tank at rest for 2 s: the pressure probe at 0.1 H (mean over the last
   second) against hydrostatics ρ0 g (H − z) (`fsi.scene.cases.hydrostatic_scene`, the probe of
   tests/fluid/test_hydrostatic.py);
@@ -259,6 +264,7 @@ def row(name: str, cases: list, done: list, quick: bool) -> dict:
         "zeta": slosh["zeta"],
         "zeta_water": slosh["zeta_viscous"],
         "forced_peak_error": forced["peak_error"],
+        "forced_modal_error": forced["modal_peak_error"],
         "hydrostatic_error": hydrostatic_error(by["hydrostatic"][1]),
         "dam_break_error": dam_break_error(by["dam_break"][1]),
     }
@@ -280,6 +286,10 @@ def row(name: str, cases: list, done: list, quick: bool) -> dict:
     }
     r["meets_all"] = all(r["meets"].values())
     r["misses"] = ",".join(k for k, ok in r["meets"].items() if not ok)
+    r["meets_all_modal"] = (
+        all(ok for k, ok in r["meets"].items() if k != "forced")
+        and abs(r["forced_modal_error"]) <= FORCED_TARGET
+    )
     return r
 
 
@@ -367,13 +377,15 @@ def main(argv: list[str] | None = None) -> int:
     print(f"fluid numerics, speed against error: dx = {sz['dx']} m, targets |period| <= "
           f"{PERIOD_TARGET:.1%}, zeta <= {DAMPING_TARGET:g} x {rows[0]['zeta_water']:.3%}, "
           f"|forced peak| <= {FORCED_TARGET:.0%}, stable")  # fmt: skip
-    head = (f"{'candidate':28s} {'period':>7s} {'zeta':>7s} {'forced':>7s} {'hydro':>7s} "
+    head = (f"{'candidate':28s} {'period':>7s} {'zeta':>7s} {'forced':>7s} {'modal':>7s} "
+            f"{'hydro':>7s} "
             f"{'front':>7s} {'stable':>6s} {'viol t':>6s} {'CPU s':>7s} {'slosh s':>7s} "
             f"{'us/step':>7s} {'neigh':>5s} {'interact':>9s} {'3D':>4s}  misses")  # fmt: skip
     print(head)
     for r in rows:
         print(f"{r['candidate']:28s} {r['period_error']:+7.2%} {r['zeta']:7.3%} "
-              f"{r['forced_peak_error']:+7.1%} {r['hydrostatic_error']:+7.2%} "
+              f"{r['forced_peak_error']:+7.1%} {r['forced_modal_error']:+7.1%} "
+              f"{r['hydrostatic_error']:+7.2%} "
               f"{r['dam_break_error']:7.1%} {'yes' if r['stable'] else 'NO':>6s} "
               f"{r['violent_t_end']:6.2f} {r['cpu_s']:7.1f} {r['slosh_cpu_s']:7.1f} "
               f"{r['us_per_step']:7.0f} {r['slosh_neighbours']:5.1f} "
@@ -390,9 +402,13 @@ def main(argv: list[str] | None = None) -> int:
         if not r["stable"]:
             print(f"{r['candidate']} unstable: {r['stability']}")
     print(f"meeting every target: {', '.join(meeting) or 'none'}")
+    modal = [r["candidate"] for r in rows if r["meets_all_modal"]]
+    print(f"meeting every target with the forced peak of the modal elevation: "
+          f"{', '.join(modal) or 'none'}")  # fmt: skip
     table = [{k: v for k, v in r.items() if k != "meets"} for r in rows]
     data = {"quick": args.quick, "sizes": sz, "candidates": {n: fields(n) for n in names},
-            "rows": rows, "fronts": fronts, "meeting": meeting}  # fmt: skip
+            "rows": rows, "fronts": fronts, "meeting": meeting,
+            "meeting_modal": modal}  # fmt: skip
     write_tables(args.out, "numerics_front", data, table)
     plot(args.out / "numerics_front.png", rows)
     return 0
