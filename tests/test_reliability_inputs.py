@@ -102,19 +102,17 @@ def test_bad_scene_is_refused_with_the_field(case, command, tmp_path, capsys):
 
 
 def test_structure_refusals_are_found_by_check(tmp_path, capsys):
-    """Hard simple support on a slanted edge and 'mitc' on skewed cells (deep in the
-    structure code, found only mid-run before) are refused by `fsi check`, naming the shell."""
+    """'mitc' on skewed cells (deep in the structure code, found only mid-run before) is
+    refused by `fsi check`, naming the shell; the hard simple support of the slanted edge
+    (the twist penalty, fsi.structure.shell) and the clamped plate are fine."""
     clamped = {"y0": "clamped", "x0": "free", "x1": "free", "y1": "free"}
-    for edges, shear, text in (
-        ({**clamped, "x0": "simply_supported"}, "reduced", "axis-aligned"),
-        (clamped, "mitc", "rectangular"),
-    ):
-        path = _write(tmp_path / "skew.toml", _mesh_plate(tmp_path, edges, shear))
-        assert cli.main(["check", str(path)]) == 2
-        err = capsys.readouterr().err
-        assert "shell[0]" in err and text in err, err
-    path = _write(tmp_path / "ok.toml", _mesh_plate(tmp_path, clamped))
-    assert cli.main(["check", str(path)]) == 0  # the same mesh, supported, is fine
+    path = _write(tmp_path / "skew.toml", _mesh_plate(tmp_path, clamped, "mitc"))
+    assert cli.main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "shell[0]" in err and "rectangular" in err, err
+    for name, edges in (("ok", clamped), ("hard", {**clamped, "x0": "simply_supported"})):
+        path = _write(tmp_path / f"{name}.toml", _mesh_plate(tmp_path, edges))
+        assert cli.main(["check", str(path)]) == 0, capsys.readouterr().err
 
 
 def test_bad_scene_files(tmp_path, capsys):

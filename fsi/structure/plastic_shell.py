@@ -149,26 +149,29 @@ class PlasticShell:
 
     def rest_energy(self, w):
         """Π_el(w): the elastic transverse shear and drilling energy of the nonlinear strains
-        of the Function ``w`` (the rules of the elastic model's energy)."""
+        of the Function ``w`` (the rules of the elastic model's energy), and the twist
+        penalty of hard curved edges (:meth:`~fsi.structure.shell.ShellModel.twist_form`)."""
         m = self.model
         if self.beam:
             g = m.strains_nl(w)[2]
             return 0.5 * m.stresses(w)[2] * g * m.dx["shear"]
         _, _, g, d = m.strains_nl(w)
-        return (
+        rest = (
             0.5 * m.mat.drilling(d) * d * m.dx["bending"]
             + 0.5 * ufl.inner(m.mat.shear(g), g) * m.dx["shear"]
         )
+        return m.with_twist(rest, w)
 
     def elastic_rest(self, w, v):
-        """a_el(w, v): the elastic transverse shear (and drilling) energy of the element."""
+        """a_el(w, v): the elastic transverse shear (and drilling) energy of the element, and
+        the twist penalty of hard curved edges."""
         m = self.model
         if self.beam:
             Q = m.stresses(w)[2]
             return Q * m.strains(v)[2] * m.dx["shear"]
         _, _, Q, md = m.stresses(w)
         _, _, g, d = m.strains(v)
-        a = md * d * m.dx["membrane"]
+        a = m.with_twist(md * d * m.dx["membrane"], w, v)
         if m.element.shear == "mitc":
             return a + m._mitc_shear(w, v)
         return a + ufl.inner(Q, g) * m.dx["shear"]

@@ -46,6 +46,7 @@ from dataclasses import dataclass
 import dolfinx
 import dolfinx.fem.petsc
 import dolfinx.geometry
+import dolfinx.la
 import numpy as np
 import ufl
 from dolfinx import fem
@@ -218,6 +219,8 @@ class ShellModel:
                     f"support on unknown edge {name!r}; edges: {sorted(self.sm.edges)}"
                 )
         self.bcs = self.make_bcs(self.supports) + self.make_point_bcs(self.point_supports)
+        #: edges whose hard simple support is the twist penalty (:meth:`twist_form`)
+        self.twist_edges = self.penalised_edges(self.supports)
         #: the plastic section of the model (a PlasticShell registers itself): its equivalent
         #: plastic strain joins the output fields
         self.plastic = None
@@ -264,6 +267,7 @@ class ShellModel:
         dx = self.dx
         a = ufl.inner(N, e) * dx["membrane"] + ufl.inner(M, kap) * dx["bending"]
         a = a + md * d * dx["bending"]  # drilling at the full rule: no spurious modes
+        a = self.with_twist(a, w, v)
         if self.element.shear == "mitc":
             return a + self._mitc_shear(w, v)
         return a + ufl.inner(Q, g) * dx["shear"]
@@ -320,12 +324,13 @@ class ShellModel:
         """Stored energy (S1) of the Function w (UFL form)."""
         e, kap, g, d = self.strains_nl(w)
         m, dx = self.mat, self.dx
-        return (
+        pi = (
             0.5 * ufl.inner(m.membrane(e), e) * dx["membrane"]
             + 0.5 * m.drilling(d) * d * dx["bending"]  # full rule (reduced: spurious modes)
             + 0.5 * ufl.inner(m.bending(kap), kap) * dx["bending"]
             + 0.5 * ufl.inner(m.shear(g), g) * dx["shear"]
         )
+        return self.with_twist(pi, w)
 
     def internal_force_form(self, w):
         """f_int(w; δw) = DΠ(w)[δw] (a linear form in the test function)."""
@@ -412,8 +417,9 @@ class ShellModel:
 
     def make_bcs(self, supports: dict) -> list:
         """Dirichlet conditions per named edge (:mod:`~fsi.structure.supports`): the held
-        components of u and θ, and for the hard simple support the rotation about the
-        in-plane edge normal θ·n_e = 0 (the edge does not twist; an axis-aligned edge only)."""
+        components of u and θ, and for the hard simple support of an axis-aligned edge the
+        rotation about its in-plane normal axis, θ·n_e = 0 (the edge does not twist). The hard
+        support of any other edge holds θ·n_e by the twist penalty (:meth:`twist_form`)."""
         self.mesh.topology.create_connectivity(self.mesh.topology.dim - 1, 0)
         bcs = []
         for name, cond in supports.items():
@@ -422,16 +428,122 @@ class ShellModel:
                 continue
             facets = self.sm.facets(name)
             rot = set(spec.rotation)
-            if spec.hard:
-                ax = self.sm.edges[name].normal
-                if ax < 0:
-                    raise ValueError(
-                        f"edge {name!r}: hard simple support needs an axis-aligned edge"
-                    )
-                rot.add(ax)
+            if spec.hard and self.sm.edges[name].normal >= 0:
+                rot.add(self.sm.edges[name].normal)
             bcs += self._fix(facets, 0, spec.u)
             bcs += self._fix(facets, 1, sorted(rot))
         return bcs
+
+    #: β of the twist penalty k = β D / h (:meth:`twist_form`)
+    TWIST_PENALTY = 1.0e4
+
+    def penalised_edges(self, supports: dict) -> tuple[str, ...]:
+        """The edges whose hard simple support is not axis-aligned (tangent and normal axes
+        -1: curved, slanted): their θ·n_e = 0 is the twist penalty. Each must be a boundary
+        of the shell (every facet on one cell): the penalty is an exterior-facet integral, and
+        at a fold (two cells on a facet) the in-plane normal of the support is not defined."""
+        out = []
+        for name, cond in supports.items():
+            if not self.resolve_support(name, cond).hard or self.sm.edges[name].normal >= 0:
+                continue
+            tdim = self.mesh.topology.dim
+            self.mesh.topology.create_connectivity(tdim - 1, tdim)
+            f2c = self.mesh.topology.connectivity(tdim - 1, tdim)
+            if any(len(f2c.links(f)) != 1 for f in self.sm.facets(name)):
+                raise ValueError(
+                    f"support {name!r}: the hard simple support needs a boundary edge of the "
+                    "shell; this edge is a fold (its facets join two cells): give "
+                    "'soft_simply_supported' or 'clamped'"
+                )
+            out.append(name)
+        return tuple(out)
+
+    def twist_form(self, w, v=None):
+        """The hard simple support of a curved (or slanted) edge e as a penalty on its twist:
+        the energy ½ k ∫_e (θ·n_e)² ds (``v`` None, ``w`` a Function) or its bilinear form
+        k ∫_e (θ_w·n_e)(θ_v·n_e) ds, summed over the edges; None when no edge needs it.
+
+        Why a penalty: DOLFINx 0.5 has no multi-point constraint, and θ·n_e with n_e turning
+        along the edge mixes the global rotation dofs of each node, which a Dirichlet
+        condition (one global component) cannot hold. Nitsche's method would add the twisting
+        moment M_nt and its adjoint on the edge, a different expression for every section
+        (elastic, layered plastic) and for large rotations; the penalty is one quadratic energy
+        that the linear stiffness, the Newton residual and tangent (by ``ufl.derivative``), the
+        plastic section's elastic rest and the Newmark energy all take alike.
+
+        One condition a node: the rule is the p + 1 Gauss–Lobatto points of each facet (its
+        P_p nodes) and n_e the nodal field of :meth:`edge_normal_field`, so the penalty holds
+        θ_i·n_i = 0 at each edge node i, as the Dirichlet condition of an axis-aligned edge does.
+        With the geometry's FacetNormal at Gauss points instead, the P_p rotation is
+        over-constrained on a curved edge (more conditions than nodes; at the vertices the two
+        facets' normals differ slightly) and the support locks towards a clamp as k grows:
+        −0.2 % at β = 1e6 and −15 % at 1e8 on the disc below, where the nodal form moves by
+        1e-6 from β = 1e4 to 1e8.
+
+        k = β D / h (D = E t³/(12(1 − ν²)), h the mean cell size, β = ``TWIST_PENALTY``). The
+        twist left at the nodes is the reaction twisting moment (~ q a²) over k, i.e.
+        ~ h / (β a) of the rotations elsewhere (θ ~ q a³/D): measured 8.5e-6 of max |θ| on the
+        rim of a disc (a/t = 50, 256 cells, h/a ≈ 0.06) under q₁ (r/a) cos φ, against 1.5e-2 for
+        the soft support, and the deflection within 1e-6 of its β → ∞ limit
+        (test_curved_hard_support). The penalised rows, ~β D, are a few hundred times the
+        stiffest (shear) rows of a thin plate; MUMPS solves them as accurately up to β = 1e8.
+        """
+        if not self.twist_edges:
+            return None
+        m = self.mat
+        k = self.TWIST_PENALTY * m.E * m.t**3 / (12 * (1 - m.nu**2)) / m.h
+        th_w = self._rotation(w)
+        th_v = None if v is None else self._rotation(v)
+        out = 0
+        for name in self.twist_edges:
+            n, ds = self.edge_normal_field(name), self._edge_ds(name)
+            n = n / ufl.sqrt(ufl.dot(n, n))
+            tw = ufl.dot(th_w, n)
+            out = out + (0.5 * k * tw**2 if v is None else k * tw * ufl.dot(th_v, n)) * ds
+        return out
+
+    def _edge_ds(self, name: str):
+        """ds on edge ``name`` at the p + 1 Gauss–Lobatto points of each facet (its P_p nodes:
+        the constraint is held node by node, :meth:`twist_form`)."""
+        return ufl.ds(
+            domain=self.mesh,
+            subdomain_data=self.sm.facet_tags,
+            subdomain_id=self.sm.edges[name].tag,
+            metadata={"quadrature_rule": "GLL", "quadrature_degree": 2 * self.degree - 1},
+        )
+
+    def edge_normal_field(self, name: str) -> fem.Function:
+        """The in-plane unit normal n_e of edge ``name`` at its nodes, a P_p vector Function
+        (zero off the edge): at each node the mean of the geometry's FacetNormal of the facets
+        that meet there, weighted by their Gauss–Lobatto weights (assembled as
+        ∫_e n·δv ds at the nodal points), then normalised; one normal per node, so the
+        constraint θ·n_e = 0 is one condition a node, as a multi-point constraint would be."""
+        cache = self.__dict__.setdefault("_edge_normals", {})
+        if name not in cache:
+            Vt, _ = self.V.sub(1).collapse()
+            form = fem.form(
+                ufl.dot(ufl.FacetNormal(self.mesh), ufl.TestFunction(Vt)) * self._edge_ds(name)
+            )
+            b = fem.assemble_vector(form)
+            b.scatter_reverse(dolfinx.la.ScatterMode.add)
+            n = fem.Function(Vt, name=f"normal_{name}")
+            vals = b.array.reshape(-1, 3)
+            size = np.linalg.norm(vals, axis=1)
+            on = size > 1e-12 * size.max()
+            n.x.array.reshape(-1, 3)[on] = vals[on] / size[on, None]
+            n.x.scatter_forward()
+            cache[name] = n
+        return cache[name]
+
+    def with_twist(self, form, w, v=None):
+        """``form`` plus the twist penalty (:meth:`twist_form`) of the hard curved edges."""
+        pen = self.twist_form(w, v)
+        return form if pen is None else form + pen
+
+    @staticmethod
+    def _rotation(w):
+        """θ of a mixed argument (trial, test, Function) or of a (u, θ) tuple."""
+        return w[1] if isinstance(w, tuple) else ufl.split(w)[1]
 
     def make_point_bcs(self, point_supports) -> list:
         """Dirichlet conditions at single nodes: each table's ``position`` must be a mesh vertex
