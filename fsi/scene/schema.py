@@ -351,7 +351,7 @@ class Material:
 
 WALL_SUPPORTS = {"bottom": "clamped", "left": "clamped", "right": "clamped", "top": "free"}
 SHELL_EDGES = {e: "simply_supported" for e in ("x0", "x1", "y0", "y1")}
-#: the edges each shell kind has (a curved edge takes clamped, soft_simply_supported, free)
+#: the edges each shell kind has (any support; a curved edge's hard one by a penalty)
 SHELL_KIND_EDGES = {
     "rectangle": ("x0", "x1", "y0", "y1"),
     "folded": ("x0", "x1", "y0", "y1"),

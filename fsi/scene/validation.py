@@ -88,8 +88,9 @@ class Ctx:
 
 
 def _check_shell(ctx: Ctx, i: int, sh: Shell, structure: StructureNumerics) -> None:
-    """Edges named for the shell's kind; curved edges take no hard simple support; the panel's
-    own fields on a panel only."""
+    """Edges named for the shell's kind (every support applies to them, the hard simple
+    support of a curved edge by the twist penalty of fsi.structure.shell); the panel's own
+    fields on a panel only."""
     if sh.kind != "cylindrical_panel":
         for name, default in (("start_angle", None), ("axis", "z")):
             if getattr(sh, name) != default:
@@ -99,14 +100,11 @@ def _check_shell(ctx: Ctx, i: int, sh: Shell, structure: StructureNumerics) -> N
     allowed = SHELL_KIND_EDGES.get(sh.kind)
     if allowed is None:  # a mesh file: its physical groups are checked when it is read
         return
-    curved = sh.kind in ("cylinder", "cylindrical_panel", "hemisphere")
     for edge, cond in sh.edges.items():
         if edge in SHELL_EDGES and cond == SHELL_EDGES[edge] and edge not in allowed:
             continue  # the default of the flat kinds, not given by the user
         if edge not in allowed:
             raise ctx.fail(f"shell[{i}].edges.{edge}", cond, f"a {sh.kind} has the edges {allowed}")
-        if curved:
-            _refuse_hard_support(ctx, cond, f"shell[{i}].edges.{edge}")
     if sh.kind == "cylinder" and sh.nx % 4:
         raise ctx.fail(f"shell[{i}].nx", sh.nx, "a cylinder needs a multiple of 4 cells around")
 
@@ -400,8 +398,6 @@ def _check_curved_walls(ctx: Ctx, s: Scene) -> None:
                     f"{path}.supports.{edge}", w.supports[edge],
                     "a cylinder tank's wall has the edges 'bottom' and 'top' only",
                 )  # fmt: skip
-        for edge in ("bottom", "top"):
-            _refuse_hard_support(ctx, w.supports[edge], f"{path}.supports.{edge}")
     sides = [w.side for w in s.walls]
     if t.shape == "cylinder" and set(CYLINDER_SIDES) <= set(sides):
         _check_joined(ctx, s)
@@ -430,6 +426,7 @@ def _check_joined(ctx: Ctx, s: Scene) -> None:
                 "the folded shell of a cylinder tank's side wall and bottom has one interface "
                 "force, the whole shell's: name shell = 'wall'",
             )  # fmt: skip
+    _refuse_hard_support_at_fold(ctx, bottom.supports[RIM], f"wall[{ib}].supports.{RIM}")
     if wall.supports["bottom"] != bottom.supports[RIM]:
         raise ctx.fail(
             f"wall[{iw}].supports.bottom", wall.supports["bottom"],
@@ -445,8 +442,7 @@ def _plain(value):
 
 def _check_cylinder_bottom(ctx: Ctx, path: str, w: Wall) -> None:
     """The bottom of a cylinder tank: the one edge "rim", with a support given that holds the
-    disc (a free rim leaves it floating) and that a curved edge takes (no hard simple
-    support)."""
+    disc (a free rim leaves it floating)."""
     for edge in ("bottom", "top", "left", "right"):
         if w.supports[edge] != WALL_SUPPORTS[edge]:
             raise ctx.fail(
@@ -456,27 +452,31 @@ def _check_cylinder_bottom(ctx: Ctx, path: str, w: Wall) -> None:
     if RIM not in w.supports:
         raise ctx.fail(
             f"{path}.supports.{RIM}", None,
-            "required: the support of the bottom's rim, 'clamped' or 'soft_simply_supported' "
-            "(e.g. supports = { rim = 'clamped' })",
+            "required: the support of the bottom's rim, 'clamped', 'simply_supported' or "
+            "'soft_simply_supported' (e.g. supports = { rim = 'clamped' })",
         )  # fmt: skip
     cond = w.supports[RIM]
-    _refuse_hard_support(ctx, cond, f"{path}.supports.{RIM}")
     spec = supports.parse(cond)
     if len(spec.u) < 3:
         raise ctx.fail(
             f"{path}.supports.{RIM}", cond,
-            "must hold the rim's three displacement components ('clamped' or "
-            "'soft_simply_supported'): the bottom is held at its rim only",
+            "must hold the rim's three displacement components ('clamped', "
+            "'simply_supported' or 'soft_simply_supported'): the bottom is held at its rim only",
         )  # fmt: skip
 
 
-def _refuse_hard_support(ctx: Ctx, cond, path: str) -> None:
-    """A curved edge has no in-plane normal to hold the rotation about: the hard simple
-    support is refused there (a condition already checked by `_support_condition`)."""
+def _refuse_hard_support_at_fold(ctx: Ctx, cond, path: str) -> None:
+    """The ring where a cylinder tank's side wall meets its bottom is a fold of one shell,
+    not a boundary: its two sides have two in-plane normals, and the twist penalty of the
+    hard simple support (fsi.structure.shell) is a boundary integral, so it is refused
+    there (a condition already checked by `_support_condition`)."""
     if supports.parse(cond).hard:
         raise ctx.fail(
-            path, cond, "a curved edge takes 'clamped', 'soft_simply_supported' or 'free'"
-        )
+            path, cond,
+            "the ring where the deformable side wall meets the deformable bottom is a fold of "
+            "one shell, which takes no hard simple support: give 'clamped' or "
+            "'soft_simply_supported'",
+        )  # fmt: skip
 
 
 def _check_wet_parts(ctx: Ctx, s: Scene) -> None:

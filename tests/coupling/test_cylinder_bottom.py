@@ -50,19 +50,27 @@ def test_disc_mesh_is_the_disc():
     assert np.hypot(x[:, 0], x[:, 1]).max() < R * (1 + 1e-12)
 
 
-@pytest.mark.parametrize(("rim", "kind"), [("clamped", "clamped"), ("ss", "simply_supported")])
-def test_bottom_alone_is_the_circular_plate(rim, kind):
+@pytest.mark.parametrize(
+    ("support", "kind"),
+    [
+        ("clamped", "clamped"),
+        ("soft_simply_supported", "simply_supported"),
+        ("simply_supported", "simply_supported"),
+    ],
+)
+def test_bottom_alone_is_the_circular_plate(support, kind):
     """The bottom alone under the liquid's head at its mid-surface, q = ρ g (H + t/2): the
     centre deflection and the one at r = a/2 within 0.05 % of the Reissner–Mindlin plate
     (measured at 256 cells: −6e-5 clamped, −2e-5 simply supported; at 64 cells −1e-3 and
-    −1.1e-4; at 1024 −1.2e-6 and −6e-7: the mesh error). Profile, with κ = 5/6:
+    −1.1e-4; at 1024 −1.2e-6 and −6e-7: the mesh error; the hard rim, a twist penalty, gives
+    −2.0e-5 and −5.5e-5, within 4e-6 of the soft one: no twist under an axisymmetric load).
+    Profile, with κ = 5/6:
     clamped w = q (a² − r²)² / (64 D) + q (a² − r²) / (4 κ G t),
     simply supported w = q (a² − r²) ((5 + ν)/(1 + ν) a² − r²) / (64 D) + the same shear term
     (Timoshenko & Woinowsky-Krieger 1959, §15)."""
     from fsi.structure import loads
     from fsi.structure.solver import ShellSolver
 
-    support = "clamped" if rim == "clamped" else "soft_simply_supported"
     s = ShellSolver(cylinder_bottom_scene(rim=support), fake_fluid=True)
     part = s.parts[0]
     L, pts = loads.load_terms(part.model, part.loads)
@@ -118,14 +126,16 @@ def test_binding_on_the_disc_follows_the_fibre_and_the_rim():
     np.testing.assert_allclose(bo.x0, out, atol=1e-12, err_msg="bound point not where it was")
 
 
-@pytest.mark.parametrize("rim", ["clamped", "soft_simply_supported"])
+@pytest.mark.parametrize("rim", ["clamped", "soft_simply_supported", "simply_supported"])
 def test_coupled_bottom_holds_the_plate_deflection(rim):
     """The tank at rest (R/dx = 8, 256 cells, Δt_s = 1 ms): the hydrostatic initial state's
     centre deflection within 0.1 % of the plate's w0 under q = ρ g H + ρs g t (the sampled
     wet-face pressure is exact at rest, `fsi.coupling.transfer`; the mesh error is 6e-5), and
     over a 0.3 s run (2.3 acoustic periods 4H/c0 of the column) its mean within 1 % of w0 and
     every value within 3 % of it: no ringing. Measured: the mean +0.42 % clamped, +0.39 %
-    simply supported (+0.45 % at R/dx = 10, +0.44 % at 12), the values within −0.8 … +2.2 %;
+    simply supported (+0.45 % at R/dx = 10, +0.44 % at 12; the hard rim, a twist penalty,
+    as the soft one: static −2.1e-5, mean +0.39 %, −0.75 … +1.85 %), the values within
+    −0.8 … +2.2 %;
     the pressure's resultant on the disc +0.5 % of ρ g H π R² on average at R/dx = 8, 10 and
     12 alike, ±2 % at any instant (the SPH wall pressure's error, which the tolerances carry
     at twice its size)."""
@@ -179,7 +189,6 @@ def _bottom(**changes) -> dict:
     [
         (_bottom(supports={}), "wall[0].supports.rim", "required"),
         (_bottom(supports={"rim": "free"}), "wall[0].supports.rim", "three displacement"),
-        (_bottom(supports={"rim": "simply_supported"}), "wall[0].supports.rim", "curved edge"),
         (_bottom(supports={"rim": "clamped", "left": "free"}), "wall[0].supports.left", "rim"),
         (_bottom(mesh_file="meshes/cylinder_tank.py"), "wall[0].mesh_file", "meshed"),
         (
@@ -264,10 +273,18 @@ def test_coupled_joined_tank_holds_the_tied_corner():
             lambda d: d["probe"].append({"name": "f", "kind": "force", "shell": "bottom"}),
             r"probe\[1\]\.shell",
         ),
+        (
+            lambda d: [
+                d["wall"][0]["supports"].update(rim="simply_supported"),
+                d["wall"][1]["supports"].update(bottom="simply_supported"),
+            ],
+            r"wall\[0\]\.supports\.rim.*fold",
+        ),  # fmt: skip
     ],
 )
 def test_what_the_joined_tank_does_not_honour_is_refused(change, field):
-    """One folded shell: one section, one ring support, one interface force."""
+    """One folded shell: one section, one ring support (not the hard simple support: the ring
+    is a fold, not a boundary), one interface force."""
     data = cylinder_joined_data()
     change(data)
     with pytest.raises(SceneError, match=field):
@@ -283,6 +300,23 @@ def test_the_rim_belongs_to_a_cylinder_bottom_only():
     wall["wall"][0].update(side="wall", supports={"rim": "clamped"})
     with pytest.raises(SceneError, match=r"wall\[0\]\.supports\.rim"):
         scenes.from_dict(wall)
+
+
+def test_fsi_check_takes_a_hard_rim_and_refuses_it_at_a_fold(tmp_path, capsys):
+    """`fsi check` (the scene and the structure's preflight) accepts the hard simple support of
+    the bottom's rim (a boundary: the twist penalty of fsi.structure.shell) and refuses it on
+    the ring of the joined tank, a fold of one shell, naming the field."""
+    from fsi import cli
+    from fsi.io import toml_writer
+
+    path = tmp_path / "hard.toml"
+    path.write_text(toml_writer.dumps(cylinder_bottom_data(rim="simply_supported")))
+    assert cli.main(["check", str(path)]) == 0, capsys.readouterr().err
+    data = cylinder_joined_data(ring="simply_supported")
+    path.write_text(toml_writer.dumps(data))
+    assert cli.main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "wall[0].supports.rim" in err and "fold" in err, err
 
 
 def test_a_mesh_tank_has_no_deformable_bottom(tmp_path):

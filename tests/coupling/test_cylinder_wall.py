@@ -225,7 +225,6 @@ def test_steel_tank_at_water_sound_speed_rings_no_higher_after_a_pulse(tmp_path)
         ({"side": "x-"}, "wall[0].side"),
         ({"mesh_file": "meshes/cylinder_tank.py"}, "wall[0].mesh_file"),
         ({"supports": {"left": "free"}}, "wall[0].supports.left"),
-        ({"supports": {"bottom": "simply_supported"}}, "wall[0].supports.bottom"),
     ],
 )
 def test_what_a_cylinder_wall_does_not_honour_is_refused(change, field):

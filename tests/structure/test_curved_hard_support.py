@@ -161,6 +161,35 @@ def test_penalty_on_a_straight_edge_is_the_dirichlet_condition(monkeypatch):
     assert np.all(np.abs(ratio / 100 - 1) < 0.1), f"not O(1/β): {e4} at 1e4, {e6} at 1e6"
 
 
+def test_cylinder_rings_penalty_is_the_dirichlet_condition():
+    """A cylinder (R = H = 1 m, t = 10 mm, 16 x 8 quadratic cells) simply supported at both
+    rings under the radial load 1 kPa cos 2φ: each ring is curved, but its in-plane normal is
+    ∓z everywhere, so the Dirichlet condition θ_z = 0 (the rings' normal axis given) is the
+    exact constraint to compare the penalty with on a curved mesh. Measured: 9.3e-7 of max |u|
+    in u and 5.0e-5 of max |θ| in θ (tolerances 1e-5, 2e-4); the soft rings differ by 5.7e-4
+    and 1.8e-2."""
+    res = {}
+    for mode in ("dirichlet", "penalty", "soft"):
+        sm = meshing.cylinder(1.0, 1.0, 16, 8)
+        if mode == "dirichlet":
+            sm.edges["bottom"].normal = sm.edges["top"].normal = 2
+        rim = SOFT if mode == "soft" else HARD
+        m = ShellModel(sm, E, NU, RHO, 0.01, supports={"bottom": rim, "top": rim})
+        assert m.twist_edges == (("bottom", "top") if mode == "penalty" else ())
+        x = ufl.SpatialCoordinate(m.mesh)
+        r = ufl.sqrt(x[0] ** 2 + x[1] ** 2)
+        f = 1e3 * (x[0] ** 2 - x[1] ** 2) / r**2 * ufl.as_vector([x[0] / r, x[1] / r, 0])
+        res[mode] = m.solve_static(m.traction_form(f)).x.array.copy()
+    du, dt = (np.asarray(m.V.sub(i).collapse()[1]) for i in (0, 1))
+    ex = res["dirichlet"]
+
+    def diffs(w):
+        return np.array([np.abs(w[d] - ex[d]).max() / np.abs(ex[d]).max() for d in (du, dt)])
+
+    assert np.all(diffs(res["penalty"]) < [1e-5, 2e-4]), diffs(res["penalty"])
+    assert np.all(diffs(res["soft"]) > [1e-4, 1e-2]), diffs(res["soft"])
+
+
 def test_hard_rim_in_the_nonlinear_and_plastic_paths():
     """The Newton path of geometry = 'nonlinear' and the layered plastic section in its
     elastic range take the twist penalty through their own forms (energy, residual, tangent):

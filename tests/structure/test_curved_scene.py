@@ -36,7 +36,6 @@ def _scene(**shell):
     ("shell", "field"),
     [
         ({"edges": {"x0": "clamped"}}, "shell[0].edges.x0"),
-        ({"edges": {"bottom": "simply_supported"}}, "shell[0].edges.bottom"),
         ({"nx": 6}, "shell[0].nx"),
         ({"kind": "hemisphere", "edges": {"top": "clamped"}}, "shell[0].edges.top"),
     ],
@@ -44,6 +43,26 @@ def _scene(**shell):
 def test_bad_curved_shells_are_refused_when_read(shell, field):
     with pytest.raises(scenes.SceneError, match=re.escape(field)):
         _scene(**shell)
+
+
+@pytest.mark.parametrize(
+    "shell",
+    [
+        {"edges": {"bottom": "simply_supported"}},
+        {"kind": "hemisphere", "nx": 4, "edges": {"equator": "simply_supported"}},
+        {
+            "kind": "cylindrical_panel",
+            "angle": 90.0,
+            "edges": {e: "simply_supported" for e in ("bottom", "top", "side0", "side1")},
+        },
+    ],  # fmt: skip
+)
+def test_a_curved_edge_takes_the_hard_simple_support(shell):
+    """Read and built: the hard simple support of a curved edge is the twist penalty of
+    fsi.structure.shell (tested against references in test_curved_hard_support)."""
+    s = _scene(**shell)
+    model = ShellSolver(s).parts[0].model
+    assert model.twist_edges == tuple(shell["edges"])
 
 
 def test_cylinder_scene_static_run_gives_the_membrane_hoop_displacement(tmp_path):
