@@ -4,8 +4,9 @@ Curved shells (:func:`cylinder`, :func:`cylindrical_panel`, :func:`hemisphere`) 
 quadratic cells (gmsh ``setOrder(2)``: 9-node quadrilaterals / 6-node triangles whose nodes lie
 on the exact surface), so the shell frame of :mod:`fsi.structure.kinematics` follows the
 curvature (the director is the geometry normal, of the order the mesh carries). Their edges are
-curved: every support but the hard simple support applies (tangent axes -1; the hard
-support needs an axis-aligned edge, :mod:`fsi.structure.supports`).
+curved (tangent and normal axes -1): every support applies, the hard simple support by the
+twist penalty of :meth:`fsi.structure.shell.ShellModel.twist_form` (its in-plane normal taken
+from the geometry) instead of the Dirichlet condition of an axis-aligned edge.
 ``write_msh`` keeps the gmsh model of the last mesh built and writes it to a ``.msh`` file (the
 scripts of the top-level ``meshes/`` folder use it).
 
@@ -14,8 +15,9 @@ as a transfinite (structured) mesh so that the element counts of the scene are m
 recombined into quadrilaterals or left as triangles, and read into DOLFINx with
 ``dolfinx.io.gmshio.model_to_mesh``. Edges carry gmsh physical groups, so supports are set by
 name: a :class:`ShellMesh` holds the DOLFINx mesh, the facet tags, ``edges`` (name -> tag) and,
-per edge, its tangent and in-plane normal axis (needed for the hard simply supported condition,
-which fixes the rotation about the in-plane edge normal).
+per edge, its tangent and in-plane normal axis, or -1 where the edge is not axis-aligned (the
+hard simply supported condition fixes the rotation about the in-plane edge normal: by a
+Dirichlet condition on that axis, else by the twist penalty).
 
 Every cell also gets a reference normal (``normal_ref``): the local frame of a cell
 (:mod:`fsi.structure.kinematics`) orients its normal along it, so a pressure has a definite side
@@ -343,8 +345,9 @@ def from_file(path, normal=(0.0, 0.0, 1.0), e1=(1.0, 0.0, 0.0)) -> ShellMesh:
     axis: a constant direction would flip half of a cylinder). A mesh of geometric order 2 is
     curved (the director follows its geometry). An edge whose facets all run along
     one global axis, on a flat region whose normal is a global axis, gets its tangent and
-    in-plane normal axes (so hard simple supports work); otherwise they are -1 and only
-    clamped, soft simply supported and free supports apply to it.
+    in-plane normal axes (its hard simple support a Dirichlet condition); otherwise they are
+    -1 (the hard simple support then the twist penalty of
+    :meth:`~fsi.structure.shell.ShellModel.twist_form`).
     """
     global _GMSH_READY
     gmsh = _gmsh()

@@ -2,8 +2,8 @@
 singular stiffness before any solve.
 
 Building a part (mesh, space, supports) is what refuses an unsupported option deep in the
-structure code (a hard simple support on an edge that is not axis-aligned, ``mitc`` on distorted
-cells, a mesh file that does not load); here each refusal becomes a :class:`SceneError` naming
+structure code (a hard simple support on a fold of the mesh, ``mitc`` on distorted cells, a
+mesh file that does not load); here each refusal becomes a :class:`SceneError` naming
 the ``[[shell]]`` / ``[[wall]]`` field.
 
 Singular stiffness. The linear shell (beam) energy vanishes exactly for the infinitesimal rigid

@@ -3,6 +3,8 @@
 Weak form (linear statics): find (u, θ) in V with the supports such that for all (δu, δθ)
 
     a((u,θ),(δu,δθ)) = ∫ N(ε):ε(δ) + M(κ):κ(δ) dx + ∫_red Q(γ)·γ(δ) dx + ∫ m_d ε_d(δ) dx
+                       (+ k ∫_e (θ·n_e)(δθ·n_e) ds on the hard simply supported edges that are
+                       not axis-aligned, :meth:`ShellModel.twist_form`)
                      = L(δu) = ∫ f·δu dx (+ point forces)
 
 6 DOF per node: u (3) and θ (3) in Lagrange P_p (Q_p on quads), p = ``degree`` (2 by default).

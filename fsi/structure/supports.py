@@ -8,8 +8,9 @@ kind or as a table:
     "clamped"                 u = 0, θ = 0
     "pinned"                  u = 0, θ free (the same as "soft_simply_supported")
     "simply_supported"        u = 0 and the rotation about the in-plane edge normal, θ·n_e = 0
-                              (the hard simple support: the edge does not twist; an axis-aligned
-                              edge only)
+                              (the hard simple support: the edge does not twist; a Dirichlet
+                              condition on an axis-aligned edge, the twist penalty of
+                              ShellModel.twist_form on any other boundary edge)
     "free"                    nothing held
     "diaphragm"               a rigid diaphragm in the plane with normal n: the two in-plane
                               displacement components held, u·n and θ free (the diaphragm is
