@@ -20,7 +20,9 @@ measured): linear load −9.7e-4 … −3.6e-3 at 64 cells, −9e-6 … −2.6e-
 at 1024; uniform −3e-4 … −1.3e-3, −2e-5 … −8e-5, −1e-6 … −5e-6. The soft support (θ free)
 under the linear load stays +1.9e-3 … +2.0e-3 off at 256 cells and +1.6e-3 … +2.0e-3 at 1024:
 its edge zone, where the Kirchhoff twisting moment M_rφ of the rim, which the hard support
-carries, is released; under the uniform load M_rφ = 0 and the two agree.
+carries, is released; under the uniform load M_rφ = 0 and the two agree. At a/t = 100 the soft
+offset halves (+0.9e-3 … +1.0e-3 at 1024 cells: the edge zone's O(t/a)) and the hard error is
+−1.9e-4 … −5.1e-4 at 256 cells, −1.5e-5 … −2.9e-5 at 1024.
 """
 
 from __future__ import annotations
@@ -77,6 +79,28 @@ def rim_twist(m, w) -> float:
     th = w.x.array[np.asarray(dmap)].reshape(-1, 3)
     on = np.linalg.norm(n, axis=1) > 0.5
     return float(np.abs(np.sum(th[on] * n[on], axis=1)).max() / np.abs(th).max())
+
+
+def test_edge_normal_field_is_the_geometry_normal():
+    """The nodal n_e of the penalty: on the disc's rim (64 cells, 40 rim nodes on the circle)
+    the radial unit vector within 1e-8 (measured 4.5e-10: at a vertex the two facets'
+    normals, mirror images, average to it; at a mid node the parabola's normal is the circle's
+    by symmetry); on a cylinder's rings ∓z to round-off (measured 7e-15)."""
+    m = disc_model(HARD, 64)
+    nf = m.edge_normal_field("rim")
+    x = nf.function_space.tabulate_dof_coordinates()
+    n = nf.x.array.reshape(-1, 3)
+    on = np.linalg.norm(n, axis=1) > 0.5
+    assert on.sum() == 40
+    er = x[on] / np.linalg.norm(x[on], axis=1)[:, None]
+    assert np.linalg.norm(n[on] - er, axis=1).max() < 1e-8
+    assert np.all(np.linalg.norm(n[~on], axis=1) == 0.0), "a normal off the rim"
+    sm = meshing.cylinder(1.0, 1.0, 16, 8)
+    cyl = ShellModel(sm, E, NU, RHO, 0.01, supports={"bottom": HARD, "top": HARD})
+    for edge, nz in (("bottom", -1.0), ("top", 1.0)):
+        n = cyl.edge_normal_field(edge).x.array.reshape(-1, 3)
+        on = np.linalg.norm(n, axis=1) > 0.5
+        assert on.sum() == 32 and np.abs(n[on] - [0.0, 0.0, nz]).max() < 1e-12
 
 
 def test_reference_solves_the_plate_problem():
