@@ -487,8 +487,10 @@ class ShellModel:
         ~ h / (β a) of the rotations elsewhere (θ ~ q a³/D): measured 8.5e-6 of max |θ| on the
         rim of a disc (a/t = 50, 256 cells, h/a ≈ 0.06) under q₁ (r/a) cos φ, against 1.5e-2 for
         the soft support, and the deflection within 1e-6 of its β → ∞ limit
-        (test_curved_hard_support). The penalised rows, ~β D, are a few hundred times the
-        stiffest (shear) rows of a thin plate; MUMPS solves them as accurately up to β = 1e8.
+        (test_curved_hard_support). Conditioning: there the penalised rows' diagonal (1.3e9)
+        is 200 times the other rotation rows' (6.9e6) and below the membrane rows' (2.6e10),
+        so the range of the diagonal does not widen, and MUMPS solves as accurately up to
+        β = 1e8 (the deflection moves by 1e-6 from β = 1e4).
         """
         if not self.twist_edges:
             return None
