@@ -221,8 +221,10 @@ class ShellModel:
                     f"support on unknown edge {name!r}; edges: {sorted(self.sm.edges)}"
                 )
         self.bcs = self.make_bcs(self.supports) + self.make_point_bcs(self.point_supports)
-        #: edges whose hard simple support is the twist penalty (:meth:`twist_form`)
+        #: edges whose hard simple support is the twist penalty (:meth:`twist_form`), and
+        #: their nodal normals (:meth:`edge_normal_field`, built once)
         self.twist_edges = self.penalised_edges(self.supports)
+        self._edge_normals: dict[str, fem.Function] = {}
         #: the plastic section of the model (a PlasticShell registers itself): its equivalent
         #: plastic strain joins the output fields
         self.plastic = None
@@ -522,7 +524,7 @@ class ShellModel:
         that meet there, weighted by their Gauss–Lobatto weights (assembled as
         ∫_e n·δv ds at the nodal points), then normalised; one normal per node, so the
         constraint θ·n_e = 0 is one condition a node, as a multi-point constraint would be."""
-        cache = self.__dict__.setdefault("_edge_normals", {})
+        cache = self._edge_normals
         if name not in cache:
             Vt, _ = self.V.sub(1).collapse()
             form = fem.form(
