@@ -236,6 +236,20 @@ def test_what_a_cylinder_wall_does_not_honour_is_refused(change, field):
         scenes.from_dict(data)
 
 
+def test_a_cylinder_wall_takes_a_hard_simple_support_at_its_base():
+    """The base ring of the side wall (a curved boundary edge) takes the hard simple support:
+    the scene is read and the wall's model holds it by the twist penalty (fsi.structure.shell,
+    tested against references in tests/structure/test_curved_hard_support.py)."""
+    import fsi.scene as scenes
+    from fsi.structure.parts import wall_part
+
+    data = cylinder_tank_data()
+    data["wall"][0].update(supports={"bottom": "simply_supported", "top": "free"})
+    scene = scenes.from_dict(data)
+    part = wall_part(scene.walls[0], scene, "reduced", fake_fluid=True)
+    assert part.model.twist_edges == ("bottom",)
+
+
 def test_a_box_has_no_curved_wall_and_no_grading():
     import fsi.scene as scenes
 
