@@ -9,7 +9,15 @@ tests check each series against the tables of its source first).
   at x = 0, y = 0, y = b and clamped at x = a, by Lévy's single series (Kirchhoff; T&WK ch. 6,
   tabulated for b/a = 1 as w_max = 0.00279 q a⁴/D and clamped-edge moment -0.084 q a²);
 - :func:`f_mn`: natural frequencies of the simply supported plate,
-  f_mn = (π/2)(m²/a² + n²/b²) √(D/(ρ t)) (Leissa, NASA SP-160, eq. 4.26).
+  f_mn = (π/2)(m²/a² + n²/b²) √(D/(ρ t)) (Leissa, NASA SP-160, eq. 4.26);
+- :func:`circular_ss_linear_load`: the simply supported circular plate of radius a under
+  q = q₁ (r/a) cos φ (T&WK §20), w = q₁ r (a² − r²) ((7 + ν) a² − (3 + ν) r²) cos φ /
+  (192 a D (3 + ν)) (∇⁴w = q/D, w = M_r = 0 at r = a: checked with sympy in
+  tests/structure/test_curved_hard_support.py), plus the shear term ψ/(k_s G t) with
+  ∇²ψ = −q, ψ(a) = 0, ψ = q₁ r (a² − r²) cos φ / (8 a) (the Mindlin part of the uniform
+  case's construction, q (a² − r²)/(4 k_s G t) there; 4e-4 of w at a/t = 50);
+- :func:`circular_ss_uniform`: the same plate under uniform q, Reissner–Mindlin (T&WK §15),
+  w = q (a² − r²) ((5 + ν)/(1 + ν) a² − r²)/(64 D) + q (a² − r²)/(4 k_s G t).
 """
 
 from __future__ import annotations
@@ -76,3 +84,21 @@ def levy_ss_clamped(E, nu, t, a, b, q0, x, y, terms=201) -> tuple[float, float]:
 def f_mn(E, nu, rho, t, a, b, m, n) -> float:
     """Natural frequency [Hz] of mode (m, n) of the simply supported Kirchhoff plate."""
     return np.pi / 2 * (m**2 / a**2 + n**2 / b**2) * np.sqrt(rigidity(E, nu, t) / (rho * t))
+
+
+def circular_ss_linear_load(E, nu, t, a, q1, r, phi=0.0, k_s=5.0 / 6.0, mindlin=True):
+    """w(r, φ) of the simply supported circular plate under q₁ (r/a) cos φ (module docstring)."""
+    D, G = rigidity(E, nu, t), E / 2 / (1 + nu)
+    r = np.asarray(r, float)
+    w = q1 * r * (a**2 - r**2) * ((7 + nu) * a**2 - (3 + nu) * r**2) / (192 * a * D * (3 + nu))
+    if mindlin:
+        w = w + q1 * r * (a**2 - r**2) / (8 * a) / (k_s * G * t)
+    return w * np.cos(phi)
+
+
+def circular_ss_uniform(E, nu, t, a, q, r, k_s=5.0 / 6.0):
+    """w(r) of the simply supported Reissner–Mindlin circular plate under uniform q."""
+    D, G = rigidity(E, nu, t), E / 2 / (1 + nu)
+    r = np.asarray(r, float)
+    bend = q * (a**2 - r**2) * ((5 + nu) / (1 + nu) * a**2 - r**2) / (64 * D)
+    return bend + q * (a**2 - r**2) / (4 * k_s * G * t)

@@ -31,28 +31,24 @@ import numpy as np
 import pytest
 import ufl
 
-from fsi.structure import meshing
+from fsi.structure import analytic, meshing
 from fsi.structure.modal import natural_modes
 from fsi.structure.shell import ShellModel
 
 E, NU, RHO, A, T = 210e9, 0.3, 7800.0, 1.0, 0.02
 Q1 = 1.0e3  # Pa
 D = E * T**3 / (12 * (1 - NU**2))
-KGT = 5 / 6 * E / (2 * (1 + NU)) * T
 HARD, SOFT = "simply_supported", "soft_simply_supported"
 RADII = np.array([0.25, 0.5, 0.75]) * A
 
 
 def w_linear(r, phi=0.0):
     """Kirchhoff + shear term of the linearly varying load (module docstring)."""
-    wk = Q1 * r * (A**2 - r**2) * ((7 + NU) * A**2 - (3 + NU) * r**2) / (192 * A * D * (3 + NU))
-    return (wk + Q1 * r * (A**2 - r**2) / (8 * A) / KGT) * np.cos(phi)
+    return analytic.circular_ss_linear_load(E, NU, T, A, Q1, r, phi)
 
 
 def w_uniform(r):
-    return Q1 * (A**2 - r**2) * ((5 + NU) / (1 + NU) * A**2 - r**2) / (64 * D) + Q1 * (
-        A**2 - r**2
-    ) / (4 * KGT)
+    return analytic.circular_ss_uniform(E, NU, T, A, Q1, r)
 
 
 def disc_model(rim, elements=256, cell="quadrilateral", **kw) -> ShellModel:
@@ -117,6 +113,10 @@ def test_reference_solves_the_plate_problem():
     assert sp.simplify(w.subs(r, a)) == 0
     m_r = -d * (sp.diff(w, r, 2) + nu * (sp.diff(w, r) / r + sp.diff(w, phi, 2) / r**2))
     assert sp.simplify(m_r.subs(r, a)) == 0
+    f = sp.lambdify((r, phi), w.subs({a: A, nu: NU, q1: Q1, d: D}))
+    for rr, pp in ((0.3, 0.0), (0.7, 1.0)):  # the code's Kirchhoff part is this expression
+        code = analytic.circular_ss_linear_load(E, NU, T, A, Q1, rr, pp, mindlin=False)
+        assert code == pytest.approx(f(rr, pp), rel=1e-12)
 
 
 def test_hard_rim_linear_load_is_the_kirchhoff_plate():
