@@ -239,27 +239,32 @@ def test_hard_rim_in_the_nonlinear_and_plastic_paths():
 
 
 @pytest.mark.parametrize(
-    "geometry",
+    "kind",
     # nonlinear: 0.6 s run, 80 s of form compilation on a cold cache (its energy, force, tangent)
-    ["linear", pytest.param("nonlinear", marks=pytest.mark.slow)],
+    ["linear", "plastic", pytest.param("nonlinear", marks=pytest.mark.slow)],
 )
-def test_hard_rim_in_newmark(geometry):
-    """The Newmark integrator takes the penalty in its stiffness (linear) or its internal
-    force and tangent (nonlinear): one step of the average-acceleration rule from rest
-    (a0 = 0) under the linear load with Δt = 4 s, 100 periods of the lowest mode (24.7 Hz),
-    solves (K + 4M/Δt²) d = f, the static state to (ω₁Δt)⁻² = 4e-7 in the lowest mode: within
-    1e-4 of the linear static hard-rim deflection (measured −1.4e-6 linear, −4.3e-6 nonlinear);
-    the soft rim is 3.3e-3 … 4.8e-3 off it (64 cells)."""
+def test_hard_rim_in_newmark(kind):
+    """The Newmark integrators take the penalty in their stiffness (linear) or their internal
+    force and tangent (nonlinear geometry; the plastic section in its elastic range): one step
+    of the average-acceleration rule from rest (a0 = 0) under the linear load with Δt = 4 s,
+    100 periods of the lowest mode (24.7 Hz), solves (K + 4M/Δt²) d = f, the static state to
+    (ω₁Δt)⁻² = 4e-7 in the lowest mode: within 1e-4 of the linear static hard-rim deflection
+    (measured −1.4e-6 linear and plastic, −4.3e-6 nonlinear); the soft rim is 3.3e-3 …
+    4.8e-3 off it (64 cells)."""
     from fsi.structure.dynamics import Newmark
+    from fsi.structure.plastic_shell import PlasticNewmark, PlasticShell
 
     lin = disc_model(HARD, 64)
     static = deflections(lin, lin.solve_static(load(lin, "linear")), RADII)
-    m = disc_model(HARD, 64, geometry=geometry)
-    nm = Newmark(m, dt=4.0)
+    m = disc_model(HARD, 64, geometry="nonlinear" if kind == "nonlinear" else "linear")
+    if kind == "plastic":
+        nm = PlasticNewmark(m, PlasticShell(m, 1e12), dt=4.0)  # never yields
+    else:
+        nm = Newmark(m, dt=4.0)
     nm.initialise()
     nm.step(m.assemble_vector(load(m, "linear")))
     err = deflections(m, nm.function("d"), RADII) / static - 1
-    assert np.abs(err).max() < 1e-4, f"Newmark ({geometry}) off the static hard rim by {err}"
+    assert np.abs(err).max() < 1e-4, f"Newmark ({kind}) off the static hard rim by {err}"
 
 
 def _ss_frequency_parameter(n: int, nu: float) -> float:
