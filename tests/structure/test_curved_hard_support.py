@@ -214,22 +214,34 @@ def test_cylinder_rings_penalty_is_the_dirichlet_condition():
     assert np.all(diffs(res["soft"]) > [1e-4, 1e-2]), diffs(res["soft"])
 
 
-def test_hard_rim_in_the_nonlinear_and_plastic_paths():
-    """The Newton path of geometry = 'nonlinear' and the layered plastic section in its
-    elastic range take the twist penalty through their own forms (energy, residual, tangent):
-    under the linear load (w ~ t/800) they give the linear hard-rim deflection: Newton within
-    3e-5 (measured −2.8e-6, the geometric nonlinearity ~ (w/t)²), the plastic layers within
-    1e-9 (measured 5e-13: the Lobatto rule through the thickness is exact for the elastic
-    section). With a soft rim both are 3.3e-3 … 4.8e-3 off at this mesh (64 cells), so a path
-    without the penalty fails."""
-    from fsi.structure.plastic_shell import PlasticShell, solve_static
-
+def _linear_hard_rim() -> np.ndarray:
     lin = disc_model(HARD, 64)
-    w_lin = deflections(lin, lin.solve_static(load(lin, "linear")), RADII)  # w(a/2) = 2.5e-5 m
+    return deflections(lin, lin.solve_static(load(lin, "linear")), RADII)  # w(a/2) = 2.5e-5 m
+
+
+# 2 s run, 90 s of form compilation on a cold cache (the nonlinear residual and tangent)
+@pytest.mark.slow
+def test_hard_rim_in_the_nonlinear_path():
+    """The Newton path of geometry = 'nonlinear' takes the twist penalty through its energy
+    (residual and tangent by ufl.derivative): under the linear load (w ~ t/800) it gives the
+    linear hard-rim deflection within 3e-5 (measured −2.8e-6, the geometric nonlinearity
+    ~ (w/t)²); with a soft rim it is 3.3e-3 … 4.8e-3 off (64 cells), so a path without the
+    penalty fails."""
+    w_lin = _linear_hard_rim()
     nl = disc_model(HARD, 64, geometry="nonlinear")
     assert nl.twist_edges == ("rim",)
     w_nl = deflections(nl, nl.solve_static(load(nl, "linear"), steps=1), RADII)
     assert np.abs(w_nl / w_lin - 1).max() < 3e-5, f"Newton {w_nl} against linear {w_lin}"
+
+
+def test_hard_rim_in_the_plastic_path():
+    """The layered plastic section in its elastic range takes the twist penalty in its
+    elastic rest (residual and tangent): the linear hard-rim deflection within 1e-9 (measured
+    5e-13: the Lobatto rule through the thickness is exact for the elastic section); with a
+    soft rim 3.3e-3 … 4.8e-3 off (64 cells)."""
+    from fsi.structure.plastic_shell import PlasticShell, solve_static
+
+    w_lin = _linear_hard_rim()
     pm = disc_model(HARD, 64)
     pl = PlasticShell(pm, 1e12)  # never yields
     w_pl, _, solver = solve_static(pm, pl, load(pm, "linear"), [1.0])
@@ -254,8 +266,7 @@ def test_hard_rim_in_newmark(kind):
     from fsi.structure.dynamics import Newmark
     from fsi.structure.plastic_shell import PlasticNewmark, PlasticShell
 
-    lin = disc_model(HARD, 64)
-    static = deflections(lin, lin.solve_static(load(lin, "linear")), RADII)
+    static = _linear_hard_rim()
     m = disc_model(HARD, 64, geometry="nonlinear" if kind == "nonlinear" else "linear")
     if kind == "plastic":
         nm = PlasticNewmark(m, PlasticShell(m, 1e12), dt=4.0)  # never yields
