@@ -14,8 +14,9 @@ tests check each series against the tables of its source first).
   q = q₁ (r/a) cos φ (T&WK §20), w = q₁ r (a² − r²) ((7 + ν) a² − (3 + ν) r²) cos φ /
   (192 a D (3 + ν)) (∇⁴w = q/D, w = M_r = 0 at r = a: checked with sympy in
   tests/structure/test_curved_hard_support.py), plus the shear term ψ/(k_s G t) with
-  ∇²ψ = −q, ψ(a) = 0, ψ = q₁ r (a² − r²) cos φ / (8 a) (the Mindlin part of the uniform
-  case's construction, q (a² − r²)/(4 k_s G t) there; 4e-4 of w at a/t = 50);
+  ∇²ψ = −q, ψ(a) = 0, ψ = q₁ r (a² − r²) cos φ / (8 a) (built as the uniform case's
+  Mindlin part, q (a² − r²)/(4 k_s G t) there; 1.3e-3 … 1.7e-3 of w at a/t = 50, and the
+  hard-supported disc converges to it within 3e-5: benchmarks/hard_rim.py);
 - :func:`circular_ss_uniform`: the same plate under uniform q, Reissner–Mindlin (T&WK §15),
   w = q (a² − r²) ((5 + ν)/(1 + ν) a² − r²)/(64 D) + q (a² − r²)/(4 k_s G t).
 """

@@ -11,9 +11,11 @@ References (Kirchhoff, Timoshenko & Woinowsky-Krieger, *Theory of Plates and She
   derived here as f(r) cos φ with L f = f'' + f'/r − f/r², L L f = q₁ r/(a D): the particular
   part q₁ r⁵/(192 a D) (L r⁵ = 24 r³, L r³ = 8 r) plus A r + B r³, A and B from w(a) = 0 and
   M_r = −D (f'' + ν (f'/r − f/r²)) = 0 at r = a (checked with sympy in
-  :func:`test_reference_solves_the_plate_problem`). Its shear term, taken as the one of the
-  uniform case, ψ/(κ G t) with ∇²ψ = −q, ψ(a) = 0: ψ = q₁ r (a² − r²) cos φ / (8 a); it is
-  4e-4 of w here, so an error of it is well inside the tolerances below.
+  :func:`test_reference_solves_the_plate_problem`). Its shear term, built as the uniform
+  case's, ψ/(κ G t) with ∇²ψ = −q, ψ(a) = 0: ψ = q₁ r (a² − r²) cos φ / (8 a), is 1.3e-3 …
+  1.7e-3 of w here (3e-4 … 4e-4 at a/t = 100); with it the hard support converges to within
+  3e-5 at 1024 cells, so it holds to 2 % of itself (the edge-zone terms it leaves out are of
+  higher order in t/a).
 
 Mesh error of the hard support (w at r = a/4, a/2, 3a/4 on φ = 0 against the reference,
 measured): linear load −9.7e-4 … −3.6e-3 at 64 cells, −9e-6 … −2.6e-4 at 256, −4e-6 … +2.9e-5
