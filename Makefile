@@ -10,11 +10,12 @@ setup:
 demo: setup
 	$(PY) -m fsi.cli run scenes/rigid_tank.toml --out runs/rigid_tank --force
 
+# the tests run on every core (pytest-xdist), each test file in one worker (its fixtures once)
 test: setup
-	$(PY) -m pytest -q -m "not slow"
+	$(PY) -m pytest -q -n auto --dist loadfile -m "not slow"
 
 test-slow: setup
-	$(PY) -m pytest -q -m slow
+	$(PY) -m pytest -q -n auto --dist loadfile -m slow
 
 lint: setup
 	.venv/bin/ruff check . && .venv/bin/ruff format --check .

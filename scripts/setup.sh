@@ -28,7 +28,7 @@ fi
 # pip must never replace the builds DOLFINx is made against: constrain them to what is installed.
 stamp=.venv/.fsi-setup
 want="$(sha256sum pyproject.toml | cut -c1-16)"
-if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ] || ! .venv/bin/python -c "import fsi, tqdm, pytest, ruff, pyvista, distributed, dask_jobqueue" 2>/dev/null; then
+if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ] || ! .venv/bin/python -c "import fsi, tqdm, pytest, xdist, ruff, pyvista, distributed, dask_jobqueue" 2>/dev/null; then
     echo "setup: installing fsi and its PyPI extras into .venv"
     "$SYS_PY" - > .venv/constraints.txt <<'PY'
 import importlib.metadata as md
