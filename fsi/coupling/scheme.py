@@ -109,9 +109,10 @@ class CoupledScheme:
         joins=None,
     ):  # fmt: skip
         """``sides``: the wet parts by name (a tank side, or a [[wet_part]]); ``both``: those of
-        them wet on both faces, loaded by the pressure jump and sampled the smoothing length
-        ``h`` off their faces (`transfer.WetSide`); ``spacing``: the particle spacing, the
-        side of the wall patch each particle stands for under load = "particle_force";
+        them wet on both faces, loaded by the pressure jump and sampled off their faces by a
+        distance set by the smoothing length ``h``, their thickness and the particle spacing
+        (`transfer.WetSide.build`); ``spacing``: the particle spacing, also the side of the
+        wall patch each particle stands for under load = "particle_force";
         ``joins``: {part: the fluid's tank sides it carries} for a part that carries several
         (a cylinder tank's wall and bottom)."""
         joins = joins or {}
@@ -126,8 +127,8 @@ class CoupledScheme:
         t0 = time.perf_counter()
         patch = spacing if config.load == "particle_force" else None
         self.wet = [
-            WetSide.build(fluid, structure, s, 2 if s in both else 1, h if s in both else 0.0,
-                          patch, fluid_sides=joins.get(s, ())) for s in sides
+            WetSide.build(fluid, structure, s, 2 if s in both else 1, h, patch,
+                          fluid_sides=joins.get(s, ()), spacing=spacing or 0.0) for s in sides
         ]  # fmt: skip
         self._p_last, self._ref = {}, {}
         self.timers["transfer"] += time.perf_counter() - t0

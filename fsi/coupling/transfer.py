@@ -44,48 +44,69 @@ assembles the nodal forces f = −Q·P, Q = ∫ Nᵀ n N dA (`fsi.structure.load
 Parts wet on both faces (a scene's [[wet_part]]: a gate, a baffle). The boundary particles fill
 the part's thickness and bind to its mid-line with signed distances −t/2 ≤ d ≤ t/2, so both
 faces follow the same beam. The pressure is sampled at two points per pressure dof, one in
-front of each face, at ±(t/2 + h) along n0, and the part takes the jump P = p⁺ − p⁻ (eqs. 26–28
+front of each face, at ±(t/2 + s) along n0, and the part takes the jump P = p⁺ − p⁻ (eqs. 26–28
 on each face: the load −Q·p⁺ of the "+" face plus +Q·p⁻ of the other, whose outward normal is
-−n0). The sample stands h off the face so that the liquid on the far face, at least t + h from
-the point, lies beyond the kernel support 2h whenever t ≥ h: sampled on the face itself, a
-liquid particle of the far side that comes a little closer to its face than Δ/2 enters the
-normalised average with the full weight of its pressure (measured on the Antoci gate at Δ = 2 mm,
-t = 5 mm, 2h = 6 mm: the jump then collapses as the gate opens and it swings back shut). The
-sample, the body-force-corrected average about its point, is carried back to its face along
-that gradient: P + ρ0 b·s with s = ∓h n the step back along the fibre's current direction
-(`WetSide.face_shift`, `fsi.fluid.probes.interpolate`). Without it a liquid at rest in a tank
-accelerated along n0, or about a part inclined under gravity (b·n ≠ 0), would load the part
-with the jump ρ0 |b·n| (t + 2h), not the ρ0 |b·n| t of the volume it displaces (the buoyancy;
-2.5 times it at t = 2 cm, h = 1.5 cm); a vertical part under gravity alone is not changed.
+−n0). The sample stands s = clip(2h + Δ/2 − t, 0, h) off its face: on the face where the part
+is thick enough, t ≥ 2h + Δ/2, and otherwise just far enough that the far face's liquid (its
+first layer Δ/2 behind its face) lies a spacing beyond the kernel support, t + s + Δ/2 ≥
+2h + Δ, or at most h, which keeps it beyond 2h whenever t ≥ h (`fsi check`). Closer, a liquid
+particle of the far side enters the normalised average with the full weight of its pressure:
+measured on the Antoci gate at Δ = 2 mm, t = 5 mm, 2h = 6 mm sampled on the face, the jump
+collapses as the gate opens and it swings back shut; on the weir of scenes/gate_3d.toml at
+Δ = 10 mm sampled s = 2h − t = 10 mm off (a margin of Δ/2), its mean jump over 0.3–0.6 s reads
+8.6 % low (moment −1.3 %: the deficit near the floor), at s = h (a spacing) −0.75 %. As near
+the face as that allows, because a sample standing off the face reads the liquid's answer to
+the part's motion late (below). The sample, the body-force-corrected average about its point,
+is carried back to its face along that gradient: P + ρ0 b·σ with σ = ∓s n the step back along
+the fibre's current direction (`WetSide.face_shift`, `fsi.fluid.probes.interpolate`). Without
+it a liquid at rest in a tank accelerated along n0, or about a part inclined under gravity
+(b·n ≠ 0), would load the part with the jump ρ0 |b·n| (t + 2s), not the ρ0 |b·n| t of the
+volume it displaces (the buoyancy; 2.5 times it at t = 2 cm, s = 1.5 cm); a vertical part under
+gravity alone is not changed.
 Each face's sample is clipped at zero before the difference, as for a wall.
 
-A 3D part (the flat plate of `fsi.structure.wet_parts`) takes the jump the same way: the
-Q1 pressure dofs of its mid-surface are sampled at ±(t/2 + h) along n0 and the load is
+A 3D part (the flat plate of `fsi.structure.wet_parts`) takes the jump the same way: the Q1
+pressure dofs of its mid-surface are sampled at ±(t/2 + s) along n0 and the load is
 f = −Q·(p⁺ − p⁻) over the mid-surface; a dry sample (no liquid within 2h) reads 0, so a plate
-wet on one face takes that face's pressure alone. The load covers the whole mid-surface, so
-the tank's particles in the plate's shadow (`fsi.fluid.wet_parts`) carry none of it. Staggered,
-the pressure's answer to the plate's own motion — the acoustic load ρf c0 v on each wet face —
+wet on one face takes that face's pressure alone. The load covers the whole mid-surface, so the
+tank's particles in the plate's shadow (`fsi.fluid.wet_parts`) carry none of it. Staggered, the
+pressure's answer to the plate's own motion — the acoustic load ρf c0 v on each wet face —
 reaches the plate a step late, and the group ρf c0 Δt_s / (ρs t) decides its stability (van
-Brummelen 2009: for a compressible fluid the added mass of a step grows with Δt). Measured on
-the plate of scenes/gate_3d.toml wet on both faces (ρs t = 20 kg/m², c0 = 10.85 m/s, Δ = 10 mm):
-at Δt_s = 0.5 ms (group 0.27) its net load stays at −0.0003 N over 0.3–0.6 s; at 0.8, 0.95 and
-1 ms (0.43, 0.52, 0.54) both faces' pressures and their jump grow (at 1 ms the tip leans 1 mm,
-half the one-sided deflection, by 0.6 s), where the particle force is stable at 1 ms. Even at
-a stable step the jump pumps the plate's unresolved modes, which no sampled pressure resolves:
-measured on the weir at Δ = 5 mm, Δt_s = 0.5 ms, the liquid layer at its face near the surface
-pressed to 640 Pa against 120 Pa hydrostatic, and over 0.3–0.6 s the jump's resultant read
-+3.3 %, its moment +12.5 %, the tip +23 % (at Δ = 10 mm +2.1 %); with stiffness-proportional
-Rayleigh
-damping β = 1e-4 s (ζ = β ω / 2: 0.2 % at the 6 Hz first mode, 68 % at c0/Δ = 2.2 kHz) the
-resultant −0.9 %, the tip −0.5 %, the profile hydrostatic. With both (0.5 ms, β = 1e-4 s)
-the weir and the submerged plate stay at rest at Δ = 10 and 5 mm (fsi/studies/wet_part_3d.py),
-but the plate through the surface wet on both faces at Δ = 5 mm sways from 0.2 s on with a
-growing amplitude (net load ±0.86 N, the tip ±0.4 mm by 0.6 s, the liquid by its faces near
-the surface between −380 and +590 Pa against 100 Pa hydrostatic; at Δt_s = 0.25 ms, group
-0.135, the sway starts later, from 0.4 s, and grows to ±0.23 N by 0.6 s). So `fsi check`
-refuses the pressure jump on a 3D part until that is understood, and the shipped load is the
-particle force, which gives the plate back what its particles give the liquid and needs
-neither the short step nor the damping; the study and the tests run the jump past the check.
+Brummelen 2009: for a compressible fluid the added mass of a step grows with Δt). A sample
+standing off the face adds a lag of its own: the liquid's answer to the face's motion reaches it
+s/c0 later (ω s/c0 = 50° at 200 Hz for s = 7.5 mm), and once that and the step's lag add up to a
+quarter period the acoustic load feeds the vibration instead of damping it. Measured on the
+plate of scenes/gate_3d.toml through the surface wet on both faces (ρs t = 20 kg/m²,
+c0 = 10.85 m/s) at Δ = 5 mm, Δt_s = 0.5 ms (group 0.27), β = 1e-4 s (below): sampled
+s = h = 7.5 mm off its faces, its net load grew at 200 Hz (10 steps a period), its part above
+100 Hz 0.024, 0.041, 1.6 and 4.1 N rms in the successive 0.1 s from t = 0, the samples
+0.02–0.08 m deep ±400 Pa about hydrostatics by 0.25–0.3 s, the tip ±0.3 mm by 0.4 s, while the
+liquid's level at the faces stayed within 1.3 mm of rest and the particle force at rest (its
+mean net force +0.5 % of one face's): not the samples at the free surface, the compartments'
+sloshing (2.1 and 2.7 Hz) or the 6 Hz first mode. Sampled on its faces (s = 0): 0.001–0.0025 N,
+the tip within 0.004 mm, and over 0.3–0.6 s the net force −0.04 % of one face's, the tip −0.05 %
+of the one-sided deflection (fsi/studies/wet_part_3d.py). The 2D strip of the same section
+(tests/coupling/test_wet_parts.py) sways the same way at s = h, 3.5 % of one face's load rms
+over 0.4–0.6 s, the jump doing +1446 µJ/m of work on it there, all but 1 % above 100 Hz; at
+s = h/2 and 0 it is at rest, 0.54 and 0.52 % (the particle force's 0.55 %), +1.4 and +1.6 µJ/m
+of work, +0.2 and −0.1 above 100 Hz, and at s = 0 also at Δt_s = 1 ms undamped (0.81 %). Where
+the part is too thin to be sampled on its faces the lag stays: at Δ = 10 mm (s = h = 15 mm) the
+plate wet on both faces is at rest at Δt_s = 0.5 ms (its net load −0.0002 N over 0.3–0.6 s), but
+at 0.8, 0.95 and 1 ms (group 0.43, 0.52, 0.54) both faces' pressures and their jump grow (at
+1 ms the tip leans 1 mm, half the one-sided deflection, by 0.6 s; the 2D strip, undamped, 34 N/m
+rms above 100 Hz, half a face's load), where the particle force is stable at 1 ms. So
+`fsi check` accepts the jump on a 3D part only where each face is sampled on the face (t ≥ 2h +
+Δ/2) and refuses it otherwise; the study and the tests run it past the check at Δ = 10 mm.
+
+The stiffness damping. Even at a stable step the jump sampled off the faces pumps the plate's
+unresolved modes, which no sampled pressure resolves: measured on the weir at Δ = 5 mm,
+Δt_s = 0.5 ms, s = h, the liquid layer at its face near the surface pressed to 640 Pa against
+120 Pa hydrostatic, and over 0.3–0.6 s the jump's resultant read +3.3 %, its moment +12.5 %,
+the tip +23 % (at Δ = 10 mm +2.1 %); with stiffness-proportional Rayleigh damping β = 1e-4 s
+(ζ = β ω / 2: 0.2 % at the 6 Hz first mode, 68 % at c0/Δ = 2.2 kHz) the resultant −0.9 %, the
+tip −0.5 %, the profile hydrostatic. The study runs the jump with both (0.5 ms, β = 1e-4 s).
+The shipped load is the particle force, which gives the plate back what its particles give the
+liquid and needs neither the short step nor the damping.
 
 The sampled jump reads low once an impact has pressed the part's boundary particles: dynamic
 boundary particles (Crespo et al. 2007) keep the density the liquid pressed into them, and
@@ -130,7 +151,7 @@ class WetSide:
     particles: object  # Binding of the boundary particles
     pressure_points: object  # Binding of the pressure dofs (wet face; both faces: "+" then "−")
     faces: int = 1  # 2: wet on both faces, the load is the jump p⁺ − p⁻
-    standoff: float = 0.0  # h: how far each face's sample stands off its face
+    standoff: float = 0.0  # s: how far each face's sample stands off its face (`build`)
 
     @classmethod
     def build(
@@ -139,23 +160,27 @@ class WetSide:
         structure: Structure,
         side: str,
         faces: int = 1,
-        standoff: float = 0.0,
+        h: float = 0.0,
         patch: float | None = None,
         fluid_sides: tuple = (),
+        spacing: float = 0.0,
     ) -> WetSide:
-        """``faces`` = 2: wet on both faces, each sampled ``standoff`` (h) off its face into
-        the liquid (module docstring); ``patch``: each particle of a wall (``faces`` = 1) moves
-        with, and loads, the square of that side about its foot (the particle spacing, load =
-        "particle_force"); ``fluid_sides``: the fluid's tank sides whose boundary particles
-        the part carries, when they are several (a cylinder tank's wall and bottom as one
-        shell; default: ``side`` alone)."""
+        """``faces`` = 2: wet on both faces, each face sampled s = clip(2h + Δ/2 − t, 0, h)
+        off it into its liquid (``h`` the smoothing length, ``spacing`` Δ; module docstring);
+        ``patch``: each particle of a wall (``faces`` = 1) moves with, and loads, the square of
+        that side about its foot (the particle spacing, load = "particle_force");
+        ``fluid_sides``: the fluid's tank sides whose boundary particles the part carries, when
+        they are several (a cylinder tank's wall and bottom as one shell; default: ``side``
+        alone)."""
         ids = np.concatenate([fluid.wall_particles(s) for s in fluid_sides or (side,)])
         if len(ids) == 0:
             raise ValueError(f"the fluid has no boundary particles on side {side!r}")
         pos, _ = fluid.wall_positions(ids)
         face = structure.pressure_binding(side)
-        if faces == 2:  # the same dofs on the mid-line, offset ±(t/2 + h) (module docstring)
+        standoff = 0.0
+        if faces == 2:  # the same dofs on the mid-line, offset ±(t/2 + s) (module docstring)
             mid = np.concatenate([face.xi, face.xi])
+            standoff = float(np.clip(2.0 * h + 0.5 * spacing - 2.0 * np.min(face.offset), 0.0, h))
             off = face.offset + standoff
             face = structure.bind(mid, side, offset=np.concatenate([off, -off]))
         patch = patch if faces == 1 else None
@@ -163,7 +188,7 @@ class WetSide:
 
     def face_shift(self, xp: np.ndarray) -> np.ndarray | None:
         """From each sample at xp (the "+" face's, then the "−" face's) back to its face: the
-        same fibre at t/2 instead of t/2 + h, −h n⁺ and +h n⁺ with n⁺ = (x⁺ − x⁻) / (t + 2h)
+        same fibre at t/2 instead of t/2 + s, −s n⁺ and +s n⁺ with n⁺ = (x⁺ − x⁻) / (t + 2s)
         the fibre's current direction (module docstring); None on a wall (sampled on the
         face)."""
         if self.faces == 1:

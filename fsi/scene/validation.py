@@ -497,15 +497,21 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
             "a [[wet_part]] turns by tens of degrees and mDBC's normals do not turn with it: "
             "use 'dbc'",
         )  # fmt: skip
-    if dim == 3 and s.coupling.load != "particle_force":
-        raise ctx.fail(
-            "coupling.load", s.coupling.load,
-            "a 3D [[wet_part]] is loaded by the fluid's force on its particles: use "
-            "'particle_force' (the staggered pressure jump across a 3D plate is not stable: the "
-            "plate of scenes/gate_3d.toml wet on both faces through the surface sways with a "
-            "growing amplitude from 0.2 s at a spacing of 5 mm even at a 0.5 ms structure step "
-            "with rayleigh_beta = 1e-4 s; fsi/coupling/transfer.py)",
-        )  # fmt: skip
+    if dim == 3 and s.coupling.load == "pressure":
+        # each face sampled on the face, s = clip(2h + Δ/2 − t, 0, h) = 0 (fsi.coupling.transfer)
+        need = 2.0 * num.h_ratio * dx + 0.5 * dx
+        thin = [i for i, w in enumerate(s.wet_parts) if w.thickness < need * (1.0 - 1e-9)]
+        if thin:
+            raise ctx.fail(
+                "coupling.load", s.coupling.load,
+                f"the pressure jump on a 3D [[wet_part]] is sampled on each face only when the "
+                f"plate is at least 2h + spacing/2 = {need:g} m thick (wet_part[{thin[0]}] is "
+                f"{s.wet_parts[thin[0]].thickness:g} m): sampled off its faces, the jump reads "
+                "the liquid's answer to the plate's vibration late and is not stable (the plate "
+                "of scenes/gate_3d.toml wet on both faces through the surface sways at a "
+                "spacing of 10 mm and a 1 ms structure step; fsi/coupling/transfer.py); use "
+                "'particle_force' or a finer spacing",
+            )  # fmt: skip
     reserved = {*SIDES_3D, "wall", "obstacle"}
     names = [w.name for w in s.wet_parts]
     container = tank_shape(t, dim, dx)

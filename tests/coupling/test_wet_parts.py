@@ -98,6 +98,53 @@ def test_submerged_gate_takes_no_net_load():
     assert abs(f["integral"][0]) < 0.03 * one_face
 
 
+def _strip_through_the_surface(spacing: float, duration: float) -> dict:
+    """The 2D counterpart of the 3D plate wet on both faces (fsi/studies/wet_part_3d.py): a
+    strip 0.16 m high, 0.02 m thick, clamped at the floor at x = 0.12 m of a 0.3 m tank, water
+    0.12 m deep on both faces (0.11 m of liquid on one side, 0.17 m on the other), loaded by
+    the jump at the study's structure step 0.5 ms and damping β = 1e-4 s."""
+    return {
+        "scene": {"name": "strip", "dimension": 2, "duration": duration},
+        "tank": {"length": 0.3, "height": 0.2, "fill_depth": 0.12},
+        "fluid": {"density": RHO, "numerics": {"spacing": spacing, "alpha": 0.1}},
+        "wet_part": [{
+            "name": "strip", "start": [0.12, 0.0, 0.0], "end": [0.12, 0.0, 0.16],
+            "thickness": 0.02, "elements": 8, "supports": {"start": "clamped"},
+            "material": {"E": 8.6e6, "nu": 0.0, "density": 1000.0},
+        }],
+        "structure": {"numerics": {"time_step": 5.0e-4, "rayleigh_alpha": 20.0,
+                                   "rayleigh_beta": 1.0e-4}},
+        "coupling": {"load": "pressure"},
+    }  # fmt: skip
+
+
+@pytest.mark.slow
+def test_strip_wet_on_both_faces_through_the_surface_stays_at_rest():
+    """The strip of `_strip_through_the_surface` at Δ = 5 mm (about 5 s CPU): the same water at
+    rest on both faces, so the jump's resultant vanishes (hydrostatics); its rms over 0.4–0.6 s
+    within 1.5 % of one face's ρ g d² / 2 = 70.6 N/m (what the start-up slosh leaves: the
+    particle force, whose transfer is conservative, reads 0.55 % there).
+
+    Each face's sample stands max(2h − t, 0) off it, here 0 (t = 20 mm ≥ 2h = 15 mm). Sampled
+    h = 7.5 mm off the faces, the jump read the liquid's answer to the strip's 200 Hz vibration
+    a quarter of a period late and fed it (fsi/coupling/transfer.py): measured 3.5 % rms, peaks
+    8.9 %, at 200 Hz; on the face 0.52 %."""
+    from fsi.driver import drive
+    from fsi.observers import Recorder
+
+    scene = scenes.from_dict(_strip_through_the_surface(0.005, 0.6))
+    m = CoupledModel(scene)
+    assert m.scheme.wet[0].standoff == 0.0
+    jump = Recorder("jump", lambda model: model.structure.structure.interface_force("strip"))
+    drive(m, scene, None, observers=[jump])
+    t = np.asarray(jump.t)
+    force = np.array([f["integral"][0] for f in jump.values])
+    one_face = _band_force(0.12, 0.0, 0.12)
+    rms = np.sqrt(np.mean(force[t >= 0.4 - 1e-12] ** 2)) / one_face
+    print(f"net jump rms over 0.4-0.6 s: {rms:.2%} of one face's {one_face:.1f} N/m")
+    assert rms < 0.015
+
+
 def _refused(data: dict, field: str) -> str:
     with pytest.raises(SceneError) as err:
         scenes.from_dict(data)

@@ -152,26 +152,39 @@ def _data() -> dict:
 def test_fsi_check_refuses(change, field, words):
     """An oblique or a horizontal plate, one narrower than two spacings, a 2D end's name as a
     support, no support, a plate too thin for the kernel, one cutting a side wall, and what a
-    3D wet part does not honour reliably (the pressure jump, unstable on the plate wet on both
-    faces at Δ = 5 mm even at the short step with the damping, fsi/coupling/transfer.py; mDBC):
-    refused with the field named and the allowed values or the reason."""
+    3D wet part does not honour reliably (the pressure jump on a plate thinner than 2h + Δ/2,
+    35 mm at Δ = 10 mm, whose faces are sampled off them, unstable at a 1 ms step,
+    fsi/coupling/transfer.py; mDBC): refused with the field named and the allowed values or
+    the reason."""
     data = _data()
     change(data)
     assert words in _refused(data, field)
 
 
+def test_fsi_check_accepts_the_jump_sampled_on_the_faces():
+    """At Δ = 5 mm the plate (t = 20 mm) is at least 2h + Δ/2 = 17.5 mm thick: each face is
+    sampled on the face (s = 0, fsi/coupling/transfer.py) and `fsi check` accepts the pressure
+    jump, at the scene's own structure step; 0.5 mm thinner than that it refuses it."""
+    data = _data()
+    data["coupling"]["load"] = "pressure"
+    data["fluid"]["numerics"]["spacing"] = 0.005
+    assert scenes.from_dict(data).coupling.load == "pressure"
+    data["wet_part"][0]["thickness"] = 0.017
+    assert "2h + spacing/2 = 0.0175 m" in _refused(data, "coupling.load")
+
+
 @pytest.mark.parametrize("case", ["weir", "submerged"])
 def test_pressure_jump_at_rest(case):
-    """load = "pressure" (set past `fsi check`, which refuses it on a 3D part; the study's
-    structure step 0.5 ms and damping β = 1e-4 s) at the hydrostatic initial state (no time
-    step): each sample of each face, h off
-    it, reads ρ g (d − z)⁺ (every particle starts at its hydrostatic pressure, and the
-    coupling's average carries each one's pressure to the sample along the body-force
-    gradient, fsi/coupling/transfer.py), a sample in the dry reads zero, and the Q1
+    """load = "pressure" (set past `fsi check`, which refuses it on a plate thinner than
+    2h + Δ/2; the study's structure step 0.5 ms and damping β = 1e-4 s) at the hydrostatic
+    initial state (no time step), Δ = 10 mm: each sample of each face, s = clip(2h + Δ/2 − t,
+    0, h) = h = 15 mm off it, reads ρ g (d − z)⁺ (every particle starts at its hydrostatic
+    pressure, and the coupling's average carries each one's pressure to the sample along the
+    body-force gradient, fsi/coupling/transfer.py), a sample in the dry reads zero, and the Q1
     interpolant of the jump is exact since the free surface z = d = 0.12 m is a row of
     pressure dofs (every 0.02 m). So, to round-off:
 
-    - the weir: the dry face's samples all zero, each sample carried back to its face by h
+    - the weir: the dry face's samples all zero, each sample carried back to its face by s
       along the normal (fsi/coupling/transfer.py), the jump's resultant ρ g d² W / 2 along +x
       (towards the dry side) and its moment about the floor ρ g d³ W / 6; and its static tip
       within 0.5 % of the Mindlin cantilever strip's (fsi/studies/wet_part_3d.py; the shell's
@@ -197,7 +210,9 @@ def test_pressure_jump_at_rest(case):
     assert np.all(wet.pressure_points.x0[:n, 0] > x_mid), "the + samples lie downstream"
     assert np.all(faces["w"][:n] == 0.0), "the dry face reads no pressure"
     assert faces["w"][n:].max() > 0.0
-    # each sample is carried back to its face, h along −n⁺ for the "+" face, +n⁺ for the other
+    # each sample is carried back to its face, s = h along −n⁺ for the "+" face, +n⁺ for the
+    # other: t + s + Δ/2 = 2h + Δ, the far face's liquid a spacing beyond the kernel support
+    assert wet.standoff == pytest.approx(sc.derived.h, rel=1e-12)
     back = np.zeros((2 * n, 3))
     back[:n, 0], back[n:, 0] = -sc.derived.h, sc.derived.h
     assert np.allclose(wet.face_shift(wet.pressure_points.x0), back, rtol=0.0, atol=1e-15)
