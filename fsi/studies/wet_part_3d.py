@@ -5,12 +5,13 @@ Reissner–Mindlin shell whose thickness is filled with boundary particles bound
 mid-surface) standing across the whole width W of a box tank, clamped at the floor, free at its
 sides and its top (height L), water of depth d on one side, the other dry; loaded by the fluid's
 force on its particles (load = "particle_force", the scene's) or by the jump p⁺ − p⁻ of the
-pressure sampled h off each face (load = "pressure", which `fsi check` refuses on a 3D part,
-set past the check at the structure step 0.5 ms and with the stiffness damping β = 1e-4 s that
-it needs: fsi/coupling/transfer.py). Rayleigh
-mass damping (α = 20 1/s) lets it
-settle on its static deflection, which mass damping leaves unchanged; the means are taken over
-[T/2, T] (T = 0.6 s: the wet first mode, about 6 Hz, decays by e^−ζωt, 1/(ζω) ≈ 0.1 s).
+pressure sampled in front of each face (load = "pressure": on the face at Δ = 5 mm, where the
+plate is at least 2h + Δ/2 thick, h off it at Δ = 10 mm, where `fsi check` refuses it and the
+study sets it past the check; at the structure step 0.5 ms and with the stiffness damping
+β = 1e-4 s that the jump sampled off the faces needs: fsi/coupling/transfer.py). Rayleigh mass
+damping (α = 20 1/s) lets it settle on its static deflection, which mass damping leaves
+unchanged; the means are taken over [T/2, T] (T = 0.6 s: the wet first mode, about 6 Hz,
+decays by e^−ζωt, 1/(ζω) ≈ 0.1 s).
 
     fsi study wet_part_3d --out benchmarks/results/wet_part_3d [--quick] [--spacings ...]
         [--cases weir,both_faces,submerged] [--loads particle_force,pressure]
@@ -68,9 +69,9 @@ SUBMERGED_HEIGHT = 0.08
 CASES = ("weir", "both_faces", "submerged")
 #: the coupling loads compared (`fsi.coupling.scheme.LOADS`)
 LOADS = ("particle_force", "pressure")
-#: the structure step [s] under load = "pressure" (which `fsi check` refuses on a 3D part: the
-#: study sets it past the check): the group ρf c0 Δt_s / (ρs t) at 0.27, where the plate wet on
-#: both faces stays at rest at Δ = 10 mm and sways at 0.43 and above (fsi/coupling/transfer.py)
+#: the structure step [s] under load = "pressure": the group ρf c0 Δt_s / (ρs t) at 0.27, where
+#: the plate wet on both faces, its faces sampled h off them at Δ = 10 mm, stays at rest and
+#: sways at 0.43 and above (fsi/coupling/transfer.py)
 PRESSURE_TIME_STEP = 5.0e-4
 #: the stiffness-proportional Rayleigh damping [s] under load = "pressure": it damps the plate's
 #: unresolved modes, which the staggered jump pumps, and leaves the 6 Hz mode (ζ = β ω / 2 =
@@ -105,7 +106,8 @@ def scene(spacing=None, duration: float = 0.6, case: str = "weir", load: str = "
     sc = scenes.from_dict(data)
     if load == sc.coupling.load:
         return sc
-    # set past the check, which refuses the pressure jump on a 3D part (fsi/coupling/transfer.py)
+    # set past the check, which refuses the jump on this plate at Δ = 10 mm, where its faces are
+    # sampled h off them (fsi/coupling/transfer.py)
     return dataclasses.replace(sc, coupling=dataclasses.replace(sc.coupling, load=load))
 
 

@@ -292,8 +292,8 @@ def test_weir_takes_the_pressure_jump_of_hydrostatics():
     - the tip within 4 % of the Mindlin cantilever strip's under ρ g (d − z)
       (fsi/studies/wet_part_3d.py: the moment's error carries over, the shell's cells < 0.5 %).
 
-    Measured: −0.75 %, +0.24 %, +1.33 %; at Δ = 5 mm −0.88 %, −0.76 %, −0.53 %
-    (benchmarks/results/wet_part_3d/)."""
+    Measured: −0.75 %, +0.24 %, +1.27 %; at Δ = 5 mm (each face sampled on the face) −1.00 %,
+    −0.97 %, −0.75 % (benchmarks/results/wet_part_3d/)."""
     _assert_weir_within(*_mean_case("weir", "pressure")[1:])
 
 
@@ -306,7 +306,7 @@ def test_submerged_plate_takes_no_net_pressure_jump():
     one face's ρ g W (d L² / 2 − L³ / 3), the tip within 3 % of the one-sided strip's (the
     bounds of the particle force's plate through the surface: the residual is the two sides'
     slight sloshing after the start). Measured: −0.05 %, −0.02 %, −0.01 %; at Δ = 5 mm
-    −0.01 %, −0.02 %, −0.02 % (benchmarks/results/wet_part_3d/)."""
+    +0.02 %, +0.01 %, −0.00 % (benchmarks/results/wet_part_3d/)."""
     _, ref, mean = _mean_case("submerged", "pressure")
     print(mean, ref)
     assert abs(mean["force"]) < 0.01 * ref["force_N"]
