@@ -516,8 +516,8 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
     names = [w.name for w in s.wet_parts]
     container = tank_shape(t, dim, dx)
     edges = WET_PART_ENDS if dim == 2 else WET_PART_EDGES
-    # the liquid on the two faces 2h apart, and a face's sample (h off it) 2h clear of the far
-    # face's liquid: t ≥ h (fsi.coupling.transfer)
+    # the liquid on the two faces 2h apart, and a face's sample (at most h off it) 2h clear of
+    # the far face's liquid: t ≥ h (fsi.coupling.transfer)
     across = max(math.ceil(2.0 * num.h_ratio - 1e-9) - 1.0, num.h_ratio) * dx
     for i, w in enumerate(s.wet_parts):
         path = f"wet_part[{i}]"

@@ -281,9 +281,9 @@ def test_plate_wet_on_both_faces_takes_no_net_load():
 @pytest.mark.slow
 def test_weir_takes_the_pressure_jump_of_hydrostatics():
     """The weir of scenes/gate_3d.toml under load = "pressure" (the jump p⁺ − p⁻ sampled h off
-    each face, set past `fsi check`, at the structure step 0.5 ms and the damping β = 1e-4 s it
-    needs; fsi/coupling/transfer.py), Δ = 10 mm, the means over 0.3–0.6 s (about 10 s CPU),
-    against the same references as the particle force:
+    each face at this spacing, set past `fsi check`, at the structure step 0.5 ms and the
+    damping β = 1e-4 s it needs; fsi/coupling/transfer.py), Δ = 10 mm, the means over
+    0.3–0.6 s (about 10 s CPU), against the same references as the particle force:
 
     - the jump's resultant on the mid-surface within 3 % of ρ g d² W / 2: the free surface is
       smoothed over h = 1.5 Δ, a surface layer h deep carries (h/d)² = 1.6 % of the load;
