@@ -479,6 +479,48 @@ def _refuse_hard_support(ctx: Ctx, cond, path: str) -> None:
         )
 
 
+#: the largest ρf c0 Δt_s / (ρs t) at which the staggered jump on a 3D part sampled on its faces
+#: was measured at rest (the plate of scenes/gate_3d.toml at Δ = 5 mm, 0.5 ms: 0.27; at 1 ms,
+#: 0.54, it grows; fsi.coupling.transfer)
+JUMP_GROUP_3D = 0.28
+
+
+def _check_jump_3d(ctx: Ctx, s: Scene) -> None:
+    """load = "pressure" on a 3D [[wet_part]]: each face sampled on the face (the plate at least
+    2h + Δ/2 thick, `fsi.coupling.transfer.WetSide.build`) and a structure step whose group
+    ρf c0 Δt_s / (ρs t) is at most `JUMP_GROUP_3D`; otherwise the staggered jump is not stable
+    (fsi/coupling/transfer.py)."""
+    from fsi.fluid import scales
+
+    num, dx = s.fluid.numerics, s.fluid.numerics.spacing
+    need = 2.0 * num.h_ratio * dx + 0.5 * dx
+    c0 = scales.sound_speed(num.sound_speed, s.fluid.gravity, s.tank.fill_depth)
+    for i, w in enumerate(s.wet_parts):
+        if w.thickness < need * (1.0 - 1e-9):
+            raise ctx.fail(
+                "coupling.load", s.coupling.load,
+                f"the pressure jump on a 3D [[wet_part]] is sampled on each face only when the "
+                f"plate is at least 2h + spacing/2 = {need:g} m thick (wet_part[{i}] is "
+                f"{w.thickness:g} m): sampled off its faces, the jump reads the liquid's answer "
+                "to the plate's vibration late and is not stable (the plate of "
+                "scenes/gate_3d.toml wet on both faces through the surface sways at a spacing "
+                "of 10 mm and a 1 ms structure step; fsi/coupling/transfer.py); use "
+                "'particle_force' or a finer spacing",
+            )  # fmt: skip
+        group = s.fluid.density * c0 * s.structure.time_step / (w.material.density * w.thickness)
+        if group > JUMP_GROUP_3D:
+            raise ctx.fail(
+                "structure.numerics.time_step", s.structure.time_step,
+                f"the staggered pressure jump on a 3D [[wet_part]] needs ρf c0 Δt_s / (ρs t) ≤ "
+                f"{JUMP_GROUP_3D:g} (wet_part[{i}]: {group:.3g}; Δt_s ≤ "
+                f"{JUMP_GROUP_3D * w.material.density * w.thickness / (s.fluid.density * c0):.3g}"
+                " s): the liquid's answer to the plate's vibration reaches it a step late (the "
+                "plate of scenes/gate_3d.toml wet on both faces, sampled on its faces at a "
+                "spacing of 5 mm, is at rest at 0.27 and sways at 0.54; "
+                "fsi/coupling/transfer.py); or use load = 'particle_force'",
+            )  # fmt: skip
+
+
 def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
     """Each [[wet_part]] (fsi.coupling.transfer): a 2D beam or a 3D flat vertical plate with a
     support, thick enough that neither the kernel nor the pressure sample reaches across it,
@@ -498,20 +540,7 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
             "use 'dbc'",
         )  # fmt: skip
     if dim == 3 and s.coupling.load == "pressure":
-        # each face sampled on the face, s = clip(2h + Δ/2 − t, 0, h) = 0 (fsi.coupling.transfer)
-        need = 2.0 * num.h_ratio * dx + 0.5 * dx
-        thin = [i for i, w in enumerate(s.wet_parts) if w.thickness < need * (1.0 - 1e-9)]
-        if thin:
-            raise ctx.fail(
-                "coupling.load", s.coupling.load,
-                f"the pressure jump on a 3D [[wet_part]] is sampled on each face only when the "
-                f"plate is at least 2h + spacing/2 = {need:g} m thick (wet_part[{thin[0]}] is "
-                f"{s.wet_parts[thin[0]].thickness:g} m): sampled off its faces, the jump reads "
-                "the liquid's answer to the plate's vibration late and is not stable (the plate "
-                "of scenes/gate_3d.toml wet on both faces through the surface sways at a "
-                "spacing of 10 mm and a 1 ms structure step; fsi/coupling/transfer.py); use "
-                "'particle_force' or a finer spacing",
-            )  # fmt: skip
+        _check_jump_3d(ctx, s)
     reserved = {*SIDES_3D, "wall", "obstacle"}
     names = [w.name for w in s.wet_parts]
     container = tank_shape(t, dim, dx)
