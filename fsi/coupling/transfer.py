@@ -94,26 +94,30 @@ the part is too thin to be sampled on its faces the lag stays: at Δ = 10 mm (s 
 plate wet on both faces is at rest at Δt_s = 0.5 ms (its net load −0.0002 N over 0.3–0.6 s), but
 at 0.8, 0.95 and 1 ms (group 0.43, 0.52, 0.54) both faces' pressures and their jump grow (at
 1 ms the tip leans 1 mm, half the one-sided deflection, by 0.6 s; the 2D strip, undamped, 34 N/m
-rms above 100 Hz, half a face's load), where the particle force is stable at 1 ms. Sampled on its
-faces the step's own lag remains: at Δ = 5 mm and 1 ms (group 0.54) the plate's net load above
-100 Hz grew from 0.02 to 0.47 N rms over 0.6 s at 190–220 Hz with β = 1e-4 s (0.62 N undamped).
-So `fsi check` accepts the jump on a 3D part only where each face is sampled on the face
-(t ≥ 2h + Δ/2) at a group of at most 0.28 (`fsi.scene.validation.JUMP_GROUP_3D`) and refuses it
-otherwise; the study and the tests run it past the check at Δ = 10 mm.
+rms above 100 Hz, half a face's load), where the particle force is stable at 1 ms. Sampled on
+its faces the step's own lag remains (Δ = 5 mm, β = 1e-4 s, the plate's net load above 100 Hz,
+rms over successive 0.1 s): at 1 ms (group 0.54) it grew from 0.02 to 0.47 N over 0.6 s at
+190–220 Hz (0.62 N undamped); at 0.5 ms (0.27) slowly, from 0.0025 N at 0.3 s to 0.026 N at 1 s
+(0.37 % of one face's load; the tip's part above 100 Hz 1e-5 to 1.3e-4 mm); at 0.25 ms (0.135)
+it levelled off at 0.001 N from 0.5 s to 1 s. The particle force at the scene's 1 ms grows there
+too, from 0.0016 N at 0.2 s to 0.21 N at 0.6 s at 250 Hz (its tip's part above 100 Hz 0.0002 to
+0.004 mm). So `fsi check` accepts the jump on a 3D part only where each face is sampled on the
+face (t ≥ 2h + Δ/2) at a group of at most 0.14 (`fsi.scene.validation.JUMP_GROUP_3D`) and
+refuses it otherwise; the study (0.5 ms) and the tests run it past the check.
 
 The stiffness damping. Even at a stable step the jump sampled off the faces pumps the plate's
 unresolved modes, which no sampled pressure resolves: measured on the weir at Δ = 5 mm,
 Δt_s = 0.5 ms, s = h, the liquid layer at its face near the surface pressed to 640 Pa against
-120 Pa hydrostatic, and over 0.3–0.6 s the jump's resultant read +3.3 %, its moment +12.5 %,
-the tip +23 % (at Δ = 10 mm +2.1 %); with stiffness-proportional Rayleigh damping β = 1e-4 s
-(ζ = β ω / 2: 0.2 % at the 6 Hz first mode, 68 % at c0/Δ = 2.2 kHz) the resultant −0.9 %, the
-tip −0.5 %, the profile hydrostatic. Sampled on its faces (s = 0, Δ = 5 mm) the weir needs no
-damping: undamped at 0.5 ms it reads −1.00 % (force) and −0.75 % (tip), as damped; so does the
-plate wet on both faces (its net load −0.04 % of one face's, its part above 100 Hz 0.0028,
-0.0044 and 0.0081 N rms over the successive 0.1 s from 0.3 s, damped 0.0025, 0.0045 and
+120 Pa hydrostatic, and over 0.3–0.6 s the jump's resultant read +3.3 %, its moment +12.5 %, the
+tip +23 % (at Δ = 10 mm +2.1 %); with stiffness-proportional Rayleigh damping β = 1e-4 s (ζ = β
+ω / 2: 0.2 % at the 6 Hz first mode, 68 % at c0/Δ = 2.2 kHz) the resultant −0.9 %, the tip
+−0.5 %, the profile hydrostatic. Sampled on its faces (s = 0, Δ = 5 mm) the jump pumps nothing
+the damping takes out: undamped at 0.5 ms the weir reads −1.00 % (force) and −0.75 % (tip), as
+damped, and the plate wet on both faces −0.04 % of one face's load, its part above 100 Hz
+0.0028, 0.0044 and 0.0081 N rms over the successive 0.1 s from 0.3 s (damped 0.0025, 0.0045 and
 0.0079 N). The study runs the jump with both (0.5 ms, β = 1e-4 s). The shipped load is the
-particle force, which gives the plate back what its particles give the liquid and needs
-neither the short step nor the damping.
+particle force, which gives the plate back what its particles give the liquid and needs neither
+the short step nor the damping.
 
 The sampled jump reads low once an impact has pressed the part's boundary particles: dynamic
 boundary particles (Crespo et al. 2007) keep the density the liquid pressed into them, and

@@ -480,9 +480,10 @@ def _refuse_hard_support(ctx: Ctx, cond, path: str) -> None:
 
 
 #: the largest ρf c0 Δt_s / (ρs t) at which the staggered jump on a 3D part sampled on its faces
-#: was measured at rest (the plate of scenes/gate_3d.toml at Δ = 5 mm, 0.5 ms: 0.27; at 1 ms,
-#: 0.54, it grows; fsi.coupling.transfer)
-JUMP_GROUP_3D = 0.28
+#: was measured at rest (the plate of scenes/gate_3d.toml wet on both faces at Δ = 5 mm over 1 s:
+#: at 0.25 ms, 0.135, its net load above 100 Hz levels off at 0.001 N; at 0.5 ms, 0.27, it grows
+#: tenfold over 0.3–1 s; at 1 ms, 0.54, twentyfold in 0.4 s; fsi.coupling.transfer)
+JUMP_GROUP_3D = 0.14
 
 
 def _check_jump_3d(ctx: Ctx, s: Scene) -> None:
@@ -516,7 +517,7 @@ def _check_jump_3d(ctx: Ctx, s: Scene) -> None:
                 f"{JUMP_GROUP_3D * w.material.density * w.thickness / (s.fluid.density * c0):.3g}"
                 " s): the liquid's answer to the plate's vibration reaches it a step late (the "
                 "plate of scenes/gate_3d.toml wet on both faces, sampled on its faces at a "
-                "spacing of 5 mm, is at rest at 0.27 and sways at 0.54; "
+                "spacing of 5 mm, is at rest at 0.135 and sways at 0.27 and 0.54; "
                 "fsi/coupling/transfer.py); or use load = 'particle_force'",
             )  # fmt: skip
 

@@ -164,17 +164,17 @@ def test_fsi_check_refuses(change, field, words):
 def test_fsi_check_accepts_the_jump_sampled_on_the_faces():
     """At Δ = 5 mm the plate (t = 20 mm) is at least 2h + Δ/2 = 17.5 mm thick: each face is
     sampled on the face (s = 0, fsi/coupling/transfer.py) and `fsi check` accepts the pressure
-    jump at the structure step 0.5 ms, ρf c0 Δt_s / (ρs t) = 1000 · 10.85 · 5e-4 / (1000 · 0.02)
-    = 0.27; it refuses the scene's 1 ms (0.54, where the jump grows), and a plate 0.5 mm
-    thinner than 2h + Δ/2, whose faces would be sampled off them."""
+    jump at the structure step 0.25 ms, ρf c0 Δt_s / (ρs t) = 1000 · 10.85 · 2.5e-4 / (1000 ·
+    0.02) = 0.136; it refuses 0.5 ms (0.271, where the jump still grows slowly) and a plate
+    0.5 mm thinner than 2h + Δ/2, whose faces would be sampled off them."""
     data = _data()
     data["coupling"]["load"] = "pressure"
     data["fluid"]["numerics"]["spacing"] = 0.005
-    data["structure"]["numerics"]["time_step"] = 5.0e-4
+    data["structure"]["numerics"]["time_step"] = 2.5e-4
     assert scenes.from_dict(data).coupling.load == "pressure"
-    data["structure"]["numerics"]["time_step"] = 1.0e-3
-    assert "(wet_part[0]: 0.542;" in _refused(data, "structure.numerics.time_step")
     data["structure"]["numerics"]["time_step"] = 5.0e-4
+    assert "(wet_part[0]: 0.271;" in _refused(data, "structure.numerics.time_step")
+    data["structure"]["numerics"]["time_step"] = 2.5e-4
     data["wet_part"][0]["thickness"] = 0.0175 - 0.0005
     assert "2h + spacing/2 = 0.0175 m" in _refused(data, "coupling.load")
 
