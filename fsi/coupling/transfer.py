@@ -101,9 +101,10 @@ rms over successive 0.1 s): at 1 ms (group 0.54) it grew from 0.02 to 0.47 N ove
 (0.37 % of one face's load; the tip's part above 100 Hz 1e-5 to 1.3e-4 mm); at 0.25 ms (0.135)
 it levelled off at 0.001 N from 0.5 s to 1 s. The particle force at the scene's 1 ms grows there
 too, from 0.0016 N at 0.2 s to 0.21 N at 0.6 s at 250 Hz (its tip's part above 100 Hz 0.0002 to
-0.004 mm). So `fsi check` accepts the jump on a 3D part only where each face is sampled on the
-face (t ≥ 2h + Δ/2) at a group of at most 0.14 (`fsi.scene.validation.JUMP_GROUP_3D`) and
-refuses it otherwise; the study (0.5 ms) and the tests run it past the check.
+0.004 mm); at 0.5 ms, undamped, it stays between 0.0004 and 0.006 N over 1 s. So `fsi check`
+accepts the jump on a 3D part only where each face is sampled on the face (t ≥ 2h + Δ/2) at a
+group of at most 0.14 (`fsi.scene.validation.JUMP_GROUP_3D`) and refuses it otherwise; the study
+(0.5 ms) and the tests run it past the check.
 
 The stiffness damping. Even at a stable step the jump sampled off the faces pumps the plate's
 unresolved modes, which no sampled pressure resolves: measured on the weir at Δ = 5 mm,
@@ -116,8 +117,8 @@ the damping takes out: undamped at 0.5 ms the weir reads −1.00 % (force) and �
 damped, and the plate wet on both faces −0.04 % of one face's load, its part above 100 Hz
 0.0028, 0.0044 and 0.0081 N rms over the successive 0.1 s from 0.3 s (damped 0.0025, 0.0045 and
 0.0079 N). The study runs the jump with both (0.5 ms, β = 1e-4 s). The shipped load is the
-particle force, which gives the plate back what its particles give the liquid and needs neither
-the short step nor the damping.
+particle force, which gives the plate back what its particles give the liquid and needs no
+damping, and at Δ = 10 mm not the short step (at Δ = 5 mm it too grows at 1 ms, above).
 
 The sampled jump reads low once an impact has pressed the part's boundary particles: dynamic
 boundary particles (Crespo et al. 2007) keep the density the liquid pressed into them, and
