@@ -69,6 +69,7 @@ into ``--out``.
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import dataclass
 
@@ -151,14 +152,16 @@ def run(args, record) -> dict:
         newmark_gamma=args.newmark_gamma,
         excitation={"kind": "record", "record": str(record), "direction": "x"},
     )  # fmt: skip
-    t0 = time.perf_counter()
+    load = [os.getloadavg()[0]]
+    t0, c0 = time.perf_counter(), time.process_time()
     model = CoupledModel(scene)
-    setup = time.perf_counter() - t0
+    setup, setup_cpu = time.perf_counter() - t0, time.process_time() - c0
     every = max(1, int(round(args.sample / args.time_step)))
     history = Recorder("wall", WallHistory(), every=every)
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.process_time()
     drive(model, scene, None, observers=[history])
-    wall = time.perf_counter() - t1
+    wall, cpu = time.perf_counter() - t1, time.process_time() - c1
+    load.append(os.getloadavg()[0])
     f = model.fluid.fluid
     m = model.scheme.structure.parts[0].model
     rows = np.column_stack([history.t, np.array(history.values)])
@@ -168,6 +171,9 @@ def run(args, record) -> dict:
         "dofs": int(m.num_dofs()),
         "setup_s": setup,
         "wall_s": wall,
+        "setup_cpu_s": setup_cpu,
+        "cpu_s": cpu,
+        "load": load,
         "model": m,
     }
 
@@ -338,8 +344,12 @@ def main(argv: list[str] | None = None) -> int:
         "pulse": {"T_p": args.pulse, "a0_g": args.amplitude_g},
         "particles": res["particles"],
         "shell_dofs": res["dofs"],
+        "shell_cells": res["model"].mesh.topology.index_map(2).size_local,
         "setup_s": res["setup_s"],
         "run_s": res["wall_s"],
+        "setup_cpu_s": res["setup_cpu_s"],
+        "run_cpu_s": res["cpu_s"],
+        "load_average": res["load"],
         "fit": fit,
         "references_Hz": ref,
         "frequency_error": err,
@@ -399,6 +409,9 @@ def _saved(args) -> dict:
         "dofs": old["shell_dofs"],
         "setup_s": old["setup_s"],
         "wall_s": old["run_s"],
+        "setup_cpu_s": old.get("setup_cpu_s"),
+        "cpu_s": old.get("run_cpu_s"),
+        "load": old.get("load_average"),
         "model": model,
     }
 

@@ -1,0 +1,226 @@
+"""`fsi study cylinder_flexible_refinement`: the coupled flexible steel cylinder
+(`fsi.studies.cylinder_flexible`) on a sequence of particle spacings and shell meshes: its
+impulsive frequency against the potential flow and EN 1998-4, the error against the wall time.
+
+The levels: each R/dx of ``--radius-cells`` on the first shell mesh of ``--elements`` (the
+liquid refined, the wall's mesh kept), then each further shell mesh at the first R/dx (the wall
+refined, the liquid kept), so that the two refinements are told apart. Each level is one run
+of `cylinder_flexible` (its other options passed through) into OUT/rdx<R/dx>_el<elements>; a
+level whose folder already holds cylinder_flexible.json is read, not run again.
+
+The references of each level: the potential-flow wet frequency at the run's c0 on the run's
+own shell mesh (`fsi.coupling.cylinder_added_mass`), the same on a fine shell mesh of
+``--reference-elements`` cells (the shell's discretisation error out of the reference), and the
+code's 1/T_imp (EN 1998-4 A.3.2.2). The frequency of the liquid levels is extrapolated to
+dx → 0 by f(dx) = f∞ + C dx^p, least squares on three levels or more (the observed order p),
+and with p = 1 on the two finest (Richardson, first order).
+
+Writes cylinder_flexible_refinement.json (the rows, the extrapolations, the references),
+.csv (the rows) and .png (the frequencies against R/dx; the errors against the wall time).
+
+    fsi study cylinder_flexible_refinement --out runs/cylflex-ref --radius-cells 6,8,10
+        --elements 768,1536 [cylinder_flexible's options: --duration, --time-step, ...]
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from fsi.coupling.cases import CYLINDER as C
+from fsi.studies.common import figure, numbers, study_parser, write_tables
+
+NAME = "cylinder_flexible_refinement"
+
+
+def levels(radius_cells: list[float], elements: list[int]) -> list[tuple[float, int]]:
+    """(R/dx, shell cells) of each run: every R/dx on the first mesh, then every further mesh
+    at the first R/dx (module docstring)."""
+    return [(r, elements[0]) for r in radius_cells] + [(radius_cells[0], e) for e in elements[1:]]
+
+
+def folder(out: Path, radius_cells: float, elements: int) -> Path:
+    """The run folder of a level."""
+    return Path(out) / f"rdx{radius_cells:g}_el{elements}"
+
+
+def row(data: dict, elements: int, reference_hz: float | None) -> dict:
+    """A level's row from its cylinder_flexible.json: the two fitted frequencies (the wall's
+    cos θ displacement at z = H, the wall load F_x), the references and the errors against
+    them, the sizes and the times."""
+    ref = data["references_Hz"]
+    f = {"displacement": data["fit"]["frequency_Hz"],
+         "load": data["fit"]["wall_load_Fx"]["frequency_Hz"]}  # fmt: skip
+    out = {
+        "R_over_dx": data["radius_cells"],
+        "spacing": C["R"] / data["radius_cells"],
+        "elements": elements,
+        "n_fluid": data["particles"][0],
+        "n_boundary": data["particles"][1],
+        "shell_cells": data.get("shell_cells"),
+        "shell_dofs": data["shell_dofs"],
+        "f_displacement_Hz": f["displacement"],
+        "f_load_Hz": f["load"],
+        "damping_displacement": data["fit"]["damping_ratio"],
+        "damping_load": data["fit"]["wall_load_Fx"]["damping_ratio"],
+        "fit_residual_displacement": data["fit"]["fit_residual"],
+        "fit_residual_load": data["fit"]["wall_load_Fx"]["fit_residual"],
+        "potential_flow_Hz": ref["added_mass_at_c0_Hz"],
+        "potential_flow_fine_shell_Hz": reference_hz,
+        "code_Hz": ref["code_Hz"],
+    }
+    for k, v in f.items():
+        out[f"error_{k}_vs_potential_flow"] = v / ref["added_mass_at_c0_Hz"] - 1
+        if reference_hz is not None:
+            out[f"error_{k}_vs_potential_flow_fine_shell"] = v / reference_hz - 1
+        out[f"error_{k}_vs_code"] = v / ref["code_Hz"] - 1
+    out.update({
+        "setup_s": data["setup_s"],
+        "run_s": data["run_s"],
+        "setup_cpu_s": data.get("setup_cpu_s"),
+        "run_cpu_s": data.get("run_cpu_s"),
+        "load_average": data.get("load_average"),
+    })  # fmt: skip
+    return out
+
+
+def extrapolate(spacing, f) -> dict:
+    """f(dx) = f∞ + C dx^p on the levels (spacing, f): with three levels or more the least
+    squares on (f∞, C, p) (exact on three; NaN where it finds none, e.g. non-monotone f), and
+    with p = 1 on the two finest (first-order Richardson: f∞ = (h1 f2 − h2 f1)/(h1 − h2))."""
+    import warnings
+
+    from scipy.optimize import OptimizeWarning, curve_fit
+
+    h, f = np.asarray(spacing, float), np.asarray(f, float)
+    order = np.argsort(h)
+    h, f = h[order], f[order]
+    out = {"richardson_p1_Hz": float("nan"), "f_inf_Hz": float("nan"), "order": float("nan")}
+    if len(h) >= 2:
+        out["richardson_p1_Hz"] = float((h[1] * f[0] - h[0] * f[1]) / (h[1] - h[0]))
+    if len(h) >= 3:
+        s = h / h[-1]  # scaled spacings, so that C is of the order of the change of f
+
+        def model(x, f_inf, c, p):
+            return f_inf + c * x**p
+
+        p0 = [out["richardson_p1_Hz"], f[-1] - out["richardson_p1_Hz"], 1.0]
+        try:
+            with warnings.catch_warnings():  # three levels: exact, no covariance
+                warnings.simplefilter("ignore", OptimizeWarning)
+                (f_inf, c, p), _ = curve_fit(model, s, f, p0=p0, maxfev=20000)
+        except RuntimeError:
+            return out
+        if np.isfinite(p) and 0.0 < p < 10.0:
+            out.update(f_inf_Hz=float(f_inf), order=float(p), coefficient_Hz=float(c))
+    return out
+
+
+def fine_shell_reference(elements: int, sound_speed: float) -> float:
+    """The potential-flow wet frequency at c0 on the study's wall of ``elements`` cells."""
+    from fsi.coupling import cylinder_added_mass as ca
+    from fsi.coupling.cases import cylinder_tank_scene
+    from fsi.structure.parts import wall_part
+
+    scene = cylinder_tank_scene(elements=elements, grading=10.0, sound_speed=sound_speed)
+    model = wall_part(scene.walls[0], scene, "reduced", fake_fluid=True).model
+    wet = ca.cylinder_wet_modes(model, C["R"], C["H"], rho=1000.0, terms=30)
+    return float(wet.impulsive(sound_speed)["frequency"])
+
+
+def main(argv: list[str] | None = None) -> int:
+    from fsi.studies import cylinder_flexible
+
+    ap = study_parser(__name__, "passed to each run (0.15 s)")
+    ap.add_argument("--radius-cells", type=numbers(float), default="6,8,10", help="R/dx list")
+    ap.add_argument("--elements", type=numbers(int), default="768,1536",
+                    help="shell cells (about) list: the first for every R/dx")  # fmt: skip
+    ap.add_argument("--reference-elements", type=int, default=3072,
+                    help="shell cells of the fine-shell potential flow (0: none)")  # fmt: skip
+    ap.add_argument("--sound-speed", type=float, default=1480.0, help="c0 [m/s]")
+    args, passed = ap.parse_known_args(argv)
+    passed += ["--sound-speed", f"{args.sound_speed:g}"] + (["--quick"] if args.quick else [])
+    args.out.mkdir(parents=True, exist_ok=True)
+    ref = None
+    if args.reference_elements:
+        ref = fine_shell_reference(args.reference_elements, args.sound_speed)
+    rows = []
+    for r, e in levels(args.radius_cells, args.elements):
+        d = folder(args.out, r, e)
+        if not (d / "cylinder_flexible.json").exists():
+            common = ["--radius-cells", f"{r:g}", "--elements", str(e), "--out", str(d)]
+            cylinder_flexible.main(common + passed)
+        rows.append(row(json.loads((d / "cylinder_flexible.json").read_text()), e, ref))
+    fluid = [x for x in rows if x["elements"] == args.elements[0]]
+    ext = {k: extrapolate([x["spacing"] for x in fluid], [x[f"f_{k}_Hz"] for x in fluid])
+           for k in ("displacement", "load")}  # fmt: skip
+    _print(rows, ext, ref, args.reference_elements)
+    data = {"rows": rows, "extrapolation": ext, "reference_elements": args.reference_elements,
+            "potential_flow_fine_shell_Hz": ref, "code_Hz": rows[0]["code_Hz"]}  # fmt: skip
+    table = [{k: v for k, v in x.items() if k != "load_average"} for x in rows]
+    write_tables(args.out, NAME, data, table)
+    _plot(rows, ext, ref, args.elements[0], args.out / f"{NAME}.png")
+    print(f"wrote {args.out}/{NAME}.{{json,csv,png}}")
+    return 0
+
+
+def _print(rows, ext, ref, ref_elements) -> None:
+    code = rows[0]["code_Hz"]
+    fine = f", fine shell ({ref_elements} cells) {ref:.3f} Hz" if ref is not None else ""
+    print(f"flexible cylinder, impulsive frequency: EN 1998-4 {code:.3f} Hz{fine}")
+    print(f"{'R/dx':>5} {'fluid':>6} {'bound':>6} {'cells':>6} {'f_u [Hz]':>8} "
+          f"{'f_F [Hz]':>8} {'PF [Hz]':>7} {'F-PF':>7} {'u-EN':>7} {'F-EN':>7} {'run [s]':>7} "
+          f"{'cpu [s]':>7}")  # fmt: skip
+    for x in rows:
+        cpu = x["run_cpu_s"]
+        print(f"{x['R_over_dx']:5g} {x['n_fluid']:6d} {x['n_boundary']:6d} "
+              f"{x['shell_cells'] or x['elements']:6d} {x['f_displacement_Hz']:8.3f} "
+              f"{x['f_load_Hz']:8.3f} {x['potential_flow_Hz']:7.3f} "
+              f"{x['error_load_vs_potential_flow']:+7.2%} {x['error_displacement_vs_code']:+7.2%} "
+              f"{x['error_load_vs_code']:+7.2%} {x['run_s']:7.0f} "
+              f"{'' if cpu is None else f'{cpu:7.0f}'}")  # fmt: skip
+    for k, e in ext.items():
+        print(f"  {k}: dx → 0 {e['f_inf_Hz']:.3f} Hz (order {e['order']:.2f}); first-order "
+              f"Richardson on the two finest {e['richardson_p1_Hz']:.3f} Hz")  # fmt: skip
+
+
+def _plot(rows, ext, ref, elements0, path) -> None:
+    code = rows[0]["code_Hz"]
+    with figure(path, 1, 2, figsize=(11, 4.2)) as (ax, bx):
+        fluid = [x for x in rows if x["elements"] == elements0]
+        shell = [x for x in rows if x["elements"] != elements0]
+        rdx = [x["R_over_dx"] for x in fluid]
+        ax.plot(rdx, [x["f_displacement_Hz"] for x in fluid], "o-", label="wall displacement")
+        ax.plot(rdx, [x["f_load_Hz"] for x in fluid], "s-", label="wall load")
+        ax.plot(rdx, [x["potential_flow_Hz"] for x in fluid], "k:",
+                label=f"potential flow, {fluid[0]['shell_cells'] or elements0} cells")  # fmt: skip
+        for x in shell:
+            lab = f"{x['shell_cells'] or x['elements']} cells"
+            ax.plot([x["R_over_dx"]], [x["f_displacement_Hz"]], "o", mfc="none", ms=9,
+                    label=f"displacement, {lab}")  # fmt: skip
+            ax.plot([x["R_over_dx"]], [x["f_load_Hz"]], "s", mfc="none", ms=9,
+                    label=f"load, {lab}")  # fmt: skip
+        if ref is not None:
+            ax.axhline(ref, color="k", ls="--", lw=1, label="potential flow, fine shell")
+        ax.axhline(code, color="r", lw=1, label="EN 1998-4")
+        ax.axhspan(0.95 * code, 1.05 * code, color="r", alpha=0.08, label="EN ± 5 %")
+        ax.set(xlabel="R/dx", ylabel="impulsive frequency [Hz]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        for k, m in (("displacement", "o"), ("load", "s")):
+            t = [x["run_s"] for x in rows]
+            bx.loglog(t, [abs(x[f"error_{k}_vs_code"]) for x in rows], m + "-",
+                      label=f"{k} vs EN 1998-4")  # fmt: skip
+            if ref is not None:
+                e = [abs(x[f"error_{k}_vs_potential_flow_fine_shell"]) for x in rows]
+                bx.loglog(t, e, m + "--", mfc="none", label=f"{k} vs potential flow, fine shell")
+        for x in rows:
+            bx.annotate(f"{x['R_over_dx']:g}/{x['shell_cells'] or x['elements']}",
+                        (x["run_s"], abs(x["error_load_vs_code"])), fontsize=7)  # fmt: skip
+        bx.axhline(0.05, color="r", lw=1, label="5 %")
+        bx.set(xlabel="wall time of the run [s]", ylabel="|f / f_ref − 1|",
+               title="labels: R/dx / shell cells")  # fmt: skip
+        bx.grid(alpha=0.3, which="both")
+        bx.legend(fontsize=7)

@@ -1,0 +1,70 @@
+"""The arithmetic of `fsi study cylinder_flexible_refinement`: its levels, the extrapolation to
+dx → 0 on known sequences, and the table from run folders already there (no run)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from fsi.studies import cylinder_flexible_refinement as study
+
+
+def test_levels_refine_the_liquid_and_the_wall_apart():
+    """Every R/dx on the first shell mesh, then every further mesh at the first R/dx."""
+    got = study.levels([6.0, 8.0, 10.0], [768, 1536])
+    assert got == [(6.0, 768), (8.0, 768), (10.0, 768), (6.0, 1536)], got
+
+
+def test_extrapolation_recovers_limit_and_order():
+    """f = 13 − 0.9 (dx/0.5)^1.5 on four spacings: f∞ and p to 1e-6; a first-order sequence
+    f = 13 − 2 dx: the two-level Richardson (p = 1) exact."""
+    h = np.array([5 / 6, 5 / 8, 5 / 10, 5 / 12])
+    e = study.extrapolate(h, 13.0 - 0.9 * (h / 0.5) ** 1.5)
+    assert abs(e["f_inf_Hz"] - 13.0) < 1e-6 and abs(e["order"] - 1.5) < 1e-6, e
+    e1 = study.extrapolate(h[:2], 13.0 - 2.0 * h[:2])
+    assert abs(e1["richardson_p1_Hz"] - 13.0) < 1e-12, e1
+    assert np.isnan(e1["order"]), e1
+
+
+def _run_json(rdx: float, f_u: float, f_load: float) -> dict:
+    """The fields of a cylinder_flexible.json that the refinement reads."""
+    return {
+        "radius_cells": rdx,
+        "particles": [int(6.2 * rdx**3), int(7.8 * rdx**2)],
+        "shell_dofs": 19008,
+        "shell_cells": 768,
+        "fit": {
+            "frequency_Hz": f_u,
+            "damping_ratio": 0.05,
+            "fit_residual": 0.2,
+            "wall_load_Fx": {"frequency_Hz": f_load, "damping_ratio": 0.04, "fit_residual": 0.04},
+        },  # fmt: skip
+        "references_Hz": {"added_mass_at_c0_Hz": 12.8, "code_Hz": 13.3},
+        "setup_s": 20.0,
+        "run_s": 10.0 * rdx,
+        "setup_cpu_s": 19.0,
+        "run_cpu_s": 9.0 * rdx,
+        "load_average": [2.0, 2.5],
+    }
+
+
+def test_table_from_run_folders(tmp_path):
+    """Levels whose folders hold a run are read, not run: the rows' errors against the run's
+    references, the liquid levels' extrapolation, the JSON, CSV and PNG written."""
+    for rdx, fu, fl in ((6.0, 12.3, 12.5), (8.0, 12.5, 12.65), (10.0, 12.6, 12.74)):
+        d = study.folder(tmp_path, rdx, 768)
+        d.mkdir()
+        (d / "cylinder_flexible.json").write_text(json.dumps(_run_json(rdx, fu, fl)))
+    args = ["--out", str(tmp_path), "--radius-cells", "6,8,10", "--elements", "768",
+            "--reference-elements", "0"]  # fmt: skip
+    assert study.main(args) == 0
+    data = json.loads((tmp_path / f"{study.NAME}.json").read_text())
+    rows = data["rows"]
+    assert [r["R_over_dx"] for r in rows] == [6.0, 8.0, 10.0]
+    assert rows[2]["error_load_vs_code"] == pytest.approx(12.74 / 13.3 - 1, abs=1e-12)
+    assert rows[0]["error_displacement_vs_potential_flow"] == pytest.approx(12.3 / 12.8 - 1)
+    assert data["extrapolation"]["load"]["f_inf_Hz"] > 12.74, data["extrapolation"]
+    for ext in ("csv", "png"):
+        assert (tmp_path / f"{study.NAME}.{ext}").stat().st_size > 0
