@@ -83,6 +83,9 @@ from fsi.studies.common import study_parser
 RHO, G = 1000.0, 9.81
 PULSE_STEP = 5e-4  # [s] the pulse's samples
 Z_HOOP = 2.0  # [m] the hoop force's height
+#: points around each ring of the wall where its radial displacement's cos θ coefficient is
+#: taken (`cos_theta_part`: the orders N ± 1 alias onto it, far above the shell's)
+RING_POINTS = 96
 
 
 def pulse(a0: float, length: float, duration: float) -> tuple[np.ndarray, np.ndarray]:
@@ -92,16 +95,50 @@ def pulse(a0: float, length: float, duration: float) -> tuple[np.ndarray, np.nda
     return sin2_pulse(a0, length, duration, PULSE_STEP)
 
 
+class Rings:
+    """The cos θ coefficient of the wall's radial displacement around rings of the wall
+    (heights ``levels``), each of n points evenly around the mid-surface, bound to the shell
+    (`fsi.structure.binding`: one sparse product a sample)."""
+
+    def __init__(self, part, levels, n: int = RING_POINTS):
+        from fsi.structure.binding import bind
+
+        xg = part.model.mesh.geometry.x
+        rm = float(np.mean(np.hypot(xg[:, 0], xg[:, 1])))
+        self.theta = 2 * math.pi * np.arange(n) / n
+        c, s = rm * np.cos(self.theta), rm * np.sin(self.theta)
+        pts = np.vstack([np.column_stack([c, s, np.full(n, z)]) for z in levels])
+        self.part, self.binding = part, bind(part, pts, offset=0.0)
+
+    def __call__(self, d: np.ndarray) -> list[float]:
+        """The coefficients a1 of each ring for the part's displacement array ``d``."""
+        from fsi.structure.binding import surface_state
+
+        u = surface_state(self.part, self.binding, (d, None))[0] - self.binding.x0
+        return [cos_theta_part(self.theta, w) for w in np.split(u, len(u) // len(self.theta))]
+
+
+def cos_theta_part(theta: np.ndarray, u: np.ndarray) -> float:
+    """The cos θ Fourier coefficient a1 = (1/π) ∫ u_r cos θ dθ of the radial displacement
+    u_r = u·(cos θ, sin θ, 0) from the displacement vectors u (n,3) at n points evenly around
+    (the trapezoidal rule, exact for the orders below n − 1). Two points, (u_r(0) − u_r(π))/2,
+    would add every odd order n ≥ 3: the ovalling of the free top that the particles' lattice
+    excites (a few Hz, larger than the impulsive mode's cos θ at z = H from R/dx = 8)."""
+    ur = u[:, 0] * np.cos(theta) + u[:, 1] * np.sin(theta)
+    return float(2.0 / len(theta) * np.sum(ur * np.cos(theta)))
+
+
 @dataclass
 class WallHistory:
-    """The wall's quantities of the coupled model (a quantity to record): the radial
-    displacement at θ = 0 and π at the liquid's level and the wall's top, the liquid's load F_x
+    """The wall's quantities of the coupled model (a quantity to record): u_x at θ = 0 and π
+    at the liquid's level and the wall's top, the liquid's load F_x
     on the wall, its overturning moment about the base (load = "pressure": −∫ p e3_x z dA;
     "particle_force": Σ z F_x over the wall particles, the load the wall takes), and the hoop
     force N_θ(θ) ≈ N0 + N1 cos θ about Z_HOOP: its mean N0 and cos θ coefficient N1 over the
     band |z − Z_HOOP| < dx/2, the fluid's particle spacing (the particle forces are point
     loads a spacing apart, between which the local membrane force swings by tens of per cent:
-    −30 % at a point on 40 x 13 cells)."""
+    −30 % at a point on 40 x 13 cells), and the cos θ coefficient of the radial displacement
+    at the liquid's level and the top (`Rings`)."""
 
     def __call__(self, model) -> list:
         import ufl
@@ -122,12 +159,14 @@ class WallHistory:
             dx = ufl.dx(domain=m.mesh, metadata={"quadrature_degree": 2 * m.degree + 2})
             self._hoop = [fem.form(hoop * band * dx), fem.form(hoop * cos * band * dx)]
             self._norm = [fem.assemble_scalar(fem.form(w * band * dx)) for w in (1.0, cos * cos)]
+            self._rings = Rings(part, (C["H"], C["height"]))
         part.integrator.d.copy(self._d.vector)
         self._d.x.scatter_forward()
         rm = C["R"] + C["t"] / 2
         pts = np.array([[rm, 0, C["H"]], [-rm, 0, C["H"]], [rm, 0, C["height"]],
                         [-rm, 0, C["height"]]])  # fmt: skip
         u = m.deflection(self._d, pts)
+        ring_cos = self._rings(self._d.x.array)
         hoop = [fem.assemble_scalar(f) / n for f, n in zip(self._hoop, self._norm, strict=True)]
         if pressure:
             fx = float(model.scheme.forces()["wall"]["integral"][0])
@@ -136,7 +175,7 @@ class WallHistory:
             fluid, ids = model.fluid.fluid, model.scheme.wet[0].ids
             f, xp = fluid.wall_forces(ids), fluid.wall_positions(ids)[0]
             fx, my = float(f[:, 0].sum()), float(xp[:, 2] @ f[:, 0])
-        return [*u[:, 0].tolist(), fx, my, *hoop]
+        return [*u[:, 0].tolist(), fx, my, *hoop, *ring_cos]
 
 
 def run(args, record) -> dict:
@@ -304,8 +343,10 @@ def main(argv: list[str] | None = None) -> int:
         res = run(args, record)
     rows = res["rows"]
     t = rows[:, 0]
-    u_c = 0.5 * (rows[:, 1] + rows[:, 2])  # cos θ part at z = H
-    u_top = 0.5 * (rows[:, 3] + rows[:, 4])
+    if rows.shape[1] > 9:  # the cos θ coefficients around the rings at z = H and the top
+        u_c, u_top = rows[:, 9], rows[:, 10]
+    else:  # a history recorded with the two points only (`cos_theta_part`: odd orders in)
+        u_c, u_top = 0.5 * (rows[:, 1] + rows[:, 2]), 0.5 * (rows[:, 3] + rows[:, 4])
     fit = free_frequency(t, u_c, args.pulse + 0.01, LOW_PASS)
     fit["unfiltered"] = free_frequency(t, u_c, args.pulse + 0.01)
     fit["wall_load_Fx"] = free_frequency(t, rows[:, 5], args.pulse + 0.01, LOW_PASS)
@@ -354,6 +395,7 @@ def main(argv: list[str] | None = None) -> int:
         "references_Hz": ref,
         "frequency_error": err,
         "peaks": peaks,
+        "displacement_measure": "ring" if rows.shape[1] > 9 else "two points",
         "static_hoop_at_z": {"z": Z_HOOP, "coupled": float(rows[0, 7]), "membrane": static_hoop()},
         "hoop_stress_MPa": {
             "z": Z_HOOP,
@@ -363,9 +405,9 @@ def main(argv: list[str] | None = None) -> int:
         },
     }
     write_json(args.out / "cylinder_flexible.json", out)
-    header = ["t", "ux_R_H", "ux_-R_H", "ux_R_top", "ux_-R_top", "Fx_wall", "My_wall",
-              "N_theta_mean_2m", "N_theta_cos_2m", "code_shear", "code_moment",
-              "code_hoop"]  # fmt: skip
+    names = ["t", "ux_R_H", "ux_-R_H", "ux_R_top", "ux_-R_top", "Fx_wall", "My_wall",
+             "N_theta_mean_2m", "N_theta_cos_2m", "ur_cos_H", "ur_cos_top"]  # fmt: skip
+    header = names[: rows.shape[1]] + ["code_shear", "code_moment", "code_hoop"]
     table = np.column_stack([rows, code["shear"], code["moment"], code["hoop"]])
     write_csv(args.out / "cylinder_flexible.csv", table.tolist(), header)
     print(f"flexible cylinder R = {C['R']} m, H = {C['H']} m, t = {1e3 * C['t']:.0f} mm, R/dx = "
@@ -404,7 +446,7 @@ def _saved(args) -> dict:
     )  # fmt: skip
     model = wall_part(scene.walls[0], scene, "reduced", fake_fluid=True).model
     return {
-        "rows": table[:, :9],
+        "rows": table[:, : table.shape[1] - 3],  # less the code's three columns
         "particles": old["particles"],
         "dofs": old["shell_dofs"],
         "setup_s": old["setup_s"],

@@ -34,3 +34,43 @@ def test_code_histories_follow_the_ground_for_a_slow_pulse():
     mid = np.argmin(np.abs(t - 0.75))
     assert abs(code["S"][mid] - 1.0) < 5e-3, code["S"][mid]
     assert abs(-code["shear"][mid] / m - 0.705) < 5e-3, code["shear"][mid] / m
+
+
+def test_cos_theta_part_leaves_out_the_other_orders():
+    """u_r = a cos θ + b cos 3θ + c cos 2θ + d, with a tangential part: the ring's coefficient
+    is a (to rounding); the two points θ = 0, π read a + b (the odd orders come in)."""
+    theta = 2 * math.pi * np.arange(study.RING_POINTS) / study.RING_POINTS
+    a, b, c, d = 2e-4, 1.5e-3, -7e-4, 3e-4
+    ur = a * np.cos(theta) + b * np.cos(3 * theta) + c * np.cos(2 * theta) + d
+    ut = 5e-4 * np.sin(2 * theta)
+    c, s = np.cos(theta), np.sin(theta)
+    u = np.column_stack([ur * c - ut * s, ur * s + ut * c, np.zeros_like(theta)])
+    assert abs(study.cos_theta_part(theta, u) - a) < 1e-15, study.cos_theta_part(theta, u)
+    half = study.RING_POINTS // 2
+    assert abs(0.5 * (u[0, 0] + u[half, 0]) - (a + b)) < 1e-15
+
+
+def test_rings_read_a_prescribed_wall_displacement():
+    """The study's wall (192 quadratic cells) under u = (a cos θ + b cos 3θ)(z/10 m) e_r:
+    the rings at z = H and the top read a H/10 m and a within 0.1 % of a (measured 0.003 %;
+    the quadratic interpolation of cos 3θ on 24 cells around aliases onto a1)."""
+    from dolfinx import fem
+
+    from fsi.coupling.cases import cylinder_tank_scene
+    from fsi.structure.parts import wall_part
+
+    scene = cylinder_tank_scene(elements=192, grading=10.0)
+    part = wall_part(scene.walls[0], scene, "reduced", fake_fluid=True)
+    a, b, top = 2e-4, 1.5e-3, study.C["height"]
+
+    def field(p):
+        th = np.arctan2(p[1], p[0])
+        ur = (a * np.cos(th) + b * np.cos(3 * th)) * p[2] / top
+        return np.vstack([ur * np.cos(th), ur * np.sin(th), 0 * p[0]])
+
+    w = fem.Function(part.model.V)
+    w.sub(0).interpolate(field)
+    got = study.Rings(part, (study.C["H"], top))(w.x.array)
+    want = [a * study.C["H"] / top, a]
+    print("ring coefficients / a:", np.array(got) / a)
+    assert np.allclose(got, want, rtol=0, atol=1e-3 * a), (got, want)
