@@ -11,7 +11,9 @@ level whose folder already holds cylinder_flexible.json is read, not run again.
 The references of each level: the potential-flow wet frequency at the run's c0 on the run's
 own shell mesh (`fsi.coupling.cylinder_added_mass`), the same on a fine shell mesh of
 ``--reference-elements`` cells (the shell's discretisation error out of the reference), and the
-code's 1/T_imp (EN 1998-4 A.3.2.2). The frequency of the liquid levels is extrapolated to
+code's 1/T_imp (EN 1998-4 A.3.2.2). The fit's own spread: each history fitted again from
+0.01, 0.03 and 0.05 s after the pulse, low-passed at 25 Hz and not (`window_spread`). The
+frequency of the liquid levels is extrapolated to
 dx → 0 by f(dx) = f∞ + C dx^p, least squares on three levels or more (the observed order p),
 and with p = 1 on the two finest (Richardson, first order).
 
@@ -46,10 +48,10 @@ def folder(out: Path, radius_cells: float, elements: int) -> Path:
     return Path(out) / f"rdx{radius_cells:g}_el{elements}"
 
 
-def row(data: dict, elements: int, reference_hz: float | None) -> dict:
+def row(data: dict, elements: int, reference_hz: float | None, spread: dict) -> dict:
     """A level's row from its cylinder_flexible.json: the two fitted frequencies (the wall's
     cos θ displacement at z = H, the wall load F_x), the references and the errors against
-    them, the sizes and the times."""
+    them, the fit's spread over its windows (`window_spread`), the sizes and the times."""
     ref = data["references_Hz"]
     f = {"displacement": data["fit"]["frequency_Hz"],
          "load": data["fit"]["wall_load_Fx"]["frequency_Hz"]}  # fmt: skip
@@ -63,6 +65,9 @@ def row(data: dict, elements: int, reference_hz: float | None) -> dict:
         "shell_dofs": data["shell_dofs"],
         "f_displacement_Hz": f["displacement"],
         "f_load_Hz": f["load"],
+        "window_displacement_Hz": spread.get("displacement"),
+        "window_load_Hz": spread.get("load"),
+        "displacement_measure": data.get("displacement_measure", "two points"),
         "damping_displacement": data["fit"]["damping_ratio"],
         "damping_load": data["fit"]["wall_load_Fx"]["damping_ratio"],
         "fit_residual_displacement": data["fit"]["fit_residual"],
@@ -83,6 +88,31 @@ def row(data: dict, elements: int, reference_hz: float | None) -> dict:
         "run_cpu_s": data.get("run_cpu_s"),
         "load_average": data.get("load_average"),
     })  # fmt: skip
+    return out
+
+
+#: [s] the starts of the fit after the pulse in `window_spread`
+STARTS = (0.01, 0.03, 0.05)
+
+
+def window_spread(run: Path, pulse: float) -> dict:
+    """The frequencies of a run's wall load and cos θ displacement at z = H (its
+    cylinder_flexible.csv; the displacement where the ring's coefficient was recorded) fitted
+    from each of STARTS after the pulse, low-passed at 25 Hz and not: their min and max [Hz]."""
+    from fsi.studies.cylinder_flexible import LOW_PASS, free_frequency
+
+    path = Path(run) / "cylinder_flexible.csv"
+    names = path.read_text().split("\n", 1)[0].split(",")
+    table = np.loadtxt(path, delimiter=",", skiprows=1)
+    t = table[:, 0]
+    out = {}
+    for key, col in (("load", "Fx_wall"), ("displacement", "ur_cos_H")):
+        if col not in names:
+            continue
+        u = table[:, names.index(col)]
+        f = [free_frequency(t, u, pulse + s, lp)["frequency_Hz"]
+             for s in STARTS for lp in (LOW_PASS, None)]  # fmt: skip
+        out[key] = [float(min(f)), float(max(f))]
     return out
 
 
@@ -152,18 +182,31 @@ def main(argv: list[str] | None = None) -> int:
         if not (d / "cylinder_flexible.json").exists():
             common = ["--radius-cells", f"{r:g}", "--elements", str(e), "--out", str(d)]
             cylinder_flexible.main(common + passed)
-        rows.append(row(json.loads((d / "cylinder_flexible.json").read_text()), e, ref))
+        data = json.loads((d / "cylinder_flexible.json").read_text())
+        rows.append(row(data, e, ref, window_spread(d, data["pulse"]["T_p"])))
     fluid = [x for x in rows if x["elements"] == args.elements[0]]
     ext = {k: extrapolate([x["spacing"] for x in fluid], [x[f"f_{k}_Hz"] for x in fluid])
            for k in ("displacement", "load")}  # fmt: skip
     _print(rows, ext, ref, args.reference_elements)
     data = {"rows": rows, "extrapolation": ext, "reference_elements": args.reference_elements,
             "potential_flow_fine_shell_Hz": ref, "code_Hz": rows[0]["code_Hz"]}  # fmt: skip
-    table = [{k: v for k, v in x.items() if k != "load_average"} for x in rows]
+    table = [_flat(x) for x in rows]
     write_tables(args.out, NAME, data, table)
     _plot(rows, ext, ref, args.elements[0], args.out / f"{NAME}.png")
     print(f"wrote {args.out}/{NAME}.{{json,csv,png}}")
     return 0
+
+
+def _flat(x: dict) -> dict:
+    """A row for the CSV: each pair (the windows' min and max, the load at start and end) as
+    two columns, empty where the run has none."""
+    out = {}
+    for k, v in x.items():
+        if k in ("window_displacement_Hz", "window_load_Hz", "load_average"):
+            out.update({f"{k}_{i}": w for i, w in enumerate(v or [None, None])})
+        else:
+            out[k] = v
+    return out
 
 
 def _print(rows, ext, ref, ref_elements) -> None:
@@ -188,39 +231,52 @@ def _print(rows, ext, ref, ref_elements) -> None:
 
 def _plot(rows, ext, ref, elements0, path) -> None:
     code = rows[0]["code_Hz"]
-    with figure(path, 1, 2, figsize=(11, 4.2)) as (ax, bx):
-        fluid = [x for x in rows if x["elements"] == elements0]
-        shell = [x for x in rows if x["elements"] != elements0]
-        rdx = [x["R_over_dx"] for x in fluid]
-        ax.plot(rdx, [x["f_displacement_Hz"] for x in fluid], "o-", label="wall displacement")
-        ax.plot(rdx, [x["f_load_Hz"] for x in fluid], "s-", label="wall load")
-        ax.plot(rdx, [x["potential_flow_Hz"] for x in fluid], "k:",
-                label=f"potential flow, {fluid[0]['shell_cells'] or elements0} cells")  # fmt: skip
-        for x in shell:
-            lab = f"{x['shell_cells'] or x['elements']} cells"
-            ax.plot([x["R_over_dx"]], [x["f_displacement_Hz"]], "o", mfc="none", ms=9,
-                    label=f"displacement, {lab}")  # fmt: skip
-            ax.plot([x["R_over_dx"]], [x["f_load_Hz"]], "s", mfc="none", ms=9,
-                    label=f"load, {lab}")  # fmt: skip
+    fluid = [x for x in rows if x["elements"] == elements0]
+    shell = [x for x in rows if x["elements"] != elements0]
+
+    def cells(x):
+        return x["shell_cells"] or x["elements"]
+
+    def bars(xs, key):  # the fit's spread over its windows about the reported value
+        f = np.array([x[f"f_{key}_Hz"] for x in xs])
+        w = np.array([x[f"window_{key}_Hz"] or [v, v] for x, v in zip(xs, f, strict=True)])
+        return f, np.maximum(np.array([f - w[:, 0], w[:, 1] - f]), 0.0)
+
+    with figure(path, 1, 2, figsize=(11, 4.4)) as (ax, bx):
+        for key, m, c in (("displacement", "o", "C0"), ("load", "s", "C1")):
+            f, err = bars(fluid, key)
+            ax.errorbar([x["R_over_dx"] for x in fluid], f, yerr=err, fmt=m + "-", color=c,
+                        capsize=3, label=f"wall {key}, {cells(fluid[0])} cells")  # fmt: skip
+            for x in shell:
+                f, err = bars([x], key)
+                ax.errorbar([x["R_over_dx"]], f, yerr=err, fmt=m, mfc="none", color=c,
+                            ms=9, capsize=3, label=f"wall {key}, {cells(x)} cells")  # fmt: skip
+        ax.plot([x["R_over_dx"] for x in fluid], [x["potential_flow_Hz"] for x in fluid], "k:",
+                label=f"potential flow, {cells(fluid[0])} cells")  # fmt: skip
         if ref is not None:
             ax.axhline(ref, color="k", ls="--", lw=1, label="potential flow, fine shell")
         ax.axhline(code, color="r", lw=1, label="EN 1998-4")
-        ax.axhspan(0.95 * code, 1.05 * code, color="r", alpha=0.08, label="EN ± 5 %")
-        ax.set(xlabel="R/dx", ylabel="impulsive frequency [Hz]")
+        ax.axhline(0.95 * code, color="r", lw=1, ls="-.", label="EN − 5 %")
+        ax.set(xlabel="R/dx", ylabel="impulsive frequency [Hz]",
+               title="bars: the fit over its windows")  # fmt: skip
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-        for k, m in (("displacement", "o"), ("load", "s")):
-            t = [x["run_s"] for x in rows]
-            bx.loglog(t, [abs(x[f"error_{k}_vs_code"]) for x in rows], m + "-",
-                      label=f"{k} vs EN 1998-4")  # fmt: skip
-            if ref is not None:
-                e = [abs(x[f"error_{k}_vs_potential_flow_fine_shell"]) for x in rows]
-                bx.loglog(t, e, m + "--", mfc="none", label=f"{k} vs potential flow, fine shell")
+        refs = [("code", "EN 1998-4", "-")]
+        if ref is not None:
+            refs.append(("potential_flow_fine_shell", "potential flow, fine shell", "--"))
+        for key, m in (("displacement", "o"), ("load", "s")):
+            for name, lab, ls in refs:
+                e = [abs(x[f"error_{key}_vs_{name}"]) for x in fluid]
+                bx.loglog([x["run_s"] for x in fluid], e, m + ls, label=f"{key} vs {lab}")
+                for x in shell:
+                    bx.loglog([x["run_s"]], [abs(x[f"error_{key}_vs_{name}"])], m, mfc="none",
+                              ms=9, color=bx.lines[-1].get_color())  # fmt: skip
         for x in rows:
-            bx.annotate(f"{x['R_over_dx']:g}/{x['shell_cells'] or x['elements']}",
-                        (x["run_s"], abs(x["error_load_vs_code"])), fontsize=7)  # fmt: skip
+            at = (x["run_s"], abs(x["error_load_vs_code"]))
+            bx.annotate(f"{x['R_over_dx']:g}/{cells(x)}", at, fontsize=7, xytext=(3, 3),
+                        textcoords="offset points")  # fmt: skip
         bx.axhline(0.05, color="r", lw=1, label="5 %")
-        bx.set(xlabel="wall time of the run [s]", ylabel="|f / f_ref − 1|",
-               title="labels: R/dx / shell cells")  # fmt: skip
+        bx.set(xlabel="wall time of the run's stepping [s]", ylabel="|f / f_ref − 1|",
+               title="labels: R/dx / shell cells; open: the refined shell")  # fmt: skip
         bx.grid(alpha=0.3, which="both")
         bx.legend(fontsize=7)

@@ -47,16 +47,37 @@ def _run_json(rdx: float, f_u: float, f_load: float) -> dict:
         "setup_cpu_s": 19.0,
         "run_cpu_s": 9.0 * rdx,
         "load_average": [2.0, 2.5],
+        "pulse": {"T_p": 0.05, "a0_g": 0.1},
     }
+
+
+def _write_run(folder, rdx: float, f_u: float, f_load: float) -> None:
+    """A run folder: its JSON and its histories, the wall load a damped cosine at f_load after
+    the pulse (ζ = 3 %) and the ring's displacement one at f_u, on a slow drift."""
+    folder.mkdir()
+    (folder / "cylinder_flexible.json").write_text(json.dumps(_run_json(rdx, f_u, f_load)))
+    t = np.arange(1, 301) * 1e-3
+    tau = np.maximum(t - 0.05, 0.0)
+
+    def ring(f, amp):
+        w = 2 * np.pi * f
+        return amp * np.exp(-0.03 * w * tau) * np.sin(w * tau) + 0.1 * amp * t
+
+    cols = {"t": t, "Fx_wall": ring(f_load, 5e5), "ur_cos_H": ring(f_u, 2e-4)}
+    header = ["t", "ux_R_H", "ux_-R_H", "ux_R_top", "ux_-R_top", "Fx_wall", "My_wall",
+              "N_theta_mean_2m", "N_theta_cos_2m", "ur_cos_H", "ur_cos_top", "code_shear",
+              "code_moment", "code_hoop"]  # fmt: skip
+    table = np.column_stack([cols.get(h, np.zeros_like(t)) for h in header])
+    np.savetxt(folder / "cylinder_flexible.csv", table, delimiter=",", header=",".join(header),
+               comments="")  # fmt: skip
 
 
 def test_table_from_run_folders(tmp_path):
     """Levels whose folders hold a run are read, not run: the rows' errors against the run's
-    references, the liquid levels' extrapolation, the JSON, CSV and PNG written."""
+    references, the fits again over the windows on the histories (within 0.2 % of the
+    signals' frequencies), the liquid levels' extrapolation, the JSON, CSV and PNG written."""
     for rdx, fu, fl in ((6.0, 12.3, 12.5), (8.0, 12.5, 12.65), (10.0, 12.6, 12.74)):
-        d = study.folder(tmp_path, rdx, 768)
-        d.mkdir()
-        (d / "cylinder_flexible.json").write_text(json.dumps(_run_json(rdx, fu, fl)))
+        _write_run(study.folder(tmp_path, rdx, 768), rdx, fu, fl)
     args = ["--out", str(tmp_path), "--radius-cells", "6,8,10", "--elements", "768",
             "--reference-elements", "0"]  # fmt: skip
     assert study.main(args) == 0
@@ -66,5 +87,9 @@ def test_table_from_run_folders(tmp_path):
     assert rows[2]["error_load_vs_code"] == pytest.approx(12.74 / 13.3 - 1, abs=1e-12)
     assert rows[0]["error_displacement_vs_potential_flow"] == pytest.approx(12.3 / 12.8 - 1)
     assert data["extrapolation"]["load"]["f_inf_Hz"] > 12.74, data["extrapolation"]
+    for r, f in zip(rows, (12.5, 12.65, 12.74), strict=True):
+        print("windows / f:", np.array(r["window_load_Hz"]) / f)
+        assert np.allclose(r["window_load_Hz"], f, rtol=2e-3), r["window_load_Hz"]
+    assert np.allclose(rows[0]["window_displacement_Hz"], 12.3, rtol=2e-3), rows[0]
     for ext in ("csv", "png"):
         assert (tmp_path / f"{study.NAME}.{ext}").stat().st_size > 0
