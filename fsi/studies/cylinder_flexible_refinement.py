@@ -9,8 +9,9 @@ of `cylinder_flexible` (its other options passed through) into OUT/rdx<R/dx>_el<
 level whose folder already holds cylinder_flexible.json is read, not run again.
 
 The references of each level: the potential-flow wet frequency at the run's c0 on the run's
-own shell mesh (`fsi.coupling.cylinder_added_mass`), the same on a fine shell mesh of
-``--reference-elements`` cells (the shell's discretisation error out of the reference), and the
+own shell mesh (`fsi.coupling.cylinder_added_mass`), the same on the shell meshes of
+``--reference-elements`` alone (no run; the last, the finest, takes the shell's discretisation
+error out of the reference), and the
 code's 1/T_imp (EN 1998-4 A.3.2.2). The fit's own spread: each history fitted again from
 0.01, 0.03 and 0.05 s after the pulse, low-passed at 25 Hz and not (`window_spread`). The
 frequency of the liquid levels is extrapolated to
@@ -148,8 +149,9 @@ def extrapolate(spacing, f) -> dict:
     return out
 
 
-def fine_shell_reference(elements: int, sound_speed: float) -> float:
-    """The potential-flow wet frequency at c0 on the study's wall of ``elements`` cells."""
+def shell_reference(elements: int, sound_speed: float) -> dict:
+    """The potential-flow wet frequency at c0 on the study's wall of about ``elements`` cells:
+    {"cells", "dofs", "frequency_Hz"}."""
     from fsi.coupling import cylinder_added_mass as ca
     from fsi.coupling.cases import cylinder_tank_scene
     from fsi.structure.parts import wall_part
@@ -157,7 +159,11 @@ def fine_shell_reference(elements: int, sound_speed: float) -> float:
     scene = cylinder_tank_scene(elements=elements, grading=10.0, sound_speed=sound_speed)
     model = wall_part(scene.walls[0], scene, "reduced", fake_fluid=True).model
     wet = ca.cylinder_wet_modes(model, C["R"], C["H"], rho=1000.0, terms=30)
-    return float(wet.impulsive(sound_speed)["frequency"])
+    return {
+        "cells": model.mesh.topology.index_map(2).size_local,
+        "dofs": int(model.num_dofs()),
+        "frequency_Hz": float(wet.impulsive(sound_speed)["frequency"]),
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -167,15 +173,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--radius-cells", type=numbers(float), default="6,8,10", help="R/dx list")
     ap.add_argument("--elements", type=numbers(int), default="768,1536",
                     help="shell cells (about) list: the first for every R/dx")  # fmt: skip
-    ap.add_argument("--reference-elements", type=int, default=3072,
-                    help="shell cells of the fine-shell potential flow (0: none)")  # fmt: skip
+    ap.add_argument("--reference-elements", type=numbers(int), default="768,1536,3072,6144",
+                    help="shell cells (about) list of the potential flow alone, the last the "
+                    "fine-shell reference (empty: none)")  # fmt: skip
     ap.add_argument("--sound-speed", type=float, default=1480.0, help="c0 [m/s]")
     args, passed = ap.parse_known_args(argv)
     passed += ["--sound-speed", f"{args.sound_speed:g}"] + (["--quick"] if args.quick else [])
     args.out.mkdir(parents=True, exist_ok=True)
-    ref = None
-    if args.reference_elements:
-        ref = fine_shell_reference(args.reference_elements, args.sound_speed)
+    shells = [shell_reference(e, args.sound_speed) for e in args.reference_elements]
+    ref = shells[-1]["frequency_Hz"] if shells else None
+    for e, x in zip(args.reference_elements, shells, strict=True):
+        print(f"potential flow on {x['cells']} shell cells ({x['dofs']} dofs, --elements {e}): "
+              f"{x['frequency_Hz']:.3f} Hz")  # fmt: skip
     rows = []
     for r, e in levels(args.radius_cells, args.elements):
         d = folder(args.out, r, e)
@@ -187,8 +196,8 @@ def main(argv: list[str] | None = None) -> int:
     fluid = [x for x in rows if x["elements"] == args.elements[0]]
     ext = {k: extrapolate([x["spacing"] for x in fluid], [x[f"f_{k}_Hz"] for x in fluid])
            for k in ("displacement", "load")}  # fmt: skip
-    _print(rows, ext, ref, args.reference_elements)
-    data = {"rows": rows, "extrapolation": ext, "reference_elements": args.reference_elements,
+    _print(rows, ext, ref, shells[-1]["cells"] if shells else None)
+    data = {"rows": rows, "extrapolation": ext, "potential_flow_on_shells": shells,
             "potential_flow_fine_shell_Hz": ref, "code_Hz": rows[0]["code_Hz"]}  # fmt: skip
     table = [_flat(x) for x in rows]
     write_tables(args.out, NAME, data, table)

@@ -79,7 +79,7 @@ def test_table_from_run_folders(tmp_path):
     for rdx, fu, fl in ((6.0, 12.3, 12.5), (8.0, 12.5, 12.65), (10.0, 12.6, 12.74)):
         _write_run(study.folder(tmp_path, rdx, 768), rdx, fu, fl)
     args = ["--out", str(tmp_path), "--radius-cells", "6,8,10", "--elements", "768",
-            "--reference-elements", "0"]  # fmt: skip
+            "--reference-elements", ""]  # fmt: skip
     assert study.main(args) == 0
     data = json.loads((tmp_path / f"{study.NAME}.json").read_text())
     rows = data["rows"]
