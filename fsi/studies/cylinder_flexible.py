@@ -45,20 +45,22 @@ wall load 0.88, overturning moment of the wall pressure 1.04, cos θ hoop force 
 0.91 (3.0 MPa of hoop stress against the code's 3.3 MPa, on 30.3 MPa at rest, the membrane
 p R/t 29.4 MPa: +3.1 %).
 
-Measured: the cos θ part u_c = (u_x(R, 0, z) + u_x(−R, 0, z))/2 of the wall's radial
-displacement at the surface level z = H, from which the free vibration's frequency is fitted
-(low-passed at 25 Hz, zero phase: the liquid's higher acoustic modes ring above it; then a
-damped cosine plus a linear drift, for the slow sloshing, least squares over the free part);
-the liquid's load on the wall along x (base shear of the wall) and its overturning moment about
-the base; the hoop force's cos θ part at θ = π (the wall that pushes the liquid), averaged
-over the band |z − 2 m| < dx/2, less its value at rest, and its mean at rest against the
-membrane ρ g (H − z) R (hoop stress N/t). The code's counterparts (EN 1998-4 A.3.2.2,
-Malhotra et al. 2000): the rigid tank's impulsive pressure C_i(1, ζ) ρ H cos θ (eq. A.2)
-times the pseudo-acceleration S(t) of the impulsive mode (an undamped oscillator at the
-reference frequency under the pulse):
-base shear m_i S(t), overturning moment of the wall pressure I_w S(t),
-I_w = π ρ R H³ ∫ C_i(1, ζ) ζ dζ, hoop force C_i(1, ζ) ρ H R S(t); their peaks compared over
-the pulse and the first free period.
+Measured: the cos θ coefficient u_c = (1/π) ∫ u_r cos θ dθ of the wall's radial displacement
+at the surface level z = H (96 points around, `Rings`; the two points θ = 0, π would add the
+odd orders n ≥ 3, the free top's ovalling of a few Hz that the particles' lattice excites, at
+R/dx = 8 2.5 mm against the impulsive mode's 0.2 mm), and the liquid's load F_x on the wall
+(the base shear of the wall, which only the cos θ order carries): the free vibration's
+frequency is fitted on each (low-passed at 25 Hz, zero phase: the liquid's higher acoustic
+modes ring above it; then a damped cosine plus a linear drift, for the slow sloshing, least
+squares over the free part). Also the overturning moment of the load about the base, and the
+hoop force's cos θ part at θ = π (the wall that pushes the liquid), averaged over the band
+|z − 2 m| < dx/2, less its value at rest, and its mean at rest against the membrane
+ρ g (H − z) R (hoop stress N/t). The code's counterparts (EN 1998-4 A.3.2.2, Malhotra et al.
+2000): the rigid tank's impulsive pressure C_i(1, ζ) ρ H cos θ (eq. A.2) times the
+pseudo-acceleration S(t) of the impulsive mode (an undamped oscillator at the reference
+frequency under the pulse): base shear m_i S(t), overturning moment of the wall pressure
+I_w S(t), I_w = π ρ R H³ ∫ C_i(1, ζ) ζ dζ, hoop force C_i(1, ζ) ρ H R S(t); their peaks
+compared over the pulse and the first free period.
 
 Writes cylinder_flexible.json, cylinder_flexible.csv (the histories) and cylinder_flexible.png
 into ``--out``.
