@@ -49,10 +49,12 @@ def folder(out: Path, radius_cells: float, elements: int) -> Path:
     return Path(out) / f"rdx{radius_cells:g}_el{elements}"
 
 
-def row(data: dict, elements: int, reference_hz: float | None, spread: dict) -> dict:
+def row(data: dict, elements: int, reference_hz: float | None, spread: dict,
+        ring: list[float]) -> dict:  # fmt: skip
     """A level's row from its cylinder_flexible.json: the two fitted frequencies (the wall's
     cos θ displacement at z = H, the wall load F_x), the references and the errors against
-    them, the fit's spread over its windows (`window_spread`), the sizes and the times."""
+    them, the fit's spread over its windows (`window_spread`), the load's ringing above 40 Hz
+    after the pulse and at the end (`ringing`), the sizes and the times."""
     ref = data["references_Hz"]
     f = {"displacement": data["fit"]["frequency_Hz"],
          "load": data["fit"]["wall_load_Fx"]["frequency_Hz"]}  # fmt: skip
@@ -69,6 +71,7 @@ def row(data: dict, elements: int, reference_hz: float | None, spread: dict) -> 
         "window_displacement_Hz": spread.get("displacement"),
         "window_load_Hz": spread.get("load"),
         "displacement_measure": data.get("displacement_measure", "two points"),
+        "ringing_N": ring,
         "damping_displacement": data["fit"]["damping_ratio"],
         "damping_load": data["fit"]["wall_load_Fx"]["damping_ratio"],
         "fit_residual_displacement": data["fit"]["fit_residual"],
@@ -96,15 +99,42 @@ def row(data: dict, elements: int, reference_hz: float | None, spread: dict) -> 
 STARTS = (0.01, 0.03, 0.05)
 
 
+def _histories(run: Path) -> tuple[list[str], np.ndarray]:
+    """(column names, table) of a run's cylinder_flexible.csv."""
+    path = Path(run) / "cylinder_flexible.csv"
+    names = path.read_text().split("\n", 1)[0].split(",")
+    return names, np.loadtxt(path, delimiter=",", skiprows=1)
+
+
+#: [Hz] the high-pass corner of `ringing`: above the impulsive mode and its pulse
+RINGING_CORNER = 40.0
+#: [s] the length of `ringing`'s two windows
+RINGING_WINDOW = 0.05
+
+
+def ringing(run: Path, pulse: float) -> list[float]:
+    """The rms [N] of the run's wall load above RINGING_CORNER (zero-phase 4th-order
+    Butterworth) over RINGING_WINDOW after the pulse and over the run's last RINGING_WINDOW:
+    the wet modes of hundreds of Hz, which grow where the partitioned coupling is not
+    damped enough (`fsi.studies.cylinder_flexible`)."""
+    from scipy.signal import butter, filtfilt
+
+    names, table = _histories(run)
+    t, fx = table[:, 0], table[:, names.index("Fx_wall")]
+    b, a = butter(4, RINGING_CORNER / (0.5 / (t[1] - t[0])), "high")
+    h = filtfilt(b, a, fx)
+    early = (t > pulse) & (t <= pulse + RINGING_WINDOW)
+    late = t > t[-1] - RINGING_WINDOW
+    return [float(np.sqrt(np.mean(h[w] ** 2))) for w in (early, late)]
+
+
 def window_spread(run: Path, pulse: float) -> dict:
     """The frequencies of a run's wall load and cos θ displacement at z = H (its
     cylinder_flexible.csv; the displacement where the ring's coefficient was recorded) fitted
     from each of STARTS after the pulse, low-passed at 25 Hz and not: their min and max [Hz]."""
     from fsi.studies.cylinder_flexible import LOW_PASS, free_frequency
 
-    path = Path(run) / "cylinder_flexible.csv"
-    names = path.read_text().split("\n", 1)[0].split(",")
-    table = np.loadtxt(path, delimiter=",", skiprows=1)
+    names, table = _histories(run)
     t = table[:, 0]
     out = {}
     for key, col in (("load", "Fx_wall"), ("displacement", "ur_cos_H")):
@@ -192,7 +222,8 @@ def main(argv: list[str] | None = None) -> int:
             common = ["--radius-cells", f"{r:g}", "--elements", str(e), "--out", str(d)]
             cylinder_flexible.main(common + passed)
         data = json.loads((d / "cylinder_flexible.json").read_text())
-        rows.append(row(data, e, ref, window_spread(d, data["pulse"]["T_p"])))
+        tp = data["pulse"]["T_p"]
+        rows.append(row(data, e, ref, window_spread(d, tp), ringing(d, tp)))
     fluid = [x for x in rows if x["elements"] == args.elements[0]]
     ext = {k: extrapolate([x["spacing"] for x in fluid], [x[f"f_{k}_Hz"] for x in fluid])
            for k in ("displacement", "load")}  # fmt: skip
@@ -211,7 +242,7 @@ def _flat(x: dict) -> dict:
     two columns, empty where the run has none."""
     out = {}
     for k, v in x.items():
-        if k in ("window_displacement_Hz", "window_load_Hz", "load_average"):
+        if k in ("window_displacement_Hz", "window_load_Hz", "load_average", "ringing_N"):
             out.update({f"{k}_{i}": w for i, w in enumerate(v or [None, None])})
         else:
             out[k] = v
@@ -224,7 +255,7 @@ def _print(rows, ext, ref, ref_elements) -> None:
     print(f"flexible cylinder, impulsive frequency: EN 1998-4 {code:.3f} Hz{fine}")
     print(f"{'R/dx':>5} {'fluid':>6} {'bound':>6} {'cells':>6} {'f_u [Hz]':>8} "
           f"{'f_F [Hz]':>8} {'PF [Hz]':>7} {'F-PF':>7} {'u-EN':>7} {'F-EN':>7} {'run [s]':>7} "
-          f"{'cpu [s]':>7}")  # fmt: skip
+          f"{'cpu [s]':>7} {'ring [kN]':>11}")  # fmt: skip
     for x in rows:
         cpu = x["run_cpu_s"]
         print(f"{x['R_over_dx']:5g} {x['n_fluid']:6d} {x['n_boundary']:6d} "
@@ -232,7 +263,8 @@ def _print(rows, ext, ref, ref_elements) -> None:
               f"{x['f_load_Hz']:8.3f} {x['potential_flow_Hz']:7.3f} "
               f"{x['error_load_vs_potential_flow']:+7.2%} {x['error_displacement_vs_code']:+7.2%} "
               f"{x['error_load_vs_code']:+7.2%} {x['run_s']:7.0f} "
-              f"{'' if cpu is None else f'{cpu:7.0f}'}")  # fmt: skip
+              f"{'       ' if cpu is None else f'{cpu:7.0f}'} "
+              f"{1e-3 * x['ringing_N'][0]:5.1f}/{1e-3 * x['ringing_N'][1]:<5.1f}")  # fmt: skip
     for k, e in ext.items():
         print(f"  {k}: dx → 0 {e['f_inf_Hz']:.3f} Hz (order {e['order']:.2f}); first-order "
               f"Richardson on the two finest {e['richardson_p1_Hz']:.3f} Hz")  # fmt: skip

@@ -53,17 +53,19 @@ def _run_json(rdx: float, f_u: float, f_load: float) -> dict:
 
 def _write_run(folder, rdx: float, f_u: float, f_load: float) -> None:
     """A run folder: its JSON and its histories, the wall load a damped cosine at f_load after
-    the pulse (ζ = 3 %) and the ring's displacement one at f_u, on a slow drift."""
+    the pulse (ζ = 3 %) with a 200 Hz ringing of 10 kN over the last 60 ms, the ring's
+    displacement one at f_u, on a slow drift."""
     folder.mkdir()
     (folder / "cylinder_flexible.json").write_text(json.dumps(_run_json(rdx, f_u, f_load)))
     t = np.arange(1, 301) * 1e-3
-    tau = np.maximum(t - 0.05, 0.0)
+    tau = t - 0.05  # smooth through the pulse's end: no kink to ring above 40 Hz
 
     def ring(f, amp):
         w = 2 * np.pi * f
         return amp * np.exp(-0.03 * w * tau) * np.sin(w * tau) + 0.1 * amp * t
 
-    cols = {"t": t, "Fx_wall": ring(f_load, 5e5), "ur_cos_H": ring(f_u, 2e-4)}
+    ringing = np.where(t > 0.24, 1e4 * np.sin(2 * np.pi * 200 * t), 0.0)
+    cols = {"t": t, "Fx_wall": ring(f_load, 5e5) + ringing, "ur_cos_H": ring(f_u, 2e-4)}
     header = ["t", "ux_R_H", "ux_-R_H", "ux_R_top", "ux_-R_top", "Fx_wall", "My_wall",
               "N_theta_mean_2m", "N_theta_cos_2m", "ur_cos_H", "ur_cos_top", "code_shear",
               "code_moment", "code_hoop"]  # fmt: skip
@@ -75,7 +77,10 @@ def _write_run(folder, rdx: float, f_u: float, f_load: float) -> None:
 def test_table_from_run_folders(tmp_path):
     """Levels whose folders hold a run are read, not run: the rows' errors against the run's
     references, the fits again over the windows on the histories (within 0.2 % of the
-    signals' frequencies), the liquid levels' extrapolation, the JSON, CSV and PNG written."""
+    signals' frequencies), the ringing's rms after the pulse (the damped cosine's part above
+    40 Hz: below 1 kN) and over the last 50 ms (10 kN/√2 = 7.1 kN, within 5 %; measured
+    +2.6 to +4.4 %, the filter's end effect),
+    the liquid levels' extrapolation, the JSON, CSV and PNG written."""
     for rdx, fu, fl in ((6.0, 12.3, 12.5), (8.0, 12.5, 12.65), (10.0, 12.6, 12.74)):
         _write_run(study.folder(tmp_path, rdx, 768), rdx, fu, fl)
     args = ["--out", str(tmp_path), "--radius-cells", "6,8,10", "--elements", "768",
@@ -91,5 +96,9 @@ def test_table_from_run_folders(tmp_path):
         print("windows / f:", np.array(r["window_load_Hz"]) / f)
         assert np.allclose(r["window_load_Hz"], f, rtol=2e-3), r["window_load_Hz"]
     assert np.allclose(rows[0]["window_displacement_Hz"], 12.3, rtol=2e-3), rows[0]
+    for r in rows:
+        early, late = r["ringing_N"]
+        print("ringing [N]:", early, late)
+        assert early < 1e3 and abs(late / (1e4 / np.sqrt(2)) - 1) < 0.05, r["ringing_N"]
     for ext in ("csv", "png"):
         assert (tmp_path / f"{study.NAME}.{ext}").stat().st_size > 0
