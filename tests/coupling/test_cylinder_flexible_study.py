@@ -74,3 +74,58 @@ def test_rings_read_a_prescribed_wall_displacement():
     want = [a * study.C["H"] / top, a]
     print("ring coefficients / a:", np.array(got) / a)
     assert np.allclose(got, want, rtol=0, atol=1e-3 * a), (got, want)
+
+
+def test_wall_particles_read_the_walls_compliance_through_their_patches():
+    """The study's wall (768 cells) under the pressure p = cos θ (1 − z/H) on z < H, once as the
+    consistent traction (the shell's own load, ∫ p δu_r dA) and once as forces p dx² on a lattice
+    of points on the wet face at R/dx = 6, the particles' layout: the work Σ F·u the points read
+    (through the same binding that loads the wall: `fsi.structure.binding`) against the
+    traction's ∫ p u_r dA. Each point standing for its patch of one spacing square: within 1 %
+    (measured +0.3 %; +0.7 % on 1564 cells); at their feet the wall dimples under each point
+    and reads 1.82 times as compliant (2.77 on 1564 cells)."""
+    import ufl
+
+    from fsi.coupling.cases import cylinder_tank_scene
+    from fsi.structure import binding
+    from fsi.structure.linear_solvers import checked_solve
+    from fsi.structure.parts import wall_part
+
+    R, H = study.C["R"], study.C["H"]
+    scene = cylinder_tank_scene(elements=768, grading=10.0)
+    part = wall_part(scene.walls[0], scene, "reduced", fake_fluid=True)
+    m = part.model
+    K = m.assemble_matrix("stiffness", diagonal=1.0)
+    ksp = m.solver(K, "test_patch_")
+    rhs, sol = K.createVecRight(), K.createVecRight()
+
+    def solve(f):
+        rhs.array[:] = f
+        for bc in m.bcs:
+            rhs.array[bc.dof_indices()[0]] = 0.0
+        checked_solve(ksp, rhs, sol, "patch compliance")
+        return sol.array.copy()
+
+    x = ufl.SpatialCoordinate(m.mesh)
+    r = ufl.sqrt(x[0] ** 2 + x[1] ** 2)
+    du, _ = ufl.split(ufl.TestFunction(m.V))
+    p = x[0] / r * ufl.conditional(ufl.lt(x[2], H), 1.0 - x[2] / H, 0.0)
+    f = m.assemble_vector(p * (x[0] * du[0] + x[1] * du[1]) / r * m.dx_load).array.copy()
+    work_traction = f @ solve(f)
+    dx = R / 6
+    n = int(round(2 * math.pi * R / dx))
+    th, z = np.meshgrid(2 * math.pi * (np.arange(n) + 0.5) / n, np.arange(dx / 2, H, dx))
+    th, z = th.ravel(), z.ravel()
+    pts = np.column_stack([R * np.cos(th), R * np.sin(th), z])
+    er = np.column_stack([np.cos(th), np.sin(th), 0 * th])
+    F = (np.cos(th) * (1 - z / H) * 2 * math.pi * R / n * dx)[:, None] * er
+    ratio = {}
+    for patch in (dx, None):
+        b = binding.bind(part, pts, patch=patch)
+        u = solve(binding.point_loads(part, b, F)[0])
+        ratio[patch] = np.sum(F * (binding.surface_state(part, b, (u, None))[0] - b.x0))
+        ratio[patch] /= work_traction
+    ksp.destroy()
+    print("work read / traction's:", ratio)
+    assert abs(ratio[dx] - 1) < 0.01, ratio
+    assert ratio[None] > 1.5, ratio
