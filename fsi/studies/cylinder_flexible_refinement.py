@@ -3,8 +3,9 @@
 impulsive frequency against the potential flow and EN 1998-4, the error against the wall time.
 
 The levels: each R/dx of ``--radius-cells`` on the first shell mesh of ``--elements`` (the
-liquid refined, the wall's mesh kept), then each further shell mesh at the first R/dx (the wall
-refined, the liquid kept), so that the two refinements are told apart. Each level is one run
+liquid refined, the wall's mesh kept), then each further shell mesh at the first R/dx, or at
+each R/dx of ``--shell-at`` (the wall refined, the liquid kept), so that the two refinements
+are told apart. Each level is one run
 of `cylinder_flexible` (its other options passed through) into OUT/rdx<R/dx>_el<elements>; a
 level whose folder already holds cylinder_flexible.json is read, not run again.
 
@@ -22,7 +23,8 @@ Writes cylinder_flexible_refinement.json (the rows, the extrapolations, the refe
 .csv (the rows) and .png (the frequencies against R/dx; the errors against the wall time).
 
     fsi study cylinder_flexible_refinement --out runs/cylflex-ref --radius-cells 6,8,10
-        --elements 768,1536 [cylinder_flexible's options: --duration, --time-step, ...]
+        --elements 768,1536 [--shell-at 6,10] [--reference-elements 768,1536,3072,6144]
+        [cylinder_flexible's options: --duration, --time-step, ...]
 """
 
 from __future__ import annotations
@@ -38,10 +40,12 @@ from fsi.studies.common import figure, numbers, study_parser, write_tables
 NAME = "cylinder_flexible_refinement"
 
 
-def levels(radius_cells: list[float], elements: list[int]) -> list[tuple[float, int]]:
+def levels(radius_cells: list[float], elements: list[int],
+           shell_at: list[float] | None = None) -> list[tuple[float, int]]:  # fmt: skip
     """(R/dx, shell cells) of each run: every R/dx on the first mesh, then every further mesh
-    at the first R/dx (module docstring)."""
-    return [(r, elements[0]) for r in radius_cells] + [(radius_cells[0], e) for e in elements[1:]]
+    at each R/dx of ``shell_at`` (default the first R/dx; module docstring)."""
+    at = shell_at or radius_cells[:1]
+    return [(r, elements[0]) for r in radius_cells] + [(r, e) for r in at for e in elements[1:]]
 
 
 def folder(out: Path, radius_cells: float, elements: int) -> Path:
@@ -203,6 +207,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--radius-cells", type=numbers(float), default="6,8,10", help="R/dx list")
     ap.add_argument("--elements", type=numbers(int), default="768,1536",
                     help="shell cells (about) list: the first for every R/dx")  # fmt: skip
+    ap.add_argument("--shell-at", type=numbers(float), default=None,
+                    help="R/dx list of the further meshes (default: the first R/dx)")  # fmt: skip
     ap.add_argument("--reference-elements", type=numbers(int), default="768,1536,3072,6144",
                     help="shell cells (about) list of the potential flow alone, the last the "
                     "fine-shell reference (empty: none)")  # fmt: skip
@@ -216,7 +222,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"potential flow on {x['cells']} shell cells ({x['dofs']} dofs, --elements {e}): "
               f"{x['frequency_Hz']:.3f} Hz")  # fmt: skip
     rows = []
-    for r, e in levels(args.radius_cells, args.elements):
+    for r, e in levels(args.radius_cells, args.elements, args.shell_at):
         d = folder(args.out, r, e)
         if not (d / "cylinder_flexible.json").exists():
             common = ["--radius-cells", f"{r:g}", "--elements", str(e), "--out", str(d)]

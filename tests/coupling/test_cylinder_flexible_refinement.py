@@ -12,9 +12,12 @@ from fsi.studies import cylinder_flexible_refinement as study
 
 
 def test_levels_refine_the_liquid_and_the_wall_apart():
-    """Every R/dx on the first shell mesh, then every further mesh at the first R/dx."""
+    """Every R/dx on the first shell mesh, then every further mesh at the first R/dx (or at
+    each R/dx asked)."""
     got = study.levels([6.0, 8.0, 10.0], [768, 1536])
     assert got == [(6.0, 768), (8.0, 768), (10.0, 768), (6.0, 1536)], got
+    got = study.levels([6.0, 10.0], [768, 1536], shell_at=[6.0, 10.0])
+    assert got == [(6.0, 768), (10.0, 768), (6.0, 1536), (10.0, 1536)], got
 
 
 def test_extrapolation_recovers_limit_and_order():
