@@ -60,7 +60,10 @@ def row(data: dict, elements: int, reference_hz: float | None, spread: dict,
     them, the fit's spread over its windows (`window_spread`), the load's ringing above 40 Hz
     after the pulse and at the end (`ringing`), the sizes and the times."""
     ref = data["references_Hz"]
-    f = {"displacement": data["fit"]["frequency_Hz"],
+    # a history recorded before the ring's coefficient (`cylinder_flexible.Rings`): its
+    # displacement, on two points, carries the free top's ovalling, no impulsive frequency
+    on_ring = data.get("displacement_measure") == "ring"
+    f = {"displacement": data["fit"]["frequency_Hz"] if on_ring else float("nan"),
          "load": data["fit"]["wall_load_Fx"]["frequency_Hz"]}  # fmt: skip
     out = {
         "R_over_dx": data["radius_cells"],
@@ -231,8 +234,10 @@ def main(argv: list[str] | None = None) -> int:
         tp = data["pulse"]["T_p"]
         rows.append(row(data, e, ref, window_spread(d, tp), ringing(d, tp)))
     fluid = [x for x in rows if x["elements"] == args.elements[0]]
-    ext = {k: extrapolate([x["spacing"] for x in fluid], [x[f"f_{k}_Hz"] for x in fluid])
-           for k in ("displacement", "load")}  # fmt: skip
+    ext = {}
+    for k in ("displacement", "load"):
+        have = [x for x in fluid if np.isfinite(x[f"f_{k}_Hz"])]
+        ext[k] = extrapolate([x["spacing"] for x in have], [x[f"f_{k}_Hz"] for x in have])
     _print(rows, ext, ref, shells[-1]["cells"] if shells else None)
     data = {"rows": rows, "extrapolation": ext, "potential_flow_on_shells": shells,
             "potential_flow_fine_shell_Hz": ref, "code_Hz": rows[0]["code_Hz"]}  # fmt: skip

@@ -51,7 +51,18 @@ def _run_json(rdx: float, f_u: float, f_load: float) -> dict:
         "run_cpu_s": 9.0 * rdx,
         "load_average": [2.0, 2.5],
         "pulse": {"T_p": 0.05, "a0_g": 0.1},
+        "displacement_measure": "ring",
     }
+
+
+def test_two_point_displacement_left_out():
+    """A run recorded before the ring's coefficient (its displacement on the two points
+    θ = 0, π, which carries the free top's ovalling): no displacement frequency, the load's
+    kept."""
+    data = _run_json(8.0, 3.31, 12.67)
+    del data["displacement_measure"]
+    r = study.row(data, 768, None, {}, [0.0, 0.0])
+    assert np.isnan(r["f_displacement_Hz"]) and r["f_load_Hz"] == 12.67, r
 
 
 def _write_run(folder, rdx: float, f_u: float, f_load: float) -> None:
