@@ -289,6 +289,9 @@ def _plot(rows, ext, ref, elements0, path) -> None:
     def cells(x):
         return x["shell_cells"] or x["elements"]
 
+    def timed(xs):  # the rows with the stepping's CPU time (a run recorded before has none)
+        return [x for x in xs if x["run_cpu_s"]]
+
     def bars(xs, key):  # the fit's spread over its windows about the reported value
         f = np.array([x[f"f_{key}_Hz"] for x in xs])
         w = np.array([x[f"window_{key}_Hz"] or [v, v] for x, v in zip(xs, f, strict=True)])
@@ -296,13 +299,15 @@ def _plot(rows, ext, ref, elements0, path) -> None:
 
     with figure(path, 1, 2, figsize=(11, 4.4)) as (ax, bx):
         for key, m, c in (("displacement", "o", "C0"), ("load", "s", "C1")):
-            f, err = bars(fluid, key)
-            ax.errorbar([x["R_over_dx"] for x in fluid], f, yerr=err, fmt=m + "-", color=c,
+            have = [x for x in fluid if np.isfinite(x[f"f_{key}_Hz"])]
+            f, err = bars(have, key)
+            ax.errorbar([x["R_over_dx"] for x in have], f, yerr=err, fmt=m + "-", color=c,
                         capsize=3, label=f"wall {key}, {cells(fluid[0])} cells")  # fmt: skip
-            for x in shell:
+            for i, x in enumerate(shell):
                 f, err = bars([x], key)
-                ax.errorbar([x["R_over_dx"]], f, yerr=err, fmt=m, mfc="none", color=c,
-                            ms=9, capsize=3, label=f"wall {key}, {cells(x)} cells")  # fmt: skip
+                lab = f"wall {key}, {cells(x)} cells" if i == 0 else None
+                ax.errorbar([x["R_over_dx"]], f, yerr=err, fmt=m, mfc="none", color=c, ms=9,
+                            capsize=3, label=lab)  # fmt: skip
         ax.plot([x["R_over_dx"] for x in fluid], [x["potential_flow_Hz"] for x in fluid], "k:",
                 label=f"potential flow, {cells(fluid[0])} cells")  # fmt: skip
         if ref is not None:
@@ -318,17 +323,18 @@ def _plot(rows, ext, ref, elements0, path) -> None:
             refs.append(("potential_flow_fine_shell", "potential flow, fine shell", "--"))
         for key, m in (("displacement", "o"), ("load", "s")):
             for name, lab, ls in refs:
-                e = [abs(x[f"error_{key}_vs_{name}"]) for x in fluid]
-                bx.loglog([x["run_s"] for x in fluid], e, m + ls, label=f"{key} vs {lab}")
-                for x in shell:
-                    bx.loglog([x["run_s"]], [abs(x[f"error_{key}_vs_{name}"])], m, mfc="none",
-                              ms=9, color=bx.lines[-1].get_color())  # fmt: skip
-        for x in rows:
-            at = (x["run_s"], abs(x["error_load_vs_code"]))
+                have = [x for x in timed(fluid) if np.isfinite(x[f"f_{key}_Hz"])]
+                e = [abs(x[f"error_{key}_vs_{name}"]) for x in have]
+                bx.loglog([x["run_cpu_s"] for x in have], e, m + ls, label=f"{key} vs {lab}")
+                for x in timed(shell):
+                    bx.loglog([x["run_cpu_s"]], [abs(x[f"error_{key}_vs_{name}"])], m,
+                              mfc="none", ms=9, color=bx.lines[-1].get_color())  # fmt: skip
+        for x in timed(rows):
+            at = (x["run_cpu_s"], abs(x["error_load_vs_code"]))
             bx.annotate(f"{x['R_over_dx']:g}/{cells(x)}", at, fontsize=7, xytext=(3, 3),
                         textcoords="offset points")  # fmt: skip
         bx.axhline(0.05, color="r", lw=1, label="5 %")
-        bx.set(xlabel="wall time of the run's stepping [s]", ylabel="|f / f_ref − 1|",
-               title="labels: R/dx / shell cells; open: the refined shell")  # fmt: skip
+        bx.set(xlabel="CPU time of the run's stepping [s]", ylabel="|f / f_ref − 1|",
+               title="labels R/dx / shell cells; open: the refined shell")  # fmt: skip
         bx.grid(alpha=0.3, which="both")
         bx.legend(fontsize=7)
