@@ -1,26 +1,27 @@
 """`fsi study cylinder_flexible_refinement`: the coupled flexible steel cylinder
 (`fsi.studies.cylinder_flexible`) on a sequence of particle spacings and shell meshes: its
-impulsive frequency against the potential flow and EN 1998-4, the error against the wall time.
+impulsive frequency against the potential flow and EN 1998-4, the error against CPU time.
 
 The levels: each R/dx of ``--radius-cells`` on the first shell mesh of ``--elements`` (the
 liquid refined, the wall's mesh kept), then each further shell mesh at the first R/dx, or at
 each R/dx of ``--shell-at`` (the wall refined, the liquid kept), so that the two refinements
-are told apart. Each level is one run
-of `cylinder_flexible` (its other options passed through) into OUT/rdx<R/dx>_el<elements>; a
-level whose folder already holds cylinder_flexible.json is read, not run again.
+are told apart. Each level is one run of `cylinder_flexible` (its other options passed
+through) into OUT/rdx<R/dx>_el<elements>; a level whose folder already holds
+cylinder_flexible.json is read, not run again.
 
 The references of each level: the potential-flow wet frequency at the run's c0 on the run's
 own shell mesh (`fsi.coupling.cylinder_added_mass`), the same on the shell meshes of
-``--reference-elements`` alone (no run; the last, the finest, takes the shell's discretisation
-error out of the reference), and the
-code's 1/T_imp (EN 1998-4 A.3.2.2). The fit's own spread: each history fitted again from
-0.01, 0.03 and 0.05 s after the pulse, low-passed at 25 Hz and not (`window_spread`). The
-frequency of the liquid levels is extrapolated to
+``--reference-elements`` alone (no run; the last, the finest, takes the shell's
+discretisation error out of the reference), and the code's 1/T_imp (EN 1998-4 A.3.2.2). The
+fit's own spread: each history fitted again from 0.01, 0.03 and 0.05 s after the pulse,
+low-passed at 25 Hz and not (`window_spread`); the wall load's ringing above 40 Hz after the
+pulse and at the end (`ringing`). The frequency of the liquid levels is extrapolated to
 dx → 0 by f(dx) = f∞ + C dx^p, least squares on three levels or more (the observed order p),
 and with p = 1 on the two finest (Richardson, first order).
 
 Writes cylinder_flexible_refinement.json (the rows, the extrapolations, the references),
-.csv (the rows) and .png (the frequencies against R/dx; the errors against the wall time).
+.csv (the rows) and .png (the frequencies against R/dx; the errors against the stepping's CPU
+time).
 
     fsi study cylinder_flexible_refinement --out runs/cylflex-ref --radius-cells 6,8,10
         --elements 768,1536 [--shell-at 6,10] [--reference-elements 768,1536,3072,6144]
