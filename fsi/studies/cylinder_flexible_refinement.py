@@ -17,7 +17,8 @@ fit's own spread: each history fitted again from 0.01, 0.03 and 0.05 s after the
 low-passed at 25 Hz and not (`window_spread`); the wall load's ringing above 40 Hz after the
 pulse and at the end (`ringing`). The frequency of the liquid levels is extrapolated to
 dx → 0 by f(dx) = f∞ + C dx^p, least squares on three levels or more (the observed order p),
-and with p = 1 on the two finest (Richardson, first order).
+and with p = 1 on the two finest (Richardson, first order); the wall load's only over the
+levels where it rings at the end less than RINGING_LIMIT of its peak.
 
 Writes cylinder_flexible_refinement.json (the rows, the extrapolations, the references),
 .csv (the rows) and .png (the frequencies against R/dx; the errors against the stepping's CPU
@@ -80,6 +81,7 @@ def row(data: dict, elements: int, reference_hz: float | None, spread: dict,
         "window_load_Hz": spread.get("load"),
         "displacement_measure": data.get("displacement_measure", "two points"),
         "ringing_N": ring,
+        "ringing_over_peak_load": ring[1] / data["peaks"]["shear"]["coupled"],
         "damping_displacement": data["fit"]["damping_ratio"],
         "damping_load": data["fit"]["wall_load_Fx"]["damping_ratio"],
         "fit_residual_displacement": data["fit"]["fit_residual"],
@@ -118,6 +120,10 @@ def _histories(run: Path) -> tuple[list[str], np.ndarray]:
 RINGING_CORNER = 40.0
 #: [s] the length of `ringing`'s two windows
 RINGING_WINDOW = 0.05
+#: the ringing at the end, over the peak wall load of the pulse and the first free period,
+#: above which a level's wall-load frequency is left out of the extrapolation (its bursts,
+#: sampled every ms, alias below the fit's low-pass)
+RINGING_LIMIT = 0.1
 
 
 def ringing(run: Path, pulse: float) -> list[float]:
@@ -238,6 +244,8 @@ def main(argv: list[str] | None = None) -> int:
     ext = {}
     for k in ("displacement", "load"):
         have = [x for x in fluid if np.isfinite(x[f"f_{k}_Hz"])]
+        if k == "load":  # not where the wall load rings (RINGING_LIMIT)
+            have = [x for x in have if x["ringing_over_peak_load"] <= RINGING_LIMIT]
         ext[k] = extrapolate([x["spacing"] for x in have], [x[f"f_{k}_Hz"] for x in have])
     _print(rows, ext, ref, shells[-1]["cells"] if shells else None)
     data = {"rows": rows, "extrapolation": ext, "potential_flow_on_shells": shells,

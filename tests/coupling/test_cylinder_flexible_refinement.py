@@ -52,6 +52,7 @@ def _run_json(rdx: float, f_u: float, f_load: float) -> dict:
         "load_average": [2.0, 2.5],
         "pulse": {"T_p": 0.05, "a0_g": 0.1},
         "displacement_measure": "ring",
+        "peaks": {"shear": {"coupled": 6e5}},
     }
 
 
