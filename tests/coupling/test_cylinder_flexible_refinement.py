@@ -66,7 +66,7 @@ def test_two_point_displacement_left_out():
     assert np.isnan(r["f_displacement_Hz"]) and r["f_load_Hz"] == 12.67, r
 
 
-def _write_run(folder, rdx: float, f_u: float, f_load: float) -> None:
+def _write_run(folder, rdx: float, f_u: float, f_load: float, ringing_amplitude=1e4) -> None:
     """A run folder: its JSON and its histories, the wall load a damped cosine at f_load after
     the pulse (ζ = 3 %) with a 200 Hz ringing of 10 kN over the last 60 ms, the ring's
     displacement one at f_u, on a slow drift."""
@@ -79,7 +79,7 @@ def _write_run(folder, rdx: float, f_u: float, f_load: float) -> None:
         w = 2 * np.pi * f
         return amp * np.exp(-0.03 * w * tau) * np.sin(w * tau) + 0.1 * amp * t
 
-    ringing = np.where(t > 0.24, 1e4 * np.sin(2 * np.pi * 200 * t), 0.0)
+    ringing = np.where(t > 0.24, ringing_amplitude * np.sin(2 * np.pi * 200 * t), 0.0)
     cols = {"t": t, "Fx_wall": ring(f_load, 5e5) + ringing, "ur_cos_H": ring(f_u, 2e-4)}
     header = ["t", "ux_R_H", "ux_-R_H", "ux_R_top", "ux_-R_top", "Fx_wall", "My_wall",
               "N_theta_mean_2m", "N_theta_cos_2m", "ur_cos_H", "ur_cos_top", "code_shear",
@@ -117,3 +117,20 @@ def test_table_from_run_folders(tmp_path):
         assert early < 1e3 and abs(late / (1e4 / np.sqrt(2)) - 1) < 0.05, r["ringing_N"]
     for ext in ("csv", "png"):
         assert (tmp_path / f"{study.NAME}.{ext}").stat().st_size > 0
+
+
+def test_a_ringing_wall_load_is_left_out_of_the_extrapolation(tmp_path):
+    """The finest level's wall load ringing at the end at 1 MN, above RINGING_LIMIT of its
+    6e5 N peak: its load frequency is not extrapolated (the first-order Richardson on the two
+    others, exact for f = 13 − 2 dx), its displacement is."""
+    levels = ((6.0, 12.3, 13 - 2 * 5 / 6), (8.0, 12.5, 13 - 2 * 5 / 8), (10.0, 12.6, 11.0))
+    for rdx, fu, fl in levels:
+        _write_run(study.folder(tmp_path, rdx, 768), rdx, fu, fl, 1e6 if rdx == 10 else 1e4)
+    args = ["--out", str(tmp_path), "--radius-cells", "6,8,10", "--elements", "768",
+            "--reference-elements", ""]  # fmt: skip
+    assert study.main(args) == 0
+    data = json.loads((tmp_path / f"{study.NAME}.json").read_text())
+    assert data["rows"][2]["ringing_over_peak_load"] > study.RINGING_LIMIT, data["rows"][2]
+    load = data["extrapolation"]["load"]
+    assert abs(load["richardson_p1_Hz"] - 13.0) < 2e-3 and load["order"] is None, load
+    assert data["extrapolation"]["displacement"]["order"] is not None, data["extrapolation"]
