@@ -44,11 +44,10 @@ on a fine shell is itself 3.1 % below the code). As the liquid's spacing is refi
 (`fsi.studies.cylinder_flexible_refinement`) the wall load's frequency rises: 12.67 Hz at
 R/dx = 8, 12.71 Hz at R/dx = 10 (−0.8 % against the potential flow, −4.5 % against the
 code; u_c 12.70 Hz at R/dx = 12, where the load rings); on 1564 cells 12.44 Hz at R/dx = 6
-and 12.72 Hz at R/dx = 10. Peaks over the
-pulse and the first free period against the code's rigid impulsive pressure times S(t): wall
-load 0.88, overturning moment of the wall pressure 1.04, cos θ hoop force at z = 2 m 0.91
-(3.0 MPa of hoop stress against the code's 3.3 MPa, on 30.3 MPa at rest, the membrane
-p R/t 29.4 MPa: +3.1 %).
+and 12.72 Hz at R/dx = 10. Peaks over the pulse and the first free period against the
+code's rigid impulsive pressure times S(t): wall load 0.88, overturning moment of the wall
+pressure 1.04, cos θ hoop force at z = 2 m 0.91 (3.0 MPa of hoop stress against the code's
+3.3 MPa, on 30.3 MPa at rest, the membrane p R/t 29.4 MPa: +3.1 %).
 
 Measured: the cos θ coefficient u_c = (1/π) ∫ u_r cos θ dθ of the wall's radial displacement
 at the surface level z = H (96 points around, `Rings`; the two points θ = 0, π would add the
