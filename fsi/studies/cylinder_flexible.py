@@ -37,28 +37,34 @@ fitted frequencies agree to 0.1 %).
 
 Measured (R/dx = 6, 1330 + 1676 particles, 48 x 16 quadratic cells graded 10:1, 19008 dofs,
 c0 = 1480 m/s, Δt_s = 2e-5 s, 0.1 g pulse, 0.3 s; `benchmarks/results/cylinder_flexible`):
-the free vibration of u_c at 12.28 Hz (damping 4.9 %), of the wall load at 12.50 Hz, against
-the potential flow's 12.81 Hz at c0 (−4.1 %, −2.4 %; 12.88 Hz incompressible) and the code's
-13.30 Hz (−7.7 %; the potential flow itself is 3.7 % below the code on this mesh). Peaks over
-the pulse and the first free period against the code's rigid impulsive pressure times S(t):
-wall load 0.88, overturning moment of the wall pressure 1.04, cos θ hoop force at z = 2 m
-0.91 (3.0 MPa of hoop stress against the code's 3.3 MPa, on 30.3 MPa at rest, the membrane
-p R/t 29.4 MPa: +3.1 %).
+the free vibration of u_c at 12.50 Hz (damping 2.8 %), of the wall load at 12.50 Hz, against
+the potential flow's 12.81 Hz at c0 on this mesh (−2.4 %; 12.89 Hz on 3100 cells and more,
+12.88 Hz incompressible on this one) and the code's 13.30 Hz (−6.0 %; the potential flow
+on a fine shell is itself 3.1 % below the code). As the liquid's spacing is refined
+(`fsi.studies.cylinder_flexible_refinement`) the wall load's frequency rises: 12.67 Hz at
+R/dx = 8, 12.71 Hz at R/dx = 10 (−0.8 % against the potential flow, −4.5 % against the
+code; u_c 12.70 Hz at R/dx = 12, where the load rings); on 1564 cells 12.44 Hz at R/dx = 6
+and 12.72 Hz at R/dx = 10. Peaks over the pulse and the first free period against the
+code's rigid impulsive pressure times S(t): wall load 0.88, overturning moment of the wall
+pressure 1.04, cos θ hoop force at z = 2 m 0.91 (3.0 MPa of hoop stress against the code's
+3.3 MPa, on 30.3 MPa at rest, the membrane p R/t 29.4 MPa: +3.1 %).
 
-Measured: the cos θ part u_c = (u_x(R, 0, z) + u_x(−R, 0, z))/2 of the wall's radial
-displacement at the surface level z = H, from which the free vibration's frequency is fitted
-(low-passed at 25 Hz, zero phase: the liquid's higher acoustic modes ring above it; then a
-damped cosine plus a linear drift, for the slow sloshing, least squares over the free part);
-the liquid's load on the wall along x (base shear of the wall) and its overturning moment about
-the base; the hoop force's cos θ part at θ = π (the wall that pushes the liquid), averaged
-over the band |z − 2 m| < dx/2, less its value at rest, and its mean at rest against the
-membrane ρ g (H − z) R (hoop stress N/t). The code's counterparts (EN 1998-4 A.3.2.2,
-Malhotra et al. 2000): the rigid tank's impulsive pressure C_i(1, ζ) ρ H cos θ (eq. A.2)
-times the pseudo-acceleration S(t) of the impulsive mode (an undamped oscillator at the
-reference frequency under the pulse):
-base shear m_i S(t), overturning moment of the wall pressure I_w S(t),
-I_w = π ρ R H³ ∫ C_i(1, ζ) ζ dζ, hoop force C_i(1, ζ) ρ H R S(t); their peaks compared over
-the pulse and the first free period.
+Measured: the cos θ coefficient u_c = (1/π) ∫ u_r cos θ dθ of the wall's radial displacement
+at the surface level z = H (96 points around, `Rings`; the two points θ = 0, π would add the
+odd orders n ≥ 3, the free top's ovalling of a few Hz that the particles' lattice excites, at
+R/dx = 8 2.5 mm against the impulsive mode's 0.2 mm), and the liquid's load F_x on the wall
+(the base shear of the wall, which only the cos θ order carries): the free vibration's
+frequency is fitted on each (low-passed at 25 Hz, zero phase: the liquid's higher acoustic
+modes ring above it; then a damped cosine plus a linear drift, for the slow sloshing, least
+squares over the free part). Also the overturning moment of the load about the base, and the
+hoop force's cos θ part at θ = π (the wall that pushes the liquid), averaged over the band
+|z − 2 m| < dx/2, less its value at rest, and its mean at rest against the membrane
+ρ g (H − z) R (hoop stress N/t). The code's counterparts (EN 1998-4 A.3.2.2, Malhotra et al.
+2000): the rigid tank's impulsive pressure C_i(1, ζ) ρ H cos θ (eq. A.2) times the
+pseudo-acceleration S(t) of the impulsive mode (an undamped oscillator at the reference
+frequency under the pulse): base shear m_i S(t), overturning moment of the wall pressure
+I_w S(t), I_w = π ρ R H³ ∫ C_i(1, ζ) ζ dζ, hoop force C_i(1, ζ) ρ H R S(t); their peaks
+compared over the pulse and the first free period.
 
 Writes cylinder_flexible.json, cylinder_flexible.csv (the histories) and cylinder_flexible.png
 into ``--out``.
@@ -69,6 +75,7 @@ into ``--out``.
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import dataclass
 
@@ -82,6 +89,9 @@ from fsi.studies.common import study_parser
 RHO, G = 1000.0, 9.81
 PULSE_STEP = 5e-4  # [s] the pulse's samples
 Z_HOOP = 2.0  # [m] the hoop force's height
+#: points around each ring of the wall where its radial displacement's cos θ coefficient is
+#: taken (`cos_theta_part`: the orders N ± 1 alias onto it, far above the shell's)
+RING_POINTS = 96
 
 
 def pulse(a0: float, length: float, duration: float) -> tuple[np.ndarray, np.ndarray]:
@@ -91,16 +101,50 @@ def pulse(a0: float, length: float, duration: float) -> tuple[np.ndarray, np.nda
     return sin2_pulse(a0, length, duration, PULSE_STEP)
 
 
+class Rings:
+    """The cos θ coefficient of the wall's radial displacement around rings of the wall
+    (heights ``levels``), each of n points evenly around the mid-surface, bound to the shell
+    (`fsi.structure.binding`: one sparse product a sample)."""
+
+    def __init__(self, part, levels, n: int = RING_POINTS):
+        from fsi.structure.binding import bind
+
+        xg = part.model.mesh.geometry.x
+        rm = float(np.mean(np.hypot(xg[:, 0], xg[:, 1])))
+        self.theta = 2 * math.pi * np.arange(n) / n
+        c, s = rm * np.cos(self.theta), rm * np.sin(self.theta)
+        pts = np.vstack([np.column_stack([c, s, np.full(n, z)]) for z in levels])
+        self.part, self.binding = part, bind(part, pts, offset=0.0)
+
+    def __call__(self, d: np.ndarray) -> list[float]:
+        """The coefficients a1 of each ring for the part's displacement array ``d``."""
+        from fsi.structure.binding import surface_state
+
+        u = surface_state(self.part, self.binding, (d, None))[0] - self.binding.x0
+        return [cos_theta_part(self.theta, w) for w in np.split(u, len(u) // len(self.theta))]
+
+
+def cos_theta_part(theta: np.ndarray, u: np.ndarray) -> float:
+    """The cos θ Fourier coefficient a1 = (1/π) ∫ u_r cos θ dθ of the radial displacement
+    u_r = u·(cos θ, sin θ, 0) from the displacement vectors u (n,3) at n points evenly around
+    (the trapezoidal rule, exact for the orders below n − 1). Two points, (u_r(0) − u_r(π))/2,
+    would add every odd order n ≥ 3: the ovalling of the free top that the particles' lattice
+    excites (a few Hz, larger than the impulsive mode's cos θ at z = H from R/dx = 8)."""
+    ur = u[:, 0] * np.cos(theta) + u[:, 1] * np.sin(theta)
+    return float(2.0 / len(theta) * np.sum(ur * np.cos(theta)))
+
+
 @dataclass
 class WallHistory:
-    """The wall's quantities of the coupled model (a quantity to record): the radial
-    displacement at θ = 0 and π at the liquid's level and the wall's top, the liquid's load F_x
+    """The wall's quantities of the coupled model (a quantity to record): u_x at θ = 0 and π
+    at the liquid's level and the wall's top, the liquid's load F_x
     on the wall, its overturning moment about the base (load = "pressure": −∫ p e3_x z dA;
     "particle_force": Σ z F_x over the wall particles, the load the wall takes), and the hoop
     force N_θ(θ) ≈ N0 + N1 cos θ about Z_HOOP: its mean N0 and cos θ coefficient N1 over the
     band |z − Z_HOOP| < dx/2, the fluid's particle spacing (the particle forces are point
     loads a spacing apart, between which the local membrane force swings by tens of per cent:
-    −30 % at a point on 40 x 13 cells)."""
+    −30 % at a point on 40 x 13 cells), and the cos θ coefficient of the radial displacement
+    at the liquid's level and the top (`Rings`)."""
 
     def __call__(self, model) -> list:
         import ufl
@@ -121,12 +165,14 @@ class WallHistory:
             dx = ufl.dx(domain=m.mesh, metadata={"quadrature_degree": 2 * m.degree + 2})
             self._hoop = [fem.form(hoop * band * dx), fem.form(hoop * cos * band * dx)]
             self._norm = [fem.assemble_scalar(fem.form(w * band * dx)) for w in (1.0, cos * cos)]
+            self._rings = Rings(part, (C["H"], C["height"]))
         part.integrator.d.copy(self._d.vector)
         self._d.x.scatter_forward()
         rm = C["R"] + C["t"] / 2
         pts = np.array([[rm, 0, C["H"]], [-rm, 0, C["H"]], [rm, 0, C["height"]],
                         [-rm, 0, C["height"]]])  # fmt: skip
         u = m.deflection(self._d, pts)
+        ring_cos = self._rings(self._d.x.array)
         hoop = [fem.assemble_scalar(f) / n for f, n in zip(self._hoop, self._norm, strict=True)]
         if pressure:
             fx = float(model.scheme.forces()["wall"]["integral"][0])
@@ -135,7 +181,7 @@ class WallHistory:
             fluid, ids = model.fluid.fluid, model.scheme.wet[0].ids
             f, xp = fluid.wall_forces(ids), fluid.wall_positions(ids)[0]
             fx, my = float(f[:, 0].sum()), float(xp[:, 2] @ f[:, 0])
-        return [*u[:, 0].tolist(), fx, my, *hoop]
+        return [*u[:, 0].tolist(), fx, my, *hoop, *ring_cos]
 
 
 def run(args, record) -> dict:
@@ -151,14 +197,16 @@ def run(args, record) -> dict:
         newmark_gamma=args.newmark_gamma,
         excitation={"kind": "record", "record": str(record), "direction": "x"},
     )  # fmt: skip
-    t0 = time.perf_counter()
+    load = [os.getloadavg()[0]]
+    t0, c0 = time.perf_counter(), time.process_time()
     model = CoupledModel(scene)
-    setup = time.perf_counter() - t0
+    setup, setup_cpu = time.perf_counter() - t0, time.process_time() - c0
     every = max(1, int(round(args.sample / args.time_step)))
     history = Recorder("wall", WallHistory(), every=every)
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.process_time()
     drive(model, scene, None, observers=[history])
-    wall = time.perf_counter() - t1
+    wall, cpu = time.perf_counter() - t1, time.process_time() - c1
+    load.append(os.getloadavg()[0])
     f = model.fluid.fluid
     m = model.scheme.structure.parts[0].model
     rows = np.column_stack([history.t, np.array(history.values)])
@@ -168,6 +216,9 @@ def run(args, record) -> dict:
         "dofs": int(m.num_dofs()),
         "setup_s": setup,
         "wall_s": wall,
+        "setup_cpu_s": setup_cpu,
+        "cpu_s": cpu,
+        "load": load,
         "model": m,
     }
 
@@ -298,8 +349,10 @@ def main(argv: list[str] | None = None) -> int:
         res = run(args, record)
     rows = res["rows"]
     t = rows[:, 0]
-    u_c = 0.5 * (rows[:, 1] + rows[:, 2])  # cos θ part at z = H
-    u_top = 0.5 * (rows[:, 3] + rows[:, 4])
+    if rows.shape[1] > 9:  # the cos θ coefficients around the rings at z = H and the top
+        u_c, u_top = rows[:, 9], rows[:, 10]
+    else:  # a history recorded with the two points only (`cos_theta_part`: odd orders in)
+        u_c, u_top = 0.5 * (rows[:, 1] + rows[:, 2]), 0.5 * (rows[:, 3] + rows[:, 4])
     fit = free_frequency(t, u_c, args.pulse + 0.01, LOW_PASS)
     fit["unfiltered"] = free_frequency(t, u_c, args.pulse + 0.01)
     fit["wall_load_Fx"] = free_frequency(t, rows[:, 5], args.pulse + 0.01, LOW_PASS)
@@ -338,12 +391,17 @@ def main(argv: list[str] | None = None) -> int:
         "pulse": {"T_p": args.pulse, "a0_g": args.amplitude_g},
         "particles": res["particles"],
         "shell_dofs": res["dofs"],
+        "shell_cells": res["model"].mesh.topology.index_map(2).size_local,
         "setup_s": res["setup_s"],
         "run_s": res["wall_s"],
+        "setup_cpu_s": res["setup_cpu_s"],
+        "run_cpu_s": res["cpu_s"],
+        "load_average": res["load"],
         "fit": fit,
         "references_Hz": ref,
         "frequency_error": err,
         "peaks": peaks,
+        "displacement_measure": "ring" if rows.shape[1] > 9 else "two points",
         "static_hoop_at_z": {"z": Z_HOOP, "coupled": float(rows[0, 7]), "membrane": static_hoop()},
         "hoop_stress_MPa": {
             "z": Z_HOOP,
@@ -353,9 +411,9 @@ def main(argv: list[str] | None = None) -> int:
         },
     }
     write_json(args.out / "cylinder_flexible.json", out)
-    header = ["t", "ux_R_H", "ux_-R_H", "ux_R_top", "ux_-R_top", "Fx_wall", "My_wall",
-              "N_theta_mean_2m", "N_theta_cos_2m", "code_shear", "code_moment",
-              "code_hoop"]  # fmt: skip
+    names = ["t", "ux_R_H", "ux_-R_H", "ux_R_top", "ux_-R_top", "Fx_wall", "My_wall",
+             "N_theta_mean_2m", "N_theta_cos_2m", "ur_cos_H", "ur_cos_top"]  # fmt: skip
+    header = names[: rows.shape[1]] + ["code_shear", "code_moment", "code_hoop"]
     table = np.column_stack([rows, code["shear"], code["moment"], code["hoop"]])
     write_csv(args.out / "cylinder_flexible.csv", table.tolist(), header)
     print(f"flexible cylinder R = {C['R']} m, H = {C['H']} m, t = {1e3 * C['t']:.0f} mm, R/dx = "
@@ -394,11 +452,14 @@ def _saved(args) -> dict:
     )  # fmt: skip
     model = wall_part(scene.walls[0], scene, "reduced", fake_fluid=True).model
     return {
-        "rows": table[:, :9],
+        "rows": table[:, : table.shape[1] - 3],  # less the code's three columns
         "particles": old["particles"],
         "dofs": old["shell_dofs"],
         "setup_s": old["setup_s"],
         "wall_s": old["run_s"],
+        "setup_cpu_s": old.get("setup_cpu_s"),
+        "cpu_s": old.get("run_cpu_s"),
+        "load": old.get("load_average"),
         "model": model,
     }
 
