@@ -7,7 +7,13 @@ memory channel, and then no code reaches 2x. Two kernels measure the ceiling wit
 `prange` exactly as the fluid's loops use it:
 
 - ``compute``: per element a chain of 256 dependent multiply-adds on registers (no memory
-  traffic): the ceiling for arithmetic;
+  traffic): the ceiling for arithmetic that waits on its own results (latency bound: two SMT
+  siblings interleave such chains in each other's idle cycles and still reach about 2x);
+- ``throughput``: independent multiply-adds over an array that stays in L1, vectorised (the
+  floating-point units kept busy every cycle, as the pair loop's arithmetic is): two SMT
+  siblings share those units and reach well below 2x, two cores 2x;
+- ``gather``: loads at random indices into a 4 MiB table (the pair loop's reads of its
+  partners' positions and velocities, in L2/L3) with a few operations on each;
 - ``stream``: the sum of a 128 MiB array, chunk by chunk (memory bandwidth bound): the ceiling
   for a loop that streams its data.
 
@@ -20,6 +26,7 @@ median ratio printed; JSON into ``--out``.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import time
 from pathlib import Path
@@ -41,6 +48,25 @@ def compute(x, out):
         for _ in range(256):
             b = b * a + 1e-3  # a dependent chain: latency bound, in registers
         out[i] = b
+
+
+@njit(parallel=True, cache=True, fastmath=True)
+def throughput(x, out):
+    n = 1024  # 8 KiB a block of each array: in L1
+    for c in prange(x.shape[0] // n):
+        lo = c * n
+        for _ in range(64):
+            for i in range(lo, lo + n):  # independent across i: vectorised
+                out[i] = out[i] * x[i] + 1e-3
+
+
+@njit(parallel=True, cache=True, fastmath=True)
+def gather(table, index, out):
+    for i in prange(index.shape[0]):
+        j = index[i]
+        a = table[j, 0] - table[j, 1]
+        b = table[j, 2] * table[j, 3]
+        out[i] = math.sqrt(a * a + b * b + 1.0)
 
 
 @njit(parallel=True, cache=True)
@@ -73,7 +99,16 @@ def main(argv=None) -> dict:
     x = rng.uniform(0.5, 0.999, 1 << 20)
     y = np.empty_like(x)
     big = rng.random(16 << 20)  # 128 MiB
-    kernels = {"compute": lambda: compute(x, y), "stream": lambda: stream(big)}
+    z = np.ones_like(x)
+    table = rng.random((1 << 17, 4))  # 4 MiB
+    index = rng.integers(0, len(table), 1 << 22)
+    w = np.empty(len(index))
+    kernels = {
+        "compute": lambda: compute(x, y),
+        "throughput": lambda: throughput(x, z),
+        "gather": lambda: gather(table, index, w),
+        "stream": lambda: stream(big),
+    }
     result = {"load_before": os.getloadavg()[0], "kernels": {}}
     for name, fn in kernels.items():
         ratios, t1s, t2s = [], [], []
