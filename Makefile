@@ -10,13 +10,13 @@ setup:
 demo: setup
 	$(PY) -m fsi.cli run scenes/rigid_tank.toml --out runs/rigid_tank --force
 
-# the tests run on every core (pytest-xdist): the fast tier each file in one worker (its module
-# fixtures once), the slow tier test by test (a few long tests share a file)
+# the fast tier runs on every core (pytest-xdist), each file in one worker (its module fixtures
+# once); the slow tier in one process: its long runs use every core through Numba's threads
 test: setup
 	$(PY) -m pytest -q -n auto --dist loadfile -m "not slow"
 
 test-slow: setup
-	$(PY) -m pytest -q -n auto --dist load -m slow
+	$(PY) -m pytest -q -m slow
 
 lint: setup
 	.venv/bin/ruff check . && .venv/bin/ruff format --check .
