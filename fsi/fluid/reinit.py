@@ -89,7 +89,10 @@ def invert_small(a, inv):
     return norm * ninv
 
 
-@njit(cache=True, inline="always")
+# Compiled on its own (as `_mls_one`) and inlined by LLVM: inlined in Numba's IR instead
+# (inline="always") into the two parallel loops it took 46 s and 22 s to compile against 5 s
+# and 8 s, for the same results to the bit and the same speed.
+@njit(cache=True)
 def fluid_sums(a, pos, rho, mass, kind, nbr, count, h, kid, dim, moments, mat, mp):
     """The one traversal of a's fluid neighbours b (self included, W_ab > 0) shared by Shepard
     and MLS: returns (Σ m_b W_ab, Σ V_b W_ab, their number); with ``moments`` it also sets
@@ -196,7 +199,7 @@ def mls_density(pos, rho, mass, kind, nbr, count, h, kid, dim, out):
     return fell.sum()
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _mls_one(a, pos, rho, mass, kind, nbr, count, h, kid, dim, mat, inv, mp, out):
     """`mls_density` of particle a into out[a]; returns 1 where it fell back to Shepard.
 
