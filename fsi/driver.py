@@ -210,7 +210,7 @@ class CoupledModel:
         both = [wp.name for wp in scene.wet_parts]  # wet on both faces (fsi.coupling.transfer)
         self.scheme = CoupledScheme(
             self.fluid.fluid, structure, sides + both, scene.coupling, both=both,
-            h=scene.derived.h, spacing=scene.fluid.numerics.spacing, joins=joins,
+            spacing=scene.fluid.numerics.spacing, joins=joins,
         )  # fmt: skip
         self.structure = StructureModel(
             scene, structure, initial=lambda _: self.scheme.initialise()

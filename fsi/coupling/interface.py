@@ -43,11 +43,11 @@ class Fluid(Protocol):
     def set_wall_motion(self, indices, positions, velocities) -> None:
         """Move those particles (held until set again): eq. (25)."""
 
-    def sample_pressure(self, points, radius=None, order=None, shift=None) -> np.ndarray:
+    def sample_pressure(self, points, radius=None, order=None, planes=None) -> np.ndarray:
         """Pressure at points from the fluid particles within ``radius`` (default 2h): eq. (27);
-        ``order`` as `fsi.coupling.transfer.PRESSURE_ORDER`; ``shift`` (M, 3): the average
-        about each point carried along the body-force gradient to the point + shift (a wet
-        face's pressure from a sample standing off it)."""
+        ``order`` as `fsi.coupling.transfer.PRESSURE_ORDER`; ``planes`` (M, 6): each point's
+        average over the particles on the positive side of its plane (point, normal) only (a
+        face of a part wet on both faces; a zero normal cuts nothing)."""
 
     def wall_forces(self, ids) -> np.ndarray:
         """Force (M, 3) of the fluid on each of those particles (load = "particle_force")."""

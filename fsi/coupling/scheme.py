@@ -105,14 +105,12 @@ class CoupledScheme:
     """The coupled fluid + structure of a scene; `step` advances one structure step."""
 
     def __init__(
-        self, fluid: Fluid, structure: Structure, sides, config, both=(), h=0.0, spacing=None,
-        joins=None,
-    ):  # fmt: skip
+        self, fluid: Fluid, structure: Structure, sides, config, both=(), spacing=None, joins=None
+    ):
         """``sides``: the wet parts by name (a tank side, or a [[wet_part]]); ``both``: those of
-        them wet on both faces, loaded by the pressure jump and sampled off their faces by a
-        distance set by the smoothing length ``h``, their thickness and the particle spacing
-        (`transfer.WetSide.build`); ``spacing``: the particle spacing, also the side of the
-        wall patch each particle stands for under load = "particle_force";
+        them wet on both faces, loaded by the pressure jump, each face sampled on it from its
+        own side's liquid (`transfer.WetSide.planes`); ``spacing``: the particle spacing, the
+        side of the wall patch each particle stands for under load = "particle_force";
         ``joins``: {part: the fluid's tank sides it carries} for a part that carries several
         (a cylinder tank's wall and bottom)."""
         joins = joins or {}
@@ -127,8 +125,8 @@ class CoupledScheme:
         t0 = time.perf_counter()
         patch = spacing if config.load == "particle_force" else None
         self.wet = [
-            WetSide.build(fluid, structure, s, 2 if s in both else 1, h, patch,
-                          fluid_sides=joins.get(s, ()), spacing=spacing or 0.0) for s in sides
+            WetSide.build(fluid, structure, s, 2 if s in both else 1, patch,
+                          fluid_sides=joins.get(s, ())) for s in sides
         ]  # fmt: skip
         self._p_last, self._ref = {}, {}
         self.timers["transfer"] += time.perf_counter() - t0
@@ -151,8 +149,8 @@ class CoupledScheme:
         "pressure"; {side: the wet-face points}), or the fluid's force on each wall particle
         (load = "particle_force")."""
         if self.config.load == "pressure":
-            shifts = {w.side: w.face_shift(points[w.side]) for w in self.wet}
-            p = pressures_from_fluid(fluid, points, self.order, shifts)
+            planes = {w.side: w.planes(points[w.side]) for w in self.wet}
+            p = pressures_from_fluid(fluid, points, self.order, planes)
             return {w.side: w.load(p[w.side]) for w in self.wet}
         return {w.side: fluid.wall_forces(w.ids) for w in self.wet}
 

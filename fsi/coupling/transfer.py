@@ -43,68 +43,79 @@ assembles the nodal forces f = −Q·P, Q = ∫ Nᵀ n N dA (`fsi.structure.load
 
 Parts wet on both faces (a scene's [[wet_part]]: a gate, a baffle). The boundary particles fill
 the part's thickness and bind to its mid-line with signed distances −t/2 ≤ d ≤ t/2, so both
-faces follow the same beam. The pressure is sampled at two points per pressure dof, one in
-front of each face, at ±(t/2 + s) along n0, and the part takes the jump P = p⁺ − p⁻ (eqs. 26–28
-on each face: the load −Q·p⁺ of the "+" face plus +Q·p⁻ of the other, whose outward normal is
-−n0). The sample stands s = clip(2h + Δ/2 − t, 0, h) off its face: on the face where the part
-is thick enough, t ≥ 2h + Δ/2, and otherwise just far enough that the far face's liquid (its
-first layer Δ/2 behind its face) lies a spacing beyond the kernel support, t + s + Δ/2 ≥
-2h + Δ, or at most h, which keeps it beyond 2h whenever t ≥ h (`fsi check`). Closer, a liquid
-particle of the far side enters the normalised average with the full weight of its pressure:
-measured on the Antoci gate at Δ = 2 mm, t = 5 mm, 2h = 6 mm sampled on the face, the jump
-collapses as the gate opens and it swings back shut; on the weir of scenes/gate_3d.toml at
-Δ = 10 mm sampled s = 2h − t = 10 mm off (a margin of Δ/2), its mean jump over 0.3–0.6 s reads
-8.6 % low (moment −1.3 %: the deficit near the floor), at s = h (a spacing) −0.75 %. As near
-the face as that allows, because a sample standing off the face reads the liquid's answer to
-the part's motion late (below). The sample, the body-force-corrected average about its point,
-is carried back to its face along that gradient: P + ρ0 b·σ with σ = ∓s n the step back along
-the fibre's current direction (`WetSide.face_shift`, `fsi.fluid.probes.interpolate`). Without
-it a liquid at rest in a tank accelerated along n0, or about a part inclined under gravity
-(b·n ≠ 0), would load the part with the jump ρ0 |b·n| (t + 2s), not the ρ0 |b·n| t of the
-volume it displaces (the buoyancy; 2.5 times it at t = 2 cm, s = 1.5 cm); a vertical part under
-gravity alone is not changed.
+faces follow the same beam. The pressure is sampled at two points per pressure dof, one on each
+face, at ±t/2 along n0, and the part takes the jump P = p⁺ − p⁻ (eqs. 26–28 on each face: the
+load −Q·p⁺ of the "+" face plus +Q·p⁻ of the other, whose outward normal is −n0). Each face's
+sample is the body-corrected average of eq. (27) about its point over its own side's liquid
+only: particle b counts where (r_b − m)·n ≥ 0, m = (x⁺ + x⁻)/2 the current mid-surface point
+of the sample's fibre and n = ±(x⁺ − x⁻)/|x⁺ − x⁻| its current direction towards the face
+(`WetSide.planes`, `fsi.fluid.probes.interpolate`). Uncut, the support 2h about a point on
+one face reaches the far face's liquid (its first layer Δ/2 behind that face, t + Δ/2 away)
+wherever t < 2h + Δ/2 — the Antoci gate at Δ = 2 mm (t = 5 mm, 2h = 6 mm), the plate of
+scenes/gate_3d.toml at Δ = 10 mm (20 mm against 35 mm) — and a far particle enters the
+normalised average with the full weight of its pressure: a face whose own side is dry reads
+the other face's pressure in full (tests/fluid/test_probes.py). The cut is the mid-surface,
+not the far face: the part's own particles are boundary particles and enter neither sum, so
+the two planes differ only for liquid within the part's thickness — a far-side particle
+pressed in among the part's particles at an impact, which the mid-surface keeps out unless it
+crossed the part's middle, and the liquid beyond a free edge (the top of a submerged plate,
+its free sides), which the mid-surface shares out, each particle to one face, where the far
+face's plane would count it on both. A sample on its face reads the liquid's answer to the
+part's motion when it happens, not s/c0 later as a sample standing s off the face would (the
+lag feeds a vibration, below), and its body-corrected average is exact at rest: a liquid at
+rest about a part inclined under gravity, or in a tank accelerated along n0, loads it with the
+ρ0 |b·n| t of the volume it displaces (the buoyancy; a sample s off each face would read
+ρ0 |b·n| (t + 2s)). Measured on the weir of scenes/gate_3d.toml at Δ = 10 mm, its mean jump over
+0.3–0.6 s: −1.46 % (moment −0.67 %, tip +0.21 %), where uncut samples standing s = 2h − t off
+the faces read −8.6 % (a margin of Δ/2 from the far face's liquid) and s = h off −0.75 %.
 Each face's sample is clipped at zero before the difference, as for a wall.
 
 A 3D part (the flat plate of `fsi.structure.wet_parts`) takes the jump the same way: the Q1
-pressure dofs of its mid-surface are sampled at ±(t/2 + s) along n0 and the load is
-f = −Q·(p⁺ − p⁻) over the mid-surface; a dry sample (no liquid within 2h) reads 0, so a plate
-wet on one face takes that face's pressure alone. The load covers the whole mid-surface, so the
-tank's particles in the plate's shadow (`fsi.fluid.wet_parts`) carry none of it. Staggered, the
-pressure's answer to the plate's own motion — the acoustic load ρf c0 v on each wet face —
-reaches the plate a step late, and the group ρf c0 Δt_s / (ρs t) decides its stability (van
-Brummelen 2009: for a compressible fluid the added mass of a step grows with Δt). A sample
-standing off the face adds a lag of its own: the liquid's answer to the face's motion reaches it
-s/c0 later (ω s/c0 = 50° at 200 Hz for s = 7.5 mm), and once that and the step's lag add up to a
-quarter period the acoustic load feeds the vibration instead of damping it. Measured on the
-plate of scenes/gate_3d.toml through the surface wet on both faces (ρs t = 20 kg/m²,
-c0 = 10.85 m/s) at Δ = 5 mm, Δt_s = 0.5 ms (group 0.27), β = 1e-4 s (below): sampled
-s = h = 7.5 mm off its faces, its net load grew at 200 Hz (10 steps a period), its part above
-100 Hz 0.024, 0.041, 1.6 and 4.1 N rms in the successive 0.1 s from t = 0, the samples
-0.02–0.08 m deep ±400 Pa about hydrostatics by 0.25–0.3 s, the tip ±0.3 mm by 0.4 s, while the
-liquid's level at the faces stayed within 1.3 mm of rest and the particle force at rest (its
-mean net force +0.5 % of one face's): not the samples at the free surface, the compartments'
-sloshing (2.1 and 2.7 Hz) or the 6 Hz first mode. Sampled on its faces (s = 0): 0.001–0.0025 N,
-the tip within 0.004 mm, and over 0.3–0.6 s the net force −0.04 % of one face's, the tip −0.05 %
-of the one-sided deflection (fsi/studies/wet_part_3d.py). The 2D strip of the same section
+pressure dofs of its mid-surface are sampled on its faces, at ±t/2 along n0, each over its own
+side's liquid, and the load is f = −Q·(p⁺ − p⁻) over the mid-surface; a dry sample (no liquid
+within 2h on its side) reads 0, so a plate wet on one face takes that face's pressure alone.
+The load covers the whole mid-surface, so the tank's particles in the plate's shadow
+(`fsi.fluid.wet_parts`) carry none of it. Staggered, the pressure's answer to the plate's own
+motion — the acoustic load ρf c0 v on each wet face — reaches the plate a step late, and the
+group ρf c0 Δt_s / (ρs t) decides its stability (van Brummelen 2009: for a compressible fluid
+the added mass of a step grows with Δt). A sample standing off the face adds a lag of its own:
+the liquid's answer to the face's motion reaches it s/c0 later (ω s/c0 = 50° at 200 Hz for
+s = 7.5 mm), and once that and the step's lag add up to a quarter period the acoustic load
+feeds the vibration instead of damping it. Measured on the plate of scenes/gate_3d.toml through
+the surface wet on both faces (ρs t = 20 kg/m², c0 = 10.85 m/s) at Δ = 5 mm, Δt_s = 0.5 ms
+(group 0.27), β = 1e-4 s (below), its net load's part above 100 Hz in rms over successive
+0.1 s (fsi/studies/wet_part_3d.py): sampled s = h = 7.5 mm off its faces, it grew at 200 Hz
+(10 steps a period), 0.024, 0.041, 1.6 and 4.1 N from t = 0, the samples 0.02–0.08 m deep
+±400 Pa about hydrostatics by 0.25–0.3 s, the tip ±0.3 mm by 0.4 s, while the liquid's level
+at the faces stayed within 1.3 mm of rest and the particle force at rest (its mean net force
++0.5 % of one face's): not the samples at the free surface, the compartments' sloshing (2.1 and
+2.7 Hz) or the 6 Hz first mode. Sampled on its faces: 0.001–0.0025 N over 0.6 s, the tip within
+0.004 mm, the net force over 0.3–0.6 s −0.04 % of one face's. The 2D strip of the same section
 (tests/coupling/test_wet_parts.py) sways the same way at s = h, 3.5 % of one face's load rms
 over 0.4–0.6 s, the jump doing +1446 µJ/m of work on it there, all but 1 % above 100 Hz; at
 s = h/2 and 0 it is at rest, 0.54 and 0.52 % (the particle force's 0.55 %), +1.4 and +1.6 µJ/m
-of work, +0.2 and −0.1 above 100 Hz, and at s = 0 also at Δt_s = 1 ms undamped (0.81 %). Where
-the part is too thin to be sampled on its faces the lag stays: at Δ = 10 mm (s = h = 15 mm) the
-plate wet on both faces is at rest at Δt_s = 0.5 ms (its net load −0.0002 N over 0.3–0.6 s), but
-at 0.8, 0.95 and 1 ms (group 0.43, 0.52, 0.54) both faces' pressures and their jump grow (at
-1 ms the tip leans 1 mm, half the one-sided deflection, by 0.6 s; the 2D strip, undamped, 34 N/m
-rms above 100 Hz, half a face's load), where the particle force is stable at 1 ms. Sampled on
-its faces the step's own lag remains (Δ = 5 mm, β = 1e-4 s, the plate's net load above 100 Hz,
-rms over successive 0.1 s): at 1 ms (group 0.54) it grew from 0.02 to 0.47 N over 0.6 s at
-190–220 Hz (0.62 N undamped); at 0.5 ms (0.27) slowly, from 0.0025 N at 0.3 s to 0.026 N at 1 s
-(0.37 % of one face's load; the tip's part above 100 Hz 1e-5 to 1.3e-4 mm); at 0.25 ms (0.135)
-it levelled off at 0.001 N from 0.5 s to 1 s. The particle force at the scene's 1 ms grows there
-too, from 0.0016 N at 0.2 s to 0.21 N at 0.6 s at 250 Hz (its tip's part above 100 Hz 0.0002 to
-0.004 mm); at 0.5 ms, undamped, it stays between 0.0004 and 0.006 N over 1 s. So `fsi check`
-accepts the jump on a 3D part only where each face is sampled on the face (t ≥ 2h + Δ/2) at a
-group of at most 0.14 (`fsi.scene.validation.JUMP_GROUP_3D`) and refuses it otherwise; the study
-(0.5 ms) and the tests run it past the check.
+of work, +0.2 and −0.1 above 100 Hz, and on its faces also at Δt_s = 1 ms (0.76 %).
+
+On the faces the step's own lag remains, and the kernel's reach adds to it: the one-sided
+average about a point on the face reads the liquid out to 2h from it, its weight's centroid 0.42
+h deep (Wendland's W over a half-space: 3 mm at Δ = 5 mm, 6 mm at 10 mm, 20° and 40° of a 200 Hz
+period at c0), so the coarser the spacing the later it reads the face's motion. At Δ = 5 mm (the
+plate's net load above 100 Hz, rms over successive 0.1 s): at 1 ms (group 0.54) it grew
+from 0.02 to 0.47 N over 0.6 s at 190–220 Hz; at 0.5 ms (0.27) slowly, from 0.0025 N at 0.3 s
+to 0.026 N at 1 s (0.37 % of one face's load); at 0.25 ms (0.135) it levelled off at 0.001 N
+over 0.5–1 s. At Δ = 10 mm, where the plate (20 mm) is thinner than 2h + Δ/2 = 35 mm, faster:
+at 1 ms from 0.018 N in the first 0.1 s to 13 N (1.8 times one face's load) by 0.3 s, its mean
+over 0.5–1 s −1.7 % of one face's, the tip −11 % of the one-sided deflection; at 0.5 ms
+from 0.0033 N to 0.082 N at 0.3–0.4 s, 0.7 N at 0.5–0.6 s and 5.6 N at 0.9–1 s (the same with
+the far face's liquid left in the average, 0.0032 to 0.44 N by 0.6 s; the 2D strip 0.046
+to 8.8 N/m, 10 % of one face's rms over 0.4–0.6 s, where s = h off its faces it stayed
+at 0.06–0.19 N/m and 0.40 %, the plate at 0.0006–0.008 N, which swayed at 0.8 ms and at Δ
+= 5 mm: a lag that happens to leave one spacing at rest); at 0.25 ms (0.136) between 0.0007 and
+0.013 N over 1 s (0.18 % of one face's load), the mean net force over 0.5–1 s −0.05 %, the tip
++0.12 % (the 2D strip 0.9 %). The particle force at the scene's 1 ms grows at Δ = 5 mm too,
+from 0.0016 N at 0.2 s to 0.21 N at 0.6 s at 250 Hz; at 0.5 ms, undamped, it stays between
+0.0004 and 0.006 N over 1 s. So `fsi check` accepts the jump on a 3D part at a group of at most
+0.14 (`fsi.scene.validation.JUMP_GROUP_3D`), whatever its thickness, and refuses it otherwise.
 
 The stiffness damping. Even at a stable step the jump sampled off the faces pumps the plate's
 unresolved modes, which no sampled pressure resolves: measured on the weir at Δ = 5 mm,
@@ -116,7 +127,7 @@ tip +23 % (at Δ = 10 mm +2.1 %); with stiffness-proportional Rayleigh damping �
 the damping takes out: undamped at 0.5 ms the weir reads −1.00 % (force) and −0.75 % (tip), as
 damped, and the plate wet on both faces −0.04 % of one face's load, its part above 100 Hz
 0.0028, 0.0044 and 0.0081 N rms over the successive 0.1 s from 0.3 s (damped 0.0025, 0.0045 and
-0.0079 N). The study runs the jump with both (0.5 ms, β = 1e-4 s). The shipped load is the
+0.0079 N). The study runs the jump with both (0.25 ms, β = 1e-4 s). The shipped load is the
 particle force, which gives the plate back what its particles give the liquid and needs no
 damping, and at Δ = 10 mm not the short step (at Δ = 5 mm it too grows at 1 ms, above).
 
@@ -163,7 +174,6 @@ class WetSide:
     particles: object  # Binding of the boundary particles
     pressure_points: object  # Binding of the pressure dofs (wet face; both faces: "+" then "−")
     faces: int = 1  # 2: wet on both faces, the load is the jump p⁺ − p⁻
-    standoff: float = 0.0  # s: how far each face's sample stands off its face (`build`)
 
     @classmethod
     def build(
@@ -172,43 +182,39 @@ class WetSide:
         structure: Structure,
         side: str,
         faces: int = 1,
-        h: float = 0.0,
         patch: float | None = None,
         fluid_sides: tuple = (),
-        spacing: float = 0.0,
     ) -> WetSide:
-        """``faces`` = 2: wet on both faces, each face sampled s = clip(2h + Δ/2 − t, 0, h)
-        off it into its liquid (``h`` the smoothing length, ``spacing`` Δ; module docstring);
-        ``patch``: each particle of a wall (``faces`` = 1) moves with, and loads, the square of
-        that side about its foot (the particle spacing, load = "particle_force");
-        ``fluid_sides``: the fluid's tank sides whose boundary particles the part carries, when
-        they are several (a cylinder tank's wall and bottom as one shell; default: ``side``
-        alone)."""
+        """``faces`` = 2: wet on both faces, each face sampled on it, one-sided (`planes`;
+        module docstring); ``patch``: each particle of a wall (``faces`` = 1) moves with, and
+        loads, the square of that side about its foot (the particle spacing, load =
+        "particle_force"); ``fluid_sides``: the fluid's tank sides whose boundary particles the
+        part carries, when they are several (a cylinder tank's wall and bottom as one shell;
+        default: ``side`` alone)."""
         ids = np.concatenate([fluid.wall_particles(s) for s in fluid_sides or (side,)])
         if len(ids) == 0:
             raise ValueError(f"the fluid has no boundary particles on side {side!r}")
         pos, _ = fluid.wall_positions(ids)
         face = structure.pressure_binding(side)
-        standoff = 0.0
-        if faces == 2:  # the same dofs on the mid-line, offset ±(t/2 + s) (module docstring)
+        if faces == 2:  # the same dofs on the mid-line, on the faces at ±t/2 (module docstring)
             mid = np.concatenate([face.xi, face.xi])
-            standoff = float(np.clip(2.0 * h + 0.5 * spacing - 2.0 * np.min(face.offset), 0.0, h))
-            off = face.offset + standoff
-            face = structure.bind(mid, side, offset=np.concatenate([off, -off]))
+            face = structure.bind(mid, side, offset=np.concatenate([face.offset, -face.offset]))
         patch = patch if faces == 1 else None
-        return cls(side, ids, structure.bind(pos, side, patch=patch), face, faces, standoff)
+        return cls(side, ids, structure.bind(pos, side, patch=patch), face, faces)
 
-    def face_shift(self, xp: np.ndarray) -> np.ndarray | None:
-        """From each sample at xp (the "+" face's, then the "−" face's) back to its face: the
-        same fibre at t/2 instead of t/2 + s, −s n⁺ and +s n⁺ with n⁺ = (x⁺ − x⁻) / (t + 2s)
-        the fibre's current direction (module docstring); None on a wall (sampled on the
-        face)."""
+    def planes(self, xp: np.ndarray) -> np.ndarray | None:
+        """The plane each sample's average is cut at, (M, 6) point and normal: for the samples
+        at xp on the "+" faces, then the "−" faces, the mid-surface point m = (x⁺ + x⁻)/2 of
+        their fibre with its current direction n⁺ = (x⁺ − x⁻)/|x⁺ − x⁻| towards the "+" face,
+        and −n⁺ towards the other; each face reads only the liquid on its own side of the
+        mid-surface (`Fluid.sample_pressure`, module docstring). None on a wall (one face)."""
         if self.faces == 1:
             return None
         n = len(xp) // 2
-        r = self.standoff / (2.0 * self.pressure_points.offset[:n])
-        back = -r[:, None] * (xp[:n] - xp[n:])
-        return np.concatenate([back, -back])
+        mid = 0.5 * (xp[:n] + xp[n:])
+        fibre = xp[:n] - xp[n:]
+        fibre /= np.linalg.norm(fibre, axis=1)[:, None]
+        return np.concatenate([np.hstack([mid, fibre]), np.hstack([mid, -fibre])])
 
     def load(self, p: np.ndarray) -> np.ndarray:
         """The pressure the part takes from the sampled face pressures: p itself, or the jump
@@ -257,30 +263,30 @@ def displacement_to_fluid(fluid: Fluid, wet: WetSide, x: np.ndarray, v: np.ndarr
     fluid.set_wall_motion(wet.ids, x, v)
 
 
-def pressures_from_fluid(fluid: Fluid, points: dict, order: int = 1, shifts=None) -> dict:
+def pressures_from_fluid(fluid: Fluid, points: dict, order: int = 1, planes=None) -> dict:
     """The wet-face pressures of several sides in one sampling pass: {side: pressures} at
-    {side: sample points (M, 3)}, each carried by {side: shift (M, 3) or None} to its face
-    (`WetSide.face_shift`)."""
+    {side: sample points (M, 3)}, each side's average cut at {side: planes (M, 6) or None}
+    (`WetSide.planes`; None: uncut, a wall)."""
     sides = list(points)
-    shifts = shifts or {}
-    moved = [shifts.get(k) for k in sides]
-    shift = None
-    if any(m is not None for m in moved):
-        shift = np.concatenate(
+    planes = planes or {}
+    cuts = [planes.get(k) for k in sides]
+    plane = None
+    if any(c is not None for c in cuts):  # a zero normal cuts nothing (`Fluid.sample_pressure`)
+        plane = np.concatenate(
             [
-                np.zeros_like(points[k]) if m is None else m
-                for k, m in zip(sides, moved, strict=True)
+                np.zeros((len(points[k]), 6)) if c is None else c
+                for k, c in zip(sides, cuts, strict=True)
             ]
         )
-    p = wet_face_pressure(fluid, np.concatenate([points[k] for k in sides]), order, shift)
-    cuts = np.cumsum([len(points[k]) for k in sides])[:-1]
-    return dict(zip(sides, np.split(p, cuts), strict=True))
+    p = wet_face_pressure(fluid, np.concatenate([points[k] for k in sides]), order, plane)
+    split = np.cumsum([len(points[k]) for k in sides])[:-1]
+    return dict(zip(sides, np.split(p, split), strict=True))
 
 
-def wet_face_pressure(fluid: Fluid, points: np.ndarray, order: int = 1, shift=None) -> np.ndarray:
-    """Fluid pressure [Pa] at wet-face points (particles within 2h; eq. 27; ``shift``: carried
-    from the points to the faces, `WetSide.face_shift`), never below zero: the liquid pushes
-    the wall but does not pull it (as the wall particles' own pressure,
-    `fsi.fluid.eos.pressures`); near the free surface the corrected interpolation extrapolates
-    the linear profile to negative values within 2h above it."""
-    return np.maximum(fluid.sample_pressure(points, order=order, shift=shift), 0.0)
+def wet_face_pressure(fluid: Fluid, points: np.ndarray, order: int = 1, planes=None) -> np.ndarray:
+    """Fluid pressure [Pa] at wet-face points (particles within 2h; eq. 27; ``planes``: each
+    point's average one-sided, `WetSide.planes`), never below zero: the liquid pushes the wall
+    but does not pull it (as the wall particles' own pressure, `fsi.fluid.eos.pressures`); near
+    the free surface the corrected interpolation extrapolates the linear profile to negative
+    values within 2h above it."""
+    return np.maximum(fluid.sample_pressure(points, order=order, planes=planes), 0.0)

@@ -69,16 +69,18 @@ def cell_range(q, r, cells, k):
 
 @njit(cache=True)
 def _interp_one(
-    q, s, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0, body
-):
+    q, plane, cut, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0,
+    body,
+):  # fmt: skip
     """(value, colour) at point q (3,): MLS-corrected (order 1) or Shepard (order 0) sum of the
-    particle values carried to q + s with the gradient ρ0 b (``body`` = 0: the values
-    themselves; s (3,) = 0: to the point itself),
+    particle values carried to q with the gradient ρ0 b (``body`` = 0: the values themselves),
 
-        value_b = vals_b + ρ0 b·(q + s − r_b),
+        value_b = vals_b + ρ0 b·(q − r_b),
 
-    from the fluid particles within ``radius`` of q (the fields of `Stencil`, `Sources`,
-    `Cells` passed one by one: see `interpolate`)."""
+    from the fluid particles within ``radius`` of q; with ``cut`` only those on the positive
+    side of the plane through plane[:3] with normal plane[3:], (r_b − plane[:3])·plane[3:] ≥ 0
+    (a zero normal cuts nothing; the fields of `Stencil`, `Sources`, `Cells` passed one by one:
+    see `interpolate`)."""
     m = dim + 1
     x0, x1 = _range(q[0], reach, lo[0], cs, n[0])
     y0, y1 = _range(q[1], reach, lo[1], cs, n[1])
@@ -102,10 +104,15 @@ def _interp_one(
                 d2 = dx * dx + dy * dy + dz * dz
                 if d2 >= r2:
                     continue
+                if cut and (
+                    (pos[b, 0] - plane[0]) * plane[3]
+                    + (pos[b, 1] - plane[1]) * plane[4]
+                    + (pos[b, 2] - plane[2]) * plane[5]
+                    < 0.0
+                ):
+                    continue
                 w = kernel_w(kid, math.sqrt(d2), h, dim) * vol[b]
-                val = vals[b] + rho0 * (
-                    body[0] * (dx + s[0]) + body[1] * (dy + s[1]) + body[2] * (dz + s[2])
-                )
+                val = vals[b] + rho0 * (body[0] * dx + body[1] * dy + body[2] * dz)
                 nf += 1
                 num += val * w
                 den += w
@@ -131,7 +138,9 @@ def _interp_one(
     return s, den
 
 
-def interpolate(points, vals, src: Sources, st: Stencil, cells, order, rho0, body, out, shift=None):
+def interpolate(
+    points, vals, src: Sources, st: Stencil, cells, order, rho0, body, out, planes=None
+):
     """out[k] = interpolated ``vals`` at points[k] (see module docstring and `_interp_one`).
 
     ``order`` 0 with ``body`` = g plus the excitation's body force (the tank frame) is the
@@ -142,28 +151,31 @@ def interpolate(points, vals, src: Sources, st: Stencil, cells, order, rho0, bod
     exact for a liquid at rest in the (uniformly accelerated) tank, and an average rather than
     an extrapolation where the kernel support is cut by a wall (the MLS-corrected sample
     amplifies the particle noise there); 0 where no fluid particle is within ``st.radius``.
-    ``shift`` (M, 3): the average taken about q but carried to q + shift[k] (the pressure at a
-    wet face from a sample standing off it, `fsi.coupling.transfer`), P(q) + ρ0 b·shift where
-    the point is wet; default none.
+    ``planes`` (M, 6): the one-sided sum, point k reading only the fluid particles b on the
+    positive side of the plane through planes[k, :3] with normal planes[k, 3:],
+    (r_b − planes[k, :3])·planes[k, 3:] ≥ 0 (a face of a part wet on both faces, which reads
+    its own side's liquid only, `fsi.coupling.transfer`; a zero normal cuts nothing); default
+    none, every particle within reach, the same sums to the bit.
 
     The records are unpacked here, in Python: the parallel loop compiled with them as
     arguments (Numba 0.56) ran the MLS sum 13 % slower than with the same fields flat."""
-    shift = np.zeros_like(points) if shift is None else np.ascontiguousarray(shift, np.float64)
+    cut = planes is not None
+    planes = np.zeros((len(points), 6)) if planes is None else np.ascontiguousarray(planes, float)
     _interpolate(
-        points, shift, st.radius, st.reach, st.h, src.pos, vals, src.vol, src.kind, cells.start,
-        cells.lo, cells.cs, cells.n, st.kid, st.dim, order, rho0, body, out,
+        points, planes, cut, st.radius, st.reach, st.h, src.pos, vals, src.vol, src.kind,
+        cells.start, cells.lo, cells.cs, cells.n, st.kid, st.dim, order, rho0, body, out,
     )  # fmt: skip
 
 
 @njit(cache=True, parallel=True, nogil=True)
 def _interpolate(
-    points, shift, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order, rho0,
-    body, out,
+    points, planes, cut, radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid, dim, order,
+    rho0, body, out,
 ):  # fmt: skip
     for k in prange(points.shape[0]):
         out[k] = _interp_one(
-            points[k], shift[k], radius, reach, h, pos, vals, vol, kind, start, lo, cs, n, kid,
-            dim, order, rho0, body,
+            points[k], planes[k], cut, radius, reach, h, pos, vals, vol, kind, start,
+            lo, cs, n, kid, dim, order, rho0, body,
         )[0]  # fmt: skip
 
 

@@ -457,15 +457,15 @@ class FluidSolver:
         return out
 
     def sample_pressure(
-        self, points, radius: float | None = None, order: int | None = None, shift=None
+        self, points, radius: float | None = None, order: int | None = None, planes=None
     ):
         """Pressure [Pa] at points (M, 3) from the fluid particles within ``radius`` (default
         2h; the kernel is W(·, h) whatever the radius), 0 at dry points: ``order`` 1
         MLS-corrected kernel interpolation with Shepard fallback, 0 Shepard (the
         kernel-weighted average of eq. 27), 2 that average with each particle's pressure
         carried to the point by the body-force gradient (`probes.interpolate` with the body
-        force; the coupling's default), or with ``shift`` (M, 3) to the point + shift (order 2
-        only: the others carry no gradient)."""
+        force; the coupling's default); ``planes`` (M, 6): each point's sum one-sided, over the
+        particles on the positive side of the plane (point, normal) only (`probes.interpolate`)."""
         pts = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
         if self.dim == 2:
             pts = pts.copy()
@@ -477,10 +477,10 @@ class FluidSolver:
         common = (pts, p, src, self._stencil(float(radius or self.radius)))
         if order == 2:
             body = self._body(self.time)
-            interpolate(*common, self.search.cells, 0, self.rho0, body, out, shift)
+            interpolate(*common, self.search.cells, 0, self.rho0, body, out, planes)
         else:
             order = self.probe_order if order is None else order
-            interpolate(*common, self.search.cells, order, 0.0, np.zeros(3), out)
+            interpolate(*common, self.search.cells, order, 0.0, np.zeros(3), out, planes)
         return out
 
     def probe_values(self) -> dict[str, float]:

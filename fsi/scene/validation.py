@@ -480,34 +480,22 @@ def _refuse_hard_support_at_fold(ctx: Ctx, cond, path: str) -> None:
 
 
 #: the largest ρf c0 Δt_s / (ρs t) at which the staggered jump on a 3D part sampled on its faces
-#: was measured at rest (the plate of scenes/gate_3d.toml wet on both faces at Δ = 5 mm over 1 s:
-#: at 0.25 ms, 0.135, its net load above 100 Hz levels off at 0.001 N; at 0.5 ms, 0.27, it grows
-#: tenfold over 0.3–1 s; at 1 ms, 0.54, twentyfold in 0.4 s; fsi.coupling.transfer)
+#: was measured at rest (the plate of scenes/gate_3d.toml wet on both faces over 1 s, its net
+#: load above 100 Hz: at Δ = 5 mm, at 0.25 ms, 0.135, it levels off at 0.001 N; at 0.5 ms, 0.27,
+#: it grows tenfold over 0.3–1 s; at 1 ms, 0.54, twentyfold in 0.4 s; at Δ = 10 mm, where the
+#: plate is thinner than 2h + Δ/2, at 0.25 ms between 0.0007 and 0.013 N, at 0.5 ms from
+#: 0.0033 N to 5.6 N, at 1 ms to 13 N by 0.3 s; fsi.coupling.transfer)
 JUMP_GROUP_3D = 0.14
 
 
 def _check_jump_3d(ctx: Ctx, s: Scene) -> None:
-    """load = "pressure" on a 3D [[wet_part]]: each face sampled on the face (the plate at least
-    2h + Δ/2 thick, `fsi.coupling.transfer.WetSide.build`) and a structure step whose group
-    ρf c0 Δt_s / (ρs t) is at most `JUMP_GROUP_3D`; otherwise the staggered jump is not stable
+    """load = "pressure" on a 3D [[wet_part]]: a structure step whose group ρf c0 Δt_s / (ρs t)
+    is at most `JUMP_GROUP_3D`; otherwise the staggered jump is not stable
     (fsi/coupling/transfer.py)."""
     from fsi.fluid import scales
 
-    num, dx = s.fluid.numerics, s.fluid.numerics.spacing
-    need = 2.0 * num.h_ratio * dx + 0.5 * dx
-    c0 = scales.sound_speed(num.sound_speed, s.fluid.gravity, s.tank.fill_depth)
+    c0 = scales.sound_speed(s.fluid.numerics.sound_speed, s.fluid.gravity, s.tank.fill_depth)
     for i, w in enumerate(s.wet_parts):
-        if w.thickness < need * (1.0 - 1e-9):
-            raise ctx.fail(
-                "coupling.load", s.coupling.load,
-                f"the pressure jump on a 3D [[wet_part]] is sampled on each face only when the "
-                f"plate is at least 2h + spacing/2 = {need:g} m thick (wet_part[{i}] is "
-                f"{w.thickness:g} m): sampled off its faces, the jump reads the liquid's answer "
-                "to the plate's vibration late and is not stable (the plate of "
-                "scenes/gate_3d.toml wet on both faces through the surface sways at a spacing "
-                "of 10 mm and a 1 ms structure step; fsi/coupling/transfer.py); use "
-                "'particle_force' or a finer spacing",
-            )  # fmt: skip
         group = s.fluid.density * c0 * s.structure.time_step / (w.material.density * w.thickness)
         if group > JUMP_GROUP_3D:
             raise ctx.fail(
@@ -516,15 +504,15 @@ def _check_jump_3d(ctx: Ctx, s: Scene) -> None:
                 f"{JUMP_GROUP_3D:g} (wet_part[{i}]: {group:.3g}; Δt_s ≤ "
                 f"{JUMP_GROUP_3D * w.material.density * w.thickness / (s.fluid.density * c0):.3g}"
                 " s): the liquid's answer to the plate's vibration reaches it a step late (the "
-                "plate of scenes/gate_3d.toml wet on both faces, sampled on its faces at a "
-                "spacing of 5 mm, is at rest at 0.135 and sways at 0.27 and 0.54; "
-                "fsi/coupling/transfer.py); or use load = 'particle_force'",
+                "plate of scenes/gate_3d.toml wet on both faces is at rest at 0.136 and sways "
+                "at 0.27 and 0.54 at spacings of 10 and 5 mm; fsi/coupling/transfer.py); or use "
+                "load = 'particle_force'",
             )  # fmt: skip
 
 
 def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
     """Each [[wet_part]] (fsi.coupling.transfer): a 2D beam or a 3D flat vertical plate with a
-    support, thick enough that neither the kernel nor the pressure sample reaches across it,
+    support, thick enough that the kernel does not reach across it,
     inside the tank and within the liquid's reach, with a distinct name; on the wall treatment
     and load it honours."""
     from fsi.fluid.geometry import tank_shape
@@ -546,9 +534,9 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
     names = [w.name for w in s.wet_parts]
     container = tank_shape(t, dim, dx)
     edges = WET_PART_ENDS if dim == 2 else WET_PART_EDGES
-    # the liquid on the two faces 2h apart, and a face's sample (at most h off it) 2h clear of
-    # the far face's liquid: t ≥ h (fsi.coupling.transfer)
-    across = max(math.ceil(2.0 * num.h_ratio - 1e-9) - 1.0, num.h_ratio) * dx
+    # the liquid on the two faces, t + Δ apart, beyond each other's kernel support 2h, in whole
+    # spacings (each face's pressure sample reads its own side only, fsi.coupling.transfer)
+    across = (math.ceil(2.0 * num.h_ratio - 1e-9) - 1.0) * dx
     for i, w in enumerate(s.wet_parts):
         path = f"wet_part[{i}]"
         if w.name in reserved or names.count(w.name) > 1 or w.name in [sh.name for sh in s.shells]:
@@ -593,9 +581,7 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
             raise ctx.fail(
                 f"{path}.thickness", w.thickness,
                 f"must be at least {across:g} m at spacing {dx:g} m: the liquid on its two faces "
-                "must lie beyond each other's kernel support 2h, and a face's pressure sample "
-                "(h in front of it) must not reach the liquid of the far face; refine the "
-                "spacing",
+                "must lie beyond each other's kernel support 2h; refine the spacing",
             )  # fmt: skip
         pts = plate_shape(w, dim).corners()
         if dim == 2:

@@ -5,16 +5,15 @@ Reissner–Mindlin shell whose thickness is filled with boundary particles bound
 mid-surface) standing across the whole width W of a box tank, clamped at the floor, free at its
 sides and its top (height L), water of depth d on one side, the other dry; loaded by the fluid's
 force on its particles (load = "particle_force", the scene's) or by the jump p⁺ − p⁻ of the
-pressure sampled in front of each face (load = "pressure": on the face at Δ = 5 mm, where the
-plate is at least 2h + Δ/2 thick, h off it at Δ = 10 mm, where `fsi check` refuses it and the
-study sets it past the check; at the structure step 0.5 ms and with the stiffness damping
-β = 1e-4 s that the jump sampled off the faces needs: fsi/coupling/transfer.py). Rayleigh mass
+pressure sampled on each face over that face's side of the liquid (load = "pressure", at the
+structure step 0.25 ms that the staggered jump needs, ρf c0 Δt_s / (ρs t) = 0.136, and with
+the stiffness damping β = 1e-4 s: fsi/coupling/transfer.py). Rayleigh mass
 damping (α = 20 1/s) lets it settle on its static deflection, which mass damping leaves
 unchanged; the means are taken over [T/2, T] (T = 0.6 s: the wet first mode, about 6 Hz,
 decays by e^−ζωt, 1/(ζω) ≈ 0.1 s).
 
     fsi study wet_part_3d --out benchmarks/results/wet_part_3d [--quick] [--spacings ...]
-        [--cases weir,both_faces,submerged] [--loads particle_force,pressure]
+        [--cases weir,both_faces,submerged] [--loads particle_force,pressure] [--time-step ...]
 
 References (independent of the run):
 
@@ -43,8 +42,9 @@ was 9.8 % low (the tip 8.5 %), a start-up wave, not a bias of the transfer.
 
 Prints, per spacing, case and load, the mean force, moment and tip deflection against the
 references with their errors (under "pressure" the jump's resultant on the mid-surface, under
-"particle_force" the force on the particles); writes them to --out (wet_part_3d.json,
-printed.txt is the shell's tee).
+"particle_force" the force on the particles) and the net load's part above 100 Hz in rms over
+successive 0.1 s (a vibration the staggered jump feeds grows from window to window); writes
+them to --out (wet_part_3d.json, printed.txt is the shell's tee).
 """
 
 from __future__ import annotations
@@ -69,14 +69,18 @@ SUBMERGED_HEIGHT = 0.08
 CASES = ("weir", "both_faces", "submerged")
 #: the coupling loads compared (`fsi.coupling.scheme.LOADS`)
 LOADS = ("particle_force", "pressure")
-#: the structure step [s] under load = "pressure": the group ρf c0 Δt_s / (ρs t) at 0.27, where
-#: the plate wet on both faces, its faces sampled h off them at Δ = 10 mm, stays at rest and
-#: sways at 0.43 and above (fsi/coupling/transfer.py)
-PRESSURE_TIME_STEP = 5.0e-4
+#: the structure step [s] under load = "pressure": the group ρf c0 Δt_s / (ρs t) at 0.136, where
+#: the plate wet on both faces stays at rest at Δ = 10 and 5 mm and `fsi check` accepts it; at
+#: 0.5 ms (0.27) it sways at Δ = 10 mm (fsi/coupling/transfer.py)
+PRESSURE_TIME_STEP = 2.5e-4
 #: the stiffness-proportional Rayleigh damping [s] under load = "pressure": it damps the plate's
 #: unresolved modes, which the staggered jump pumps, and leaves the 6 Hz mode (ζ = β ω / 2 =
 #: 0.2 %) and the statics alone (fsi/coupling/transfer.py)
 PRESSURE_DAMPING = 1.0e-4
+#: the net load's part above HF_CUT [Hz], its rms over windows of HF_WINDOW [s]
+#: (`high_frequency_rms`): the plate's unresolved vibration, apart from its 6 Hz first mode and
+#: the compartments' sloshing (2.1 and 2.7 Hz)
+HF_CUT, HF_WINDOW = 100.0, 0.1
 
 
 def scene_data() -> dict:
@@ -84,10 +88,13 @@ def scene_data() -> dict:
     return tomllib.loads((files("fsi.studies") / f"{NAME}.toml").read_text())
 
 
-def scene(spacing=None, duration: float = 0.6, case: str = "weir", load: str = "particle_force"):
+def scene(
+    spacing=None, duration: float = 0.6, case: str = "weir", load: str = "particle_force",
+    time_step: float | None = None,
+):  # fmt: skip
     """The weir, or the plate wet on both faces to the same depth (``case`` of `CASES`), under
-    the coupling ``load`` (the pressure jump at the structure step `PRESSURE_TIME_STEP` with
-    the damping `PRESSURE_DAMPING`)."""
+    the coupling ``load`` (the pressure jump at the structure step ``time_step``, default
+    `PRESSURE_TIME_STEP`, with the damping `PRESSURE_DAMPING`)."""
     import fsi.scene as scenes
 
     data = scene_data()
@@ -95,7 +102,7 @@ def scene(spacing=None, duration: float = 0.6, case: str = "weir", load: str = "
     if spacing is not None:
         data["fluid"]["numerics"]["spacing"] = spacing
     if load == "pressure":
-        data["structure"]["numerics"]["time_step"] = PRESSURE_TIME_STEP
+        data["structure"]["numerics"]["time_step"] = time_step or PRESSURE_TIME_STEP
         data["structure"]["numerics"]["rayleigh_beta"] = PRESSURE_DAMPING
     if case != "weir":
         data["tank"].pop("column_length")
@@ -106,8 +113,9 @@ def scene(spacing=None, duration: float = 0.6, case: str = "weir", load: str = "
     sc = scenes.from_dict(data)
     if load == sc.coupling.load:
         return sc
-    # set past the check, which refuses the jump on this plate at Δ = 10 mm, where its faces are
-    # sampled h off them (fsi/coupling/transfer.py)
+    # the shipped scene's load replaced after the check, which reads its 1 ms step; a pressure
+    # row at a ``time_step`` above 0.25 ms is one that `fsi check` refuses
+    # (fsi/coupling/transfer.py)
     return dataclasses.replace(sc, coupling=dataclasses.replace(sc.coupling, load=load))
 
 
@@ -182,6 +190,22 @@ def history(sc) -> dict:
     return out
 
 
+def high_frequency_rms(h: dict, window: float = HF_WINDOW) -> list[float]:
+    """The net load's part above `HF_CUT` [N] (a zero-phase 4th-order Butterworth high-pass of
+    the force recorded every structure step), its rms over successive ``window`` from t = 0: a
+    vibration the staggered jump feeds grows from window to window (fsi/coupling/transfer.py)."""
+    from scipy.signal import butter, sosfiltfilt
+
+    t, f = h["t"], h["force"]
+    sos = butter(4, HF_CUT, btype="highpass", fs=1.0 / np.mean(np.diff(t)), output="sos")
+    hf = sosfiltfilt(sos, f - np.mean(f))
+    edges = np.arange(0.0, t[-1] + 1e-9, window)
+    return [
+        float(np.sqrt(np.mean(hf[(t > a - 1e-12) & (t < a + window - 1e-12)] ** 2)))
+        for a in edges[:-1]
+    ]
+
+
 def means(h: dict, start: float) -> dict:
     """Time means over t ≥ start (the structure steps are uniform)."""
     keep = h["t"] >= start - 1e-12
@@ -199,6 +223,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration", type=float, default=0.6, help="[s] (the means over [T/2, T])")
     ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated of {CASES}")
     ap.add_argument("--loads", default=",".join(LOADS), help=f"comma-separated of {LOADS}")
+    ap.add_argument("--time-step", type=float, default=PRESSURE_TIME_STEP,
+                    help="[s] the structure step of the pressure rows")  # fmt: skip
     args = ap.parse_args(argv)
     spacings = (
         [float(v) for v in args.spacings.split(",")] if args.spacings
@@ -209,7 +235,7 @@ def main(argv: list[str] | None = None) -> int:
     for dx in spacings:
         for case in args.cases.split(","):
             for load in args.loads.split(","):
-                rows.append(run_case(dx, T, case, load))
+                rows.append(run_case(dx, T, case, load, args.time_step))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "wet_part_3d.json", {"scene": f"scenes/{NAME}.toml", "duration_s": T,
@@ -218,18 +244,22 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def run_case(dx: float, T: float, case: str, load: str) -> dict:
-    """One row of the study: the run's means against the references, printed."""
-    sc = scene(dx, T, case, load)
+def run_case(dx: float, T: float, case: str, load: str, time_step=None) -> dict:
+    """One row of the study: the run's means against the references and the net load's part
+    above 100 Hz, printed."""
+    sc = scene(dx, T, case, load, time_step)
     ref = references(sc)
     h = history(sc)
     mean = means(h, 0.5 * T)
+    hf = high_frequency_rms(h)
     row = {"case": case, "load": load, "spacing_m": dx, "time_step_s": sc.structure.time_step,
            "depth_over_spacing": sc.tank.fill_depth / dx, "particles": h["particles"],
            "wet_particles": h["wet_particles"], "cpu_s": h["cpu_s"],
            "mean_force_N": mean["force"], "mean_moment_Nm": mean["moment"],
-           "mean_tip_m": mean["tip"], **{f"reference_{k}": v for k, v in ref.items()}}  # fmt: skip
-    head = f"{case} [{load}], dx = {dx * 1e3:g} mm"
+           "mean_tip_m": mean["tip"], "force_above_100Hz_rms_N": hf,
+           **{f"reference_{k}": v for k, v in ref.items()}}  # fmt: skip
+    head = f"{case} [{load}], dx = {dx * 1e3:g} mm, dt_s = {sc.structure.time_step * 1e3:g} ms"
+    tail = f"; above 100 Hz, per {HF_WINDOW:g} s: " + " ".join(f"{v:.2g}" for v in hf) + " N"
     if case != "weir":
         row["net_force_over_one_face"] = mean["force"] / ref["force_N"]
         row["net_moment_over_one_face"] = mean["moment"] / ref["moment_Nm"]
@@ -238,7 +268,7 @@ def run_case(dx: float, T: float, case: str, load: str) -> dict:
               f"{mean['force']:+.4f} N = {row['net_force_over_one_face']:+.2%} of one face's "
               f"{ref['force_N']:.3f} N, moment {row['net_moment_over_one_face']:+.2%} of "
               f"{ref['moment_Nm']:.4f} N m, tip {mean['tip'] * 1e3:+.4f} mm "
-              f"({row['tip_over_one_face']:+.2%} of {ref['tip_m'] * 1e3:.4f})",
+              f"({row['tip_over_one_face']:+.2%} of {ref['tip_m'] * 1e3:.4f}){tail}",
               flush=True)  # fmt: skip
         return row
     for k, r in (("force", "force_N"), ("moment", "moment_Nm"), ("tip", "tip_m")):
@@ -247,6 +277,6 @@ def run_case(dx: float, T: float, case: str, load: str) -> dict:
           f"{row['wet_particles']} on the plate, {h['cpu_s']:.0f} s CPU): force "
           f"{mean['force']:.4f} N vs {ref['force_N']:.4f} ({row['error_force']:+.2%}), moment "
           f"{mean['moment']:.5f} N m vs {ref['moment_Nm']:.5f} ({row['error_moment']:+.2%}), tip "
-          f"{mean['tip'] * 1e3:.4f} mm vs {ref['tip_m'] * 1e3:.4f} ({row['error_tip']:+.2%})",
-          flush=True)  # fmt: skip
+          f"{mean['tip'] * 1e3:.4f} mm vs {ref['tip_m'] * 1e3:.4f} ({row['error_tip']:+.2%})"
+          f"{tail}", flush=True)  # fmt: skip
     return row

@@ -125,16 +125,14 @@ def test_strip_wet_on_both_faces_through_the_surface_stays_at_rest():
     within 1.5 % of one face's ρ g d² / 2 = 70.6 N/m (what the start-up slosh leaves: the
     particle force, whose transfer is conservative, reads 0.55 % there).
 
-    Each face's sample stands max(2h − t, 0) off it, here 0 (t = 20 mm ≥ 2h = 15 mm). Sampled
-    h = 7.5 mm off the faces, the jump read the liquid's answer to the strip's 200 Hz vibration
-    a quarter of a period late and fed it (fsi/coupling/transfer.py): measured 3.5 % rms, peaks
-    8.9 %, at 200 Hz; on the face 0.52 %."""
+    Each face's sample lies on the face. Sampled h = 7.5 mm off the faces, the jump read the
+    liquid's answer to the strip's 200 Hz vibration a quarter of a period late and fed it
+    (fsi/coupling/transfer.py): measured 3.5 % rms, peaks 8.9 %, at 200 Hz; on the face 0.52 %."""
     from fsi.driver import drive
     from fsi.observers import Recorder
 
     scene = scenes.from_dict(_strip_through_the_surface(0.005, 0.6))
     m = CoupledModel(scene)
-    assert m.scheme.wet[0].standoff == 0.0
     jump = Recorder("jump", lambda model: model.structure.structure.interface_force("strip"))
     drive(m, scene, None, observers=[jump])
     t = np.asarray(jump.t)

@@ -144,7 +144,7 @@ def _data() -> dict:
          "cuts a wall"),
         (lambda d: (d["coupling"].update(load="pressure"),
                     d["structure"]["numerics"].update(time_step=5e-4, rayleigh_beta=1e-4)),
-         "coupling.load", "not stable"),
+         "structure.numerics.time_step", "(wet_part[0]: 0.271;"),
         (lambda d: d["fluid"]["numerics"].update(wall="mdbc", boundary_layers=3),
          "fluid.numerics.wall", "dbc"),
     ],
@@ -152,8 +152,8 @@ def _data() -> dict:
 def test_fsi_check_refuses(change, field, words):
     """An oblique or a horizontal plate, one narrower than two spacings, a 2D end's name as a
     support, no support, a plate too thin for the kernel, one cutting a side wall, and what a
-    3D wet part does not honour reliably (the pressure jump on a plate thinner than 2h + Δ/2,
-    35 mm at Δ = 10 mm, whose faces are sampled off them, unstable at a 1 ms step,
+    3D wet part does not honour reliably (the pressure jump at the structure step 0.5 ms,
+    ρf c0 Δt_s / (ρs t) = 1000 · 10.85 · 5e-4 / (1000 · 0.02) = 0.271, where it grows slowly,
     fsi/coupling/transfer.py; mDBC): refused with the field named and the allowed values or
     the reason."""
     data = _data()
@@ -161,40 +161,41 @@ def test_fsi_check_refuses(change, field, words):
     assert words in _refused(data, field)
 
 
-def test_fsi_check_accepts_the_jump_sampled_on_the_faces():
-    """At Δ = 5 mm the plate (t = 20 mm) is at least 2h + Δ/2 = 17.5 mm thick: each face is
-    sampled on the face (s = 0, fsi/coupling/transfer.py) and `fsi check` accepts the pressure
-    jump at the structure step 0.25 ms, ρf c0 Δt_s / (ρs t) = 1000 · 10.85 · 2.5e-4 / (1000 ·
-    0.02) = 0.136; it refuses 0.5 ms (0.271, where the jump still grows slowly) and a plate
-    0.5 mm thinner than 2h + Δ/2, whose faces would be sampled off them."""
+def test_fsi_check_accepts_the_jump_on_a_thin_plate():
+    """At Δ = 10 mm the plate (t = 20 mm) is thinner than 2h + Δ/2 = 35 mm, so the kernel
+    support about a point on one face reaches the far face's liquid; each face's average reads
+    its own side only (fsi/coupling/transfer.py), and `fsi check` accepts the pressure jump at
+    the structure step 0.25 ms, ρf c0 Δt_s / (ρs t) = 1000 · 10.85 · 2.5e-4 / (1000 · 0.02) =
+    0.136 ≤ 0.14, at Δ = 10 and 5 mm; it refuses 0.5 ms (0.271, where the jump still grows
+    slowly) with the step's bound in the message."""
     data = _data()
     data["coupling"]["load"] = "pressure"
-    data["fluid"]["numerics"]["spacing"] = 0.005
     data["structure"]["numerics"]["time_step"] = 2.5e-4
-    assert scenes.from_dict(data).coupling.load == "pressure"
+    for dx in (0.01, 0.005):
+        data["fluid"]["numerics"]["spacing"] = dx
+        assert scenes.from_dict(data).coupling.load == "pressure"
     data["structure"]["numerics"]["time_step"] = 5.0e-4
-    assert "(wet_part[0]: 0.271;" in _refused(data, "structure.numerics.time_step")
-    data["structure"]["numerics"]["time_step"] = 2.5e-4
-    data["wet_part"][0]["thickness"] = 0.0175 - 0.0005
-    assert "2h + spacing/2 = 0.0175 m" in _refused(data, "coupling.load")
+    msg = _refused(data, "structure.numerics.time_step")
+    assert "(wet_part[0]: 0.271; Δt_s ≤ 0.000258 s)" in msg, msg
 
 
 @pytest.mark.parametrize("case", ["weir", "submerged"])
 def test_pressure_jump_at_rest(case):
-    """load = "pressure" (set past `fsi check`, which refuses it on a plate thinner than
-    2h + Δ/2; the study's structure step 0.5 ms and damping β = 1e-4 s) at the hydrostatic
-    initial state (no time step), Δ = 10 mm: each sample of each face, s = clip(2h + Δ/2 − t,
-    0, h) = h = 15 mm off it, reads ρ g (d − z)⁺ (every particle starts at its hydrostatic
-    pressure, and the coupling's average carries each one's pressure to the sample along the
-    body-force gradient, fsi/coupling/transfer.py), a sample in the dry reads zero, and the Q1
-    interpolant of the jump is exact since the free surface z = d = 0.12 m is a row of
-    pressure dofs (every 0.02 m). So, to round-off:
+    """load = "pressure" (the study's structure step 0.5 ms, set past `fsi check`, and damping
+    β = 1e-4 s) at the hydrostatic initial state (no time step), Δ = 10 mm, the plate (20 mm)
+    thinner than 2h + Δ/2 = 35 mm: each sample on its face, its average over its own side's
+    liquid (cut at the mid-surface, fsi/coupling/transfer.py), reads ρ g (d − z)⁺ (every
+    particle starts at its hydrostatic pressure, and the coupling's average carries each one's
+    pressure to the sample along the body-force gradient), a sample in the dry reads zero
+    though the wet face's liquid lies within 2h of it, and the Q1 interpolant of the jump is
+    exact since the free surface z = d = 0.12 m is a row of pressure dofs (every 0.02 m). So,
+    to round-off:
 
-    - the weir: the dry face's samples all zero, each sample carried back to its face by s
-      along the normal (fsi/coupling/transfer.py), the jump's resultant ρ g d² W / 2 along +x
-      (towards the dry side) and its moment about the floor ρ g d³ W / 6; and its static tip
-      within 0.5 % of the Mindlin cantilever strip's (fsi/studies/wet_part_3d.py; the shell's
-      4 × 8 quadratic cells: measured +0.001 %);
+    - the weir: the dry face's samples all zero, the samples on the faces x = 0.16 ± t/2 m,
+      cut at the mid-surface x = 0.16 m with the normals ±e_x, the jump's resultant ρ g d² W / 2
+      along +x (towards the dry side) and its moment about the floor ρ g d³ W / 6; and its
+      static tip within 0.5 % of the Mindlin cantilever strip's (fsi/studies/wet_part_3d.py;
+      the shell's 4 × 8 quadratic cells: measured +0.002 %);
     - the plate submerged with the same water on both faces: no net load (|F| < 1e-9 of one
       face's ρ g W (d L − L² / 2))."""
     from fsi.coupling.transfer import pressures_from_fluid
@@ -210,18 +211,18 @@ def test_pressure_jump_at_rest(case):
         assert abs(moment) < 1e-9 * ref["moment_Nm"], moment
         return
     wet = m.scheme.wet[0]
-    faces = pressures_from_fluid(m.fluid.fluid, {"w": wet.pressure_points.x0}, m.scheme.order)
+    x0 = wet.pressure_points.x0
+    planes = wet.planes(x0)
+    faces = pressures_from_fluid(m.fluid.fluid, {"w": x0}, m.scheme.order, {"w": planes})
     n = len(faces["w"]) // 2  # the "+" face's samples (+x, downstream, dry), then the "−" face's
-    x_mid = sc.wet_parts[0].start[0]
-    assert np.all(wet.pressure_points.x0[:n, 0] > x_mid), "the + samples lie downstream"
+    x_mid, half = sc.wet_parts[0].start[0], 0.5 * sc.wet_parts[0].thickness
+    assert np.allclose(x0[:n, 0], x_mid + half) and np.allclose(x0[n:, 0], x_mid - half)
+    normal = np.zeros((2 * n, 3))
+    normal[:n, 0], normal[n:, 0] = 1.0, -1.0
+    assert np.allclose(planes[:, 0], x_mid) and np.allclose(planes[:, 1:3], x0[:, 1:3])
+    assert np.allclose(planes[:, 3:], normal, rtol=0.0, atol=1e-15)
     assert np.all(faces["w"][:n] == 0.0), "the dry face reads no pressure"
     assert faces["w"][n:].max() > 0.0
-    # each sample is carried back to its face, s = h along −n⁺ for the "+" face, +n⁺ for the
-    # other: t + s + Δ/2 = 2h + Δ, the far face's liquid a spacing beyond the kernel support
-    assert wet.standoff == pytest.approx(sc.derived.h, rel=1e-12)
-    back = np.zeros((2 * n, 3))
-    back[:n, 0], back[n:, 0] = -sc.derived.h, sc.derived.h
-    assert np.allclose(wet.face_shift(wet.pressure_points.x0), back, rtol=0.0, atol=1e-15)
     assert abs(force / ref["force_N"] - 1.0) < 1e-9, force
     assert abs(moment / ref["moment_Nm"] - 1.0) < 1e-9, moment
     tip = s.probe_values()["tip_x"]
@@ -315,6 +316,32 @@ def test_submerged_plate_takes_no_net_pressure_jump():
     +0.02 %, +0.01 %, −0.00 % (benchmarks/results/wet_part_3d/)."""
     _, ref, mean = _mean_case("submerged", "pressure")
     print(mean, ref)
+    assert abs(mean["force"]) < 0.01 * ref["force_N"]
+    assert abs(mean["moment"]) < 0.02 * ref["moment_Nm"]
+    assert abs(mean["tip"]) < 0.03 * ref["tip_m"]
+
+
+@pytest.mark.slow
+def test_thin_plate_wet_on_both_faces_stays_at_rest_under_the_jump():
+    """The plate through the surface with water 0.12 m deep on both faces (as
+    `test_plate_wet_on_both_faces_takes_no_net_load`) under load = "pressure" at Δ = 10 mm,
+    where it is thinner (20 mm) than 2h + Δ/2 = 35 mm, each face sampled on it over its own
+    side's liquid (fsi/coupling/transfer.py), at the study's structure step 0.25 ms
+    (ρf c0 Δt_s / (ρs t) = 0.136, which `fsi check` accepts), 0.6 s (about 22 s CPU): at rest —
+    the net load's part above 100 Hz below 0.5 % of one face's ρ g d² W / 2 = 7.06 N in every
+    0.1 s (a vibration the staggered jump feeds grows from window to window: at 0.5 ms it passed
+    1.2 % at 0.3–0.4 s and 10 % at 0.5–0.6 s), and over 0.3–0.6 s the net force, moment and tip
+    within the particle force's bounds, 1, 2 and 3 % of one face's and of the one-sided strip's
+    tip (hydrostatics cancel across the plate). Measured: above 100 Hz 0.0007–0.0036 N (at most
+    0.05 % of one face's), the means −0.03 %, −0.02 %, +0.01 %."""
+    sc = study.scene(None, 0.6, "both_faces", "pressure")
+    assert sc.structure.time_step == 2.5e-4
+    ref = study.references(sc)
+    h = study.history(sc)
+    hf = np.array(study.high_frequency_rms(h)) / ref["force_N"]
+    mean = study.means(h, 0.3)
+    print("above 100 Hz, of one face's:", hf, mean, ref)
+    assert np.all(hf < 0.005), f"the plate sways: {hf}"
     assert abs(mean["force"]) < 0.01 * ref["force_N"]
     assert abs(mean["moment"]) < 0.02 * ref["moment_Nm"]
     assert abs(mean["tip"]) < 0.03 * ref["tip_m"]
