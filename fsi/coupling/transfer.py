@@ -47,28 +47,28 @@ faces follow the same beam. The pressure is sampled at two points per pressure d
 face, at ±t/2 along n0, and the part takes the jump P = p⁺ − p⁻ (eqs. 26–28 on each face: the
 load −Q·p⁺ of the "+" face plus +Q·p⁻ of the other, whose outward normal is −n0). Each face's
 sample is the body-corrected average of eq. (27) about its point over its own side's liquid
-only: particle b counts where (r_b − m)·n ≥ 0, m = (x⁺ + x⁻)/2 the current mid-surface point
-of the sample's fibre and n = ±(x⁺ − x⁻)/|x⁺ − x⁻| its current direction towards the face
-(`WetSide.planes`, `fsi.fluid.probes.interpolate`). Uncut, the support 2h about a point on
-one face reaches the far face's liquid (its first layer Δ/2 behind that face, t + Δ/2 away)
-wherever t < 2h + Δ/2 — the Antoci gate at Δ = 2 mm (t = 5 mm, 2h = 6 mm), the plate of
+only: particle b counts where (r_b − m)·n ≥ 0, m = (x⁺ + x⁻)/2 the current mid-surface point of
+the sample's fibre and n = ±(x⁺ − x⁻)/|x⁺ − x⁻| its current direction towards the face
+(`WetSide.planes`, `fsi.fluid.probes.interpolate`). Uncut, the support 2h about a point on one
+face reaches the far face's liquid (its first layer Δ/2 behind that face, t + Δ/2 away) wherever
+t < 2h + Δ/2 — the Antoci gate at Δ = 2 mm (t = 5 mm, 2h = 6 mm), the plate of
 scenes/gate_3d.toml at Δ = 10 mm (20 mm against 35 mm) — and a far particle enters the
-normalised average with the full weight of its pressure: a face whose own side is dry reads
-the other face's pressure in full (tests/fluid/test_probes.py). The cut is the mid-surface,
-not the far face: the part's own particles are boundary particles and enter neither sum, so
-the two planes differ only for liquid within the part's thickness — a far-side particle
-pressed in among the part's particles at an impact, which the mid-surface keeps out unless it
-crossed the part's middle, and the liquid beyond a free edge (the top of a submerged plate,
-its free sides), which the mid-surface shares out, each particle to one face, where the far
-face's plane would count it on both. A sample on its face reads the liquid's answer to the
-part's motion when it happens, not s/c0 later as a sample standing s off the face would (the
-lag feeds a vibration, below), and its body-corrected average is exact at rest: a liquid at
-rest about a part inclined under gravity, or in a tank accelerated along n0, loads it with the
-ρ0 |b·n| t of the volume it displaces (the buoyancy; a sample s off each face would read
-ρ0 |b·n| (t + 2s)). Measured on the weir of scenes/gate_3d.toml at Δ = 10 mm, its mean jump over
-0.3–0.6 s: −1.46 % (moment −0.67 %, tip +0.21 %), where uncut samples standing s = 2h − t off
-the faces read −8.6 % (a margin of Δ/2 from the far face's liquid) and s = h off −0.75 %.
-Each face's sample is clipped at zero before the difference, as for a wall.
+normalised average with the full weight of its pressure: a face whose own side is dry reads the
+other face's pressure in full (tests/fluid/test_probes.py). The cut is the mid-surface, not the
+far face: the part's own particles are boundary particles and enter neither sum, so the two
+planes differ only for liquid within the part's thickness — a far-side particle pressed in among
+the part's particles at an impact, which the mid-surface keeps out unless it crossed the part's
+middle, and the liquid beyond a free edge (the top of a submerged plate, its free sides), which
+the mid-surface shares out, each particle to one face, where the far face's plane would count it
+on both. A sample on its face reads the liquid's answer to the part's motion without the lag
+s/c0 of a sample standing s off the face (a lag that feeds a vibration, below), and its
+body-corrected average is exact at rest: a liquid at rest about a part inclined under gravity,
+or in a tank accelerated along n0, loads it with the ρ0 |b·n| t of the volume it displaces (the
+buoyancy; a sample s off each face would read ρ0 |b·n| (t + 2s)). Measured on the weir of
+scenes/gate_3d.toml at Δ = 10 mm, its mean jump over 0.3–0.6 s at Δt_s = 0.25 ms: −1.46 %
+(moment −0.67 %, tip +0.22 %), where uncut samples standing s = 2h − t off the faces read −8.6 %
+(a margin of Δ/2 from the far face's liquid) and s = h off −0.75 %. Each face's sample is
+clipped at zero before the difference, as for a wall.
 
 A 3D part (the flat plate of `fsi.structure.wet_parts`) takes the jump the same way: the Q1
 pressure dofs of its mid-surface are sampled on its faces, at ±t/2 along n0, each over its own

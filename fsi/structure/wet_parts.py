@@ -4,9 +4,8 @@ baffle, a plate standing in the liquid.
 2D scenes: a Timoshenko beam (:class:`~fsi.structure.beam.BeamModel`) whose mid-line runs from
 the part's ``start`` to its ``end``, ends named "start" and "end" with their supports. Its
 reference normal n0 = e_y × t0 (t0 the unit tangent start → end) marks the "+" face; the
-coupling samples the pressure in front of both faces, at ±(t/2 + s) along the normal (s = 0,
-on the faces, where the part is at least 2h + Δ/2 thick), and loads the beam with the jump
-p⁺ − p⁻ (`fsi.coupling.transfer`).
+coupling samples the pressure on both faces, at ±t/2 along the normal, each face over its own
+side's liquid, and loads the beam with the jump p⁺ − p⁻ (`fsi.coupling.transfer`).
 
 Follower pressure. A gate opens by tens of degrees (the Antoci gate's free end moves 45 mm on
 79 mm), so the pressure must act along the normal of the turned section, not the reference

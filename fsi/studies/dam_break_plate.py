@@ -23,7 +23,7 @@ the peak), which the comparison leaves in.
 
 The surge's arrival, the first time the top has moved 5 mm downstream, from the same curves:
 0.161 s (Meduri) and 0.154 s (Ryzhakov), mean 0.157 s (ONSET). The scene's load is the
-fluid's force on the plate's particles: the pressure sampled in front of its faces reads low
+fluid's force on the plate's particles: the pressure sampled on its faces reads low
 after the impact, which leaves the plate's boundary particles pressed and the liquid held off
 the face (`fsi.coupling.transfer`; the figures of both in benchmarks/results/README.md).
 

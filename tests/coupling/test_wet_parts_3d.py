@@ -287,10 +287,11 @@ def test_plate_wet_on_both_faces_takes_no_net_load():
 
 @pytest.mark.slow
 def test_weir_takes_the_pressure_jump_of_hydrostatics():
-    """The weir of scenes/gate_3d.toml under load = "pressure" (the jump p⁺ − p⁻ sampled h off
-    each face at this spacing, set past `fsi check`, at the structure step 0.5 ms and the
-    damping β = 1e-4 s it needs; fsi/coupling/transfer.py), Δ = 10 mm, the means over
-    0.3–0.6 s (about 10 s CPU), against the same references as the particle force:
+    """The weir of scenes/gate_3d.toml under load = "pressure" (the jump p⁺ − p⁻ sampled on each
+    face over its own side's liquid, at the structure step 0.25 ms that `fsi check` accepts and
+    the damping β = 1e-4 s; fsi/coupling/transfer.py), Δ = 10 mm, the plate thinner than
+    2h + Δ/2, the means over 0.3–0.6 s (about 15 s CPU), against the same references as the
+    particle force:
 
     - the jump's resultant on the mid-surface within 3 % of ρ g d² W / 2: the free surface is
       smoothed over h = 1.5 Δ, a surface layer h deep carries (h/d)² = 1.6 % of the load;
@@ -299,21 +300,23 @@ def test_weir_takes_the_pressure_jump_of_hydrostatics():
     - the tip within 4 % of the Mindlin cantilever strip's under ρ g (d − z)
       (fsi/studies/wet_part_3d.py: the moment's error carries over, the shell's cells < 0.5 %).
 
-    Measured: −0.75 %, +0.24 %, +1.27 %; at Δ = 5 mm (each face sampled on the face) −1.00 %,
-    −0.97 %, −0.75 % (benchmarks/results/wet_part_3d/)."""
+    Measured: −1.46 %, −0.67 %, +0.22 %; at Δ = 5 mm −0.96 %, −0.89 %, −0.70 %
+    (benchmarks/results/wet_part_3d/)."""
     _assert_weir_within(*_mean_case("weir", "pressure")[1:])
 
 
 @pytest.mark.slow
 def test_submerged_plate_takes_no_net_pressure_jump():
     """A plate 0.08 m high, its free top 0.04 m under the 0.12 m of water that wets both faces
-    (0.11 m of liquid on one side, 0.17 m on the other), load = "pressure", Δ = 10 mm, the
-    means over 0.3–0.6 s (about 13 s CPU): hydrostatics cancel across it, so the jump's
-    resultant within 1 % of one face's ρ g W (d L − L² / 2) = 6.28 N, its moment within 2 % of
-    one face's ρ g W (d L² / 2 − L³ / 3), the tip within 3 % of the one-sided strip's (the
-    bounds of the particle force's plate through the surface: the residual is the two sides'
-    slight sloshing after the start). Measured: −0.05 %, −0.02 %, −0.01 %; at Δ = 5 mm
-    +0.02 %, +0.01 %, −0.00 % (benchmarks/results/wet_part_3d/)."""
+    (0.11 m of liquid on one side, 0.17 m on the other), load = "pressure" (each face sampled on
+    it over its own side's liquid, which shares the liquid above the top edge out by the side of
+    the mid-surface it lies on), Δ = 10 mm, the means over 0.3–0.6 s (about 24 s CPU):
+    hydrostatics cancel across it, so the jump's resultant within 1 % of one face's ρ g W (d L −
+    L² / 2) = 6.28 N, its moment within 2 % of one face's ρ g W (d L² / 2 − L³ / 3), the tip
+    within 3 % of the one-sided strip's (the bounds of the particle force's plate through the
+    surface: the residual is the two sides' slight sloshing after the start). Measured: −0.02 %,
+    −0.04 %, −0.05 %; at Δ = 5 mm −0.05 %, −0.04 %, −0.03 %
+    (benchmarks/results/wet_part_3d/)."""
     _, ref, mean = _mean_case("submerged", "pressure")
     print(mean, ref)
     assert abs(mean["force"]) < 0.01 * ref["force_N"]
