@@ -97,25 +97,27 @@ s = h/2 and 0 it is at rest, 0.54 and 0.52 % (the particle force's 0.55 %), +1.4
 of work, +0.2 and −0.1 above 100 Hz, and on its faces also at Δt_s = 1 ms (0.76 %).
 
 On the faces the step's own lag remains, and the kernel's reach adds to it: the one-sided
-average about a point on the face reads the liquid out to 2h from it, its weight's centroid 0.42
-h deep (Wendland's W over a half-space: 3 mm at Δ = 5 mm, 6 mm at 10 mm, 20° and 40° of a 200 Hz
-period at c0), so the coarser the spacing the later it reads the face's motion. At Δ = 5 mm (the
-plate's net load above 100 Hz, rms over successive 0.1 s): at 1 ms (group 0.54) it grew
-from 0.02 to 0.47 N over 0.6 s at 190–220 Hz; at 0.5 ms (0.27) slowly, from 0.0025 N at 0.3 s
-to 0.026 N at 1 s (0.37 % of one face's load); at 0.25 ms (0.135) it levelled off at 0.001 N
-over 0.5–1 s. At Δ = 10 mm, where the plate (20 mm) is thinner than 2h + Δ/2 = 35 mm, faster:
-at 1 ms from 0.018 N in the first 0.1 s to 13 N (1.8 times one face's load) by 0.3 s, its mean
-over 0.5–1 s −1.7 % of one face's, the tip −11 % of the one-sided deflection; at 0.5 ms
+average about a point on the face reads the liquid out to 2h from it, its weight's centroid
+0.42 h deep (Wendland's W over a half-space: 3 mm at Δ = 5 mm, 6 mm at 10 mm, 20° and 40° of a
+200 Hz period at c0), so the coarser the spacing the later it reads the face's motion. At
+Δ = 5 mm (the plate's net load above 100 Hz, rms over successive 0.1 s): at 1 ms (group 0.54) it
+grew from 0.02 to 0.47 N over 0.6 s at 190–220 Hz; at 0.5 ms (0.27) slowly, from 0.0025 N
+at 0.3 s to 0.026 N at 1 s (0.37 % of one face's load); at 0.25 ms (0.135) it levelled off
+at 0.001 N over 0.5–1 s. At Δ = 10 mm, where the plate (20 mm) is thinner than 2h + Δ/2 = 35 mm,
+faster: at 1 ms from 0.018 N in the first 0.1 s to 13 N (1.8 times one face's load) by 0.3 s,
+its mean over 0.5–1 s −1.7 % of one face's, the tip −11 % of the one-sided deflection; at 0.5 ms
 from 0.0033 N to 0.082 N at 0.3–0.4 s, 0.7 N at 0.5–0.6 s and 5.6 N at 0.9–1 s (the same with
 the far face's liquid left in the average, 0.0032 to 0.44 N by 0.6 s; the 2D strip 0.046
 to 8.8 N/m, 10 % of one face's rms over 0.4–0.6 s, where s = h off its faces it stayed
-at 0.06–0.19 N/m and 0.40 %, the plate at 0.0006–0.008 N, which swayed at 0.8 ms and at Δ
-= 5 mm: a lag that happens to leave one spacing at rest); at 0.25 ms (0.136) between 0.0007 and
-0.013 N over 1 s (0.18 % of one face's load), the mean net force over 0.5–1 s −0.05 %, the tip
-+0.12 % (the 2D strip 0.9 %). The particle force at the scene's 1 ms grows at Δ = 5 mm too,
+at 0.06–0.19 N/m and 0.40 %, the plate at 0.0006–0.008 N, which swayed at 0.8 ms and at
+Δ = 5 mm: a lag that happens to leave one spacing at rest); at 0.25 ms (0.136) between 0.0007
+and 0.013 N over 1 s (0.18 % of one face's load), the mean net force over 0.5–1 s −0.05 %, the
+tip +0.12 % (the 2D strip 0.9 %). The particle force at the scene's 1 ms grows at Δ = 5 mm too,
 from 0.0016 N at 0.2 s to 0.21 N at 0.6 s at 250 Hz; at 0.5 ms, undamped, it stays between
 0.0004 and 0.006 N over 1 s. So `fsi check` accepts the jump on a 3D part at a group of at most
-0.14 (`fsi.scene.validation.JUMP_GROUP_3D`), whatever its thickness, and refuses it otherwise.
+0.14 (`fsi.scene.validation.JUMP_GROUP_3D`), whatever its thickness, and refuses it otherwise. A
+2D part it holds to no group: the 2D strip on its faces is at rest at 1 ms at Δ = 5 mm (0.76 %),
+and sways at 0.5 ms at 10 mm (10 %).
 
 The stiffness damping. Even at a stable step the jump sampled off the faces pumps the plate's
 unresolved modes, which no sampled pressure resolves: measured on the weir at Δ = 5 mm,

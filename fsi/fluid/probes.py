@@ -9,7 +9,10 @@ solver's cell lists, for any search radius; the kernel is always the fluid's W(�
   back to the Shepard-normalised sum Σ P_b V_b W / Σ V_b W where the moment matrix is near
   singular, and gives 0 where no fluid particle is within reach (a dry point). ``order=0``
   gives Shepard everywhere (the plain kernel average of eq. 27; biased by the one-sided support
-  near a wall, about ρ0 g h, so at coarse spacing the MLS form is the default).
+  near a wall, about ρ0 g h, so at coarse spacing the MLS form is the default). Given a plane
+  per point, any of them sums only the fluid particles on the plane's positive side: each face
+  of a part wet on both faces reads its own side's liquid, not the far face's within 2h of it
+  (`fsi.coupling.transfer`).
 - Free-surface elevation on the vertical line (x, y) (wave gauge): the colour function
   c(z) = Σ_b V_b W(x − x_b) is sampled every dx/4 from the bottom to the top of the tank; the
   surface is the highest z where c falls through ½ max_z c, linearly interpolated between the

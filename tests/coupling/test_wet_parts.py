@@ -98,6 +98,26 @@ def test_submerged_gate_takes_no_net_load():
     assert abs(f["integral"][0]) < 0.03 * one_face
 
 
+def test_each_face_reads_its_own_side_of_the_turned_mid_surface():
+    """`WetSide.planes` for a part wet on both faces whose fibres have turned by θ in the x–z
+    plane (samples x± = c ± (t/2) n, n = (cos θ, 0, sin θ)): each "+" sample's plane passes
+    through the fibre's mid-surface point c with the normal n towards its face, each "−"
+    sample's through c with −n (geometry: x⁺ − x⁻ = t n); a wall (one face) is not cut."""
+    from fsi.coupling.transfer import WetSide
+
+    theta = np.array([0.0, 0.3, -1.1])
+    n = np.stack([np.cos(theta), 0.0 * theta, np.sin(theta)], axis=1)
+    c = np.array([[0.1, 0.0, 0.02], [0.2, 0.0, 0.05], [0.3, 0.0, 0.08]])
+    xp = np.concatenate([c + 0.0025 * n, c - 0.0025 * n])
+    wet = WetSide("gate", np.arange(3), None, None, faces=2)
+    planes = wet.planes(xp)
+    np.testing.assert_allclose(planes[:, :3], np.concatenate([c, c]), rtol=0, atol=1e-15)
+    # the direction from the difference of positions ~0.3 m over t = 5 mm: their rounding
+    # 1e-16 · 0.3 / 0.005 ≈ 1e-14
+    np.testing.assert_allclose(planes[:, 3:], np.concatenate([n, -n]), rtol=0, atol=1e-13)
+    assert WetSide("x+", np.arange(3), None, None).planes(xp) is None
+
+
 def _strip_through_the_surface(spacing: float, duration: float) -> dict:
     """The 2D counterpart of the 3D plate wet on both faces (fsi/studies/wet_part_3d.py): a
     strip 0.16 m high, 0.02 m thick, clamped at the floor at x = 0.12 m of a 0.3 m tank, water
