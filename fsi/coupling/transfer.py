@@ -114,10 +114,10 @@ at 0.06–0.19 N/m and 0.40 %, the plate at 0.0006–0.008 N, which swayed at 0.
 and 0.013 N over 1 s (0.18 % of one face's load), the mean net force over 0.5–1 s −0.05 %, the
 tip +0.12 % (the 2D strip 0.9 %). The particle force at the scene's 1 ms grows at Δ = 5 mm too,
 from 0.0016 N at 0.2 s to 0.21 N at 0.6 s at 250 Hz; at 0.5 ms, undamped, it stays between
-0.0004 and 0.006 N over 1 s. So `fsi check` accepts the jump on a 3D part at a group of at most
-0.14 (`fsi.scene.validation.JUMP_GROUP_3D`), whatever its thickness, and refuses it otherwise. A
-2D part it holds to no group: the 2D strip on its faces is at rest at 1 ms at Δ = 5 mm (0.76 %),
-and sways at 0.5 ms at 10 mm (10 %).
+0.0004 and 0.006 N over 1 s. So `fsi check` accepts the jump on a part, 2D or 3D, at a group of
+at most 0.14 (`fsi.scene.validation.JUMP_GROUP`), whatever its thickness, and refuses it
+otherwise: the 2D strip on its faces is at rest at 1 ms at Δ = 5 mm (0.76 %), but sways at
+0.5 ms at 10 mm (10 %) and is at rest at 0.25 ms there (0.9 %).
 
 The stiffness damping. Even at a stable step the jump sampled off the faces pumps the plate's
 unresolved modes, which no sampled pressure resolves: measured on the weir at Δ = 5 mm,

@@ -479,34 +479,35 @@ def _refuse_hard_support_at_fold(ctx: Ctx, cond, path: str) -> None:
         )  # fmt: skip
 
 
-#: the largest ρf c0 Δt_s / (ρs t) at which the staggered jump on a 3D part sampled on its faces
+#: the largest ρf c0 Δt_s / (ρs t) at which the staggered jump on a part sampled on its faces
 #: was measured at rest (the plate of scenes/gate_3d.toml wet on both faces over 1 s, its net
 #: load above 100 Hz: at Δ = 5 mm, at 0.25 ms, 0.135, it levels off at 0.001 N; at 0.5 ms, 0.27,
 #: it grows tenfold over 0.3–1 s; at 1 ms, 0.54, twentyfold in 0.4 s; at Δ = 10 mm, where the
 #: plate is thinner than 2h + Δ/2, at 0.25 ms between 0.0007 and 0.013 N, at 0.5 ms from
-#: 0.0033 N to 5.6 N, at 1 ms to 13 N by 0.3 s; fsi.coupling.transfer)
-JUMP_GROUP_3D = 0.14
+#: 0.0033 N to 5.6 N, at 1 ms to 13 N by 0.3 s; the 2D strip of its section at Δ = 10 mm 0.9 %
+#: of one face's load rms at 0.25 ms, 10 % at 0.5 ms; fsi.coupling.transfer)
+JUMP_GROUP = 0.14
 
 
-def _check_jump_3d(ctx: Ctx, s: Scene) -> None:
-    """load = "pressure" on a 3D [[wet_part]]: a structure step whose group ρf c0 Δt_s / (ρs t)
-    is at most `JUMP_GROUP_3D`; otherwise the staggered jump is not stable
-    (fsi/coupling/transfer.py)."""
+def _check_jump(ctx: Ctx, s: Scene) -> None:
+    """load = "pressure" on a [[wet_part]] (a 2D beam or a 3D plate): a structure step whose
+    group ρf c0 Δt_s / (ρs t) is at most `JUMP_GROUP`; otherwise the staggered jump is not
+    stable (fsi/coupling/transfer.py)."""
     from fsi.fluid import scales
 
     c0 = scales.sound_speed(s.fluid.numerics.sound_speed, s.fluid.gravity, s.tank.fill_depth)
     for i, w in enumerate(s.wet_parts):
         group = s.fluid.density * c0 * s.structure.time_step / (w.material.density * w.thickness)
-        if group > JUMP_GROUP_3D:
+        if group > JUMP_GROUP:
             raise ctx.fail(
                 "structure.numerics.time_step", s.structure.time_step,
-                f"the staggered pressure jump on a 3D [[wet_part]] needs ρf c0 Δt_s / (ρs t) ≤ "
-                f"{JUMP_GROUP_3D:g} (wet_part[{i}]: {group:.3g}; Δt_s ≤ "
-                f"{JUMP_GROUP_3D * w.material.density * w.thickness / (s.fluid.density * c0):.3g}"
+                f"the staggered pressure jump on a [[wet_part]] needs ρf c0 Δt_s / (ρs t) ≤ "
+                f"{JUMP_GROUP:g} (wet_part[{i}]: {group:.3g}; Δt_s ≤ "
+                f"{JUMP_GROUP * w.material.density * w.thickness / (s.fluid.density * c0):.3g}"
                 " s): the liquid's answer to the plate's vibration reaches it a step late (the "
                 "plate of scenes/gate_3d.toml wet on both faces is at rest at 0.136 and sways "
-                "at 0.27 and 0.54 at spacings of 10 and 5 mm; fsi/coupling/transfer.py); or use "
-                "load = 'particle_force'",
+                "at 0.27 and 0.54 at spacings of 10 and 5 mm, its 2D strip at 0.27 at 10 mm; "
+                "fsi/coupling/transfer.py); or use load = 'particle_force'",
             )  # fmt: skip
 
 
@@ -528,8 +529,8 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
             "a [[wet_part]] turns by tens of degrees and mDBC's normals do not turn with it: "
             "use 'dbc'",
         )  # fmt: skip
-    if dim == 3 and s.coupling.load == "pressure":
-        _check_jump_3d(ctx, s)
+    if s.coupling.load == "pressure":
+        _check_jump(ctx, s)
     reserved = {*SIDES_3D, "wall", "obstacle"}
     names = [w.name for w in s.wet_parts]
     container = tank_shape(t, dim, dx)

@@ -46,6 +46,7 @@ def test_gate_takes_the_hydrostatic_load_of_one_face():
     "pressure"; the shipped scene takes the particle force)."""
     data = _gate_data()
     data["coupling"]["load"] = "pressure"
+    data["structure"]["numerics"]["time_step"] = 1.0e-5  # the jump's group 0.073 (fsi check)
     scene = scenes.from_dict(data)
     m = CoupledModel(scene)
     wp = scene.wet_parts[0]
@@ -86,6 +87,7 @@ def test_submerged_gate_takes_no_net_load():
     "pressure")."""
     data = _gate_data()
     data["coupling"]["load"] = "pressure"
+    data["structure"]["numerics"]["time_step"] = 1.0e-5  # the jump's group 0.073 (fsi check)
     data["tank"].pop("column_length")
     data.pop("obstacle")
     data["wet_part"][0]["start"] = [0.2025, 0.0, 0.1]
@@ -122,7 +124,8 @@ def _strip_through_the_surface(spacing: float, duration: float) -> dict:
     """The 2D counterpart of the 3D plate wet on both faces (fsi/studies/wet_part_3d.py): a
     strip 0.16 m high, 0.02 m thick, clamped at the floor at x = 0.12 m of a 0.3 m tank, water
     0.12 m deep on both faces (0.11 m of liquid on one side, 0.17 m on the other), loaded by
-    the jump at the study's structure step 0.5 ms and damping β = 1e-4 s."""
+    the jump at the study's structure step 0.25 ms (ρf c0 Δt_s / (ρs t) = 0.136, which
+    `fsi check` accepts) and damping β = 1e-4 s."""
     return {
         "scene": {"name": "strip", "dimension": 2, "duration": duration},
         "tank": {"length": 0.3, "height": 0.2, "fill_depth": 0.12},
@@ -132,7 +135,7 @@ def _strip_through_the_surface(spacing: float, duration: float) -> dict:
             "thickness": 0.02, "elements": 8, "supports": {"start": "clamped"},
             "material": {"E": 8.6e6, "nu": 0.0, "density": 1000.0},
         }],
-        "structure": {"numerics": {"time_step": 5.0e-4, "rayleigh_alpha": 20.0,
+        "structure": {"numerics": {"time_step": 2.5e-4, "rayleigh_alpha": 20.0,
                                    "rayleigh_beta": 1.0e-4}},
         "coupling": {"load": "pressure"},
     }  # fmt: skip
@@ -140,14 +143,15 @@ def _strip_through_the_surface(spacing: float, duration: float) -> dict:
 
 @pytest.mark.slow
 def test_strip_wet_on_both_faces_through_the_surface_stays_at_rest():
-    """The strip of `_strip_through_the_surface` at Δ = 5 mm (about 5 s CPU): the same water at
+    """The strip of `_strip_through_the_surface` at Δ = 5 mm (about 8 s CPU): the same water at
     rest on both faces, so the jump's resultant vanishes (hydrostatics); its rms over 0.4–0.6 s
     within 1.5 % of one face's ρ g d² / 2 = 70.6 N/m (what the start-up slosh leaves: the
     particle force, whose transfer is conservative, reads 0.55 % there).
 
     Each face's sample lies on the face. Sampled h = 7.5 mm off the faces, the jump read the
     liquid's answer to the strip's 200 Hz vibration a quarter of a period late and fed it
-    (fsi/coupling/transfer.py): measured 3.5 % rms, peaks 8.9 %, at 200 Hz; on the face 0.52 %."""
+    (fsi/coupling/transfer.py): measured at 0.5 ms 3.5 % rms, peaks 8.9 %, at 200 Hz; on the
+    face 0.52 %, and 0.92 % at this 0.25 ms."""
     from fsi.driver import drive
     from fsi.observers import Recorder
 
@@ -183,12 +187,15 @@ def _refused(data: dict, field: str) -> str:
          "fluid.numerics.wall"),
         (lambda d: (d.pop("obstacle"), d["scene"].update(dimension=3),
                     d["tank"].update(width=0.1)), "wet_part[0].supports.start"),
+        (lambda d: d["coupling"].update(load="pressure"), "structure.numerics.time_step"),
     ],
 )  # fmt: skip
 def test_fsi_check_refuses(change, field):
     """A gate with no support, a part cutting the floor, a part too thin for the kernel, a name
-    taken by a tank side, what the wet part does not honour, and a 2D gate's ends named in a 3D
-    scene (whose plate has edges): refused with the field named."""
+    taken by a tank side, what the wet part does not honour, a 2D gate's ends named in a 3D
+    scene (whose plate has edges), and the pressure jump at the scene's 0.1 ms, whose group
+    ρf c0 Δt_s / (ρs t) is 0.73 (fsi/coupling/transfer.py: the 2D strip sways at 0.27):
+    refused with the field named."""
     data = copy.deepcopy(_gate_data())
     change(data)
     _refused(data, field)
