@@ -48,3 +48,18 @@ def test_every_candidate_reaches_its_scenes(tmp_path):
                 assert getattr(num, key) == value, (name, case.name, key)
             need = layers_needed(num.wall, num.h_ratio)
             assert num.boundary_layers == need, (name, case.name)
+
+
+def test_the_spread_groups_a_scheme_with_its_cfl_runs():
+    # a scheme and its runs at other CFL numbers form one group with the least, median and
+    # largest of each error; a scheme run once has no spread
+    def r(name, cfl, err, meets):
+        keys = numerics_front.SPREAD_KEYS
+        return {"candidate": name, "cfl": cfl, "meets_all": meets} | dict.fromkeys(keys, err)
+
+    rows = [r("a", 0.3, 0.02, True), r("a-cfl0.28", 0.28, -0.01, False),
+            r("a-cfl0.31", 0.31, 0.05, True), r("b", 0.3, 0.0, True)]  # fmt: skip
+    ((base, sp),) = numerics_front.spreads(rows).items()
+    assert base == "a" and sp["cfl"] == [0.28, 0.3, 0.31] and sp["runs"] == 3
+    assert sp["meeting"] == 2
+    assert sp["zeta"] == {"min": -0.01, "median": 0.02, "max": 0.05}

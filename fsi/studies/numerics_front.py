@@ -44,6 +44,18 @@ alone (``wall_alpha``; it also damps the flow along the walls), mDBC's pressure 
 node (``wall = "mdbc"``) and Monaghan's (1994) repulsive wall force (``wall_repulsion``,
 conservative, within r0 = 0.75 dx of a wall particle only).
 
+With the repulsive force the laminar MLS scheme's forced peak error goes from −5.5 % at
+h = 2 dx to +5.4 % at 2.5 dx; the candidates between (2.2–2.45 dx) do not interpolate. At
+h = 2.2–2.3 dx the wall lattice is an anti-spring on the first fluid column
+(K/ω1² = −0.13 to −0.20 at d = H/2 and dx = 0.02 m, `fsi.studies.wall_lattice`; at 2 and
+2.4 dx every column's K is ≥ 0, at most 0.06 and 0.04, at 2.5 dx |K| ≤ 0.014), and there the
+free mode grows (2.2 dx) or is damped ten times the water's (2.25–2.3 dx). And at 2.4–2.5 dx
+the damping and the forced peak of one scheme move with Δt: the candidates ``…-cfl<x>`` run
+the three closest schemes again at cfl 0.28, 0.29, 0.31 instead of 0.3, which leaves the
+scheme as it is, and the study prints each scheme's spread over its four runs and how many of
+them meet every target (`spreads`): a target met inside that spread is a draw of Δt, not a
+property of the scheme.
+
 The targets (the free mode within 0.5 % of the period and 3× the physical damping, forced
 peak within 5 %, stable) are checked per candidate. The cost is the CPU time
 (time.process_time of the worker, one Numba thread) of each case's time loop and its
@@ -112,6 +124,22 @@ CANDIDATES = {
     "h3-laminar-mls-repulsion": _scheme(3.0, density="mls", wall_repulsion=0.01),
     "h2.5-laminar-mls-repulsion": _scheme(2.5, density="mls", wall_repulsion=0.01),
     "h2-laminar-mls-repulsion": _scheme(2.0, density="mls", wall_repulsion=0.01),
+    # h between 2 and 2.5 dx, where the forced peak error changes sign (see the docstring)
+    "h2.2-laminar-mls-repulsion": _scheme(2.2, density="mls", wall_repulsion=0.01),
+    "h2.25-laminar-mls-repulsion": _scheme(2.25, density="mls", wall_repulsion=0.01),
+    "h2.25-laminar-delta-repulsion": _scheme(2.25, wall_repulsion=0.01),
+    "h2.3-laminar-mls-repulsion": _scheme(2.3, density="mls", wall_repulsion=0.01),
+    "h2.4-laminar-mls-repulsion": _scheme(2.4, density="mls", wall_repulsion=0.01),
+    "h2.45-laminar-mls-repulsion": _scheme(2.45, density="mls", wall_repulsion=0.01),
+}
+# the spread of the measures: the three closest schemes again at a Δt 3-7 % off (cfl 0.28,
+# 0.29, 0.31 instead of 0.3), a perturbation that leaves the scheme as it is
+CANDIDATES |= {
+    f"h{h:g}-laminar-mls-repulsion-cfl{cfl:g}": _scheme(
+        h, density="mls", wall_repulsion=0.01, cfl=cfl
+    )
+    for h in (2.4, 2.45, 2.5)
+    for cfl in (0.28, 0.29, 0.31)
 }
 
 PERIOD_TARGET = 0.005  # |T/T_theory − 1|
@@ -260,6 +288,7 @@ def row(name: str, cases: list, done: list, quick: bool) -> dict:
         "wall_repulsion": num.get("wall_repulsion", 0.0),
         "shifting": num.get("shifting", 0.0),
         "integrator": num.get("integrator", "predictor_corrector"),
+        "cfl": num.get("cfl", 0.3),
         "period_error": slosh["error"],
         "zeta": slosh["zeta"],
         "zeta_water": slosh["zeta_viscous"],
@@ -312,6 +341,27 @@ def front(points: list[tuple[float, float]]) -> list[int]:
     return keep
 
 
+SPREAD_KEYS = ("period_error", "zeta", "forced_peak_error", "forced_modal_error")
+
+
+def spreads(rows: list) -> dict:
+    """For each scheme also run at other CFL numbers (the candidates <scheme>-cfl<x>): the
+    least, median and largest of each error over its runs, and how many meet every target."""
+    groups: dict[str, list] = {}
+    for r in rows:
+        groups.setdefault(r["candidate"].partition("-cfl")[0], []).append(r)
+    out = {}
+    for base, rs in groups.items():
+        if len(rs) < 2:
+            continue
+        out[base] = {"cfl": sorted(r["cfl"] for r in rs), "runs": len(rs),
+                     "meeting": sum(r["meets_all"] for r in rs)}  # fmt: skip
+        for key in SPREAD_KEYS:
+            v = sorted(r[key] for r in rs)
+            out[base][key] = {"min": v[0], "median": float(np.median(v)), "max": v[-1]}
+    return out
+
+
 PANELS = (  # (key of the error, its case for the cost, label)
     ("period_error", "slosh", "|period error|, free first mode"),
     ("zeta", "slosh", "damping ratio ζ, free first mode"),
@@ -322,17 +372,22 @@ PANELS = (  # (key of the error, its case for the cost, label)
 
 
 def plot(path, rows: list) -> None:
-    """Each error against the CPU s of its case, one marker per candidate, the front drawn."""
+    """Each error against the CPU s of its case, one marker per candidate (small, unlabelled:
+    a scheme's runs at other CFL numbers, in its marker), the front drawn."""
     markers = "osD^v<>phX*P8"
+    bases = list(dict.fromkeys(r["candidate"].partition("-cfl")[0] for r in rows))
     with common.figure(path, 2, 3, figsize=(14, 8)) as axes:
         flat = axes.ravel()
         for ax, (key, case, label) in zip(flat, PANELS, strict=False):
             shown = [i for i, r in enumerate(rows) if key != "zeta" or r[key] > 0.0]
             pts = [(rows[i][f"{case}_cpu_s"], abs(rows[i][key])) for i in shown]
             for i, (x, y) in zip(shown, pts, strict=True):
-                face = f"C{i % 10}" if rows[i]["stable"] else "none"
-                ax.plot(x, y, markers[i % len(markers)], color=f"C{i % 10}", mfc=face, ms=8,
-                        label=rows[i]["candidate"])  # fmt: skip
+                base, variant, _ = rows[i]["candidate"].partition("-cfl")
+                k = bases.index(base)
+                face = f"C{k % 10}" if rows[i]["stable"] else "none"
+                ax.plot(x, y, markers[k % len(markers)], color=f"C{k % 10}", mfc=face,
+                        ms=4 if variant else 8,
+                        label="_nolegend_" if variant else base)  # fmt: skip
             on = front(pts)
             ax.plot([pts[i][0] for i in on], [pts[i][1] for i in on], "k--",
                     drawstyle="steps-post", lw=0.8, label="front")  # fmt: skip
@@ -353,8 +408,9 @@ def plot(path, rows: list) -> None:
         legend = flat[len(PANELS)]
         legend.axis("off")
         handles, labels = flat[0].get_legend_handles_labels()
-        legend.legend(handles, labels, loc="center", fontsize=9,
-                      title="hollow: fails the stability check")  # fmt: skip
+        legend.legend(handles, labels, loc="center", fontsize=7, ncol=2,
+                      title="hollow: fails the stability check\nsmall: the scheme at cfl "
+                      "0.28, 0.29, 0.31", title_fontsize=8)  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -377,13 +433,13 @@ def main(argv: list[str] | None = None) -> int:
     print(f"fluid numerics, speed against error: dx = {sz['dx']} m, targets |period| <= "
           f"{PERIOD_TARGET:.1%}, zeta <= {DAMPING_TARGET:g} x {rows[0]['zeta_water']:.3%}, "
           f"|forced peak| <= {FORCED_TARGET:.0%}, stable")  # fmt: skip
-    head = (f"{'candidate':28s} {'period':>7s} {'zeta':>7s} {'forced':>7s} {'modal':>7s} "
+    head = (f"{'candidate':36s} {'period':>7s} {'zeta':>7s} {'forced':>7s} {'modal':>7s} "
             f"{'hydro':>7s} "
             f"{'front':>7s} {'stable':>6s} {'viol t':>6s} {'CPU s':>7s} {'slosh s':>7s} "
             f"{'us/step':>7s} {'neigh':>5s} {'interact':>9s} {'3D':>4s}  misses")  # fmt: skip
     print(head)
     for r in rows:
-        print(f"{r['candidate']:28s} {r['period_error']:+7.2%} {r['zeta']:7.3%} "
+        print(f"{r['candidate']:36s} {r['period_error']:+7.2%} {r['zeta']:7.3%} "
               f"{r['forced_peak_error']:+7.1%} {r['forced_modal_error']:+7.1%} "
               f"{r['hydrostatic_error']:+7.2%} "
               f"{r['dam_break_error']:7.1%} {'yes' if r['stable'] else 'NO':>6s} "
@@ -397,6 +453,13 @@ def main(argv: list[str] | None = None) -> int:
         on = front([(r[f"{case}_cpu_s"], abs(r[key])) for r in shown])
         fronts[key] = [shown[i]["candidate"] for i in on]
         print(f"front of {key}: {', '.join(fronts[key])}")
+    spread = spreads(rows)
+    for base, sp in spread.items():
+        cfl = ", ".join(f"{c:g}" for c in sp["cfl"])
+        ranges = "; ".join(f"{k} {sp[k]['min']:+.3%} .. {sp[k]['max']:+.3%} "
+                           f"(median {sp[k]['median']:+.3%})" for k in SPREAD_KEYS)  # fmt: skip
+        print(f"spread of {base} over cfl {cfl}: {ranges}; meets every target in "
+              f"{sp['meeting']} of {sp['runs']}")  # fmt: skip
     meeting = [r["candidate"] for r in rows if r["meets_all"]]
     for r in rows:
         if not r["stable"]:
@@ -408,7 +471,7 @@ def main(argv: list[str] | None = None) -> int:
     table = [{k: v for k, v in r.items() if k != "meets"} for r in rows]
     data = {"quick": args.quick, "sizes": sz, "candidates": {n: fields(n) for n in names},
             "rows": rows, "fronts": fronts, "meeting": meeting,
-            "meeting_modal": modal}  # fmt: skip
+            "meeting_modal": modal, "spreads": spread}  # fmt: skip
     write_tables(args.out, "numerics_front", data, table)
     plot(args.out / "numerics_front.png", rows)
     return 0
