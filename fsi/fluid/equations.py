@@ -362,7 +362,12 @@ def pair_blocks(nbr, count, kind):
     K = n / (widest index reach of a particle's partners), kept within [8, 64] (and at most
     n/32): enough blocks for the threads of a machine, while the halos, K times the reach,
     stay about one row per particle. The cuts balance the partners (the cost of a particle),
-    so that K blocks dealt in equal numbers to the threads give each the same work."""
+    so that K blocks dealt in equal numbers to the threads give each the same work. K is a
+    multiple of 8 (where there are 8 blocks or more), so that 2, 4 or 8 threads are dealt
+    equal numbers of blocks: the parallel loop deals its iterations in contiguous equal shares,
+    and 9 blocks on 2 threads give one thread 5/9 of the work, a two-thread ceiling of 1.8x
+    (measured on the flowing 3D dam break of `fsi bench sph` at 5.7e4 fluid particles, where
+    n / reach goes from 10 to 9 and 8 as the flow spreads; at the bench's 2e4 it stays 8)."""
     n = count.shape[0]
     pstart = np.zeros(n + 1, dtype=np.int64)
     pairs = np.empty(0, dtype=np.uint32)
@@ -380,6 +385,8 @@ def pair_blocks(nbr, count, kind):
         reach = max(reach, far[a] - a)
         cost[a + 1] = cost[a] + pstart[a + 1] - pstart[a] + 1
     k = min(max(n // reach, MIN_BLOCKS), MAX_BLOCKS, max(n // 32, 1))
+    if k >= MIN_BLOCKS:
+        k -= k % MIN_BLOCKS
     start = np.empty(k + 1, dtype=np.int64)
     start[0] = 0
     start[k] = n

@@ -293,3 +293,28 @@ def test_pair_blocks_pack_each_pair_once():
         far = max([hi - 1, *blocks.pairs[blocks.pstart[lo] : blocks.pstart[hi]]])
         assert blocks.top[c] == max(hi, far + 1), f"block {c}: halo top"
         assert blocks.offset[c + 1] - blocks.offset[c] == blocks.top[c] - hi
+
+
+@pytest.mark.parametrize("n", [16000, 24000])  # n / reach 9 and 11
+def test_pair_blocks_deal_equal_work_to_2_4_8_threads(n):
+    # the parallel loop deals its K blocks in contiguous equal shares: K a multiple of 8, and
+    # each share of 2, 4 or 8 threads carries 1/threads of the cost (partners + 1 a particle)
+    # to within the cost of one particle a cut
+    rng = np.random.default_rng(7)
+    side = (n / 6000) ** (1 / 3) * 0.5
+    pos = rng.uniform(0, side, size=(n, 3))
+    kind = np.full(n, FLUID, dtype=np.int8)
+    grid = make_grid([0, 0, 0], [side] * 3, 0.066, 3)
+    ns = NeighbourSearch(grid, 0.066, n)
+    order = ns.sort_order(pos)
+    pos = np.ascontiguousarray(pos[order])
+    ns.rebuild(pos, kind)
+    blocks = pair_blocks(ns.nbr, ns.count, kind)
+    k = len(blocks.start) - 1
+    assert k >= 8 and k % 8 == 0, k
+    cost = np.concatenate([[0], np.cumsum(np.diff(blocks.pstart) + 1)])
+    worst = (np.diff(blocks.pstart) + 1).max()
+    for threads in (2, 4, 8):
+        cuts = blocks.start[:: k // threads]
+        shares = np.diff(cost[cuts])
+        assert np.abs(shares - cost[-1] / threads).max() <= k * worst, (threads, shares)
