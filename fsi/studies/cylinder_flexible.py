@@ -47,10 +47,10 @@ code; u_c 12.70 Hz at R/dx = 12, where the load rings at Δt_s = 2e-5 s: the liq
 cos θ modes at 98, 164, 247, 333 Hz, fed by the staggered step, as the finer liquid damps them
 less; at 1e-5 s, ρf c0 Δt_s/(ρs t) = 0.19, they stay at 0.4–2.1 kN rms over 0.1–0.25 s where
 at 2e-5 s, 0.38, they reach 2 MN, and u_c and the load read 12.690 and 12.699 Hz); on 1564
-cells 12.44 Hz at R/dx = 6 and 12.72 Hz at R/dx = 10. Peaks over the pulse and the first free period against the
-code's rigid impulsive pressure times S(t): wall load 0.88, overturning moment of the wall
-pressure 1.04, cos θ hoop force at z = 2 m 0.91 (3.0 MPa of hoop stress against the code's
-3.3 MPa, on 30.3 MPa at rest, the membrane p R/t 29.4 MPa: +3.1 %).
+cells 12.44 Hz at R/dx = 6 and 12.72 Hz at R/dx = 10. Peaks over the pulse and the first free
+period against the code's rigid impulsive pressure times S(t): wall load 0.88, overturning
+moment of the wall pressure 1.04, cos θ hoop force at z = 2 m 0.91 (3.0 MPa of hoop stress
+against the code's 3.3 MPa, on 30.3 MPa at rest, the membrane p R/t 29.4 MPa: +3.1 %).
 
 Measured: the cos θ coefficient u_c = (1/π) ∫ u_r cos θ dθ of the wall's radial displacement
 at the surface level z = H (96 points around, `Rings`; the two points θ = 0, π would add the
