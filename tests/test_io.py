@@ -36,6 +36,43 @@ def test_vtu_series_reads_back_with_meshio(tmp_path):
     assert not list((tmp_path / "particles").glob("*.part")), "temporary files left behind"
 
 
+def test_vtu_reads_back_with_vtk(tmp_path):
+    # VTK's own XML reader (through pyvista) is the reference for the format the writer makes
+    # by hand (fsi/io/vtk.py): particles with float and integer point data, and a shell mesh of
+    # quads and lines with cell data, every value back to the bit
+    pv = pytest.importorskip("pyvista")
+    from fsi.io.vtk import write_vtu
+
+    rng = np.random.default_rng(2)
+    pts = rng.random((70_000, 3))  # more than one 32 KiB block an array
+    fields = {"velocity": rng.random((70_000, 3)), "kind": rng.integers(0, 3, 70_000, np.int32),
+              "id": np.arange(70_000, dtype=np.int64)}  # fmt: skip
+    write_vtu(tmp_path / "p.vtu", pts, fields)
+    grid = pv.read(tmp_path / "p.vtu")
+    np.testing.assert_array_equal(grid.points, pts)
+    for name, values in fields.items():
+        np.testing.assert_array_equal(grid.point_data[name], values, err_msg=name)
+    assert (grid.celltypes == pv.CellType.VERTEX).all() and grid.n_cells == 70_000
+
+    quads = np.array([[0, 1, 4, 3], [1, 2, 5, 4]])
+    lines = np.array([[0, 1], [1, 2]])
+    mesh_pts = np.array([[x, y, 0.0] for y in (0.0, 1.0) for x in (0.0, 1.0, 2.0)])
+    strain = np.array([0.5, 0.25, 1.0, 2.0])
+    write_vtu(tmp_path / "s.vtu", mesh_pts, {"u": mesh_pts[:, :2].copy()},
+              cells=[("quad", quads), ("line", lines)], cell_data={"strain": strain})  # fmt: skip
+    grid = pv.read(tmp_path / "s.vtu")
+    assert list(grid.celltypes) == [pv.CellType.QUAD] * 2 + [pv.CellType.LINE] * 2
+    assert [list(grid.get_cell(i).point_ids) for i in range(4)] == [
+        *quads.tolist(),
+        *lines.tolist(),
+    ]
+    np.testing.assert_array_equal(grid.cell_data["strain"], strain)
+    np.testing.assert_array_equal(grid.point_data["u"], mesh_pts[:, :2])
+    back = meshio.read(tmp_path / "s.vtu")
+    assert [(c.type, c.data.tolist()) for c in back.cells] == [
+        ("quad", quads.tolist()), ("line", lines.tolist())]  # fmt: skip
+
+
 def test_interrupted_write_leaves_no_partial_file(tmp_path):
     target = tmp_path / "out.txt"
     target.write_text("old, whole")

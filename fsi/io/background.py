@@ -1,6 +1,6 @@
 """Snapshot files written off the time step's path: one writer thread, fed in order.
 
-A particle snapshot is mostly zlib compression (meshio's binary VTU), which releases the GIL,
+A particle snapshot is mostly zlib compression (`fsi.io.vtk`), which releases the GIL,
 and the solver's kernels release it too (``nogil``), so the writer's work runs beside the next
 steps instead of between them. What it writes is unchanged: the same files, each written
 atomically (`fsi.io.atomic`), in the order they were handed over.

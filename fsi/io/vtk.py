@@ -1,20 +1,65 @@
 """VTK series for ParaView, meshio and pyvista: one ``.vtu`` file a snapshot and a ``.pvd`` index.
 
 Each ``.vtu`` holds the particles as VTK_VERTEX cells (or a mesh: the shells' triangles, quads
-or lines) with point data (scalars and 3-vectors), written by meshio to a temporary name and
-renamed; the ``.pvd`` collection is rewritten the same way after every snapshot, so it always
-lists whole files only.
+or lines) with point data (scalars and 3-vectors), written to a temporary name and renamed; the
+``.pvd`` collection is rewritten the same way after every snapshot, so it always lists whole
+files only.
+
+The ``.vtu`` is VTK's XML UnstructuredGrid with each array inline, "binary": cut into blocks of
+32 KiB, each compressed by zlib (vtkZLibDataCompressor), the header of UInt64 sizes (the number
+of blocks, the block size, the last block's size, each compressed size) and the compressed
+blocks base64-encoded one after the other (the VTK file formats, "XML File Formats",
+compressed binary data). It is the layout meshio writes, at zlib's level 1 instead of its
+default 6: on a snapshot of the flowing 3D bench (57 144 particles, 5.26 MB of arrays) level 6
+took 88 ms of CPU for 1.48 MB and level 1 22 ms for 1.49 MB. That CPU is the background
+writer's (`fsi.io.background`), and it runs beside the solver's threads: on two threads the
+bench's pair loop ran about 15 % of its calls up to twice as slow while a snapshot was being
+compressed at level 6 (the loop's two-thread speed 1.70-1.76x with snapshots, 1.95-1.99x
+without); at level 1 the bench's whole step runs 1.79-1.81x on two threads, 1.61x at level 6.
 """
 
 from __future__ import annotations
 
+import base64
+import zlib
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-import meshio
 import numpy as np
 
 from fsi.io.atomic import atomic_path, write_text
+
+#: zlib's level for the arrays (module docstring: the same size as level 6 at a quarter of the
+#: CPU)
+LEVEL = 1
+BLOCK = 32768  # bytes of an uncompressed block
+#: VTK's cell type of each meshio cell name the package writes
+VTK_CELL = {"vertex": 1, "line": 3, "triangle": 5, "quad": 9}
+_VTK_TYPE = {
+    **{f"f{b}": f"Float{8 * b}" for b in (4, 8)},
+    **{f"i{b}": f"Int{8 * b}" for b in (1, 2, 4, 8)},
+    **{f"u{b}": f"UInt{8 * b}" for b in (1, 2, 4, 8)},
+}
+
+
+def _data_array(name: str, values: np.ndarray) -> str:
+    """One inline DataArray: ``values`` (n,) or (n, k), zlib-compressed in blocks, base64."""
+    values = np.ascontiguousarray(values)
+    kind = values.dtype.kind + str(values.dtype.itemsize)
+    if kind == "b1":
+        values, kind = values.astype(np.uint8), "u1"
+    if kind not in _VTK_TYPE:
+        raise ValueError(f"array {name!r}: dtype {values.dtype} has no VTK type")
+    raw = values.astype(values.dtype.newbyteorder("<"), copy=False).tobytes()
+    blocks = [zlib.compress(raw[i : i + BLOCK], LEVEL) for i in range(0, len(raw), BLOCK)]
+    last = len(raw) - (len(blocks) - 1) * BLOCK if blocks else 0
+    header = np.array([len(blocks), BLOCK, last, *map(len, blocks)], dtype="<u8")
+    text = base64.b64encode(header.tobytes()) + base64.b64encode(b"".join(blocks))
+    comps = f' NumberOfComponents="{values.shape[1]}"' if values.ndim == 2 else ""
+    return (
+        f'<DataArray type="{_VTK_TYPE[kind]}" Name={quoteattr(name)}{comps} format="binary">\n'
+        f"{text.decode('ascii')}\n</DataArray>\n"
+    )
 
 
 def write_vtu(
@@ -38,14 +83,35 @@ def write_vtu(
         if values.shape[0] != n:
             raise ValueError(f"field {name!r} has {values.shape[0]} rows for {n} points")
         data[name] = values.astype(np.float64) if values.dtype.kind == "f" else values
+    conn, types, ends = [], [], []
+    end = 0
+    for kind, block in cells:
+        if kind not in VTK_CELL:
+            raise ValueError(f"cell type {kind!r} is not one of {sorted(VTK_CELL)}")
+        block = np.asarray(block, dtype=np.int64).reshape(len(block), -1)
+        conn.append(block.ravel())
+        types.append(np.full(len(block), VTK_CELL[kind], dtype=np.uint8))
+        ends.append(end + block.shape[1] * np.arange(1, len(block) + 1, dtype=np.int64))
+        end += block.size
+    offsets = np.concatenate(ends)
+    ncells = len(offsets)
+    point_arrays = "".join(_data_array(k, v) for k, v in data.items())
+    cell_arrays = "".join(
+        _data_array(k, np.asarray(v, dtype=np.float64)) for k, v in (cell_data or {}).items()
+    )
+    text = (
+        '<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="0.1" '
+        'byte_order="LittleEndian" header_type="UInt64" compressor="vtkZLibDataCompressor">\n'
+        f'<UnstructuredGrid>\n<Piece NumberOfPoints="{n}" NumberOfCells="{ncells}">\n'
+        f"<Points>\n{_data_array('points', points)}</Points>\n<Cells>\n"
+        + _data_array("connectivity", np.concatenate(conn))
+        + _data_array("offsets", offsets)
+        + _data_array("types", np.concatenate(types))
+        + f"</Cells>\n<PointData>\n{point_arrays}</PointData>\n"
+        f"<CellData>\n{cell_arrays}</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n"
+    )
     with atomic_path(path) as tmp:
-        mesh = meshio.Mesh(
-            points,
-            cells,
-            point_data=data,
-            cell_data={k: [np.asarray(v, dtype=np.float64)] for k, v in (cell_data or {}).items()},
-        )
-        meshio.write(tmp, mesh, file_format="vtu")
+        tmp.write_text(text, encoding="ascii")
 
 
 class PvdSeries:
