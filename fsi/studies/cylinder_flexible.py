@@ -25,7 +25,9 @@ move with the wall's face, not on the lever of their distance behind it
 the chord they move along in a structure step (`fsi.coupling.scheme`: with the wall's velocity
 interpolated instead, its 600–850 Hz wet modes grow ×2 every 10 ms); and the load is the
 particle force (``--load``, coupling.load = "particle_force": the sampled pressure is not the
-transpose of the particles' motion and feeds the wall, which grows ×2–×4 every 10 ms), each
+transpose of the particles' motion and feeds the wall, which grows ×2–×4 every 10 ms, at
+Δt_s = 1e-5 s as at 2e-5 s: at R/dx = 6 the load above 40 Hz from 7 and 18 kN rms over the
+first 10 ms to 262 and 557 MN over 0.09–0.1 s, so not the step's lag), each
 particle standing for the wall patch of one spacing square (`patch_matrix`: at its foot, on
 48 x 16 cells, the wall dimples under each particle, the bending length 0.17 m against the
 spacing 0.83 m, and the frequency reads 10 % low). The wall's Newmark step is γ = 0.75,
