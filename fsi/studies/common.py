@@ -115,6 +115,18 @@ def figure(path: Path, *grid: int, **subplots):
     save_figure(fig, path)
 
 
+def zero_phase(x, dt: float, corner: float, btype: str = "low"):
+    """``x`` sampled every ``dt`` through a 4th-order Butterworth low- or high-pass (``btype``)
+    of ``corner`` [Hz], run forwards and backwards (zero phase; scipy's filtfilt, its ends
+    extended by odd reflection, so a record whose ends are not at rest needs no taper: the
+    histories of the studies. A ground-motion record, which starts and ends at rest, is
+    filtered by `fsi.motion.processing.band_pass`, zero-padded)."""
+    from scipy.signal import butter, filtfilt
+
+    b, a = butter(4, corner / (0.5 / dt), btype)
+    return filtfilt(b, a, x)
+
+
 def numbers(kind=float):
     """An argparse ``type``: a comma list of numbers of ``kind`` ("0.8,1,1.2")."""
 

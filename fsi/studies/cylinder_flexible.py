@@ -89,7 +89,7 @@ import numpy as np
 from fsi.coupling.cases import CYLINDER as C
 from fsi.io.atomic import write_csv, write_json
 from fsi.io.plots import pyplot, save_figure
-from fsi.studies.common import study_parser
+from fsi.studies.common import study_parser, zero_phase
 
 RHO, G = 1000.0, 9.81
 PULSE_STEP = 5e-4  # [s] the pulse's samples
@@ -243,11 +243,9 @@ def free_frequency(t, u, start, low_pass: float | None = None) -> dict:
     zero-crossing estimate (crossings of the detrended signal) beside it. ``low_pass``: a
     zero-phase 4th-order Butterworth low-pass [Hz] on u first (uniform samples)."""
     from scipy.optimize import curve_fit
-    from scipy.signal import butter, filtfilt
 
     if low_pass is not None:
-        b, a = butter(4, low_pass / (0.5 / (t[1] - t[0])))
-        u = filtfilt(b, a, u)
+        u = zero_phase(u, t[1] - t[0], low_pass)
     sel = t > start
     tau, y = t[sel] - start, u[sel]
     yd = y - np.polyval(np.polyfit(tau, y, 1), tau)

@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from fsi.coupling.cases import CYLINDER as C
-from fsi.studies.common import figure, numbers, study_parser, write_tables
+from fsi.studies.common import figure, numbers, study_parser, write_tables, zero_phase
 
 NAME = "cylinder_flexible_refinement"
 
@@ -131,12 +131,9 @@ def ringing(run: Path, pulse: float) -> list[float]:
     Butterworth) over RINGING_WINDOW after the pulse and over the run's last RINGING_WINDOW:
     the wet modes of hundreds of Hz, which grow where the partitioned coupling is not
     damped enough (`fsi.studies.cylinder_flexible`)."""
-    from scipy.signal import butter, filtfilt
-
     names, table = _histories(run)
     t, fx = table[:, 0], table[:, names.index("Fx_wall")]
-    b, a = butter(4, RINGING_CORNER / (0.5 / (t[1] - t[0])), "high")
-    h = filtfilt(b, a, fx)
+    h = zero_phase(fx, t[1] - t[0], RINGING_CORNER, "high")
     early = (t > pulse) & (t <= pulse + RINGING_WINDOW)
     late = t > t[-1] - RINGING_WINDOW
     return [float(np.sqrt(np.mean(h[w] ** 2))) for w in (early, late)]

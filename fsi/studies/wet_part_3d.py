@@ -57,6 +57,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fsi.studies.common import zero_phase
+
 #: the shipped scene (package copy of scenes/gate_3d.toml)
 NAME = "gate_3d"
 #: the plate's mid-surface at x = 0.12 m in the cases wet on both faces: 0.11 m of water on one
@@ -194,11 +196,8 @@ def high_frequency_rms(h: dict, window: float = HF_WINDOW) -> list[float]:
     """The net load's part above `HF_CUT` [N] (a zero-phase 4th-order Butterworth high-pass of
     the force recorded every structure step), its rms over successive ``window`` from t = 0: a
     vibration the staggered jump feeds grows from window to window (fsi/coupling/transfer.py)."""
-    from scipy.signal import butter, sosfiltfilt
-
-    t, f = h["t"], h["force"]
-    sos = butter(4, HF_CUT, btype="highpass", fs=1.0 / np.mean(np.diff(t)), output="sos")
-    hf = sosfiltfilt(sos, f - np.mean(f))
+    t = h["t"]
+    hf = zero_phase(h["force"], float(np.mean(np.diff(t))), HF_CUT, "high")
     edges = np.arange(0.0, t[-1] + 1e-9, window)
     return [
         float(np.sqrt(np.mean(hf[(t > a - 1e-12) & (t < a + window - 1e-12)] ** 2)))
