@@ -25,7 +25,7 @@ import time
 
 import numpy as np
 
-from . import eos, scales, wet_parts
+from . import eos, packing, scales, wet_parts
 from .boundaries import SIDES, place
 from .equations import (
     BOUNDARY,
@@ -134,11 +134,14 @@ class FluidSolver:
         fpos, fvol = fpos[clear], fvol[clear]
         layers = num.boundary_layers
         wall_tank = shape.surface_particles(lat, layers)
-        wall = Wall.join(
+        solids = (
             [wall_tank]
             + [o.surface_particles(lat, layers) for o in self.obstacles[: len(scene.obstacles)]]
             + wet_parts.particles(plates, lat)
         )
+        wall = Wall.join(solids)
+        # the liquid against faces turned off its lattice packed evenly (`packing`)
+        fpos, fvol, self.n_packed = self._pack(fpos, fvol, eta, solids, lat)
         bpos, bside = wall.pos, wall.side
         nf, nb = len(fpos), len(bpos)
         self.n_fluid, self.n_boundary = nf, nb
@@ -232,6 +235,34 @@ class FluidSolver:
             self._warm_up()
 
     # ------------------------------------------------------------------ internals
+    def _pack(self, fpos, fvol, eta, solids, lat):
+        """(positions, volumes, the number moved) of the liquid relaxed against the faces of
+        the obstacles and wet parts turned off the lattice (`packing`; ``solids`` the tank's
+        particles, then each obstacle's and each wet part's)."""
+        turn = [packing.turned(o) for o in self.obstacles]
+        if not any(turn):
+            return fpos, fvol, 0
+        reach = SUPPORT * self.h
+        near = np.zeros(len(fpos), dtype=bool)
+        for o, t in zip(self.obstacles, turn, strict=True):
+            if t:
+                near |= o.signed_distance(fpos) < reach
+
+        def clearance(points):  # to the nearest solid: the tank's walls and every body
+            return np.min(
+                [-self.shape.signed_distance(points)]
+                + [o.signed_distance(points) for o in self.obstacles],
+                axis=0,
+            )
+
+        depth = eta(fpos[:, 0], fpos[:, 1]) - fpos[:, 2]
+        bpos = np.concatenate([w.pos for w in solids])
+        bvol = np.concatenate([w.vol for w in solids])
+        return packing.relax(
+            fpos, fvol, depth, bpos, bvol, near, clearance, lat, self.kernel.id, self.h,
+            self.dim,
+        )  # fmt: skip
+
     def _wall_deficit(self, lat, fpos, bpos, bside, tank, full_tank: bool) -> np.ndarray:
         """Density offset of the side-wall particles near and above the free surface.
 

@@ -42,28 +42,57 @@ from .geometry import OrientedBox, Wall
 WET_CODE = max(SIDES.values()) + 1
 
 
-def normal_axis(start, end) -> int | None:
-    """The axis (0: x, 1: y) normal to a 3D part's mid-surface, the one along which its corners
-    ``start`` and ``end`` agree; None when they agree along neither or both, or do not span
-    a height (an oblique or a horizontal plate)."""
+def _positive(v) -> np.ndarray:
+    """v turned so that its component of largest magnitude is positive."""
+    return v if v[np.argmax(np.abs(v))] > 0.0 else -v
+
+
+def plate_frame(start, end, normal=None) -> np.ndarray | None:
+    """The rows (e1, e2, n0) of a 3D part's flat mid-surface, the rectangle with the opposite
+    corners ``start`` and ``end`` and its edges along e1 and e2; None where the corners do not
+    span such a rectangle.
+
+    ``normal`` None: the corners share exactly one coordinate, and the plate is normal to that
+    axis, n0 = +e_x, +e_y or +e_z (horizontal). ``normal`` given: n0 = normal / |normal| (any
+    direction: an inclined plate or gate), and end − start must lie in the plane. In either case
+    e1 = ±(e_z × n0)/|e_z × n0| (e_x where n0 is vertical), turned so that its largest component
+    is positive, and e2 = ±n0 × e1, turned up the plate (e2·e_z > 0) or, on a horizontal plate,
+    like e1: the edges "left"/"right" lie at the lower/upper end along e1, "bottom"/"top" along
+    e2 (on a vertical plate normal to x or y, left/right at the lower/upper horizontal coordinate
+    and bottom/top at the lower/upper z; on a horizontal one left/right at the lower/upper x,
+    bottom/top at the lower/upper y)."""
     a, b = np.asarray(start, float), np.asarray(end, float)
-    same = np.isclose(a, b, rtol=0.0, atol=1e-12 * max(1.0, float(np.abs([a, b]).max())))
-    if same[2] or same[0] == same[1]:
+    d = b - a
+    tol = 1e-12 * max(1.0, float(np.abs([a, b]).max()))
+    if normal is None:
+        same = np.abs(d) <= tol
+        if same.sum() != 1:
+            return None
+        n0 = np.eye(3)[int(np.argmax(same))]
+    else:
+        n0 = np.asarray(normal, float)
+        n0 = n0 / np.linalg.norm(n0)
+        if abs(d @ n0) > 1e-9 * max(float(np.linalg.norm(d)), tol):
+            return None
+    e1 = np.cross([0.0, 0.0, 1.0], n0)
+    e1 = _positive(e1 / np.linalg.norm(e1)) if np.linalg.norm(e1) > 1e-9 else np.eye(3)[0]
+    e2 = np.cross(n0, e1)
+    e2 = (e2 if e2[2] > 0.0 else -e2) if abs(e2[2]) > 1e-9 else _positive(e2)
+    if min(abs(d @ e1), abs(d @ e2)) <= tol:
         return None
-    return 0 if same[0] else 1
+    return np.array([e1, e2, n0])
 
 
 def plate_shape(wp, dim: int) -> OrientedBox:
     """The solid plate of a wet part: 2D, the box about its mid-line of half-sizes (L/2, ·, t/2)
     along (t0, e_y, n0); 3D, the box about its mid-surface of half-sizes (B/2, H/2, t/2) along
-    (e_h, e_z, n0), n0 = e_x or e_y the normal axis, e_h the other horizontal axis."""
+    the rows (e1, e2, n0) of :func:`plate_frame`, B and H its extents along e1 and e2."""
     a, b = np.asarray(wp.start, float), np.asarray(wp.end, float)
     if dim == 3:
-        k = normal_axis(a, b)
-        j = 1 - k
-        eye = np.eye(3)
-        half = (0.5 * abs(b[j] - a[j]), 0.5 * abs(b[2] - a[2]), 0.5 * wp.thickness)
-        return OrientedBox(0.5 * (a + b), half, np.array([eye[j], eye[2], eye[k]]), dim)
+        axes = plate_frame(a, b, wp.normal)
+        d = b - a
+        half = (0.5 * abs(d @ axes[0]), 0.5 * abs(d @ axes[1]), 0.5 * wp.thickness)
+        return OrientedBox(0.5 * (a + b), half, axes, dim)
     length = float(np.linalg.norm(b - a))
     t0 = (b - a) / length
     n0 = np.cross([0.0, 1.0, 0.0], t0)

@@ -415,12 +415,16 @@ WET_PART_FACES = ("both",)
 class WetPart:
     """A deformable plate or gate standing in the liquid, wet on both faces (fsi.coupling.
     transfer): in a 2D scene a beam whose mid-line runs from ``start`` to ``end`` (x–z plane,
-    y = 0), ends "start" and "end"; in a 3D scene a flat vertical shell whose mid-surface is the
-    rectangle with the opposite corners ``start`` and ``end`` (they share their x: a plate
-    normal to x, or their y: normal to y), edges "bottom", "top", "left", "right" (left/right
-    at the lower/upper horizontal coordinate). Of ``thickness`` t; its boundary particles fill
-    the thickness and follow the mid-surface. The ends or edges take the support kinds of a
-    wall's edges (unnamed: free); at least one is supported.
+    y = 0), ends "start" and "end"; in a 3D scene a flat shell whose mid-surface is the
+    rectangle with the opposite corners ``start`` and ``end``: without ``normal``, the corners
+    share exactly one coordinate (their x: a plate normal to x, y: normal to y, z: a
+    horizontal plate); with ``normal``, the plate is normal to it (an inclined plate or gate)
+    and end − start lies in its plane. Edges "bottom", "top", "left", "right" along the frame of
+    fsi.fluid.wet_parts.plate_frame: left/right at the lower/upper end along e1 = ±z × n
+    (horizontal; x on a horizontal plate), bottom/top at the lower/upper end along e2 (up the
+    plate; y on a horizontal plate). Of ``thickness`` t; its boundary particles fill the
+    thickness and follow the mid-surface. The ends or edges take the support kinds of a wall's
+    edges (unnamed: free); at least one is supported.
     """
 
     name: str = _meta("str", "gate")
@@ -432,6 +436,8 @@ class WetPart:
     elements: int = _num(20, ge=1, integer=True)
     faces: str = _choice("both", WET_PART_FACES)
     supports: dict = _meta("supports", {}, edges=WET_PART_ENDS + WET_PART_EDGES)
+    # 3D: the plate's normal n0, its "+" face (default: the axis its corners share, positive)
+    normal: tuple | None = _meta("vec3", None)
 
     @property
     def mid_offset(self) -> float:

@@ -512,12 +512,12 @@ def _check_jump(ctx: Ctx, s: Scene) -> None:
 
 
 def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
-    """Each [[wet_part]] (fsi.coupling.transfer): a 2D beam or a 3D flat vertical plate with a
+    """Each [[wet_part]] (fsi.coupling.transfer): a 2D beam or a 3D flat plate with a
     support, thick enough that the kernel does not reach across it,
     inside the tank and within the liquid's reach, with a distinct name; on the wall treatment
     and load it honours."""
     from fsi.fluid.geometry import tank_shape
-    from fsi.fluid.wet_parts import normal_axis, plate_shape
+    from fsi.fluid.wet_parts import plate_frame, plate_shape
 
     if not s.wet_parts:
         return
@@ -552,21 +552,29 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
                 f"allowed {list(edges)}",
             )  # fmt: skip
         if dim == 2:
+            if w.normal is not None:
+                raise ctx.fail(
+                    f"{path}.normal", list(w.normal),
+                    "a 2D part's normal is e_y × (end − start); give no normal",
+                )  # fmt: skip
             for end in ("start", "end"):
                 if abs(getattr(w, end)[1]) > 0.0:
                     raise ctx.fail(f"{path}.{end}", list(getattr(w, end)), "must lie in y = 0 (2D)")
             sizes = {"length": math.dist(w.start, w.end)}
         else:
-            k = normal_axis(w.start, w.end)
-            if k is None:
+            if w.normal is not None and math.hypot(*w.normal) == 0.0:
+                raise ctx.fail(f"{path}.normal", list(w.normal), "must be a non-zero vector")
+            axes = plate_frame(w.start, w.end, w.normal)
+            if axes is None:
                 raise ctx.fail(
                     f"{path}.end", list(w.end),
-                    "the corners start and end of a 3D wet part's mid-surface must share their "
-                    "x (a plate normal to x) or their y (normal to y) and differ in the other and "
-                    "in z: oblique and horizontal plates are not implemented",
+                    "the corners start and end of a 3D wet part's mid-surface must share "
+                    "exactly one of their x, y, z (a plate normal to that axis) or, with a "
+                    "normal given, differ by a vector in the plane normal to it, along both "
+                    "of the plate's in-plane axes (fsi.fluid.wet_parts.plate_frame)",
                 )  # fmt: skip
-            width, height = abs(w.end[1 - k] - w.start[1 - k]), abs(w.end[2] - w.start[2])
-            sizes = {"width": width, "height": height}
+            d = np.subtract(w.end, w.start)
+            sizes = {"width": abs(d @ axes[0]), "height": abs(d @ axes[1])}
         for what, size in sizes.items():
             if size < 2.0 * dx:
                 raise ctx.fail(
@@ -594,7 +602,7 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
                 f"the part cuts a wall of the tank (its corner {pts[out][0].tolist()} lies "
                 "outside it): it may touch a wall, not cross it",
             )  # fmt: skip
-        if min(w.start[2], w.end[2]) - 0.5 * w.thickness >= t.height:
+        if pts[:, 2].min() >= t.height:
             raise ctx.fail(
                 f"{path}.start", list(w.start),
                 f"the part lies above the tank's top ({t.height} m): no liquid reaches it",

@@ -116,6 +116,8 @@ def patch_matrix(part, b: Binding, size: float, k: int = PATCH_SAMPLES):
 
 def _bind(part, points, offset=None) -> Binding:
     """:func:`bind` of points at their feet."""
+    from .meshing import axis_of
+
     m = part.model
     pts = np.atleast_2d(np.asarray(points, dtype=float))
     x = m.mesh.geometry.x
@@ -127,7 +129,13 @@ def _bind(part, points, offset=None) -> Binding:
             return _bind_curved(part, pts, offset)
     d = (pts - x[0]) @ n0
     xi = pts - d[:, None] * n0
-    xi = np.clip(xi, x.min(axis=0), x.max(axis=0))
+    if axis_of(n0) >= 0:  # a part along the axes: its bounding box holds it
+        xi = np.clip(xi, x.min(axis=0), x.max(axis=0))
+    else:  # a rectangle turned off the axes (an inclined plate): clipped in its own frame
+        t = np.asarray(m.sm.e1_ref(x[:1])[0], float)
+        frame = np.array([t, np.cross(n0, t)])
+        q, qx = (xi - x[0]) @ frame.T, (x - x[0]) @ frame.T
+        xi = xi + (np.clip(q, qx.min(axis=0), qx.max(axis=0)) - q) @ frame
     cells = _feet_on_disc(m, xi) if m.sm.info.get("kind") == "disc" else m._cells_at(xi)
     if any(len(c) == 0 for c in cells):
         raise ValueError(f"part {part.name!r}: a bound point found no cell")

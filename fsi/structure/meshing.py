@@ -141,6 +141,12 @@ def _check_cell(cell: str) -> None:
         raise ValueError(f"cell must be 'quadrilateral' or 'triangle', got {cell!r}")
 
 
+def axis_of(v) -> int:
+    """The global axis a vector lies along, −1 where it lies along none."""
+    k = int(np.argmax(np.abs(v)))
+    return k if np.count_nonzero(np.abs(v) > 1e-12 * np.abs(v[k])) == 1 else -1
+
+
 def panel(
     origin,
     u_vec,
@@ -155,11 +161,14 @@ def panel(
 
     ``nu`` x ``nv`` elements (triangles: each quad split in two). Edges: ``edge_names`` name the
     edges s = 0, s = 1, r = 0, r = 1 in that order. ``normal`` is the reference normal (default
-    u_vec x v_vec). Both vectors must be parallel to global axes (supports use axis components).
+    u_vec x v_vec). An edge along a global axis, in-plane normal along another, records both
+    axes (its hard simple support then holds a rotation component by a Dirichlet condition);
+    the edges of a panel turned off the axes record −1 (the twist penalty holds it instead,
+    ShellModel.twist_form).
     """
     _check_cell(cell)
     o, a, b = (np.asarray(x, dtype=float) for x in (origin, u_vec, v_vec))
-    ia, ib = int(np.argmax(np.abs(a))), int(np.argmax(np.abs(b)))
+    ia, ib = (axis_of(v) for v in (a, b))
     gmsh = _gmsh()
     geo = gmsh.model.geo
     p = [geo.addPoint(*(o + s * a + r * b)) for s, r in ((0, 0), (1, 0), (1, 1), (0, 1))]

@@ -20,10 +20,11 @@ Under load = "particle_force" (the shipped scenes) the pressure stays zero and t
 forces on the part's particles act instead, in their own directions (`fsi.coupling.transfer`).
 
 3D scenes: a Reissner–Mindlin shell (:class:`~fsi.structure.shell.ShellModel`) on the flat
-vertical rectangle with the opposite corners ``start`` and ``end``, normal to x or to y; its
-reference normal n0 is +e_x or +e_y (the "+" face), its edges "bottom", "top", "left", "right"
-(:func:`plate_part`). Under load = "particle_force" the fluid's forces on the particles that
-fill its thickness load it as consistent nodal loads, moment d n0 × F included
+rectangle with the opposite corners ``start`` and ``end``, its edges along the frame (e1, e2,
+n0) of `fsi.fluid.wet_parts.plate_frame`: vertical (normal to x or y), horizontal, or inclined
+(a ``normal`` given); its reference normal n0 is the "+" face, its edges "bottom", "top",
+"left", "right" (:func:`plate_part`). Under load = "particle_force" the fluid's forces on the
+particles that fill its thickness load it as consistent nodal loads, moment d n0 × F included
 (`fsi.structure.binding`); under "pressure" the jump p⁺ − p⁻ at the dofs of its Q1 pressure
 space, f = −∫ (p⁺ − p⁻) n0·δu dA (eq. 28 on each face), a dead load along the reference normal
 as on the tank walls (`fsi.coupling.transfer`).
@@ -68,24 +69,22 @@ def beam_part(wp, scene, element):
 def plate_part(wp, scene, element):
     """The Part of a 3D scene's [[wet_part]]: the flat shell on its mid-surface, about
     ``elements`` quadrilaterals of aspect near one, with its self-weight."""
-    from fsi.fluid.wet_parts import normal_axis
+    from fsi.fluid.wet_parts import plate_frame
 
     from .parts import Part, model, wall_loads
 
     a, b = np.asarray(wp.start, float), np.asarray(wp.end, float)
-    k = normal_axis(a, b)
-    if k is None:
-        raise ValueError("a 3D wet part's corners must share their x or their y, not both")
-    j = 1 - k
-    lo, hi = np.minimum(a, b), np.maximum(a, b)
-    origin = lo.copy()
-    origin[k] = a[k]
-    u_vec, v_vec = np.zeros(3), np.zeros(3)
-    u_vec[j], v_vec[2] = hi[j] - lo[j], hi[2] - lo[2]
-    nw, nh = meshing.wall_counts(u_vec[j], v_vec[2], wp.elements)
+    axes = plate_frame(a, b, wp.normal)
+    if axes is None:
+        raise ValueError("a 3D wet part's corners do not span a rectangle (fsi check says why)")
+    e1, e2, n0 = axes
+    s1, s2 = (b - a) @ e1, (b - a) @ e2
+    # the corner at the lower ends along e1 and e2, the panel's edges s = 0 "left", r = 0 "bottom"
+    origin = a + min(s1, 0.0) * e1 + min(s2, 0.0) * e2
+    nw, nh = meshing.wall_counts(abs(s1), abs(s2), wp.elements)
     sm = meshing.panel(
-        origin, u_vec, v_vec, nw, nh, "quadrilateral",
-        edge_names=("left", "right", "bottom", "top"), normal=tuple(np.eye(3)[k]),
+        origin, abs(s1) * e1, abs(s2) * e2, nw, nh, "quadrilateral",
+        edge_names=("left", "right", "bottom", "top"), normal=tuple(n0),
     )  # fmt: skip
     sup = {e: c for e, c in wp.supports.items() if e in sm.edges}
     m = model(sm, wp, sup, scene, element)

@@ -188,11 +188,13 @@ def _refused(data: dict, field: str) -> str:
         (lambda d: (d.pop("obstacle"), d["scene"].update(dimension=3),
                     d["tank"].update(width=0.1)), "wet_part[0].supports.start"),
         (lambda d: d["coupling"].update(load="pressure"), "structure.numerics.time_step"),
+        (lambda d: d["wet_part"][0].update(normal=[1.0, 0.0, 0.0]), "wet_part[0].normal"),
     ],
 )  # fmt: skip
 def test_fsi_check_refuses(change, field):
     """A gate with no support, a part cutting the floor, a part too thin for the kernel, a name
-    taken by a tank side, what the wet part does not honour, a 2D gate's ends named in a 3D
+    taken by a tank side, what the wet part does not honour, a normal given in 2D (where it
+    is e_y × (end − start)), a 2D gate's ends named in a 3D
     scene (whose plate has edges), and the pressure jump at the scene's 0.1 ms, whose group
     ρf c0 Δt_s / (ρs t) is 0.73 (fsi/coupling/transfer.py: the 2D strip sways at 0.27):
     refused with the field named."""

@@ -125,6 +125,69 @@ def test_plate_with_free_edges_in_the_liquid_claims_only_the_floor():
     assert (x[:, 2] > 0).sum() == 6 * 16 * 2 and (x[:, 2] < 0).sum() == 2 * 6 * 2
 
 
+def test_plate_frame_keeps_the_edges_of_vertical_plates_and_turns_with_the_normal():
+    """(e1, e2, n0) of `plate_frame`: the vertical plates' frames as their edges were named
+    (left/right along the horizontal axis, bottom/top along z, n0 the positive axis), a
+    horizontal plate's along x and y with n0 = +z, an inclined plate's e1 horizontal and e2
+    up its slope, each right-handed up to the sign of e1 × e2 · n0 and orthonormal."""
+    from fsi.fluid.wet_parts import plate_frame
+
+    eye = np.eye(3)
+    assert np.array_equal(plate_frame([0.16, 0.0, 0.0], [0.16, 0.1, 0.16]), eye[[1, 2, 0]])
+    assert np.array_equal(plate_frame([0.3, 0.1, 0.0], [0.0, 0.1, 0.2]), eye[[0, 2, 1]])
+    assert np.array_equal(plate_frame([0.0, 0.0, 0.06], [0.15, 0.1, 0.06]), eye)
+    a = np.radians(30.0)
+    n = [-np.sin(a), 0.0, np.cos(a)]
+    f = plate_frame([0.1, 0.0, 0.0], [0.1 + np.cos(a), 0.1, np.sin(a)], n)
+    assert np.allclose(f @ f.T, eye, atol=1e-15)
+    assert np.allclose(f, [[0, 1, 0], [np.cos(a), 0, np.sin(a)], n], atol=1e-15)
+    down = plate_frame([0.0, 0.0, 0.06], [0.15, 0.1, 0.06], [0.0, 0.0, -2.0])
+    assert np.allclose(down, [[1, 0, 0], [0, 1, 0], [0, 0, -1]])  # the "+" face down
+    assert plate_frame([0.1, 0.0, 0.0], [0.2, 0.1, 0.1], [1.0, 0.0, 0.0]) is None
+
+
+@pytest.mark.parametrize("case", ["shelf", "tilted_30"])
+def test_turned_plates_particles_fill_the_thickness_and_bind_to_the_mid_surface(case):
+    """A horizontal shelf and one tilted by 30° about its length (fsi/studies/
+    submerged_plate.py): the plate's own particles fill its box on the plate's lattice,
+    15 × 6 × 2 at Δ = 10 mm, within ±t/2 of the mid-surface; each bound with the normal n0,
+    its foot ξ on the mid-plane, inside the rectangle in the plate's frame, its offset the
+    distance along n0; the liquid no nearer the faces than Δ/2 (the lattice's clearance); the
+    tilted shelf's bottom and top edges, whose in-plane normal ±e2 lies off the axes, record
+    no axis (their hard support is the twist penalty), its left and right ones ±e_x."""
+    from fsi.driver import CoupledModel
+    from fsi.fluid.equations import FLUID
+    from fsi.fluid.wet_parts import plate_frame
+    from fsi.studies import submerged_plate
+
+    sc = submerged_plate.scene(case)
+    wp = sc.wet_parts[0]
+    m = CoupledModel(sc)
+    fl, wet = m.fluid.fluid, m.scheme.wet[0]
+    e = plate_frame(wp.start, wp.end, wp.normal)
+    x, _ = fl.wall_positions(wet.ids)
+    q = (x - np.asarray(wp.start)) @ e.T
+    size = (np.subtract(wp.end, wp.start) @ e.T)[:2]
+    half = 0.5 * wp.thickness
+    own = np.all((q[:, :2] > 0.0) & (q[:, :2] < size), axis=1)
+    assert own.sum() == round(size[0] / 0.01) * round(size[1] / 0.01) * 2
+    assert np.all(np.abs(q[:, 2]) < half)
+    b = wet.particles
+    assert np.allclose(b.normal, e[2], atol=1e-15)
+    assert np.allclose(b.offset, q[:, 2], atol=1e-12)
+    xi = (b.xi - np.asarray(wp.start)) @ e.T
+    assert np.allclose(xi[:, 2], 0.0, atol=1e-12)
+    assert np.all((xi[:, :2] > -1e-12) & (xi[:, :2] < size + 1e-12))
+    assert np.allclose(xi[own, :2], q[own, :2], atol=1e-12)
+    liquid = fl.pos[fl.kind == FLUID]
+    ql = (liquid - np.asarray(wp.start)) @ e.T
+    over = np.all((ql[:, :2] > 0.0) & (ql[:, :2] < size), axis=1)
+    assert np.abs(ql[over, 2]).min() >= half + 0.5 * 0.01 * (1.0 - 1e-9)
+    edges = m.structure.structure._part("plate").model.sm.edges
+    turned = {"bottom", "top"} if case != "shelf" else set()  # in-plane normal ±e2, off the axes
+    assert {k for k, info in edges.items() if info.normal < 0} == turned
+
+
 def _data() -> dict:
     return copy.deepcopy(study.scene_data())
 
@@ -132,8 +195,14 @@ def _data() -> dict:
 @pytest.mark.parametrize(
     ("change", "field", "words"),
     [
-        (lambda d: d["wet_part"][0].update(end=[0.2, 0.1, 0.16]), "wet_part[0].end", "oblique"),
-        (lambda d: d["wet_part"][0].update(end=[0.16, 0.1, 0.0]), "wet_part[0].end", "horizontal"),
+        (lambda d: d["wet_part"][0].update(end=[0.2, 0.1, 0.16]), "wet_part[0].end",
+         "share exactly one of their x, y, z"),
+        (lambda d: d["wet_part"][0].update(end=[0.16, 0.1, 0.0]), "wet_part[0].end",
+         "share exactly one of their x, y, z"),
+        (lambda d: d["wet_part"][0].update(normal=[1.0, 0.0, 1.0]), "wet_part[0].end",
+         "in the plane normal to it"),
+        (lambda d: d["wet_part"][0].update(normal=[0.0, 0.0, 0.0]), "wet_part[0].normal",
+         "non-zero"),
         (lambda d: d["wet_part"][0].update(end=[0.16, 0.015, 0.16]), "wet_part[0].end", "width"),
         (lambda d: d["wet_part"][0].update(supports={"start": "clamped"}),
          "wet_part[0].supports.start", "allowed ['bottom', 'top', 'left', 'right']"),
@@ -150,7 +219,9 @@ def _data() -> dict:
     ],
 )  # fmt: skip
 def test_fsi_check_refuses(change, field, words):
-    """An oblique or a horizontal plate, one narrower than two spacings, a 2D end's name as a
+    """Corners that span no rectangle normal to an axis (they differ in all three coordinates,
+    or share two), a normal that end − start does not lie across, a zero normal, a plate
+    narrower than two spacings, a 2D end's name as a
     support, no support, a plate too thin for the kernel, one cutting a side wall, and what a
     3D wet part does not honour reliably (the pressure jump at the structure step 0.5 ms,
     ρf c0 Δt_s / (ρs t) = 1000 · 10.85 · 5e-4 / (1000 · 0.02) = 0.271, where it grows slowly,
@@ -348,3 +419,60 @@ def test_thin_plate_wet_on_both_faces_stays_at_rest_under_the_jump():
     assert abs(mean["force"]) < 0.01 * ref["force_N"]
     assert abs(mean["moment"]) < 0.02 * ref["moment_Nm"]
     assert abs(mean["tip"]) < 0.03 * ref["tip_m"]
+
+
+def test_liquid_against_a_tilted_plate_starts_at_rest():
+    """Hydrostatics is a state of rest (u = 0). The liquid's lattice clipped at a shelf tilted
+    by 30° about its length is a staircase whose gaps the dynamic boundary holds
+    (fsi/fluid/packing.py): unrelaxed, its rms speed reaches 0.026–0.029 √(g d) over the first
+    20 ms at Δ = 10 mm. Relaxed (E = Σ V ∇W → 0 within 2h of the turned faces), it is held
+    under 0.012 √(g d) (measured 0.0072–0.0078; the untilted shelf, on the lattice,
+    0.0026–0.0033), and no liquid particle lies nearer a solid than the lattice's clearance
+    Δ/2."""
+    from fsi.fluid.equations import FLUID
+    from fsi.fluid.solver import FluidSolver
+    from fsi.fluid.wet_parts import plate_shape
+    from fsi.studies import submerged_plate
+
+    sc = submerged_plate.scene("tilted_30")
+    fl = FluidSolver(sc)
+    plate = plate_shape(sc.wet_parts[0], 3)
+    assert fl.n_packed > 0
+    liquid = fl.pos[fl.kind == FLUID]
+    gap = 0.5 * sc.fluid.numerics.spacing * (1.0 - 1e-6)
+    assert plate.signed_distance(liquid).min() >= gap
+    assert -fl.shape.signed_distance(liquid).max() >= gap
+    rms = 0.0
+    for t in (0.005, 0.01, 0.015, 0.02):
+        fl.advance(t)
+        v = np.linalg.norm(fl.vel[fl.kind == FLUID], axis=1)
+        rms = max(rms, float(np.sqrt(np.mean(v**2))))
+    assert rms < 0.012 * np.sqrt(sc.fluid.gravity * sc.tank.fill_depth), rms
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", ["shelf", "tilted_30"])
+def test_submerged_plate_at_rest_against_archimedes_and_the_strip(case):
+    """A shelf wholly under water, clamped at a tank wall, twice the water's density, Δ = 10 mm
+    (t = 2Δ), the means over 0.3–0.6 s (fsi/studies/submerged_plate.py; about 15 s CPU each):
+
+    - the liquid's vertical force on its particles against Archimedes' ρf g V and its y force
+      against zero: within 3 % on the horizontal shelf (on the lattice; the weir's bound);
+      within 8 % on the shelf tilted by 30°, whose faces the liquid packed off the lattice
+      places to about Δ/25 per face (fsi/fluid/packing.py; the excess O(Δ/t), measured +4.4 %
+      at Δ = 10 mm and +3.9 % at 5 mm; the rigid shelf's force swings by ±8 % from one 25 ms
+      window to the next);
+    - the tip's deflection normal to it against the Mindlin cantilever strip under its weight
+      less its buoyancy, q = (ρs − ρf) g t cos α: within 4 % on the horizontal shelf (the
+      weir's bound: the shell's cells and the load's smoothing); within 10 % tilted, where the
+      buoyancy's excess is the net load's deficit in full (ρs = 2 ρf).
+
+    Measured: shelf −0.24 % / +0.76 %, tilted +4.37 % / −6.04 %
+    (benchmarks/results/submerged_plate/)."""
+    from fsi.studies import submerged_plate
+
+    row = submerged_plate.run_case(case, 0.01, 0.6)
+    force, tip = (0.03, 0.04) if case == "shelf" else (0.08, 0.10)
+    assert abs(row["buoyancy_error"]) < force
+    assert abs(row["tip_error"]) < tip
+    assert abs(row["sideways_force_fraction"]) < force

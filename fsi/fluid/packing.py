@@ -1,0 +1,139 @@
+"""The liquid packed against solid faces that lie off its lattice (an inclined plate or gate, a
+shelf tilted about its length).
+
+The liquid starts on a Cartesian lattice clipped half a spacing Δ from every solid
+(`geometry.clear_of`). Against a face along the lattice that leaves the first layer Δ/2 in
+front of the face, as the solid's particles lie Δ/2, 3Δ/2, ... behind it: one even packing
+across the face. Against a face turned off the lattice the clipped lattice is a staircase,
+its first particles between Δ/2 and 3Δ/2 from the face, and the dynamic boundary holds the
+gaps: the liquid pressed into them raises the wall particles' density, which then holds it
+off. Measured on a shelf of thickness t = 2Δ tilted by 30° about its length, held rigid in
+still water (fsi/studies/submerged_plate.py), the liquid's net vertical force on it was +39 %
+of Archimedes' ρ g V on average over 0.1–0.4 s at Δ = 10 mm, swinging between −18 % and +64 %,
+and +23 % at 5 mm (0.1–0.3 s); on the untilted shelf, along the lattice, within 2 %.
+
+So before the run the liquid near such faces is relaxed towards an even packing (gradient
+descent on the particle positions, as the cylinder's columns are relaxed,
+`geometry._relax_columns`, here in 3D):
+
+    E_i = Σ_j V_j ∇W(x_i − x_j),        x_i ← x_i − ½ h² E_i                        (P1)
+
+over every neighbour j, liquid and solid. In a liquid of uniform pressure p the momentum
+equation's pressure term pushes particle i by −2 p E_i / ρ, so E = 0 is a start at rest. The
+liquid within 2h of a turned face moves, except within 2h of the free surface (whose truncated
+support is no packing error); the solids and the rest of the liquid are held, and no particle
+is moved nearer a solid than Δ/2, the lattice's own clearance (beside a convex edge or corner
+of a solid, whose particles fill less of the support, E points away from the solid and the
+descent would pull the particle in). The moved particles spread into the gaps, so each then
+takes the volume
+
+    V_i = V0 S0 / S_i,   S_i = Σ_j W(x_i − x_j)                                         (P2)
+
+with S0 the sum at a particle of the unbounded lattice of volume V0: the kernel density
+Σ_j m_j W_ij stays ρ where the particles are sparser, and the liquid fills part of the gap it
+now covers. Packed, the tilted shelf's net force is +4.2 % at Δ = 10 mm (between −8 % and
++8 %) and +2.5 % at 5 mm, and its liquid's start at rest is nearer one: the rms speed over the
+first 20 ms 0.008 √(g d) instead of 0.029 at 10 mm (the lattice's own, on the untilted
+shelf: 0.003).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .kernels import kernel_fac, kernel_w
+
+#: descent steps at most, and the largest |E| h left (as for the cylinder's columns)
+MAX_ITER, TOL = 400, 5e-4
+
+
+def turned(shape) -> bool:
+    """Whether a plate or box (`geometry.OrientedBox`) has an active axis off the global axes."""
+    axes = getattr(shape, "axes", None)
+    if axes is None or not hasattr(shape, "active"):
+        return False
+    rows = axes[shape.active]
+    return bool(np.any(np.count_nonzero(np.abs(rows) > 1e-12, axis=1) > 1))
+
+
+@njit(cache=True, parallel=True)
+def _moment(pos, vol, moving, start, nbr, kid, h, dim, grad, ksum):
+    """E_i (P1) and S_i (P2) at the particles ``moving`` (neighbours nbr[start[k]:start[k+1]]
+    of the k-th, itself among them)."""
+    for k in prange(moving.shape[0]):
+        i = moving[k]
+        ex, ey, ez, s = 0.0, 0.0, 0.0, 0.0
+        for q in range(start[k], start[k + 1]):
+            j = nbr[q]
+            rx, ry, rz = pos[i, 0] - pos[j, 0], pos[i, 1] - pos[j, 1], pos[i, 2] - pos[j, 2]
+            r = math.sqrt(rx * rx + ry * ry + rz * rz)
+            if r >= 2.0 * h:
+                continue
+            s += kernel_w(kid, r, h, dim)
+            if r > 0.0:
+                f = vol[j] * kernel_fac(kid, r, h, dim)
+                ex += f * rx
+                ey += f * ry
+                ez += f * rz
+        grad[k, 0], grad[k, 1], grad[k, 2] = ex, ey, ez
+        ksum[k] = s
+
+
+def lattice_sum(lat, kid, h, dim) -> float:
+    """S0 of (P2): Σ W over the unbounded lattice of spacings (Δx, Δy, Δz) about one of its
+    points."""
+    n = int(math.ceil(2.0 * h / min(lat.dx, lat.dz))) + 1
+    k = np.arange(-n, n + 1, dtype=np.float64)
+    ky = k if dim == 3 else np.zeros(1)
+    g = np.meshgrid(k * lat.dx, ky * lat.dy, k * lat.dz, indexing="ij")
+    r = np.sqrt(sum(c.ravel() ** 2 for c in g))
+    return float(sum(kernel_w(kid, x, h, dim) for x in r[r < 2.0 * h]))
+
+
+def relax(fpos, fvol, depth, bpos, bvol, near_turned, clearance, lat, kid, h, dim):
+    """The liquid's positions and volumes (P1, P2) with its particles ``near_turned`` (within 2h
+    of a turned face) relaxed, those at a ``depth`` under 2h held; returns
+    (positions, volumes, the number moved). A step that would bring a particle nearer the
+    solids than half a spacing (``clearance(points)``, the distance to the nearest solid) is
+    not taken for it: beside a convex edge or corner of a solid, whose particles fill less of
+    its support, E points away from the solid and the descent would pull it in."""
+    from scipy.spatial import cKDTree
+
+    free = near_turned & (depth > 2.0 * h)
+    moving = np.flatnonzero(free).astype(np.int64)
+    if len(moving) == 0:
+        return fpos, fvol, 0
+    pos = np.ascontiguousarray(np.concatenate([fpos, bpos]))
+    vol = np.concatenate([fvol, bvol])
+    if dim == 2:
+        pos[:, 1] = 0.0
+    grad, ksum = np.zeros((len(moving), 3)), np.zeros(len(moving))
+    gap = 0.5 * min(lat.dx, lat.dz) * (1.0 - 1e-6)  # the lattice's own clearance (`clear_of`)
+    tree, ref = None, None
+    for _ in range(MAX_ITER):
+        if ref is None or np.abs(pos[moving] - ref).max() > 0.1 * h:
+            ref = pos[moving].copy()
+            tree = cKDTree(pos)
+            lists = tree.query_ball_point(ref, 2.2 * h, return_sorted=False)
+            counts = np.array([len(v) for v in lists], dtype=np.int64)
+            start = np.concatenate([[0], np.cumsum(counts)])
+            nbr = np.concatenate(lists).astype(np.int64)
+        _moment(pos, vol, moving, start, nbr, kid, h, dim, grad, ksum)
+        if np.abs(grad).max() * h < TOL:
+            break
+        trial = pos[moving] - 0.5 * h * h * grad
+        if dim == 2:
+            trial[:, 1] = 0.0
+        ok = clearance(trial) >= gap
+        pos[moving[ok]] = trial[ok]
+    _moment(pos, vol, moving, start, nbr, kid, h, dim, grad, ksum)
+    out_vol = fvol.copy()
+    out_vol[moving] = fvol[moving] * lattice_sum(lat, kid, h, dim) / ksum
+    out = fpos.copy()
+    out[moving] = pos[moving]
+    if dim == 2:
+        out[moving, 1] = fpos[moving, 1]
+    return np.ascontiguousarray(out), out_vol, len(moving)
