@@ -42,6 +42,10 @@ from .geometry import OrientedBox, Wall
 WET_CODE = max(SIDES.values()) + 1
 
 
+#: how far end − start of a part given its normal may leave the plane, in |end − start|
+PLANE_TOL = 1e-3
+
+
 def _positive(v) -> np.ndarray:
     """v turned so that its component of largest magnitude is positive."""
     return v if v[np.argmax(np.abs(v))] > 0.0 else -v
@@ -54,7 +58,9 @@ def plate_frame(start, end, normal=None) -> np.ndarray | None:
 
     ``normal`` None: the corners share exactly one coordinate, and the plate is normal to that
     axis, n0 = +e_x, +e_y or +e_z (horizontal). ``normal`` given: n0 = normal / |normal| (any
-    direction: an inclined plate or gate), and end − start must lie in the plane. In either case
+    direction: an inclined plate or gate), and end − start must lie in the plane to within
+    `PLANE_TOL` of its length (a scene's rounded numbers; the mid-surface is then the plane
+    through the corners' midpoint, each corner off it by half of (end − start)·n0). In either case
     e1 = ±(e_z × n0)/|e_z × n0| (e_x where n0 is vertical), turned so that its largest component
     is positive, and e2 = ±n0 × e1, turned up the plate (e2·e_z > 0) or, on a horizontal plate,
     like e1: the edges "left"/"right" lie at the lower/upper end along e1, "bottom"/"top" along
@@ -72,7 +78,7 @@ def plate_frame(start, end, normal=None) -> np.ndarray | None:
     else:
         n0 = np.asarray(normal, float)
         n0 = n0 / np.linalg.norm(n0)
-        if abs(d @ n0) > 1e-9 * max(float(np.linalg.norm(d)), tol):
+        if abs(d @ n0) > PLANE_TOL * max(float(np.linalg.norm(d)), tol):
             return None
     e1 = np.cross([0.0, 0.0, 1.0], n0)
     e1 = _positive(e1 / np.linalg.norm(e1)) if np.linalg.norm(e1) > 1e-9 else np.eye(3)[0]

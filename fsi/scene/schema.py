@@ -419,12 +419,12 @@ class WetPart:
     rectangle with the opposite corners ``start`` and ``end``: without ``normal``, the corners
     share exactly one coordinate (their x: a plate normal to x, y: normal to y, z: a
     horizontal plate); with ``normal``, the plate is normal to it (an inclined plate or gate)
-    and end − start lies in its plane. Edges "bottom", "top", "left", "right" along the frame of
-    fsi.fluid.wet_parts.plate_frame: left/right at the lower/upper end along e1 = ±z × n
-    (horizontal; x on a horizontal plate), bottom/top at the lower/upper end along e2 (up the
-    plate; y on a horizontal plate). Of ``thickness`` t; its boundary particles fill the
-    thickness and follow the mid-surface. The ends or edges take the support kinds of a wall's
-    edges (unnamed: free); at least one is supported.
+    and end − start lies in its plane (to 1e-3 of its length). Edges "bottom", "top",
+    "left", "right" along the frame of fsi.fluid.wet_parts.plate_frame: left/right at the
+    lower/upper end along e1 = ±z × n (horizontal; x on a horizontal plate), bottom/top at the
+    lower/upper end along e2 (up the plate; y on a horizontal plate). Of ``thickness`` t; its
+    boundary particles fill the thickness and follow the mid-surface. The ends or edges take
+    the support kinds of a wall's edges (unnamed: free); at least one is supported.
     """
 
     name: str = _meta("str", "gate")

@@ -517,7 +517,7 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
     inside the tank and within the liquid's reach, with a distinct name; on the wall treatment
     and load it honours."""
     from fsi.fluid.geometry import tank_shape
-    from fsi.fluid.wet_parts import plate_frame, plate_shape
+    from fsi.fluid.wet_parts import PLANE_TOL, plate_frame, plate_shape
 
     if not s.wet_parts:
         return
@@ -565,13 +565,19 @@ def _check_wet_parts(ctx: Ctx, s: Scene) -> None:
             if w.normal is not None and math.hypot(*w.normal) == 0.0:
                 raise ctx.fail(f"{path}.normal", list(w.normal), "must be a non-zero vector")
             axes = plate_frame(w.start, w.end, w.normal)
+            if w.normal is not None:
+                off = float(
+                    np.subtract(w.end, w.start) @ np.divide(w.normal, math.hypot(*w.normal))
+                )
             if axes is None:
                 raise ctx.fail(
                     f"{path}.end", list(w.end),
                     "the corners start and end of a 3D wet part's mid-surface must share "
                     "exactly one of their x, y, z (a plate normal to that axis) or, with a "
-                    "normal given, differ by a vector in the plane normal to it, along both "
-                    "of the plate's in-plane axes (fsi.fluid.wet_parts.plate_frame)",
+                    "normal given, differ by a vector in the plane normal to it (to "
+                    f"{PLANE_TOL:g} of its length), along both of the plate's in-plane axes "
+                    "(fsi.fluid.wet_parts.plate_frame)"
+                    + (f"; (end − start)·n = {off:.3g} m" if w.normal is not None else ""),
                 )  # fmt: skip
             d = np.subtract(w.end, w.start)
             sizes = {"width": abs(d @ axes[0]), "height": abs(d @ axes[1])}

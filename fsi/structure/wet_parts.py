@@ -78,9 +78,11 @@ def plate_part(wp, scene, element):
     if axes is None:
         raise ValueError("a 3D wet part's corners do not span a rectangle (fsi check says why)")
     e1, e2, n0 = axes
-    s1, s2 = (b - a) @ e1, (b - a) @ e2
-    # the corner at the lower ends along e1 and e2, the panel's edges s = 0 "left", r = 0 "bottom"
-    origin = a + min(s1, 0.0) * e1 + min(s2, 0.0) * e2
+    d = b - a
+    s1, s2 = d @ e1, d @ e2
+    # the corner at the lower ends along e1 and e2, the panel's edges s = 0 "left", r = 0
+    # "bottom", on the plane through the corners' midpoint (a rounded corner lies off it)
+    origin = a + min(s1, 0.0) * e1 + min(s2, 0.0) * e2 + 0.5 * (d @ n0) * n0
     nw, nh = meshing.wall_counts(abs(s1), abs(s2), wp.elements)
     sm = meshing.panel(
         origin, abs(s1) * e1, abs(s2) * e2, nw, nh, "quadrilateral",

@@ -41,9 +41,11 @@ Softer choices of other reproductions: E = 10 MPa (CoCoNuT, with ν = 0.49), 7.8
 ν = 0.47 in plane strain (SPHinXsys: 10.0 MPa in bending).
 
 Load. The scene takes the fluid's force on the gate's particles (load = "particle_force",
-`fsi.coupling.transfer`); the pressure jump, sampled 2 mm in front of its faces over the liquid
-of both sides, gave at Δ = 2 mm a peak 4 % lower and 8 ms earlier (0.0399 m at 0.111 s against
-0.0415 m at 0.119 s).
+`fsi.coupling.transfer`): 0.0415 m at 0.119 s at Δ = 2 mm. The pressure jump sampled on each
+face over its own side's liquid, at the structure step 1.9e-5 s that `fsi check` accepts for
+it (ρf c0 Δt_s / (ρs t) = 0.14), gave a peak 6.5 % lower and 9 ms earlier, 0.0388 m at
+0.110 s (sampled 2 mm in front of the faces over the liquid of both sides, at 1e-4 s: 0.0399 m
+at 0.111 s).
 
 Prints the peaks and the time of the horizontal one per case against its reference with the
 errors, writes the histories (CSV), the table (CSV, JSON) and the plot (PNG) into --out; the

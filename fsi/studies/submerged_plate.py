@@ -41,7 +41,14 @@ strip, the vertical force against Archimedes' ρf g t L B = 1.766 N):
 
 On the lattice (the shelf) both converge; tilted, the liquid packed against the turned faces
 (fsi/fluid/packing.py) places them to about Δ/25, and the buoyancy's excess, ρf/(ρs − ρf) = 1
-times the net load's, is the tip's deficit.
+times the net load's, is the tip's deficit. Under load = "pressure" (``--loads pressure``: the
+jump sampled on each face over its own side's liquid, at Δt_s = 0.5 ms, ρf c0 Δt_s / (ρs t) =
+0.136, with β = 1e-4 s), the jump along the normal against ρf g t L B cos α:
+
+    case        Δ = 10 mm: tip, jump      Δ = 5 mm: tip, jump
+    shelf        +1.24 %, −1.87 %          +1.63 %, −2.97 %
+    tilted_30    +9.22 %, −11.21 %         +3.15 %, −2.81 %
+    tilted_60   +14.21 %, −14.28 %         +0.27 %, −0.54 %
 
     fsi study submerged_plate --out benchmarks/results/submerged_plate [--quick]
         [--spacings 0.01,0.005] [--cases shelf,tilted_30,tilted_60]
@@ -68,15 +75,26 @@ CASES = {"shelf": 0.0, "tilted_30": 30.0, "tilted_60": 60.0}
 DENSITY = 2000.0
 #: the shelf's length along x, its width and the centre of its mid-surface (y, z) [m]
 LENGTH, WIDTH, CENTRE = 0.15, 0.06, (0.05, 0.06)
+#: the coupling loads compared (`fsi.coupling.scheme.LOADS`)
+LOADS = ("particle_force", "pressure")
+#: under load = "pressure": the structure step [s], ρf c0 Δt_s / (ρs t) = 0.136 at the
+#: plate's ρs = 2 ρf (`fsi check`'s bound 0.14), and the stiffness damping [s] of the weir's
+#: pressure rows (fsi/studies/wet_part_3d.py)
+PRESSURE_TIME_STEP, PRESSURE_DAMPING = 5.0e-4, 1.0e-4
 
 
-def scene(case: str, spacing: float = 0.01, duration: float = 0.6):
-    """The scene of one case (module docstring), with displacement probes tip_x, tip_y, tip_z
-    at the middle of the free end."""
+def scene(case: str, spacing: float = 0.01, duration: float = 0.6, load: str = "particle_force"):
+    """The scene of one case (module docstring) under the coupling ``load``, with displacement
+    probes tip_x, tip_y, tip_z at the middle of the free end."""
     import fsi.scene as scenes
 
     d = scene_data()
     d["scene"]["duration"] = duration
+    if load == "pressure":
+        d["coupling"]["load"] = load
+        d["structure"]["numerics"].update(
+            time_step=PRESSURE_TIME_STEP, rayleigh_beta=PRESSURE_DAMPING
+        )
     d["tank"].pop("column_length")  # the whole tank full
     d["fluid"]["numerics"]["spacing"] = spacing
     wp = d["wet_part"][0]
@@ -117,22 +135,26 @@ def references(sc, case: str) -> dict:
 
 
 class PlateState:
-    """The fluid's force on the part's particles (x, y, z) and the tip displacement (x, y, z),
-    a quantity to record."""
+    """The load on the part (x, y, z) and the tip displacement (x, y, z), a quantity to record:
+    under load = "particle_force" the fluid's force on its particles, under "pressure" the
+    jump's resultant ∫ −(p⁺ − p⁻) n0 dA on the mid-surface."""
 
     def __call__(self, model) -> list:
-        fl, wet = model.fluid.fluid, model.scheme.wet[0]
-        F = fl.wall_forces(wet.ids).sum(axis=0)
+        if model.scene.coupling.load == "pressure":
+            F = model.structure.structure.interface_force("plate")["integral"]
+        else:
+            fl, wet = model.fluid.fluid, model.scheme.wet[0]
+            F = fl.wall_forces(wet.ids).sum(axis=0)
         p = model.structure.probe_values()
         return [*map(float, F), *(float(p[f"tip_{c}"]) for c in "xyz")]
 
 
-def run_case(case: str, spacing: float, duration: float = 0.6) -> dict:
+def run_case(case: str, spacing: float, duration: float = 0.6, load: str = "particle_force"):
     """One row: the run's means over [T/2, T] against the references, printed."""
     from fsi.driver import CoupledModel, drive
     from fsi.observers import Recorder
 
-    sc = scene(case, spacing, duration)
+    sc = scene(case, spacing, duration, load)
     ref = references(sc, case)
     c0 = time.process_time()
     m = CoupledModel(sc)
@@ -143,19 +165,24 @@ def run_case(case: str, spacing: float, duration: float = 0.6) -> dict:
     n_up = np.asarray(sc.wet_parts[0].normal or (0.0, 0.0, 1.0), float)
     n_up = n_up / np.linalg.norm(n_up) * np.sign(n_up[2])
     tip = -float(mean[3:] @ n_up)  # the deflection along −n_up, the net load's sense
+    normal = ref["buoyancy_N"] * float(n_up[2])  # Archimedes' along n_up, ρf g t L B cos α
     fl = m.fluid.fluid
-    row = {"case": case, "angle_deg": CASES[case], "spacing_m": spacing,
-           "particles": fl.n_fluid + fl.n_boundary, "wet_particles": len(m.scheme.wet[0].ids),
-           "cpu_s": time.process_time() - c0, "mean_force_N": mean[:3].tolist(),
-           "mean_tip_m": tip, "tip_error": tip / ref["tip_m"] - 1.0,
+    row = {"case": case, "load": load, "angle_deg": CASES[case], "spacing_m": spacing,
+           "time_step_s": sc.structure.time_step, "particles": fl.n_fluid + fl.n_boundary,
+           "wet_particles": len(m.scheme.wet[0].ids), "cpu_s": time.process_time() - c0,
+           "mean_force_N": mean[:3].tolist(), "mean_tip_m": tip,
+           "tip_error": tip / ref["tip_m"] - 1.0,
+           "normal_force_error": float(mean[:3] @ n_up) / normal - 1.0,
            **{f"reference_{k}": x for k, x in ref.items()}}  # fmt: skip
-    row["buoyancy_error"] = mean[2] / ref["buoyancy_N"] - 1.0
-    row["sideways_force_fraction"] = mean[1] / ref["buoyancy_N"]
-    line = (f"{case:10s} dx = {spacing * 1e3:g} mm: tip {tip * 1e3:.4f} mm against the strip's "
-            f"{ref['tip_m'] * 1e3:.4f} mm ({row['tip_error']:+.2%}); force on its particles "
-            f"({mean[0]:+.3f}, {mean[1]:+.4f}, {mean[2]:+.4f}) N against Archimedes' (·, 0, "
-            f"{ref['buoyancy_N']:.4f}) N (z {row['buoyancy_error']:+.2%}, y "
-            f"{row['sideways_force_fraction']:+.2%} of it)")  # fmt: skip
+    line = (f"{case:10s} [{load}] dx = {spacing * 1e3:g} mm: tip {tip * 1e3:.4f} mm against the "
+            f"strip's {ref['tip_m'] * 1e3:.4f} mm ({row['tip_error']:+.2%}); load "
+            f"({mean[0]:+.3f}, {mean[1]:+.4f}, {mean[2]:+.4f}) N, along the normal "
+            f"{row['normal_force_error']:+.2%} of Archimedes' {normal:.4f} N")  # fmt: skip
+    if load == "particle_force":  # the whole body's load: Archimedes' vertical, none along y
+        row["buoyancy_error"] = mean[2] / ref["buoyancy_N"] - 1.0
+        row["sideways_force_fraction"] = mean[1] / ref["buoyancy_N"]
+        line += (f", vertical {row['buoyancy_error']:+.2%} of {ref['buoyancy_N']:.4f} N, y "
+                 f"{row['sideways_force_fraction']:+.2%} of it")  # fmt: skip
     print(f"{line}; {row['particles']} particles, {row['cpu_s']:.0f} s CPU", flush=True)
     return row
 
@@ -170,12 +197,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--spacings", default=None, help="comma-separated [m] (default 0.01,0.005)")
     ap.add_argument("--duration", type=float, default=0.6, help="[s] (the means over [T/2, T])")
     ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated of {list(CASES)}")
+    ap.add_argument("--loads", default="particle_force", help=f"comma-separated of {LOADS}")
     args = ap.parse_args(argv)
     spacings = (
         [float(v) for v in args.spacings.split(",")] if args.spacings
         else [0.01] if args.quick else [0.01, 0.005]
     )  # fmt: skip
-    rows = [run_case(c, dx, args.duration) for dx in spacings for c in args.cases.split(",")]
+    rows = [
+        run_case(c, dx, args.duration, load)
+        for dx in spacings
+        for load in args.loads.split(",")
+        for c in args.cases.split(",")
+    ]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "submerged_plate.json", {"duration_s": args.duration,

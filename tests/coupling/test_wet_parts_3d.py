@@ -188,6 +188,34 @@ def test_turned_plates_particles_fill_the_thickness_and_bind_to_the_mid_surface(
     assert {k for k, info in edges.items() if info.normal < 0} == turned
 
 
+def test_tilted_plate_from_rounded_numbers_lies_on_one_plane():
+    """A scene's corners and normal written to a few digits (the 30° shelf's, to 6 and 3):
+    `fsi check` accepts them, (end − start)·n being 6e-6 of |end − start|, within the 1e-3
+    allowed; the shell's nodes lie on the plane through the corners' midpoint normal to n,
+    and its particles' feet on the same plane."""
+    from fsi.driver import CoupledModel
+    from fsi.studies import submerged_plate
+
+    data = submerged_plate.scene("tilted_30")
+    wp = data.wet_parts[0]
+    raw = _data()
+    raw["tank"].pop("column_length")
+    raw["wet_part"][0].update(
+        start=[round(v, 6) for v in wp.start], end=[round(v, 6) for v in wp.end],
+        normal=[0.0, -0.5, 0.866], supports={"left": "clamped"}, name="plate",
+    )  # fmt: skip
+    raw["probe"] = []
+    sc = scenes.from_dict(raw)
+    m = CoupledModel(sc)
+    n = np.array([0.0, -0.5, 0.866]) / np.linalg.norm([0.0, -0.5, 0.866])
+    mid = 0.5 * (np.asarray(sc.wet_parts[0].start) + np.asarray(sc.wet_parts[0].end))
+    x = m.structure.structure._part("plate").model.mesh.geometry.x
+    assert np.abs((x - mid) @ n).max() < 1e-12
+    assert np.abs((m.scheme.wet[0].particles.xi - mid) @ n).max() < 1e-12
+    raw["wet_part"][0]["normal"] = [0.0, -0.5, 0.8]  # 1.3e-2 off the plane: refused
+    assert "(end − start)·n = " in _refused(raw, "wet_part[0].end")
+
+
 def _data() -> dict:
     return copy.deepcopy(study.scene_data())
 
@@ -451,8 +479,11 @@ def test_liquid_against_a_tilted_plate_starts_at_rest():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", ["shelf", "tilted_30"])
-def test_submerged_plate_at_rest_against_archimedes_and_the_strip(case):
+@pytest.mark.parametrize(
+    ("case", "load"),
+    [("shelf", "particle_force"), ("tilted_30", "particle_force"), ("shelf", "pressure")],
+)
+def test_submerged_plate_at_rest_against_archimedes_and_the_strip(case, load):
     """A shelf wholly under water, clamped at a tank wall, twice the water's density, Δ = 10 mm
     (t = 2Δ), the means over 0.3–0.6 s (fsi/studies/submerged_plate.py; about 15 s CPU each):
 
@@ -467,12 +498,19 @@ def test_submerged_plate_at_rest_against_archimedes_and_the_strip(case):
       weir's bound: the shell's cells and the load's smoothing); within 10 % tilted, where the
       buoyancy's excess is the net load's deficit in full (ρs = 2 ρf).
 
-    Measured: shelf −0.24 % / +0.76 %, tilted +4.37 % / −6.04 %
-    (benchmarks/results/submerged_plate/)."""
+    Under load = "pressure" (the jump p⁺ − p⁻ sampled on each face over its own side's liquid,
+    at the structure step 0.5 ms, ρf c0 Δt_s / (ρs t) = 0.136), the horizontal shelf's jump,
+    whose resultant acts along the normal only, within 3 % of ρf g t L B and its tip within 4 %
+    (the same bounds; about 20 s CPU).
+
+    Measured: shelf −0.24 % / +0.76 %, tilted +4.37 % / −6.04 %, the shelf's jump −1.87 % /
+    +1.24 % (benchmarks/results/submerged_plate/)."""
     from fsi.studies import submerged_plate
 
-    row = submerged_plate.run_case(case, 0.01, 0.6)
+    row = submerged_plate.run_case(case, 0.01, 0.6, load)
     force, tip = (0.03, 0.04) if case == "shelf" else (0.08, 0.10)
-    assert abs(row["buoyancy_error"]) < force
+    assert abs(row["normal_force_error"]) < force
     assert abs(row["tip_error"]) < tip
-    assert abs(row["sideways_force_fraction"]) < force
+    if load == "particle_force":
+        assert abs(row["buoyancy_error"]) < force
+        assert abs(row["sideways_force_fraction"]) < force
