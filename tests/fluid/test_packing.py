@@ -1,0 +1,56 @@
+"""The liquid packed against faces turned off its lattice (`fsi.fluid.packing`): which solids it
+treats, and a 2D liquid at rest around a tilted plate. The 3D tilted shelf's start and its
+load against Archimedes are in tests/coupling/test_wet_parts_3d.py."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fsi import scene as scenes
+from fsi.fluid import packing
+from fsi.fluid.equations import FLUID
+from fsi.fluid.geometry import OrientedBox, plate_axes
+from fsi.fluid.solver import FluidSolver
+
+
+def test_only_solids_turned_off_the_lattice_are_packed():
+    """An axis-aligned box, a plate normal to an axis and a 2D plate normal to x are on the
+    lattice; a plate with an oblique normal in 3D or in the x–z plane of a 2D scene is not (its
+    y axis, out of the 2D plane, is not counted)."""
+    eye = np.eye(3)
+    assert not packing.turned(OrientedBox((0, 0, 0), (1, 1, 1), eye, 3))
+    assert not packing.turned(OrientedBox((0, 0, 0), (1, 1, 0.1), plate_axes((0, 1, 0)), 3))
+    assert not packing.turned(OrientedBox((0, 0, 0), (0, 1, 0.1), plate_axes((1, 0, 0)), 2))
+    n = (-math.sin(0.5), 0.0, math.cos(0.5))
+    assert packing.turned(OrientedBox((0, 0, 0), (1, 1, 0.1), plate_axes(n), 3))
+    assert packing.turned(OrientedBox((0, 0, 0), (0, 1, 0.1), plate_axes(n), 2))
+
+
+def test_liquid_around_a_tilted_plate_starts_at_rest_in_2d():
+    """Hydrostatics is a state of rest (u = 0). A rigid plate 2Δ thick, 0.1 m long, tilted by
+    30° from the horizontal, under 0.15 m of water in a 2D box at Δ = 5 mm: the lattice clipped
+    at it is a staircase, and unrelaxed the liquid's rms speed is 0.0094 and 0.0080 √(g d)
+    after 10 and 20 ms (measured). Packed (`packing`: the liquid within 2h of its faces
+    relaxed, 140 particles), it is held under 0.006 √(g d) at both (measured 0.0034 and
+    0.0042), and no liquid particle stands nearer the plate or a wall than Δ/2."""
+    a = math.radians(30.0)
+    sc = scenes.from_dict({
+        "scene": {"name": "tilted_plate", "dimension": 2, "duration": 0.02},
+        "tank": {"length": 0.4, "height": 0.2, "fill_depth": 0.15},
+        "fluid": {"density": 1000.0, "numerics": {"spacing": 0.005, "alpha": 0.1}},
+        "obstacle": [{"kind": "plate", "centre": [0.2, 0.0, 0.07], "size": [0.0, 0.1, 0.0],
+                      "normal": [-math.sin(a), 0.0, math.cos(a)], "thickness": 0.01}],
+    })  # fmt: skip
+    fl = FluidSolver(sc)
+    assert fl.n_packed > 0
+    liquid = fl.pos[fl.kind == FLUID]
+    gap = 0.5 * 0.005 * (1.0 - 1e-6)
+    assert fl.obstacles[0].signed_distance(liquid).min() >= gap
+    assert -fl.shape.signed_distance(liquid).max() >= gap
+    scale = math.sqrt(9.81 * 0.15)
+    for t in (0.01, 0.02):
+        fl.advance(t)
+        v = np.linalg.norm(fl.vel[fl.kind == FLUID], axis=1)
+        assert np.sqrt(np.mean(v**2)) < 0.006 * scale, (t, np.sqrt(np.mean(v**2)) / scale)
