@@ -46,8 +46,11 @@ from numba import njit, prange
 
 from .kernels import kernel_fac, kernel_w
 
-#: descent steps at most, and the largest |E| h left (as for the cylinder's columns)
-MAX_ITER, TOL = 400, 5e-4
+#: descent steps at most, and the largest |E| h left (as for the cylinder's columns). The
+#: descent creeps after about a hundred steps (|E| h from 0.36 to 0.015 at step 100 and 0.003
+#: at 400 on the tilted shelf at Δ = 10 mm), and the shelf's net force over 0.1–0.4 s is the
+#: same after 100, 200 and 400 (+3.9, +4.0, +4.2 % of Archimedes')
+MAX_ITER, TOL = 150, 5e-4
 
 
 def turned(shape) -> bool:
@@ -99,28 +102,37 @@ def relax(fpos, fvol, depth, bpos, bvol, near_turned, clearance, lat, kid, h, di
     (positions, volumes, the number moved). A step that would bring a particle nearer the
     solids than half a spacing (``clearance(points)``, the distance to the nearest solid) is
     not taken for it: beside a convex edge or corner of a solid, whose particles fill less of
-    its support, E points away from the solid and the descent would pull it in."""
+    its support, E points away from the solid and the descent would pull it in. Nor is one
+    that would take it further than h from its start, so that the particles within 2h + 1.2h
+    of the moving ones at the start, the only ones the descent works on, hold every
+    neighbour it meets."""
     from scipy.spatial import cKDTree
 
     free = near_turned & (depth > 2.0 * h)
-    moving = np.flatnonzero(free).astype(np.int64)
-    if len(moving) == 0:
+    if not free.any():
         return fpos, fvol, 0
-    pos = np.ascontiguousarray(np.concatenate([fpos, bpos]))
-    vol = np.concatenate([fvol, bvol])
+    every = np.concatenate([fpos, bpos])
     if dim == 2:
-        pos[:, 1] = 0.0
+        every[:, 1] = 0.0
+    start_pos = every[np.flatnonzero(free)]
+    reach = cKDTree(every).query_ball_point(start_pos, 3.2 * h, return_sorted=False)
+    region = np.unique(np.concatenate(reach)).astype(np.int64)
+    pos = np.ascontiguousarray(every[region])
+    vol = np.concatenate([fvol, bvol])[region]
+    moving = np.flatnonzero(free[region[region < len(fpos)]]).astype(np.int64)
     grad, ksum = np.zeros((len(moving), 3)), np.zeros(len(moving))
     gap = 0.5 * min(lat.dx, lat.dz) * (1.0 - 1e-6)  # the lattice's own clearance (`clear_of`)
-    tree, ref = None, None
+    ref = None
     for _ in range(MAX_ITER):
         if ref is None or np.abs(pos[moving] - ref).max() > 0.1 * h:
             ref = pos[moving].copy()
-            tree = cKDTree(pos)
-            lists = tree.query_ball_point(ref, 2.2 * h, return_sorted=False)
-            counts = np.array([len(v) for v in lists], dtype=np.int64)
-            start = np.concatenate([[0], np.cumsum(counts)])
-            nbr = np.concatenate(lists).astype(np.int64)
+            pairs = cKDTree(ref).sparse_distance_matrix(
+                cKDTree(pos), 2.2 * h, output_type="ndarray"
+            )
+            rows = pairs["i"].astype(np.int64)
+            order = np.argsort(rows, kind="stable")
+            nbr = np.ascontiguousarray(pairs["j"][order].astype(np.int64))
+            start = np.concatenate([[0], np.cumsum(np.bincount(rows, minlength=len(ref)))])
         _moment(pos, vol, moving, start, nbr, kid, h, dim, grad, ksum)
         if np.abs(grad).max() * h < TOL:
             break
@@ -128,12 +140,14 @@ def relax(fpos, fvol, depth, bpos, bvol, near_turned, clearance, lat, kid, h, di
         if dim == 2:
             trial[:, 1] = 0.0
         ok = clearance(trial) >= gap
+        ok &= np.sum((trial - start_pos) ** 2, axis=1) < h * h
         pos[moving[ok]] = trial[ok]
     _moment(pos, vol, moving, start, nbr, kid, h, dim, grad, ksum)
+    ids = region[moving]  # the moving particles' rows in fpos (the liquid comes first)
     out_vol = fvol.copy()
-    out_vol[moving] = fvol[moving] * lattice_sum(lat, kid, h, dim) / ksum
+    out_vol[ids] = fvol[ids] * lattice_sum(lat, kid, h, dim) / ksum
     out = fpos.copy()
-    out[moving] = pos[moving]
+    out[ids] = pos[moving]
     if dim == 2:
-        out[moving, 1] = fpos[moving, 1]
+        out[ids, 1] = fpos[ids, 1]
     return np.ascontiguousarray(out), out_vol, len(moving)

@@ -33,8 +33,8 @@ def test_liquid_around_a_tilted_plate_starts_at_rest_in_2d():
     30° from the horizontal, under 0.15 m of water in a 2D box at Δ = 5 mm: the lattice clipped
     at it is a staircase, and unrelaxed the liquid's rms speed is 0.0094 and 0.0080 √(g d)
     after 10 and 20 ms (measured). Packed (`packing`: the liquid within 2h of its faces
-    relaxed, 140 particles), it is held under 0.006 √(g d) at both (measured 0.0034 and
-    0.0042), and no liquid particle stands nearer the plate or a wall than Δ/2."""
+    relaxed, 140 particles), it is held under 0.006 √(g d) at both (measured 0.0033 and
+    0.0041), and no liquid particle stands nearer the plate or a wall than Δ/2."""
     a = math.radians(30.0)
     sc = scenes.from_dict({
         "scene": {"name": "tilted_plate", "dimension": 2, "duration": 0.02},
