@@ -10,7 +10,7 @@ gaps: the liquid pressed into them raises the wall particles' density, which the
 off. Measured on a shelf of thickness t = 2Δ tilted by 30° about its length, held rigid in
 still water (fsi/studies/submerged_plate.py), the liquid's net vertical force on it was +39 %
 of Archimedes' ρ g V on average over 0.1–0.4 s at Δ = 10 mm, swinging between −18 % and +64 %,
-and +23 % at 5 mm (0.1–0.3 s); on the untilted shelf, along the lattice, within 2 %.
+and +24 % at 5 mm; on the untilted shelf, along the lattice, within 2 %.
 
 So before the run the liquid near such faces is relaxed towards an even packing (gradient
 descent on the particle positions, as the cylinder's columns are relaxed,
@@ -31,10 +31,10 @@ takes the volume
 
 with S0 the sum at a particle of the unbounded lattice of volume V0: the kernel density
 Σ_j m_j W_ij stays ρ where the particles are sparser, and the liquid fills part of the gap it
-now covers. Packed, the tilted shelf's net force is +4.2 % at Δ = 10 mm (between −8 % and
-+8 %) and +2.5 % at 5 mm, and its liquid's start at rest is nearer one: the rms speed over the
-first 20 ms 0.008 √(g d) instead of 0.029 at 10 mm (the lattice's own, on the untilted
-shelf: 0.003).
+now covers. Packed, the tilted shelf's net force is +4.1 % at Δ = 10 mm (−6 % to +6 % from
+one 25 ms sample to the next) and +2.5 % at 5 mm, and its liquid's start at rest is nearer
+one: the rms speed over the first 20 ms 0.008 √(g d) instead of 0.029 at 10 mm (the
+lattice's own, on the untilted shelf: 0.003).
 """
 
 from __future__ import annotations

@@ -36,8 +36,8 @@ strip, the vertical force against Archimedes' ρf g t L B = 1.766 N):
 
     case        Δ = 10 mm: tip, force     Δ = 5 mm: tip, force
     shelf        +0.76 %, −0.24 %          −0.10 %, +0.42 %
-    tilted_30    −6.04 %, +4.37 %          −4.72 %, +3.85 %
-    tilted_60    −9.17 %, +6.81 %          −3.28 %, +3.65 %
+    tilted_30    −6.10 %, +4.74 %          −4.20 %, +3.84 %
+    tilted_60    −8.39 %, +6.82 %          −2.97 %, +3.43 %
 
 On the lattice (the shelf) both converge; tilted, the liquid packed against the turned faces
 (fsi/fluid/packing.py) places them to about Δ/25, and the buoyancy's excess, ρf/(ρs − ρf) = 1
@@ -47,8 +47,8 @@ jump sampled on each face over its own side's liquid, at Δt_s = 0.5 ms, ρf c0 
 
     case        Δ = 10 mm: tip, jump      Δ = 5 mm: tip, jump
     shelf        +1.24 %, −1.87 %          +1.63 %, −2.97 %
-    tilted_30    +9.22 %, −11.21 %         +3.15 %, −2.81 %
-    tilted_60   +14.21 %, −14.28 %         +0.27 %, −0.54 %
+    tilted_30   +10.91 %, −12.22 %         +2.31 %, −2.64 %
+    tilted_60   +10.58 %, −12.19 %         −1.35 %, +2.09 %
 
     fsi study submerged_plate --out benchmarks/results/submerged_plate [--quick]
         [--spacings 0.01,0.005] [--cases shelf,tilted_30,tilted_60]

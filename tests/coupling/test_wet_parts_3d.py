@@ -490,8 +490,8 @@ def test_submerged_plate_at_rest_against_archimedes_and_the_strip(case, load):
     - the liquid's vertical force on its particles against Archimedes' ρf g V and its y force
       against zero: within 3 % on the horizontal shelf (on the lattice; the weir's bound);
       within 8 % on the shelf tilted by 30°, whose faces the liquid packed off the lattice
-      places to about Δ/25 per face (fsi/fluid/packing.py; the excess O(Δ/t), measured +4.4 %
-      at Δ = 10 mm and +3.9 % at 5 mm; the rigid shelf's force swings by ±8 % from one 25 ms
+      places to about Δ/25 per face (fsi/fluid/packing.py; the excess O(Δ/t), measured +4.7 %
+      at Δ = 10 mm and +3.8 % at 5 mm; the rigid shelf's force swings by ±8 % from one 25 ms
       window to the next);
     - the tip's deflection normal to it against the Mindlin cantilever strip under its weight
       less its buoyancy, q = (ρs − ρf) g t cos α: within 4 % on the horizontal shelf (the
@@ -503,7 +503,7 @@ def test_submerged_plate_at_rest_against_archimedes_and_the_strip(case, load):
     whose resultant acts along the normal only, within 3 % of ρf g t L B and its tip within 4 %
     (the same bounds; about 20 s CPU).
 
-    Measured: shelf −0.24 % / +0.76 %, tilted +4.37 % / −6.04 %, the shelf's jump −1.87 % /
+    Measured: shelf −0.24 % / +0.76 %, tilted +4.74 % / −6.10 %, the shelf's jump −1.87 % /
     +1.24 % (benchmarks/results/submerged_plate/)."""
     from fsi.studies import submerged_plate
 
