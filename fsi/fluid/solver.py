@@ -46,7 +46,7 @@ from .geometry import Wall, clear_of, obstacle_shape, tank_shape
 from .integrators import INTEGRATORS, SYMPLECTIC, corrector, predictor, time_step
 from .kernels import SUPPORT, get_kernel, kernel_w_array
 from .mdbc import Faces, ghost_density
-from .neighbours import NeighbourSearch, make_grid, max_displacement
+from .neighbours import NeighbourSearch, gathered, make_grid, max_displacement
 from .probes import Sources, Stencil, interpolate, surface_elevation
 from .reinit import REINIT, mls_density, shepard_density
 from .shifting import shift
@@ -205,6 +205,8 @@ class FluidSolver:
         self.search = NeighbourSearch(self.grid, self.radius + self.skin, n, cap=self._cap_guess())
         self.npair = np.zeros(n, dtype=np.int64)
         self.pos_sorted = np.empty_like(self.pos)
+        self._moved_of = None  # the positions `_moved` measured last (None: none), and by
+        self._moved_by = 0.0  # how far they had moved since the sort
         self.n_rebuilds = 0
         self.n_reinits = 0
         self.ztop = top
@@ -272,17 +274,31 @@ class FluidSolver:
         """Sort all particle arrays by cell and rebuild the neighbour list."""
         order = self.search.sort_order(self.pos)
         for name in _ARRAYS + _RATES:
-            setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
+            setattr(self, name, gathered(getattr(self, name), order))
         self.search.rebuild(self.pos, self.kind)
         self.pos_sorted[:] = self.pos
+        self._positions_changed()
         self.n_rebuilds += 1
         self._stale = False
         self._slot = None
         self._blocks = None
 
     def _moved(self) -> float:
-        """How far any particle has moved since the last sort (bounds the cell-list error)."""
-        return max_displacement(self.pos, self.pos_sorted)
+        """How far any particle has moved since the last sort (bounds the cell-list error).
+
+        Measured once for each set of positions: a step's last check, the probes after it and
+        the next step's first check read the same positions, and each measure read all of them
+        (4 a step, 0.25 of the flowing 3D bench's 25 ms a step on one thread). The solver
+        forgets the measure wherever it moves particles in place (`_positions_changed`); a
+        new ``pos`` array (`restore_state`, the guard's last good state) is measured anew."""
+        if self._moved_of is not self.pos:
+            self._moved_by = max_displacement(self.pos, self.pos_sorted)
+            self._moved_of = self.pos
+        return self._moved_by
+
+    def _positions_changed(self) -> None:
+        """``pos`` or ``pos_sorted`` changed in place: `_moved` measures again."""
+        self._moved_of = None
 
     def _reach(self, radius: float) -> float:
         return radius + self._moved()
@@ -341,6 +357,7 @@ class FluidSolver:
             self.kernel.id, self.dim, self.shifting, dt, 0.9, self.pos0,
         )  # fmt: skip
         self.pos += self.pos0
+        self._positions_changed()
 
     def _reinitialise(self) -> None:
         s = self.search
@@ -386,9 +403,11 @@ class FluidSolver:
         state = (self.pos, self.vel, self.rho, self.ene, self.pos0, self.vel0, self.rho_n)
         state = (*state, self.ene_n, self.acc, self.drho, self.de, self.kind)
         predictor(*state, body, dt, self.rho0)
+        self._positions_changed()
         self._rates()
         self._have_rates = True
         corrector(*state, self._body(self.time + 0.5 * dt), dt, self.rho0)
+        self._positions_changed()
         if self.shifting > 0.0:
             self._shift(dt)
         if self.skin <= 0.0 or self._moved() > 0.5 * self.skin:
@@ -528,21 +547,28 @@ class FluidSolver:
         """(points (N, 3), fields) in stable id order; 2D points have y = 0.
 
         Fields: velocity (N, 3), density, pressure, kind (0 fluid, 1 boundary), id."""
-        order = np.argsort(self.pid)
+        order = self._id_order()
         fields = {
-            "velocity": self.vel[order].copy(),
-            "density": self.rho[order].copy(),
-            "pressure": self.pressure()[order],
-            "kind": self.kind[order].astype(np.int32),
-            "id": self.pid[order].astype(np.int64),
+            "velocity": gathered(self.vel, order),
+            "density": gathered(self.rho, order),
+            "pressure": gathered(self.pressure(), order),
+            "kind": gathered(self.kind, order).astype(np.int32),
+            "id": gathered(self.pid, order).astype(np.int64),
         }
         if self.energy:
-            fields["energy"] = self.ene[order].copy()
-        return self.pos[order].copy(), fields
+            fields["energy"] = gathered(self.ene, order)
+        return gathered(self.pos, order), fields
+
+    def _id_order(self) -> np.ndarray:
+        """The slots in stable id order, np.argsort(pid) of the permutation ``pid`` in one
+        pass (an argsort was 2.1 of a snapshot's 3.6 ms on the flowing 3D bench)."""
+        order = np.empty_like(self.pid)
+        order[self.pid] = np.arange(self.pid.size)
+        return order
 
     def fluid_state(self) -> dict[str, np.ndarray]:
         """Fluid particles only, stable order: position, velocity, density, pressure."""
-        f = (self.kind == FLUID)[np.argsort(self.pid)]
+        f = (self.kind == FLUID)[self._id_order()]
         points, fields = self.snapshot()
         return {"position": points[f], **{k: v[f] for k, v in fields.items()}}
 
@@ -622,7 +648,9 @@ class FluidSolver:
         x, v = (np.asarray(a, dtype=np.float64) for a in (positions, velocities))
         x, v = (a if a.shape == (len(s), 3) else np.broadcast_to(a, (len(s), 3)) for a in (x, v))
         # the next step re-sorts only if this moved them by skin/2
-        if not place(s, x, v, self.kind, self.pos, self.vel):
+        placed = place(s, x, v, self.kind, self.pos, self.vel)
+        self._positions_changed()
+        if not placed:
             raise ValueError("set_wall_motion moves boundary particles only")
         if normals is not None:
             nrm = np.asarray(normals, dtype=np.float64)
@@ -663,6 +691,7 @@ class FluidSolver:
             for k, v in st["search"].items():
                 setattr(self.search, k, v.copy())
             self.pos_sorted[:] = st["pos_sorted"]
+            self._positions_changed()
             self.n_rebuilds = st["n_rebuilds"]
             self._stale = st["stale"]
         else:

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fsi.fluid.neighbours import NeighbourSearch, counting_sort, make_grid
+from fsi.fluid.neighbours import NeighbourSearch, counting_sort, gathered, make_grid
 
 
 @pytest.mark.parametrize("dim", [2, 3])
@@ -32,6 +32,35 @@ def test_counting_sort_is_a_stable_permutation():
     order, start = counting_sort(cell, 5)
     np.testing.assert_array_equal(order, np.argsort(cell, kind="stable"))
     np.testing.assert_array_equal(start, [0, 1, 3, 4, 6, 6])
+
+
+def test_sort_and_gather_equal_numpy_stable_argsort_and_fancy_indexing():
+    # the solver's re-sort (cell ids, counting sort, `gathered` rows) against NumPy: the
+    # stable argsort of the cell ids and a[order] of each kind of particle array, to the bit
+    rng = np.random.default_rng(7)
+    n = 5000
+    pos = rng.uniform(-0.05, 1.05, size=(n, 3))
+    grid = make_grid([0, 0, 0], [1, 1, 1], 0.3, 3)  # 7^3 cells, about 15 particles each
+    ns = NeighbourSearch(grid, 0.3, n)
+    ix = np.clip(np.floor((pos - grid.lo) * (1.0 / grid.cs)).astype(np.int64), 0, grid.n - 1)
+    cell = ix[:, 0] + grid.n[0] * (ix[:, 1] + grid.n[1] * ix[:, 2])
+    assert len(np.unique(cell)) < n // 2, "the case needs cells holding several particles"
+    want = np.argsort(cell, kind="stable")
+    order = ns.sort_order(pos)
+    np.testing.assert_array_equal(order, want)
+    np.testing.assert_array_equal(ns.cell, cell[want])
+    arrays = [
+        pos,
+        rng.normal(size=n),
+        rng.integers(-1, 5, n).astype(np.int8),
+        rng.permutation(n).astype(np.int64),
+        np.asfortranarray(rng.normal(size=(n, 3))),
+    ]
+    for a in arrays:
+        got = gathered(a, order)
+        assert got.dtype == a.dtype and got.shape == a.shape and got.flags.c_contiguous
+        np.testing.assert_array_equal(got, a[want])
+        assert got.tobytes() == np.ascontiguousarray(a[want]).tobytes(), a.dtype
 
 
 def test_a_full_row_is_complete_and_one_column_short_grows():
