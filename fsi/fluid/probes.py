@@ -183,19 +183,21 @@ def _interpolate(
 
 
 @njit(cache=True)
-def colour_column(x, y, ztop, dzs, src, st, cells):
-    """c(z_s) = Σ_b V_b W(|(x, y, z_s) − r_b|, h) at z_s = s·dzs, 0 <= z_s <= ztop, fluid b
-    only.
+def colour_column(x, y, dzs, src, st, cells, c, k0, k1):
+    """c[k] = Σ_b V_b W(|(x, y, z_k) − r_b|, h) at z_k = k·dzs for k0 <= k < k1, fluid b only.
 
     Each particle within ``st.radius`` of the vertical line adds to the samples within its
-    reach (a scatter: O(particles near the line × radius/dzs), not O(samples × cells))."""
+    reach (a scatter: O(particles near the line × radius/dzs), not O(samples × cells)), in
+    the order of the sorted particles whatever the range: a sample's sum is the same when the
+    column is summed in one range or in several."""
     pos, vol, kind, n, start = src.pos, src.vol, src.kind, cells.n, cells.start
-    ns = int(ztop / dzs) + 2
-    c = np.zeros(ns)
     r2 = st.radius * st.radius
     x0, x1 = cell_range(x, st.reach, cells, 0)
     y0, y1 = cell_range(y, st.reach, cells, 1)
-    for z in range(n[2]):
+    # the cells of the particles within reach of the samples' z (they moved by reach − radius
+    # at most since they were sorted into their cells)
+    z0, z1 = cell_range(0.5 * (k0 + k1 - 1) * dzs, 0.5 * (k1 - 1 - k0) * dzs + st.reach, cells, 2)
+    for z in range(z0, z1 + 1):
         for yy in range(y0, y1 + 1):
             row = n[0] * (yy + n[1] * z)
             for b in range(start[row + x0], start[row + x1 + 1]):
@@ -208,20 +210,34 @@ def colour_column(x, y, ztop, dzs, src, st, cells):
                     continue
                 half = math.sqrt(r2 - dh2)
                 zb = pos[b, 2]
-                s0 = max(int(math.ceil((zb - half) / dzs)), 0)
-                s1 = min(int(math.floor((zb + half) / dzs)), ns - 1)
+                s0 = max(int(math.ceil((zb - half) / dzs)), k0)
+                s1 = min(int(math.floor((zb + half) / dzs)), k1 - 1)
                 for k in range(s0, s1 + 1):
                     dz = k * dzs - zb
                     c[k] += vol[b] * kernel_w(st.kid, math.sqrt(dh2 + dz * dz), st.h, st.dim)
-    return c
+
+
+#: samples of a column a task of `surface_elevation` sums (a few cells' height): the probes
+#: run serially between the steps, and a gauge of the flowing 3D bench, one column of 330
+#: samples, took 0.05-0.27 ms a step on one thread
+_COLUMN_SAMPLES = 32
 
 
 @njit(cache=True, parallel=True, nogil=True)
 def surface_elevation(gauges, ztop, dzs, src, st, cells, out):
-    """out[k] = free-surface z on the vertical line gauges[k] = (x, y) (colour function ½ max)."""
+    """out[k] = free-surface z on the vertical line gauges[k] = (x, y) (colour function ½ max),
+    from the colour function sampled every ``dzs`` over 0 <= z <= ztop; the samples of each
+    gauge summed in ranges of `_COLUMN_SAMPLES` in parallel (the same sums, `colour_column`)."""
+    ns = int(ztop / dzs) + 2
+    tasks = (ns + _COLUMN_SAMPLES - 1) // _COLUMN_SAMPLES
+    col = np.zeros((gauges.shape[0], ns))
+    for t in prange(gauges.shape[0] * tasks):
+        g = t // tasks
+        k0 = (t % tasks) * _COLUMN_SAMPLES
+        k1 = min(ns, k0 + _COLUMN_SAMPLES)
+        colour_column(gauges[g, 0], gauges[g, 1], dzs, src, st, cells, col[g], k0, k1)
     for k in prange(gauges.shape[0]):
-        c = colour_column(gauges[k, 0], gauges[k, 1], ztop, dzs, src, st, cells)
-        ns = c.shape[0]
+        c = col[k]
         cmax = c.max()
         if cmax <= 0.0:
             out[k] = 0.0

@@ -137,3 +137,39 @@ def test_one_sided_sums_against_a_plain_reference():
         assert np.array_equal(
             s.sample_pressure(pts, order=order, planes=uncut), s.sample_pressure(pts, order=order)
         ), "a zero normal must cut nothing"
+
+
+def test_colour_column_in_ranges_equals_one_range_and_a_plain_sum():
+    """The gauge's colour function c(z_k) = Σ_b V_b W(|(x, y, z_k) − r_b|) of the 3D liquid
+    after 10 steps (off the lattice) on 5 vertical lines: summed in the ranges of samples that
+    `surface_elevation` deals to the threads it is bitwise the sum over the whole column in one
+    range (the same particles in the same order), and both equal the plain NumPy sum over every
+    fluid particle within 2h, to 1e-12 relative (eq. 27's sum with unit values)."""
+    from fsi.fluid.kernels import kernel_w_array
+    from fsi.fluid.probes import _COLUMN_SAMPLES, Sources, colour_column
+
+    s = _two_liquids(0.0, dim=3)
+    for _ in range(10):
+        s.step()
+    dzs = 0.25 * s.lattice.dz
+    ns = int(s.ztop / dzs) + 2
+    assert ns > 2 * _COLUMN_SAMPLES, "the column must span several of the solver's ranges"
+    src = Sources(s.pos, s.mass / s.rho, s.kind)
+    st, cells = s._stencil(s.radius), s.search.cells
+    fl = s.kind == FLUID
+    r, vol = s.pos[fl], (s.mass / s.rho)[fl]
+    z = np.arange(ns) * dzs
+    for x, y in ((0.05, 0.05), (0.11, 0.03), (0.0, 0.0), (0.19, 0.09), (0.15, 0.051)):
+        whole = np.zeros(ns)
+        colour_column(x, y, dzs, src, st, cells, whole, 0, ns)
+        parts = np.zeros(ns)
+        for k0 in range(0, ns, 7):  # ranges of another width than the solver's
+            colour_column(x, y, dzs, src, st, cells, parts, k0, min(ns, k0 + 7))
+        assert parts.tobytes() == whole.tobytes(), f"ranges differ from one range at {x, y}"
+        q = np.stack([np.full(ns, x), np.full(ns, y), z], axis=1)
+        d = np.linalg.norm(q[:, None, :] - r[None, :, :], axis=2)
+        w = kernel_w_array(s.kernel.id, d.ravel(), s.h, 3).reshape(d.shape)
+        w[d >= s.radius] = 0.0
+        ref = w @ vol
+        assert ref.max() > 0.2, "the line must cross the liquid (a corner: a quarter support)"
+        np.testing.assert_allclose(whole, ref, rtol=1e-12, atol=1e-12 * ref.max())
