@@ -217,24 +217,24 @@ def colour_column(x, y, dzs, src, st, cells, c, k0, k1):
                     c[k] += vol[b] * kernel_w(st.kid, math.sqrt(dh2 + dz * dz), st.h, st.dim)
 
 
-#: samples of a column a task of `surface_elevation` sums (a few cells' height): the probes
-#: run serially between the steps, and a gauge of the flowing 3D bench, one column of 330
-#: samples, took 0.05-0.27 ms a step on one thread
-_COLUMN_SAMPLES = 32
-
-
 @njit(cache=True, parallel=True, nogil=True)
-def surface_elevation(gauges, ztop, dzs, src, st, cells, out):
+def surface_elevation(gauges, ztop, dzs, src, st, cells, out, ranges=1):
     """out[k] = free-surface z on the vertical line gauges[k] = (x, y) (colour function ½ max),
-    from the colour function sampled every ``dzs`` over 0 <= z <= ztop; the samples of each
-    gauge summed in ranges of `_COLUMN_SAMPLES` in parallel (the same sums, `colour_column`)."""
+    from the colour function sampled every ``dzs`` over 0 <= z <= ztop.
+
+    The gauges are summed in parallel, and each gauge's samples in ``ranges`` ranges (the
+    same sums whatever the ranges, `colour_column`): the probes run between the steps, with
+    the threads otherwise idle, and the one gauge of the flowing 3D bench took most of their
+    0.26-0.29 ms a step on one thread and on two. A range rescans the particles within reach
+    of its ends, so one range is the cheapest on one thread."""
     ns = int(ztop / dzs) + 2
-    tasks = (ns + _COLUMN_SAMPLES - 1) // _COLUMN_SAMPLES
+    ranges = min(max(ranges, 1), ns)
+    width = (ns + ranges - 1) // ranges
     col = np.zeros((gauges.shape[0], ns))
-    for t in prange(gauges.shape[0] * tasks):
-        g = t // tasks
-        k0 = (t % tasks) * _COLUMN_SAMPLES
-        k1 = min(ns, k0 + _COLUMN_SAMPLES)
+    for t in prange(gauges.shape[0] * ranges):
+        g = t // ranges
+        k0 = min((t % ranges) * width, ns)
+        k1 = min(ns, k0 + width)
         colour_column(gauges[g, 0], gauges[g, 1], dzs, src, st, cells, col[g], k0, k1)
     for k in prange(gauges.shape[0]):
         c = col[k]

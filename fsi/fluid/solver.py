@@ -23,6 +23,7 @@ import copy
 import math
 import time
 
+import numba
 import numpy as np
 
 from . import eos, scales, wet_parts
@@ -472,6 +473,7 @@ class FluidSolver:
         surface_elevation(
             np.ascontiguousarray(gauges, dtype=np.float64), self.ztop, 0.25 * self.lattice.dz,
             src, self._stencil(self.radius), self.search.cells, out,
+            max(numba.get_num_threads() // len(gauges), 1),
         )  # fmt: skip
         return out
 

@@ -146,14 +146,14 @@ def test_colour_column_in_ranges_equals_one_range_and_a_plain_sum():
     range (the same particles in the same order), and both equal the plain NumPy sum over every
     fluid particle within 2h, to 1e-12 relative (eq. 27's sum with unit values)."""
     from fsi.fluid.kernels import kernel_w_array
-    from fsi.fluid.probes import _COLUMN_SAMPLES, Sources, colour_column
+    from fsi.fluid.probes import Sources, colour_column
 
     s = _two_liquids(0.0, dim=3)
     for _ in range(10):
         s.step()
     dzs = 0.25 * s.lattice.dz
     ns = int(s.ztop / dzs) + 2
-    assert ns > 2 * _COLUMN_SAMPLES, "the column must span several of the solver's ranges"
+    assert ns > 50, "the column must span several ranges"
     src = Sources(s.pos, s.mass / s.rho, s.kind)
     st, cells = s._stencil(s.radius), s.search.cells
     fl = s.kind == FLUID
