@@ -289,10 +289,11 @@ class FluidSolver:
 
         Measured once for each set of positions: a step's last check, the probes after it and
         the next step's first check read the same positions, and each measure read all of them
-        (4 a step, 0.25 of the flowing 3D bench's 25 ms a step on one thread). The solver
+        (4 a step: 0.27 ms of the flowing 3D bench's 25 ms a step on one thread). The solver
         forgets the measure wherever it moves particles in place (`_positions_changed`); a
-        new ``pos`` array (`restore_state`, the guard's last good state) is measured anew."""
-        if self._moved_of is not self.pos:
+        new ``pos`` array (`restore_state`, the guard's last good state) and a solver marked
+        stale (particles moved from outside) are measured anew."""
+        if self._stale or self._moved_of is not self.pos:
             self._moved_by = max_displacement(self.pos, self.pos_sorted)
             self._moved_of = self.pos
         return self._moved_by
