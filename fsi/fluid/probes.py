@@ -183,19 +183,21 @@ def _interpolate(
 
 
 @njit(cache=True)
-def colour_column(x, y, ztop, dzs, src, st, cells):
-    """c(z_s) = Σ_b V_b W(|(x, y, z_s) − r_b|, h) at z_s = s·dzs, 0 <= z_s <= ztop, fluid b
-    only.
+def colour_column(x, y, dzs, src, st, cells, c, k0, k1):
+    """c[k] = Σ_b V_b W(|(x, y, z_k) − r_b|, h) at z_k = k·dzs for k0 <= k < k1, fluid b only.
 
     Each particle within ``st.radius`` of the vertical line adds to the samples within its
-    reach (a scatter: O(particles near the line × radius/dzs), not O(samples × cells))."""
+    reach (a scatter: O(particles near the line × radius/dzs), not O(samples × cells)), in
+    the order of the sorted particles whatever the range: a sample's sum is the same when the
+    column is summed in one range or in several."""
     pos, vol, kind, n, start = src.pos, src.vol, src.kind, cells.n, cells.start
-    ns = int(ztop / dzs) + 2
-    c = np.zeros(ns)
     r2 = st.radius * st.radius
     x0, x1 = cell_range(x, st.reach, cells, 0)
     y0, y1 = cell_range(y, st.reach, cells, 1)
-    for z in range(n[2]):
+    # the cells of the particles within reach of the samples' z (they moved by reach − radius
+    # at most since they were sorted into their cells)
+    z0, z1 = cell_range(0.5 * (k0 + k1 - 1) * dzs, 0.5 * (k1 - 1 - k0) * dzs + st.reach, cells, 2)
+    for z in range(z0, z1 + 1):
         for yy in range(y0, y1 + 1):
             row = n[0] * (yy + n[1] * z)
             for b in range(start[row + x0], start[row + x1 + 1]):
@@ -208,20 +210,34 @@ def colour_column(x, y, ztop, dzs, src, st, cells):
                     continue
                 half = math.sqrt(r2 - dh2)
                 zb = pos[b, 2]
-                s0 = max(int(math.ceil((zb - half) / dzs)), 0)
-                s1 = min(int(math.floor((zb + half) / dzs)), ns - 1)
+                s0 = max(int(math.ceil((zb - half) / dzs)), k0)
+                s1 = min(int(math.floor((zb + half) / dzs)), k1 - 1)
                 for k in range(s0, s1 + 1):
                     dz = k * dzs - zb
                     c[k] += vol[b] * kernel_w(st.kid, math.sqrt(dh2 + dz * dz), st.h, st.dim)
-    return c
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def surface_elevation(gauges, ztop, dzs, src, st, cells, out):
-    """out[k] = free-surface z on the vertical line gauges[k] = (x, y) (colour function ½ max)."""
+def surface_elevation(gauges, ztop, dzs, src, st, cells, out, ranges=1):
+    """out[k] = free-surface z on the vertical line gauges[k] = (x, y) (colour function ½ max),
+    from the colour function sampled every ``dzs`` over 0 <= z <= ztop.
+
+    The gauges are summed in parallel, and each gauge's samples in ``ranges`` ranges (the
+    same sums whatever the ranges, `colour_column`): the probes run between the steps, with
+    the threads otherwise idle, and the one gauge of the flowing 3D bench took most of their
+    0.26-0.29 ms a step on one thread and on two. A range rescans the particles within reach
+    of its ends, so one range is the cheapest on one thread."""
+    ns = int(ztop / dzs) + 2
+    ranges = min(max(ranges, 1), ns)
+    width = (ns + ranges - 1) // ranges
+    col = np.zeros((gauges.shape[0], ns))
+    for t in prange(gauges.shape[0] * ranges):
+        g = t // ranges
+        k0 = min((t % ranges) * width, ns)
+        k1 = min(ns, k0 + width)
+        colour_column(gauges[g, 0], gauges[g, 1], dzs, src, st, cells, col[g], k0, k1)
     for k in prange(gauges.shape[0]):
-        c = colour_column(gauges[k, 0], gauges[k, 1], ztop, dzs, src, st, cells)
-        ns = c.shape[0]
+        c = col[k]
         cmax = c.max()
         if cmax <= 0.0:
             out[k] = 0.0
