@@ -150,6 +150,10 @@ def test_driver_sets_no_state_beyond_the_run():
 SPIN = "while True: pass"
 
 
+# In the serial tier: beside another test on the other core (the fast tier's second xdist
+# worker) the 0.3 ms steps it times are decided by the scheduler, not by the thread count (with
+# a second spinner beside it the comparison failed once in 6 runs, at 204010e as now).
+@pytest.mark.slow
 @pytest.mark.skipif(threads.max_threads() < 2, reason="needs two cores")
 def test_with_a_core_held_by_another_process_never_slower_than_one_thread():
     # a spinning process pinned to one core; the auto policy runs a small 2D case. Its choice
