@@ -14,9 +14,11 @@ counts the finished work, and on one just become busy it does not yet count the 
 and then measures: a trial runs the next steps alternately on one thread and on every core
 (``trial_steps`` each, interleaved so that a change of load hits both alike) and keeps the
 count with the shorter median step, preferring fewer threads unless more are ``margin``
-faster. The trial is repeated every ``recheck_s`` seconds or ``recheck_steps`` steps, and
-sooner (10 trial lengths after the last) when the steps become ``drift`` times slower than
-the chosen count's own first steps after the trial (another process took a core). The steps
+faster, and one thread where the choice's mean step is over one thread's by the margin (its
+steps stall now and then behind a busy core). The trial is repeated every ``recheck_s``
+seconds or ``recheck_steps`` steps, and sooner (10 trial lengths after the last) when the
+steps become ``drift`` times slower than the chosen count's own first steps after the trial
+(another process took a core). The steps
 taken while the run's snapshot writer thread works beside them (``busy``) are in neither a
 trial nor that level: they measure the writer, not the machine. (Counted, in the paper's 3D
 tank with a snapshot every 163 steps, they started a trial every 60–120 steps, some of which
@@ -272,13 +274,21 @@ class ThreadPolicy:
     def _decide(self) -> None:
         kind, _ = self._common_class()
         if kind is None:  # no class common to every count: all their steps
-            med = {n: float(np.median([x for v in t.values() for x in v]))
-                   for n, t in self._times.items()}  # fmt: skip
+            steps = {n: [x for v in t.values() for x in v] for n, t in self._times.items()}
         else:
-            med = {n: float(np.median(t[kind])) for n, t in self._times.items()}
+            steps = {n: t[kind] for n, t in self._times.items()}
+        med = {n: float(np.median(v)) for n, v in steps.items()}
         best = min(med.values())
         # the fewest threads within the margin of the fastest
         choice = min(n for n, m in med.items() if m <= (1.0 + self.margin) * best)
+        # ... unless they stall now and then: with a thread behind a core another process
+        # holds, most steps can run as fast as on one thread and some 20 times slower (its
+        # barrier waits for the descheduled thread: 0.6 and 13 ms a step against 0.7 ms on one
+        # thread, a small 2D tank), so the median wins and the run loses. One thread, then,
+        # when the choice's mean step is over one thread's by more than the margin
+        mean = {n: float(np.mean(v)) for n, v in steps.items()}
+        if 1 in mean and mean[choice] > (1.0 + self.margin) * mean[1]:
+            choice = 1
         self.current = choice
         self._apply(choice)
         self._expect = {}  # set from the next steps (module docstring)

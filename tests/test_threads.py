@@ -123,6 +123,42 @@ def test_near_equal_counts_prefer_fewer_threads():
     assert p.current == 1
 
 
+class StallingMachine(FakeMachine):
+    """Two threads behind a core another process holds: most steps as fast as two threads on
+    an idle machine, every ``period``-th one stalled (the barrier waits for the descheduled
+    thread)."""
+
+    def __init__(self, seconds, stall: float, period: int):
+        super().__init__(seconds)
+        self.stall, self.period, self.k = stall, period, 0
+
+    def step(self) -> None:
+        super().step()
+        if self.count > 1:
+            self.k += 1
+            if self.k % self.period == 0:
+                self.now += self.stall
+
+
+def test_two_threads_that_stall_now_and_then_give_one_thread():
+    """0.6 ms steps on two threads, every third one 13 ms longer (the measured small 2D tank
+    with a core held: 0.6 and 13.6 ms against 0.7 ms on one): the median of a 5-step trial
+    is two threads', the mean 3.2 ms against 0.7: the policy keeps one thread; without the
+    stalls (a plain 0.6 ms) it keeps two."""
+    m = StallingMachine({1: 0.7e-3, 2: 0.6e-3}, stall=13e-3, period=3)
+    p = policy(m, trial_steps=5)
+    p.start()
+    for _ in range(12):
+        p.step(m.step)
+    assert p.trials and p.trials[0]["chosen"] == 1 and p.current == 1
+    plain = FakeMachine({1: 0.7e-3, 2: 0.6e-3})
+    q = policy(plain, trial_steps=5)
+    q.start()
+    for _ in range(12):
+        q.step(plain.step)
+    assert q.current == 2
+
+
 def test_recheck_every_minute_of_wall_time():
     m = FakeMachine({1: 1.0, 2: 0.5})
     p = policy(m, recheck_s=60.0, recheck_steps=10**9)
@@ -152,7 +188,7 @@ SPIN = "while True: pass"
 
 # In the serial tier: beside another test on the other core (the fast tier's second xdist
 # worker) the 0.3 ms steps it times are decided by the scheduler, not by the thread count (with
-# a second spinner beside it the comparison failed once in 6 runs, at 204010e as now).
+# a second spinner beside it the comparison failed once in 6 runs at 204010e).
 @pytest.mark.slow
 @pytest.mark.skipif(threads.max_threads() < 2, reason="needs two cores")
 def test_with_a_core_held_by_another_process_never_slower_than_one_thread():
