@@ -54,6 +54,7 @@ import ufl
 from dolfinx import fem
 from petsc4py import PETSc
 
+from . import forms  # noqa: F401  (the JIT's wait for a shared compile, forms.COMPILE_WAIT)
 from .kinematics import (
     LinearKinematics,
     NonlinearKinematics,
