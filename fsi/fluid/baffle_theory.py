@@ -115,8 +115,6 @@ def surface_eigenproblem(tank: BaffledTank, h: float, degree: int = 2):
     from dolfinx.fem.petsc import assemble_matrix
     from scipy.sparse.linalg import splu
 
-    from fsi.structure.forms import compile_form
-
     H = tank.depth
     msh = liquid_mesh(tank, h)
     V = fem.FunctionSpace(msh, ("Lagrange", degree))
@@ -125,8 +123,8 @@ def surface_eigenproblem(tank: BaffledTank, h: float, degree: int = 2):
     tags = mesh.meshtags(msh, fdim, top, np.full(len(top), 1, dtype=np.int32))
     ds = ufl.Measure("ds", domain=msh, subdomain_data=tags)
     u, v = ufl.TrialFunction(V), ufl.TestFunction(V)
-    K = assemble_matrix(compile_form(ufl.inner(ufl.grad(u), ufl.grad(v)) * ufl.dx))
-    M = assemble_matrix(compile_form(u * v * ds(1)))
+    K = assemble_matrix(fem.form(ufl.inner(ufl.grad(u), ufl.grad(v)) * ufl.dx))
+    M = assemble_matrix(fem.form(u * v * ds(1)))
     K.assemble()
     M.assemble()
     K, M = _csr(K), _csr(M)

@@ -14,7 +14,9 @@ cache: the first writes the C file and compiles it, the others wait for its ``.c
 DOLFINx waits 10 s, less than one compile of a nonlinear shell form on a loaded machine
 (measured: 18.7 s for a 1.4 MB C file, two test workers on two cores), and the waiting process
 then fails with "JIT compilation timed out" although nothing went wrong. Importing this module
-sets the wait of every form to :data:`COMPILE_WAIT`; `shell` imports it, and so every model.
+sets the wait of every form to :data:`COMPILE_WAIT`; `shell` imports it, and so every model
+(the fluid's potential-flow forms, `fsi.fluid.baffle_theory`, a floor below, keep DOLFINx's wait:
+they compile in under a second).
 """
 
 from __future__ import annotations
