@@ -2,8 +2,11 @@
 
 Every shape answers the same three questions, vectorised over points (N, 3):
 
-- ``signed_distance(points)``: the distance to the shape's surface, negative on the liquid's
-  side for a container (inside the tank) and negative inside the solid for an obstacle;
+- ``signed_distance(points, reach=None)``: the distance to the shape's surface, negative on
+  the liquid's side for a container (inside the tank) and negative inside the solid for an
+  obstacle; exact within ``reach`` of the surface and at least ``reach`` in magnitude beyond
+  (a mesh's search then ends at ``reach``, by default eight spacings; the other shapes are
+  exact everywhere);
 - ``inside(points)``: ``signed_distance < 0``;
 - ``surface_particles(lat, layers)``: the boundary particles that represent its wall, a
   `Wall` record of positions, normals, distances to the wall face, side codes and volumes.
@@ -107,7 +110,7 @@ class BoxTank:
     def lattice(self, dx, depth) -> Lattice:
         return make_lattice(self.length, self.width, depth, dx, self.dim)
 
-    def signed_distance(self, points) -> np.ndarray:
+    def signed_distance(self, points, reach=None) -> np.ndarray:
         p = np.atleast_2d(points)
         x, y, z = p[:, 0], p[:, 1], p[:, 2]
         near = p.copy()
@@ -281,7 +284,7 @@ class CylinderTank:
             self._layouts[key] = (x, y, area, np.where(liquid, -1, ring - n))
         return self._layouts[key]
 
-    def signed_distance(self, points) -> np.ndarray:
+    def signed_distance(self, points, reach=None) -> np.ndarray:
         p = np.atleast_2d(points)
         r = np.hypot(p[:, 0], p[:, 1])
         dr, dz = r - self.radius, -p[:, 2]
@@ -757,7 +760,7 @@ class OrientedBox:
     def _local(self, points):
         return (np.atleast_2d(points) - self.c) @ self.axes.T
 
-    def signed_distance(self, points) -> np.ndarray:
+    def signed_distance(self, points, reach=None) -> np.ndarray:
         q = np.abs(self._local(points)) - self.e
         q = q[:, self.active]
         out = np.sqrt((np.maximum(q, 0.0) ** 2).sum(axis=1))
@@ -814,7 +817,7 @@ class CylinderObstacle:
         self.c = np.asarray(centre, dtype=np.float64)
         self.radius, self.height = radius, height
 
-    def signed_distance(self, points) -> np.ndarray:
+    def signed_distance(self, points, reach=None) -> np.ndarray:
         p = np.atleast_2d(points) - self.c
         dr = np.hypot(p[:, 0], p[:, 1]) - self.radius
         dz = np.abs(p[:, 2]) - 0.5 * self.height
@@ -921,5 +924,5 @@ def clear_of(shapes, points, gap) -> np.ndarray:
     obstacles: the first fluid layer half a spacing off their faces)."""
     keep = np.ones(len(points), dtype=bool)
     for s in shapes:
-        keep &= s.signed_distance(points) >= gap * (1.0 - 1e-6)
+        keep &= s.signed_distance(points, 2.0 * gap) >= gap * (1.0 - 1e-6)
     return keep

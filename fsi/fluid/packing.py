@@ -1,5 +1,5 @@
 """The liquid packed against solid faces that lie off its lattice (an inclined plate or gate, a
-shelf tilted about its length).
+shelf tilted about its length, an upright column, a meshed body).
 
 The liquid starts on a Cartesian lattice clipped half a spacing Δ from every solid
 (`geometry.clear_of`). Against a face along the lattice that leaves the first layer Δ/2 in
@@ -35,6 +35,15 @@ now covers. Packed, the tilted shelf's net force is +4.1 % at Δ = 10 mm (−6 %
 one 25 ms sample to the next) and +2.5 % at 5 mm, and its liquid's start at rest is nearer
 one: the rms speed over the first 20 ms 0.008 √(g d) instead of 0.029 at 10 mm (the
 lattice's own, on the untilted shelf: 0.003).
+
+A curved body leaves the same staircase, and its own particles lie off the liquid's lattice
+too (a column's on rings, a meshed body's on a lattice fitted to its bounding box). Held in the
+middle of 0.2 m of still water (fsi/studies/held_bodies.py, means over 0.1–0.4 s), a sphere of
+radius 5Δ took +21.2 % of Archimedes' ρ g V unpacked and +8.1 % packed at Δ = 10 mm, and
++11.2 % and +3.8 % at R = 10Δ (Δ = 5 mm): the faces' first-order place error, a third of it
+left packed; an upright column of radius 5Δ and height 10Δ, whose end faces lie along the
+lattice, +6.4 % and +2.2 %. Packing is on by default (``[fluid.numerics] packing``); off, the
+clipped lattice is taken as it is.
 """
 
 from __future__ import annotations
@@ -44,6 +53,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .geometry import CylinderObstacle, MeshObstacle, OrientedBox
 from .kernels import kernel_fac, kernel_w
 
 #: descent steps at most, and the largest |E| h left (as for the cylinder's columns). The
@@ -53,12 +63,16 @@ from .kernels import kernel_fac, kernel_w
 MAX_ITER, TOL = 150, 5e-4
 
 
-def turned(shape) -> bool:
-    """Whether a plate or box (`geometry.OrientedBox`) has an active axis off the global axes."""
-    axes = getattr(shape, "axes", None)
-    if axes is None or not hasattr(shape, "active"):
+def off_lattice(shape) -> bool:
+    """Whether the liquid's lattice, clipped at a solid, leaves a staircase against it: a plate
+    or box (`geometry.OrientedBox`) with an active axis off the global axes, an upright
+    cylinder (its mantle; its particles on rings) or a meshed body (its particles on a lattice
+    of its own, fitted to its bounding box)."""
+    if isinstance(shape, CylinderObstacle | MeshObstacle):
+        return True
+    if not isinstance(shape, OrientedBox):
         return False
-    rows = axes[shape.active]
+    rows = shape.axes[shape.active]
     return bool(np.any(np.count_nonzero(np.abs(rows) > 1e-12, axis=1) > 1))
 
 

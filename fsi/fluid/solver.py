@@ -108,6 +108,7 @@ class FluidSolver:
         self._have_rates = False  # acc, drho, de, vsig hold the last half step's rates
         self.n_evaluations = 0  # evaluations of the pair loop so far
         self.energy = bool(num.energy)
+        self.packing = bool(num.packing)
         self.probe_order = probe_order
         self.par = make_scheme(
             h=self.h, rho0=self.rho0, b=self.B, gamma=self.gamma, c0=self.c0, alpha=num.alpha,
@@ -141,7 +142,7 @@ class FluidSolver:
             + wet_parts.particles(plates, lat)
         )
         wall = Wall.join(solids)
-        # the liquid against faces turned off its lattice packed evenly (`packing`)
+        # the liquid against solids off its lattice packed evenly (`packing`)
         fpos, fvol, self.n_packed = self._pack(fpos, fvol, eta, solids, lat)
         bpos, bside = wall.pos, wall.side
         nf, nb = len(fpos), len(bpos)
@@ -239,22 +240,23 @@ class FluidSolver:
 
     # ------------------------------------------------------------------ internals
     def _pack(self, fpos, fvol, eta, solids, lat):
-        """(positions, volumes, the number moved) of the liquid relaxed against the faces of
-        the obstacles and wet parts turned off the lattice (`packing`; ``solids`` the tank's
-        particles, then each obstacle's and each wet part's)."""
-        turn = [packing.turned(o) for o in self.obstacles]
-        if not any(turn):
+        """(positions, volumes, the number moved) of the liquid relaxed against the obstacles
+        and wet parts off its lattice (`packing.off_lattice`; ``solids`` the tank's particles,
+        then each obstacle's and each wet part's); as it is where ``packing`` is off."""
+        turn = [packing.off_lattice(o) for o in self.obstacles]
+        if not self.packing or not any(turn):
             return fpos, fvol, 0
-        reach = SUPPORT * self.h
+        support = SUPPORT * self.h
         near = np.zeros(len(fpos), dtype=bool)
         for o, t in zip(self.obstacles, turn, strict=True):
             if t:
-                near |= o.signed_distance(fpos) < reach
+                near |= o.signed_distance(fpos, support) < support
+        gap = min(lat.dx, lat.dz)  # twice the clearance that `packing.relax` asks for
 
-        def clearance(points):  # to the nearest solid: the tank's walls and every body
+        def clearance(points):  # to the nearest solid (the tank's walls and every body)
             return np.min(
-                [-self.shape.signed_distance(points)]
-                + [o.signed_distance(points) for o in self.obstacles],
+                [-self.shape.signed_distance(points, gap)]
+                + [o.signed_distance(points, gap) for o in self.obstacles],
                 axis=0,
             )
 

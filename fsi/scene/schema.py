@@ -181,6 +181,9 @@ class FluidNumerics:
     # with δ-SPH, noisier with MLS alone)
     integrator: str = _choice("predictor_corrector", ("predictor_corrector", "symplectic"))
     energy: bool = _meta("bool", False)  # integrate the energy equation (11)
+    # the liquid against solids off its lattice (turned plates, columns, meshed bodies) relaxed
+    # to an even packing before the run (fsi.fluid.packing)
+    packing: bool = _meta("bool", True)
     # divergence guard (fsi/guard.py): fluid particles tolerated beyond the tank's walls, and
     # the floor of Δt as a fraction of the estimate at rest
     lost_particles: int = _num(0, ge=0, integer=True)

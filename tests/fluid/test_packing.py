@@ -1,31 +1,45 @@
-"""The liquid packed against faces turned off its lattice (`fsi.fluid.packing`): which solids it
-treats, and a 2D liquid at rest around a tilted plate. The 3D tilted shelf's start and its
-load against Archimedes are in tests/coupling/test_wet_parts_3d.py."""
+"""The liquid packed against solids off its lattice (`fsi.fluid.packing`): which solids it
+treats, a 2D liquid at rest around a tilted plate, and a sphere's buoyancy. The 3D tilted
+shelf's start and its load against Archimedes are in tests/coupling/test_wet_parts_3d.py."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
+import pytest
 
 from fsi import scene as scenes
 from fsi.fluid import packing
 from fsi.fluid.equations import FLUID
-from fsi.fluid.geometry import OrientedBox, plate_axes
+from fsi.fluid.geometry import (
+    CylinderObstacle,
+    MeshObstacle,
+    OrientedBox,
+    check_surface,
+    plate_axes,
+)
 from fsi.fluid.solver import FluidSolver
+from fsi.scene.overrides import apply
+from fsi.studies import held_bodies
 
 
-def test_only_solids_turned_off_the_lattice_are_packed():
+def test_only_solids_off_the_lattice_are_packed():
     """An axis-aligned box, a plate normal to an axis and a 2D plate normal to x are on the
     lattice; a plate with an oblique normal in 3D or in the x–z plane of a 2D scene is not (its
-    y axis, out of the 2D plane, is not counted)."""
+    y axis, out of the 2D plane, is not counted), nor an upright column (its mantle) nor a
+    meshed body (its particles on a lattice of its own)."""
     eye = np.eye(3)
-    assert not packing.turned(OrientedBox((0, 0, 0), (1, 1, 1), eye, 3))
-    assert not packing.turned(OrientedBox((0, 0, 0), (1, 1, 0.1), plate_axes((0, 1, 0)), 3))
-    assert not packing.turned(OrientedBox((0, 0, 0), (0, 1, 0.1), plate_axes((1, 0, 0)), 2))
+    assert packing.off_lattice(CylinderObstacle((0, 0, 0), 0.05, 0.1))
+    v, t = held_bodies.icosphere(0.05, 1)
+    assert packing.off_lattice(MeshObstacle(check_surface(v, t), 0.01))
+    assert not packing.off_lattice(OrientedBox((0, 0, 0), (1, 1, 1), eye, 3))
+    assert not packing.off_lattice(OrientedBox((0, 0, 0), (1, 1, 0.1), plate_axes((0, 1, 0)), 3))
+    assert not packing.off_lattice(OrientedBox((0, 0, 0), (0, 1, 0.1), plate_axes((1, 0, 0)), 2))
     n = (-math.sin(0.5), 0.0, math.cos(0.5))
-    assert packing.turned(OrientedBox((0, 0, 0), (1, 1, 0.1), plate_axes(n), 3))
-    assert packing.turned(OrientedBox((0, 0, 0), (0, 1, 0.1), plate_axes(n), 2))
+    assert packing.off_lattice(OrientedBox((0, 0, 0), (1, 1, 0.1), plate_axes(n), 3))
+    assert packing.off_lattice(OrientedBox((0, 0, 0), (0, 1, 0.1), plate_axes(n), 2))
 
 
 def test_liquid_around_a_tilted_plate_starts_at_rest_in_2d():
@@ -45,6 +59,8 @@ def test_liquid_around_a_tilted_plate_starts_at_rest_in_2d():
     })  # fmt: skip
     fl = FluidSolver(sc)
     assert fl.n_packed > 0
+    lattice = FluidSolver(apply(sc, {"fluid.numerics.packing": False}))
+    assert lattice.n_packed == 0  # `packing = false`: the clipped lattice as it is
     liquid = fl.pos[fl.kind == FLUID]
     gap = 0.5 * 0.005 * (1.0 - 1e-6)
     assert fl.obstacles[0].signed_distance(liquid).min() >= gap
@@ -54,3 +70,20 @@ def test_liquid_around_a_tilted_plate_starts_at_rest_in_2d():
         fl.advance(t)
         v = np.linalg.norm(fl.vel[fl.kind == FLUID], axis=1)
         assert np.sqrt(np.mean(v**2)) < 0.006 * scale, (t, np.sqrt(np.mean(v**2)) / scale)
+
+
+@pytest.mark.slow
+def test_sphere_held_in_still_water_takes_archimedes_buoyancy(tmp_path):
+    """Archimedes: a body wholly in liquid at rest takes ρ g V upwards and no horizontal force.
+    A meshed sphere of radius 5Δ held in the middle of 0.2 m of water at Δ = 10 mm
+    (fsi/studies/held_bodies.py, its --quick run): the lattice clipped at it leaves gaps that
+    the dynamic boundary holds, and unpacked the liquid pushes it up by 1.22 ρ g V over
+    0.1–0.25 s (measured). Packed, the mean is within 12 % of ρ g V (measured +7.9 %, the
+    discretisation error at R/Δ = 5: +3.8 % at R/Δ = 10, benchmarks/results/held_bodies), and
+    the horizontal force stays under 1e-3 of it (the lattice is symmetric about the centre)."""
+    assert held_bodies.main(["--quick", "--out", str(tmp_path)]) == 0
+    (row,) = json.loads((tmp_path / "held_bodies.json").read_text())
+    assert (row["body"], row["spacing_m"], row["packed"]) == ("sphere", 0.01, True)
+    assert row["moved"] > 0
+    assert abs(row["vertical_error_mean"]) < 0.12, row["vertical_error_mean"]
+    assert row["horizontal_mean"] < 1e-3, row["horizontal_mean"]
