@@ -857,8 +857,23 @@ class CylinderObstacle:
 
 
 class MeshObstacle:
-    """A rigid body bounded by a closed surface; its particles on the lattice fitted to its
-    bounding box, inside it within ``layers`` spacings of the surface."""
+    """A rigid body bounded by a closed surface; its particles from the lattice fitted to its
+    bounding box, inside it within ``layers`` spacings of the surface.
+
+    The dynamic boundary's face lies half a spacing beyond its outermost layer of particles, as
+    a flat wall's particles stand at depths (k + ½) s behind its face. The lattice points inside
+    a curved surface lie at every depth from 0 to s below it, so the outermost ones stand nearer
+    than s/2 and the body reads larger than it is: a sphere of radius 5 s held in still water
+    took +8.1 % of Archimedes' ρ g V (+3.8 % at radius 10 s), the liquid packed against it
+    (`fsi.fluid.packing`). Each point k s ≤ d < (k + 1) s deep is therefore moved along its
+    normal to the middle of its shell, depth (k + ½) s: the same sphere +2.8 %, +1.5 % at
+    radius 10 s (fsi/studies/held_bodies.py). Faces along the lattice keep their points (their
+    depths are (k + ½) s already); at a re-entrant edge the point whose nearest surface point
+    is the edge moves along the diagonal to s/2 from it. The layers are not even: two points of
+    one shell, s apart nearly along the normal, close to s/2 or less (on spheres of radius
+    5–10 s the nearest neighbours 0.35–0.47 s at the least, 4–22 % of the particles nearer
+    than s/2).
+    """
 
     def __init__(self, surface: Surface, spacing: float):
         self.mesh = surface
@@ -881,12 +896,17 @@ class MeshObstacle:
     def surface_particles(self, lat, layers) -> Wall:
         lo, hi = self.mesh.lo, self.mesh.hi
         d = tuple(fitted(s, min(lat.dx, lat.dz))[1] for s in hi - lo)
+        s = min(d)
         pts = _lattice_points(lo, hi, d, 0)
         pts = pts[self.index.inside(pts)]
         dist, near = self.index.nearest(pts, layers * max(d))
-        keep = dist < layers * min(d)
+        keep = (dist > 0.0) & (dist < layers * s)
         pts, dist, near = pts[keep], dist[keep], near[keep]
-        normal = (pts - near) / dist[:, None]  # out of the solid, towards the liquid
+        depth = (np.floor(dist / s) + 0.5) * s  # the middle of the point's shell (docstring)
+        pts = near + (pts - near) * (depth / dist)[:, None]
+        # the distance and normal of the moved point (its nearest face may be another one)
+        dist, near = self.index.nearest(pts, (layers + 1) * s)
+        normal = (near - pts) / dist[:, None]  # out of the solid, towards the liquid
         side = np.full(len(pts), SIDES["obstacle"], dtype=np.int8)
         return Wall(np.ascontiguousarray(pts), normal, dist, side, np.full(len(pts), lat.volume))
 

@@ -37,13 +37,12 @@ one: the rms speed over the first 20 ms 0.008 √(g d) instead of 0.029 at 10 mm
 lattice's own, on the untilted shelf: 0.003).
 
 A curved body leaves the same staircase, and its own particles lie off the liquid's lattice
-too (a column's on rings, a meshed body's on a lattice fitted to its bounding box). Held in the
-middle of 0.2 m of still water (fsi/studies/held_bodies.py, means over 0.1–0.4 s), a sphere of
-radius 5Δ took +21.2 % of Archimedes' ρ g V unpacked and +8.1 % packed at Δ = 10 mm, and
-+11.2 % and +3.8 % at R = 10Δ (Δ = 5 mm): the faces' first-order place error, a third of it
-left packed; an upright column of radius 5Δ and height 10Δ, whose end faces lie along the
-lattice, +6.4 % and +2.2 %. Packing is on by default (``[fluid.numerics] packing``); off, the
-clipped lattice is taken as it is.
+too (a column's on rings, a meshed body's in layers along its surface). Held in the middle of
+0.2 m of still water (fsi/studies/held_bodies.py, means over 0.1–0.4 s), a meshed sphere of
+radius 5Δ took +18.0 % of Archimedes' ρ g V unpacked and +2.8 % packed at Δ = 10 mm,
++10.0 % and +1.5 % at R = 10Δ (Δ = 5 mm); an upright column of radius 5Δ and height 10Δ,
+whose end faces lie along the lattice, +6.4 % and +2.2 %. Packing is on by default
+(``[fluid.numerics] packing``); off, the clipped lattice is taken as it is.
 """
 
 from __future__ import annotations

@@ -144,6 +144,14 @@ def test_open_and_inconsistent_meshes_are_refused():
     assert inward.volume() == pytest.approx(1.0)
 
 
+def _icosphere(centre, radius):
+    """(vertices, outward triangles) of the icosahedron split twice, on a sphere."""
+    from fsi.studies.held_bodies import icosphere
+
+    v, t = icosphere(radius, 2)
+    return v + np.asarray(centre), t
+
+
 def test_obstacles_leave_the_liquid_half_a_spacing_off_their_faces():
     tank = G.BoxTank(0.8, 0.5, 0.7, 3)
     lat = tank.lattice(DX, 0.3)
@@ -152,6 +160,7 @@ def test_obstacles_leave_the_liquid_half_a_spacing_off_their_faces():
         G.OrientedBox((0.4, 0.25, 0.1), (0.25, 0.1, 0.025), G.plate_axes((1, 0, 0)), 3),
         G.CylinderObstacle((0.2, 0.25, 0.15), 0.05, 0.3),
         G.OrientedBox((0.65, 0.1, 0.05), (0.05, 0.05, 0.05), np.eye(3), 3),
+        G.MeshObstacle(G.check_surface(*_icosphere((0.6, 0.35, 0.15), 0.06)), DX),
     ]
     keep = G.clear_of(obstacles, fluid, 0.5 * DX)
     for ob in obstacles:
@@ -166,6 +175,12 @@ def test_obstacles_leave_the_liquid_half_a_spacing_off_their_faces():
     col = obstacles[1].surface_particles(lat, 2)
     side = np.abs(col.normal[:, 2]) < 0.5
     assert col.dist[side].min() == pytest.approx(0.5 * 0.05 / (math.floor(0.05 / DX) + 0.5))
+    # the meshed sphere's particles in layers (k + ½) s deep, as a flat wall's, not at the
+    # lattice's every depth (`MeshObstacle`; s its lattice's spacing, at most DX)
+    ball = obstacles[3]
+    s = min(G.fitted(x, DX)[1] for x in ball.mesh.hi - ball.mesh.lo)
+    shell = ball.surface_particles(lat, 2).dist / s - 0.5
+    assert np.abs(shell - np.round(shell)).max() < 0.02
     # the plate's particles fill its 0.05 m thickness: two layers across
     plate = obstacles[0].surface_particles(lat, 2)
     assert np.allclose(np.unique(np.round(plate.pos[:, 0], 9)), [0.3875, 0.4125])

@@ -77,13 +77,15 @@ def test_sphere_held_in_still_water_takes_archimedes_buoyancy(tmp_path):
     """Archimedes: a body wholly in liquid at rest takes ρ g V upwards and no horizontal force.
     A meshed sphere of radius 5Δ held in the middle of 0.2 m of water at Δ = 10 mm
     (fsi/studies/held_bodies.py, its --quick run): the lattice clipped at it leaves gaps that
-    the dynamic boundary holds, and unpacked the liquid pushes it up by 1.22 ρ g V over
-    0.1–0.25 s (measured). Packed, the mean is within 12 % of ρ g V (measured +7.9 %, the
-    discretisation error at R/Δ = 5: +3.8 % at R/Δ = 10, benchmarks/results/held_bodies), and
+    the dynamic boundary holds, and unpacked the liquid pushes it up by 1.18 ρ g V over
+    0.1–0.25 s (measured); packed, but with the body's particles left at the lattice's every
+    depth below its surface instead of in layers (`geometry.MeshObstacle`), by 1.079 ρ g V.
+    Both packed and layered, the mean is within 6 % of ρ g V (measured +2.8 %, the
+    discretisation error at R/Δ = 5: +1.5 % at R/Δ = 10, benchmarks/results/held_bodies), and
     the horizontal force stays under 1e-3 of it (the lattice is symmetric about the centre)."""
     assert held_bodies.main(["--quick", "--out", str(tmp_path)]) == 0
     (row,) = json.loads((tmp_path / "held_bodies.json").read_text())
     assert (row["body"], row["spacing_m"], row["packed"]) == ("sphere", 0.01, True)
     assert row["moved"] > 0
-    assert abs(row["vertical_error_mean"]) < 0.12, row["vertical_error_mean"]
+    assert abs(row["vertical_error_mean"]) < 0.06, row["vertical_error_mean"]
     assert row["horizontal_mean"] < 1e-3, row["horizontal_mean"]
