@@ -653,6 +653,13 @@ class _TriangleIndex:
         out[order] = out_sorted
         return out
 
+    def signed_distance(self, points, reach) -> np.ndarray:
+        """The distance to the surface, negative inside, exact up to ``reach`` and ±reach
+        beyond (a mesh shape's, by default eight spacings)."""
+        d, _ = self.nearest(points, reach)
+        d = np.minimum(d, reach)
+        return np.where(self.inside(points), -d, d)
+
     def nearest(self, points, reach) -> tuple[np.ndarray, np.ndarray]:
         """(distance, nearest surface point) within ``reach`` (distance inf beyond)."""
         p = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
@@ -697,12 +704,7 @@ class MeshTank:
         return Lattice(*(fitted(s, dx)[1] for s in span), 3)
 
     def signed_distance(self, points, reach=None) -> np.ndarray:
-        """The distance to the surface, negative inside, exact up to ``reach`` (default: eight
-        spacings) and ±reach beyond."""
-        reach = self.reach if reach is None else reach
-        d, _ = self.index.nearest(points, reach)
-        d = np.minimum(d, reach)
-        return np.where(self.index.inside(points), -d, d)
+        return self.index.signed_distance(points, self.reach if reach is None else reach)
 
     def inside(self, points) -> np.ndarray:
         return self.index.inside(points)
@@ -881,11 +883,7 @@ class MeshObstacle:
         self.reach = 8.0 * spacing
 
     def signed_distance(self, points, reach=None) -> np.ndarray:
-        """As `MeshTank.signed_distance`: exact up to ``reach`` (eight spacings), ±reach beyond."""
-        reach = self.reach if reach is None else reach
-        d, _ = self.index.nearest(points, reach)
-        d = np.minimum(d, reach)
-        return np.where(self.index.inside(points), -d, d)
+        return self.index.signed_distance(points, self.reach if reach is None else reach)
 
     def inside(self, points) -> np.ndarray:
         return self.index.inside(points)

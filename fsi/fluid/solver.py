@@ -604,8 +604,8 @@ class FluidSolver:
 
     def fluid_state(self) -> dict[str, np.ndarray]:
         """Fluid particles only, stable order: position, velocity, density, pressure."""
-        f = (self.kind == FLUID)[self._id_order()]
         points, fields = self.snapshot()
+        f = fields["kind"] == FLUID
         return {"position": points[f], **{k: v[f] for k, v in fields.items()}}
 
     def summary(self) -> dict:

@@ -40,7 +40,7 @@ import numpy as np
 
 import fsi.scene as scenes
 from fsi.fluid.equations import FLUID
-from fsi.fluid.geometry import read_surface
+from fsi.fluid.geometry import check_surface
 
 BODIES = ("none", "sphere", "column")
 LENGTH, DEPTH, RADIUS = 0.3, 0.2, 0.05
@@ -83,9 +83,10 @@ def obstacle(body: str, workdir: Path) -> tuple[list, float]:
         return [], 0.0
     if body == "sphere":
         v, f = icosphere(RADIUS, 4)
+        v = v + np.array(CENTRE)
         path = workdir / "sphere.stl"
-        meshio.write(str(path), meshio.Mesh(v + np.array(CENTRE), [("triangle", f)]))
-        return [{"kind": "mesh", "mesh_file": str(path)}], read_surface(str(path)).volume()
+        meshio.write(str(path), meshio.Mesh(v, [("triangle", f)]))
+        return [{"kind": "mesh", "mesh_file": str(path)}], check_surface(v, f).volume()
     height = 2.0 * RADIUS
     ob = {"kind": "cylinder", "centre": list(CENTRE), "radius": RADIUS, "height": height}
     return [ob], math.pi * RADIUS**2 * height
@@ -179,14 +180,14 @@ def main(argv: list[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     path = args.out / "held_bodies.json"
     rows = json.loads(path.read_text()) if path.exists() else []
+    liquids = (True,) if args.quick else (False, True)  # packed or not; the tank alone: not
+    runs = [(dx, body, packed) for dx in map(float, args.spacings.split(",")) for body in bodies
+            for packed in ((False,) if body == "none" else liquids)]  # fmt: skip
     with tempfile.TemporaryDirectory(prefix="held_bodies_") as work:  # the sphere's STL
-        for dx in (float(v) for v in args.spacings.split(",")):
-            for body in bodies:
-                for packed in (False,) if body == "none" else (True,) if args.quick else (
-                        False, True):  # fmt: skip
-                    row = run_case(body, dx, packed, Path(work), duration)
-                    rows = [r for r in rows if (r["body"], r["spacing_m"], r["packed"])
-                            != (body, dx, packed)] + [row]  # fmt: skip
-                    write_json(path, rows)
-                    print(line(row), flush=True)
+        for dx, body, packed in runs:
+            row = run_case(body, dx, packed, Path(work), duration)
+            key = (body, dx, packed)
+            rows = [r for r in rows if (r["body"], r["spacing_m"], r["packed"]) != key] + [row]
+            write_json(path, rows)
+            print(line(row), flush=True)
     return 0
