@@ -363,6 +363,49 @@ class Surface:
     def hi(self):
         return self.vertices.max(axis=0)
 
+    def normals(self) -> np.ndarray:
+        """The triangles' outward unit normals (T, 3)."""
+        a, b, c = (self.vertices[self.triangles[:, i]] for i in range(3))
+        n = np.cross(b - a, c - a)
+        return n / np.linalg.norm(n, axis=1)[:, None]
+
+    def volume_below(self, level: float) -> float:
+        """The enclosed volume under the plane z = ``level``: by the divergence theorem with
+        F = (0, 0, z − level) (∇·F = 1, and F·n = 0 on the plane's cut), the sum over the
+        triangles' parts below the plane of ∫ (z − level) n_z dA = (z̄ − level) A_z, A_z the
+        part's projected area (signed) and z̄ its centroid's height. A triangle cut by the plane
+        leaves a triangle (one corner below) or a quadrilateral (two), split in two."""
+        p = self.vertices[self.triangles]  # (T, 3 corners, 3)
+        below = p[:, :, 2] < level
+
+        def part(a, b, c):  # Σ (z̄ − level) A_z over the triangles abc (rows)
+            az = 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1])
+                        - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))  # fmt: skip
+            return float((((a[:, 2] + b[:, 2] + c[:, 2]) / 3.0 - level) * az).sum())
+
+        def cut(u, v):  # where the edge u → v crosses the plane
+            t = ((level - u[:, 2]) / (v[:, 2] - u[:, 2]))[:, None]
+            return u + t * (v - u)
+
+        total = part(*(p[below.all(1), k] for k in range(3)))
+        nb = below.sum(1)
+        for count in (1, 2):
+            rows = np.flatnonzero(nb == count)
+            if len(rows) == 0:
+                continue
+            # turn each triangle's corners (keeping its orientation) so that corner 0 is the
+            # odd one: below when one is, above when two are
+            odd = below[rows] if count == 1 else ~below[rows]
+            k = np.argmax(odd, axis=1)
+            q = np.stack([p[rows, (k + i) % 3] for i in range(3)], axis=1)
+            a, b, c = q[:, 0], q[:, 1], q[:, 2]
+            ab, ac = cut(a, b), cut(a, c)
+            if count == 1:
+                total += part(a, ab, ac)
+            else:  # b and c below: the quadrilateral ab, b, c, ac
+                total += part(ab, b, c) + part(ab, c, ac)
+        return total
+
     def volume(self) -> float:
         """Enclosed volume (divergence theorem over the triangles), > 0 when oriented outwards."""
         a, b, c = (self.vertices[self.triangles[:, i]] for i in range(3))
@@ -514,13 +557,16 @@ def _bin_triangles(verts, tris, lo, cs, n, flat):
 
 
 @njit(cache=True, parallel=True)
-def _nearest(points, verts, tris, tlo, thi, start, items, lo, cs, n, reach, out_d, out_q):
-    """Distance to the nearest triangle within ``reach`` (inf beyond) and that point; a
-    triangle whose bounding box (tlo, thi) lies farther than the best so far is skipped."""
+def _nearest(points, verts, tris, tlo, thi, start, items, lo, cs, n, reach, out_d, out_q,
+             out_t):  # fmt: skip
+    """Distance to the nearest triangle within ``reach`` (inf beyond), that point and that
+    triangle (−1 beyond); a triangle whose bounding box (tlo, thi) lies farther than the best
+    so far is skipped."""
     for q in prange(points.shape[0]):
         p = points[q]
         best = reach * reach * (1.0 + 1e-12)
         bq = np.zeros(3)
+        bt = -1
         i0 = np.empty(3, np.int64)
         i1 = np.empty(3, np.int64)
         for d in range(3):
@@ -544,8 +590,10 @@ def _nearest(points, verts, tris, tlo, thi, start, items, lo, cs, n, reach, out_
                         if d2 < best:
                             best = d2
                             bq[:] = x
+                            bt = t
         out_d[q] = math.sqrt(best) if best <= reach * reach else np.inf
         out_q[q] = bq
+        out_t[q] = bt
 
 
 @njit(cache=True)
@@ -558,19 +606,17 @@ def _edge(ax, ay, bx, by, px, py):
 
 
 @njit(cache=True)
-def _counts(es, ux, uy, vx, vy):
-    """Whether a point at edge function ``es`` (> 0 inside) of the edge u–v counts as inside: a
-    point on the edge counts for the triangle on one side only, where the canonical edge (its
-    endpoints ordered) runs up (the top-left rule)."""
-    if es > 0.0:
-        return True
-    if es < 0.0:
-        return False
-    if ux < vx or (ux == vx and uy < vy):
-        lx, ly, hx, hy = ux, uy, vx, vy
-    else:
-        lx, ly, hx, hy = vx, vy, ux, uy
-    return (hy > ly) or (hy == ly and hx > lx)
+def _counts(es, sg, ux, uy, vx, vy):
+    """Whether a point at edge function ``es`` = sg·cross(v − u, p − u) (> 0 inside the
+    triangle, of projected orientation sg) of its edge u → v counts as inside. A point on the
+    edge (es = 0) is decided as the point p + ε (1, δ) would be, ε ≫ δ infinitesimal: the
+    edge function's change along (1, δ) is −(v_y − u_y) + δ (v_x − u_x). That point lies off
+    every edge, so of two triangles sharing an edge (or of a fan about a vertex) that overlap
+    nowhere in projection exactly one holds it."""
+    if es != 0.0:
+        return es > 0.0
+    lean = -(vy - uy) if vy != uy else vx - ux
+    return lean * sg > 0.0
 
 
 @njit(cache=True, parallel=True)
@@ -578,9 +624,9 @@ def _parity(cols, first, zs, verts, tris, start, items, lo, cs, n, out):
     """out[q] = True where the vertical ray up from point q crosses the surface an odd number
     of times (inside a closed surface). The points come by vertical columns: column c at
     (x, y) = cols[c] holds the heights zs[first[c]:first[c + 1]], so that the crossings of a
-    column are found once for all its points. A crossing at an edge is counted for one of its
-    two triangles only (strict inside, or on an edge by the top-left rule of the canonical
-    edge); a vertical triangle, which the ray only grazes, is not counted."""
+    column are found once for all its points. A crossing at an edge or vertex is counted for
+    one of its triangles only (`_counts`); a vertical triangle, which the ray only grazes, is
+    not counted."""
     for c in prange(cols.shape[0]):
         px, py = cols[c, 0], cols[c, 1]
         i = min(max(int((px - lo[0]) / cs[0]), 0), n[0] - 1)
@@ -599,9 +645,9 @@ def _parity(cols, first, zs, verts, tris, start, items, lo, cs, n, out):
                 continue
             sg = 1.0 if area > 0 else -1.0
             if not (
-                _counts(e0 * sg, a[0], a[1], b[0], b[1])
-                and _counts(e1 * sg, b[0], b[1], cc[0], cc[1])
-                and _counts(e2 * sg, cc[0], cc[1], a[0], a[1])
+                _counts(e0 * sg, sg, a[0], a[1], b[0], b[1])
+                and _counts(e1 * sg, sg, b[0], b[1], cc[0], cc[1])
+                and _counts(e2 * sg, sg, cc[0], cc[1], a[0], a[1])
             ):
                 continue
             # barycentric weights of a, b, c: the heights of the crossing
@@ -656,17 +702,18 @@ class _TriangleIndex:
     def signed_distance(self, points, reach) -> np.ndarray:
         """The distance to the surface, negative inside, exact up to ``reach`` and ±reach
         beyond (a mesh shape's, by default eight spacings)."""
-        d, _ = self.nearest(points, reach)
+        d, _, _ = self.nearest(points, reach)
         d = np.minimum(d, reach)
         return np.where(self.inside(points), -d, d)
 
-    def nearest(self, points, reach) -> tuple[np.ndarray, np.ndarray]:
-        """(distance, nearest surface point) within ``reach`` (distance inf beyond)."""
+    def nearest(self, points, reach) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(distance, nearest surface point, its triangle) within ``reach`` (distance inf and
+        triangle −1 beyond)."""
         p = np.ascontiguousarray(np.atleast_2d(points), dtype=np.float64)
-        d, q = np.empty(len(p)), np.empty_like(p)
+        d, q, t = np.empty(len(p)), np.empty_like(p), np.empty(len(p), dtype=np.int64)
         grid = (self.start, self.items, self.lo, self.cs, self.n)
-        _nearest(p, self.v, self.t, self.tlo, self.thi, *grid, float(reach), d, q)
-        return d, q
+        _nearest(p, self.v, self.t, self.tlo, self.thi, *grid, float(reach), d, q, t)
+        return d, q, t
 
 
 def _lattice_points(lo, hi, d, pad, dim=3):
@@ -682,19 +729,96 @@ def _lattice_points(lo, hi, d, pad, dim=3):
     return np.column_stack([a.ravel() for a in g])
 
 
+def _barycentric(q, a, b, c) -> np.ndarray:
+    """Barycentric weights (n, 3) of the points q in the triangles abc (rows)."""
+    v0, v1, v2 = b - a, c - a, q - a
+    d00, d01, d11 = (v0 * v0).sum(1), (v0 * v1).sum(1), (v1 * v1).sum(1)
+    d20, d21 = (v2 * v0).sum(1), (v2 * v1).sum(1)
+    den = d00 * d11 - d01 * d01
+    wb = (d11 * d20 - d01 * d21) / den
+    wc = (d00 * d21 - d01 * d20) / den
+    return np.column_stack([1.0 - wb - wc, wb, wc])
+
+
 class MeshTank:
     """The inside of a closed surface; the liquid filled to ``fill_depth`` above its lowest
-    point. Its boundary particles are the points of the lattice fitted to the mesh's bounding
-    box that lie outside it within ``layers`` lattice steps (the whole surface, lid included)."""
+    point. Its boundary particles come from the lattice fitted to the mesh's bounding box: the
+    points outside the surface within ``layers`` lattice steps of an inside point along each
+    axis (the box tank's rule, its edges and corners filled; the whole surface, lid included).
+
+    A flat wall's particles stand at depths (k + ½) s behind its face, and the dynamic
+    boundary's face lies s/2 beyond the outermost layer. The lattice points outside a face
+    turned off the lattice lie at every depth from 0 to s, so the outermost stand nearer the
+    liquid than s/2 and the container reads smaller than it is (as a meshed body read larger,
+    `MeshObstacle`). So each point whose nearest surface point lies on a face (inside one
+    triangle, or on an edge or vertex where the surface turns by less than ``SMOOTH`` degrees,
+    as between the facets of a meshed cylinder) is moved along the direction to that point to
+    the middle of its shell, depth (k + ½) s_n, with s_n the lattice's step along the face
+    normal n, 1/|(n_x/Δx, n_y/Δy, n_z/Δz)| (Δx along x). Faces along the lattice keep their
+    points, whose depths are (k + ½) s_n already; and so do the points whose nearest surface
+    point is a sharp edge or corner (a box's, the rim where a cylinder's wall meets its
+    floor), which the lattice fills as the box tank's corners are filled. On a 96-gon
+    cylinder of R = 10Δ the mantle's particles then lie within 0.005 Δ of their shells (the
+    polygon's own departure from the circle), no two nearer than 0.52 Δ.
+
+    The liquid is the lattice's points inside, at least Δ/2 off the wall (`fluid`); against a
+    turned face that leaves a gap Δ/2 deep on average, whose share of the liquid the packing
+    takes back (`gap_points`, `fsi.fluid.packing`).
+    """
 
     kind = "mesh"
     dim = 3
+    SMOOTH = 30.0  # [deg] an edge or vertex where the surface turns by less is part of a face
 
     def __init__(self, surface: Surface, spacing: float):
         self.mesh = surface
         self.index = _TriangleIndex(surface, 2.0 * spacing)
         self.reach = 8.0 * spacing
         self.height = float(surface.hi[2] - surface.lo[2])
+        self.normals = surface.normals()
+        self.sharp_edge, self.sharp_vertex = self._sharp()
+        # the faces turned off the lattice (the liquid is packed against them, `packing`)
+        turned = np.count_nonzero(np.abs(self.normals) > 1e-9, axis=1) > 1
+        self.turned = (
+            _TriangleIndex(Surface(surface.vertices, surface.triangles[turned]), 2.0 * spacing)
+            if turned.any()
+            else None
+        )
+
+    def _sharp(self) -> tuple[np.ndarray, np.ndarray]:
+        """(T, 3) whether edge k of each triangle (its vertices k, k + 1) is sharp: its two
+        triangles' normals more than SMOOTH apart; (V,) whether a vertex ends a sharp edge."""
+        t, n = self.mesh.triangles, self.normals
+        nv = np.int64(len(self.mesh.vertices))
+        a, b = t, np.roll(t, -1, axis=1)
+        key = (np.minimum(a, b) * nv + np.maximum(a, b)).ravel()
+        order = np.argsort(key, kind="stable")  # a closed surface: each edge twice, adjacent
+        first, second = order[0::2] // 3, order[1::2] // 3
+        sharp_pair = (n[first] * n[second]).sum(1) < math.cos(math.radians(self.SMOOTH))
+        sharp = np.zeros(key.shape, dtype=bool)
+        sharp[order[0::2]] = sharp_pair
+        sharp[order[1::2]] = sharp_pair
+        vertex = np.zeros(nv, dtype=bool)
+        vertex[a.ravel()[sharp]] = True
+        vertex[b.ravel()[sharp]] = True
+        return sharp.reshape(t.shape), vertex
+
+    def on_face(self, near, tri) -> np.ndarray:
+        """Whether each surface point ``near`` (on triangle ``tri``) lies on a face: inside its
+        triangle, or on an edge or vertex that is not sharp (`_sharp`)."""
+        t = self.mesh.triangles[tri]
+        v = self.mesh.vertices
+        w = _barycentric(near, v[t[:, 0]], v[t[:, 1]], v[t[:, 2]])
+        zero = w < 1e-7
+        nz = zero.sum(axis=1)
+        out = nz == 0
+        one = np.flatnonzero(nz == 1)  # on the edge opposite the vertex j: edge (j + 1) % 3
+        j = np.argmax(zero[one], axis=1)
+        out[one] = ~self.sharp_edge[tri[one], (j + 1) % 3]
+        two = np.flatnonzero(nz >= 2)  # at the vertex of the largest weight
+        i = np.argmax(w[two], axis=1)
+        out[two] = ~self.sharp_vertex[t[two, i]]
+        return out
 
     def bounds(self):
         return self.mesh.lo.copy(), self.mesh.hi.copy()
@@ -706,6 +830,12 @@ class MeshTank:
     def signed_distance(self, points, reach=None) -> np.ndarray:
         return self.index.signed_distance(points, self.reach if reach is None else reach)
 
+    def turned_distance(self, points, reach) -> np.ndarray:
+        """The distance to the faces turned off the lattice within ``reach`` (inf beyond)."""
+        if self.turned is None:
+            return np.full(len(points), np.inf)
+        return self.turned.nearest(points, reach)[0]
+
     def inside(self, points) -> np.ndarray:
         return self.index.inside(points)
 
@@ -713,29 +843,72 @@ class MeshTank:
         z0 = float(self.mesh.lo[2])
         return lambda x, y: np.full(np.shape(x), z0 + depth, dtype=np.float64)
 
-    def fluid(self, lat, eta, x1=None) -> tuple[np.ndarray, np.ndarray]:
+    def _liquid(self, lat, eta) -> tuple[np.ndarray, np.ndarray]:
+        """The lattice's points inside under the surface η, and their distances to the wall
+        (up to Δx; inf beyond)."""
         lo, hi = self.bounds()
         pts = _lattice_points(lo, hi, (lat.dx, lat.dy, lat.dz), 0)
         pts = pts[pts[:, 2] < eta(pts[:, 0], pts[:, 1])]
         pts = pts[self.index.inside(pts)]
-        d, _ = self.index.nearest(pts, lat.dx)
+        d, _, _ = self.index.nearest(pts, lat.dx)
+        return pts, d
+
+    def fluid(self, lat, eta, x1=None) -> tuple[np.ndarray, np.ndarray]:
+        """The lattice's points in the liquid at least Δ/2 off the wall."""
+        pts, d = self._liquid(lat, eta)
         pts = pts[d >= 0.5 * min(lat.dx, lat.dy, lat.dz) * (1.0 - 1e-6)]
         return np.ascontiguousarray(pts), np.full(len(pts), lat.volume)
 
+    def gap_points(self, lat, eta) -> np.ndarray:
+        """The liquid's share of the staircase's gap along the turned faces (`fsi.fluid.packing`),
+        as points moved along the normal to Δ/2 off the wall.
+
+        `fluid` leaves the lattice's points nearer than Δ/2 to the wall out: against a face
+        turned off the lattice the gap that leaves is Δ/2 deep on average, and the liquid's
+        volume falls short by that layer (a cylinder of R = 8Δ by 14.5 %). As many of those
+        points are taken back, the ones farthest from the wall first, as bring the lattice's
+        volume nearest to the mesh's volume under the (flat) surface, `Surface.volume_below`."""
+        if self.turned is None:
+            return np.zeros((0, 3))
+        pts, d = self._liquid(lat, eta)
+        half = 0.5 * min(lat.dx, lat.dy, lat.dz)
+        gap = (d > 0.0) & (d < half * (1.0 - 1e-6))
+        level = float(eta(np.zeros(1), np.zeros(1))[0])
+        n_add = int(round(self.mesh.volume_below(level) / lat.volume)) - int((~gap).sum())
+        pts, d = pts[gap], d[gap]
+        turned = self.turned_distance(pts, half) < half  # beside a turned face
+        pts, d = pts[turned], d[turned]
+        pts = pts[np.argsort(-d, kind="stable")[: max(n_add, 0)]]
+        for _ in range(3):  # moved off an edge, a point may come nearer the faces beside it
+            dist, q, _ = self.index.nearest(pts, lat.dx)
+            pts = q + (pts - q) * (np.maximum(dist, half) / dist)[:, None]
+        return np.ascontiguousarray(pts)
+
     def surface_particles(self, lat, layers) -> Wall:
-        """The lattice points outside the surface within ``layers`` lattice steps of an inside
-        point along each axis (the box tank's rule: its edges and corners filled)."""
+        """The band of lattice points outside the surface (class docstring), those in front of
+        a face moved to the middle of their shells."""
         from scipy.ndimage import binary_dilation
 
         lo, hi = self.bounds()
-        d = (lat.dx, lat.dy, lat.dz)
+        d = np.array([lat.dx, lat.dy, lat.dz])
         shape = tuple(int(round((hi[k] - lo[k]) / d[k])) + 2 * layers for k in range(3))
         pts = _lattice_points(lo, hi, d, layers)
         inside = self.index.inside(pts)
         cube = np.ones((2 * layers + 1,) * 3, dtype=bool)
         band = binary_dilation(inside.reshape(shape), structure=cube).ravel() & ~inside
         pts = pts[band]
-        dist, near = self.index.nearest(pts, math.sqrt(3.0) * layers * max(d))
+        reach = math.sqrt(3.0) * layers * d.max()
+        dist, near, tri = self.index.nearest(pts, reach)
+        face = (dist > 0.0) & self.on_face(near, tri)
+        step = 1.0 / np.linalg.norm(self.normals[tri[face]] / d, axis=1)  # s_n
+        depth = (np.floor(dist[face] / step) + 0.5) * step
+        keep = np.ones(len(pts), dtype=bool)
+        keep[np.flatnonzero(face)[depth > layers * step]] = False  # beyond the last shell
+        moved = near[face] + (pts[face] - near[face]) * (depth / dist[face])[:, None]
+        pts[face] = moved
+        pts = pts[keep]
+        # the moved points' distance and normal (the nearest face may be another one)
+        dist, near, _ = self.index.nearest(pts, reach)
         normal = (near - pts) / dist[:, None]
         side = np.where(normal[:, 2] > 0.7, SIDES["bottom"], SIDES["wall"]).astype(np.int8)
         return Wall(np.ascontiguousarray(pts), normal, dist, side, np.full(len(pts), lat.volume))
@@ -829,6 +1002,11 @@ class CylinderObstacle:
     def inside(self, points) -> np.ndarray:
         return self.signed_distance(points) < 0.0
 
+    def volume_below(self, level: float) -> float:
+        """The column's volume under the plane z = ``level``."""
+        wet = min(max(level - (self.c[2] - 0.5 * self.height), 0.0), self.height)
+        return math.pi * self.radius**2 * wet
+
     def corners(self) -> np.ndarray:
         th = np.linspace(0.0, 2.0 * np.pi, 72, endpoint=False)
         ring = np.column_stack([self.radius * np.cos(th), self.radius * np.sin(th)])
@@ -869,8 +1047,9 @@ class MeshObstacle:
     took +8.1 % of Archimedes' ρ g V (+3.8 % at radius 10 s), the liquid packed against it
     (`fsi.fluid.packing`). Each point k s ≤ d < (k + 1) s deep is therefore moved along its
     normal to the middle of its shell, depth (k + ½) s: the same sphere +2.8 %, +1.5 % at
-    radius 10 s (fsi/studies/held_bodies.py). Faces along the lattice keep their points (their
-    depths are (k + ½) s already); at a re-entrant edge the point whose nearest surface point
+    radius 10 s (fsi/studies/held_bodies.py; +2.0 % and +0.4 % with the liquid's share of the
+    gap taken back, `fsi.fluid.packing.taken_back`). Faces along the lattice keep their points
+    (their depths are (k + ½) s already); at a re-entrant edge the point whose nearest surface point
     is the edge moves along the diagonal to s/2 from it. The layers are not even: two points of
     one shell, s apart nearly along the normal, close to s/2 or less (on spheres of radius
     5–10 s the nearest neighbours 0.35–0.47 s at the least, 4–22 % of the particles nearer
@@ -891,19 +1070,22 @@ class MeshObstacle:
     def corners(self) -> np.ndarray:
         return self.mesh.vertices
 
+    def volume_below(self, level: float) -> float:
+        return self.mesh.volume_below(level)
+
     def surface_particles(self, lat, layers) -> Wall:
         lo, hi = self.mesh.lo, self.mesh.hi
         d = tuple(fitted(s, min(lat.dx, lat.dz))[1] for s in hi - lo)
         s = min(d)
         pts = _lattice_points(lo, hi, d, 0)
         pts = pts[self.index.inside(pts)]
-        dist, near = self.index.nearest(pts, layers * max(d))
+        dist, near, _ = self.index.nearest(pts, layers * max(d))
         keep = (dist > 0.0) & (dist < layers * s)
         pts, dist, near = pts[keep], dist[keep], near[keep]
         depth = (np.floor(dist / s) + 0.5) * s  # the middle of the point's shell (docstring)
         pts = near + (pts - near) * (depth / dist)[:, None]
         # the distance and normal of the moved point (its nearest face may be another one)
-        dist, near = self.index.nearest(pts, (layers + 1) * s)
+        dist, near, _ = self.index.nearest(pts, (layers + 1) * s)
         normal = (near - pts) / dist[:, None]  # out of the solid, towards the liquid
         side = np.full(len(pts), SIDES["obstacle"], dtype=np.int8)
         return Wall(np.ascontiguousarray(pts), normal, dist, side, np.full(len(pts), lat.volume))

@@ -1,5 +1,5 @@
 """The liquid packed against solid faces that lie off its lattice (an inclined plate or gate, a
-shelf tilted about its length, an upright column, a meshed body).
+shelf tilted about its length, an upright column, a meshed body or container).
 
 The liquid starts on a Cartesian lattice clipped half a spacing Δ from every solid
 (`geometry.clear_of`). Against a face along the lattice that leaves the first layer Δ/2 in
@@ -41,7 +41,22 @@ too (a column's on rings, a meshed body's in layers along its surface). Held in 
 0.2 m of still water (fsi/studies/held_bodies.py, means over 0.1–0.4 s), a meshed sphere of
 radius 5Δ took +18.0 % of Archimedes' ρ g V unpacked and +2.8 % packed at Δ = 10 mm,
 +10.0 % and +1.5 % at R = 10Δ (Δ = 5 mm); an upright column of radius 5Δ and height 10Δ,
-whose end faces lie along the lattice, +6.4 % and +2.2 %. Packing is on by default
+whose end faces lie along the lattice, +6.4 % and +2.2 %. The packed liquid was short, too:
+the lattice clipped Δ/2 off a turned face loses a layer Δ/2 deep on average, and the liquid
+around the sphere held 1.12 V less than the tank less the sphere's V (the column 1.08 V).
+So the points of that gap are taken back, as many as make the body's take its volume
+(`taken_back`), and packed with the rest: the sphere then takes +2.0 % at 10 mm and +0.4 %
+at 5 mm (×0.19 where it was ×0.53), the column +1.7 %.
+
+A meshed container (`geometry.MeshTank`) shares the liquid's lattice, and against its turned
+faces the staircase's gap, Δ/2 deep on average, is liquid missing: a 128-gon cylinder of
+R = 8Δ held 14.5 % less than π R² H, and released its liquid fell into the gap. Packed, the
+lattice's points nearer than Δ/2 to a turned face are taken back, moved out to Δ/2, as many
+as bring the liquid's volume to the mesh's (`MeshTank.gap_points`), and the liquid within 2h
+of those faces is relaxed up to its flat surface, within 2h of it in the horizontal plane
+only (there E's vertical part is the surface's own cut). The same cylinder then holds π R² H
+within 0.2 %, and its liquid's rms speed at 0.3 s is 0.011 √(g H) against 0.08 unpacked
+(the analytic cylinder's rings, relaxed in columns, 0.0025). Packing is on by default
 (``[fluid.numerics] packing``); off, the clipped lattice is taken as it is.
 """
 
@@ -52,7 +67,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .geometry import CylinderObstacle, MeshObstacle, OrientedBox
+from .geometry import CylinderObstacle, MeshObstacle, MeshTank, OrientedBox
 from .kernels import kernel_fac, kernel_w
 
 #: descent steps at most, and the largest |E| h left (as for the cylinder's columns). The
@@ -65,10 +80,13 @@ MAX_ITER, TOL = 150, 5e-4
 def off_lattice(shape) -> bool:
     """Whether the liquid's lattice, clipped at a solid, leaves a staircase against it: a plate
     or box (`geometry.OrientedBox`) with an active axis off the global axes, an upright
-    cylinder (its mantle; its particles on rings) or a meshed body (its particles on a lattice
-    of its own, fitted to its bounding box)."""
+    cylinder (its mantle; its particles on rings), a meshed body (its particles on a lattice
+    of its own, fitted to its bounding box) or a meshed container with a face turned off the
+    axes (`geometry.MeshTank.turned_distance`)."""
     if isinstance(shape, CylinderObstacle | MeshObstacle):
         return True
+    if isinstance(shape, MeshTank):
+        return shape.turned is not None
     if not isinstance(shape, OrientedBox):
         return False
     rows = shape.axes[shape.active]
@@ -98,6 +116,50 @@ def _moment(pos, vol, moving, start, nbr, kid, h, dim, grad, ksum):
         ksum[k] = s
 
 
+def _neighbours(points, pos, reach) -> tuple[np.ndarray, np.ndarray]:
+    """CSR lists (start, nbr) of the rows of ``pos`` within ``reach`` of each point."""
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(points).sparse_distance_matrix(cKDTree(pos), reach, output_type="ndarray")
+    rows = pairs["i"].astype(np.int64)
+    order = np.argsort(rows, kind="stable")
+    nbr = np.ascontiguousarray(pairs["j"][order].astype(np.int64))
+    start = np.concatenate([[0], np.cumsum(np.bincount(rows, minlength=len(points)))])
+    return start, nbr
+
+
+def taken_back(shape, cleared, eta, lat) -> np.ndarray:
+    """The liquid's share of the gap a rigid body turned off the lattice leaves (an upright
+    column, a meshed body: ``shape`` with `volume_below`), as points Δ/2 off its surface.
+
+    The lattice clipped Δ/2 off the body (`geometry.clear_of`) loses the points within Δ/2 of
+    it, ``cleared``: against a face along the lattice, none that lay outside it; against a
+    turned face, those of a layer Δ/2 deep on average, and the body reads larger than it is
+    by that layer (a sphere of radius 5Δ, Archimedes' force +2.8 % packed). As many of the
+    points outside it are taken back, the farthest from it first, as make the points it
+    takes its own volume under the surface η, each moved out along the distance's gradient
+    to Δ/2 off it."""
+    half = 0.5 * min(lat.dx, lat.dz)
+    d = shape.signed_distance(cleared, 2.0 * half)
+    taken = d < half * (1.0 - 1e-6)
+    if not taken.any():
+        return np.zeros((0, 3))
+    level = float(np.mean(eta(cleared[taken, 0], cleared[taken, 1])))
+    n_add = int(taken.sum()) - int(round(shape.volume_below(level) / lat.volume))
+    outside = np.flatnonzero(taken & (d > 0.0))
+    pts = cleared[outside[np.argsort(-d[outside], kind="stable")[: max(n_add, 0)]]]
+    eps = 1e-4 * half
+    for _ in range(3):  # Newton on the distance: p + (Δ/2 − d) ∇d
+        grad = np.column_stack([
+            shape.signed_distance(pts + eps * e, 4.0 * half)
+            - shape.signed_distance(pts - eps * e, 4.0 * half)
+            for e in np.eye(3)
+        ]) / (2.0 * eps)  # fmt: skip
+        grad /= np.linalg.norm(grad, axis=1)[:, None]
+        pts = pts + (half - shape.signed_distance(pts, 4.0 * half))[:, None] * grad
+    return np.ascontiguousarray(pts)
+
+
 def lattice_sum(lat, kid, h, dim) -> float:
     """S0 of (P2): Σ W over the unbounded lattice of spacings (Δx, Δy, Δz) about one of its
     points."""
@@ -109,19 +171,22 @@ def lattice_sum(lat, kid, h, dim) -> float:
     return float(sum(kernel_w(kid, x, h, dim) for x in r[r < 2.0 * h]))
 
 
-def relax(fpos, fvol, depth, bpos, bvol, near_turned, clearance, lat, kid, h, dim):
+def relax(fpos, fvol, depth, bpos, bvol, near_turned, clearance, lat, kid, h, dim, level=None):
     """The liquid's positions and volumes (P1, P2) with its particles ``near_turned`` (within 2h
-    of a turned face) relaxed, those at a ``depth`` under 2h held; returns
-    (positions, volumes, the number moved). A step that would bring a particle nearer the
-    solids than half a spacing (``clearance(points)``, the distance to the nearest solid) is
-    not taken for it: beside a convex edge or corner of a solid, whose particles fill less of
-    its support, E points away from the solid and the descent would pull it in. Nor is one
-    that would take it further than h from its start, so that the particles within 2h + 1.2h
-    of the moving ones at the start, the only ones the descent works on, hold every
-    neighbour it meets."""
+    of a turned face) relaxed, those at a ``depth`` under 2h held, or, where the mask ``level``
+    holds, moved in the horizontal plane alone: at a flat free surface the support's cut is
+    what E's vertical part holds, not the packing. Returns (positions, volumes, the number
+    moved). A step that would bring a particle nearer the solids than half a spacing
+    (``clearance(points)``, the distance to the nearest solid) is not taken for it: beside a
+    convex edge or corner of a solid, whose particles fill less of its support, E points away
+    from the solid and the descent would pull it in. Nor is one that would take it further
+    than h from its start, so that the particles within 2h + 1.2h of the moving ones at the
+    start, the only ones the descent works on, hold every neighbour it meets."""
     from scipy.spatial import cKDTree
 
-    free = near_turned & (depth > 2.0 * h)
+    deep = depth > 2.0 * h
+    flat = near_turned & ~deep & (level if level is not None else False)
+    free = near_turned & deep | flat
     if not free.any():
         return fpos, fvol, 0
     every = np.concatenate([fpos, bpos])
@@ -135,21 +200,18 @@ def relax(fpos, fvol, depth, bpos, bvol, near_turned, clearance, lat, kid, h, di
     moving = np.flatnonzero(free[region[region < len(fpos)]]).astype(np.int64)
     grad, ksum = np.zeros((len(moving), 3)), np.zeros(len(moving))
     gap = 0.5 * min(lat.dx, lat.dz) * (1.0 - 1e-6)  # the lattice's own clearance (`clear_of`)
+    flat = flat[np.flatnonzero(free)]  # of the moving ones
     ref = None
     for _ in range(MAX_ITER):
         if ref is None or np.abs(pos[moving] - ref).max() > 0.1 * h:
             ref = pos[moving].copy()
-            pairs = cKDTree(ref).sparse_distance_matrix(
-                cKDTree(pos), 2.2 * h, output_type="ndarray"
-            )
-            rows = pairs["i"].astype(np.int64)
-            order = np.argsort(rows, kind="stable")
-            nbr = np.ascontiguousarray(pairs["j"][order].astype(np.int64))
-            start = np.concatenate([[0], np.cumsum(np.bincount(rows, minlength=len(ref)))])
+            start, nbr = _neighbours(ref, pos, 2.2 * h)
         _moment(pos, vol, moving, start, nbr, kid, h, dim, grad, ksum)
         if np.abs(grad).max() * h < TOL:
             break
-        trial = pos[moving] - 0.5 * h * h * grad
+        step = 0.5 * h * h * grad
+        step[flat, 2] = 0.0
+        trial = pos[moving] - step
         if dim == 2:
             trial[:, 1] = 0.0
         ok = clearance(trial) >= gap
@@ -158,7 +220,9 @@ def relax(fpos, fvol, depth, bpos, bvol, near_turned, clearance, lat, kid, h, di
     _moment(pos, vol, moving, start, nbr, kid, h, dim, grad, ksum)
     ids = region[moving]  # the moving particles' rows in fpos (the liquid comes first)
     out_vol = fvol.copy()
-    out_vol[ids] = fvol[ids] * lattice_sum(lat, kid, h, dim) / ksum
+    # (P2), not within 2h of the free surface, where the support is cut by the air
+    deep = ~flat
+    out_vol[ids[deep]] = fvol[ids[deep]] * lattice_sum(lat, kid, h, dim) / ksum[deep]
     out = fpos.copy()
     out[ids] = pos[moving]
     if dim == 2:

@@ -133,6 +133,7 @@ class FluidSolver:
         eta = shape.surface(tank.initial_surface, depth, tank.initial_amplitude)
         fpos, fvol = shape.fluid(lat, eta, column_length)
         clear = clear_of(self.obstacles, fpos, 0.5 * min(lat.dx, lat.dz))
+        cleared = fpos[~clear]  # the lattice's points the solids took
         fpos, fvol = fpos[clear], fvol[clear]
         layers = num.boundary_layers
         wall_tank = shape.surface_particles(lat, layers)
@@ -143,7 +144,8 @@ class FluidSolver:
         )
         wall = Wall.join(solids)
         # the liquid against solids off its lattice packed evenly (`packing`)
-        fpos, fvol, self.n_packed = self._pack(fpos, fvol, eta, solids, lat)
+        shaped = fpos, fvol
+        fpos, fvol, self.n_packed = self._pack(fpos, fvol, eta, solids, lat, cleared)
         bpos, bside = wall.pos, wall.side
         nf, nb = len(fpos), len(bpos)
         self.n_fluid, self.n_boundary = nf, nb
@@ -163,9 +165,8 @@ class FluidSolver:
         # (4) balances the hydrostatic gradient dP/dz = −ρ g exactly to first order, whereas
         # ρ0 V leaves a deficit 2P/(ρ c0²) of g (2 % at the bottom) and the fluid settles.
         self.mass = rho * np.concatenate([fvol, wall.vol])
-        self._fvol = fvol
         # the wall offset is density bookkeeping only (taken after the masses are set)
-        rho[nf:] -= self._wall_deficit(lat, fpos, bpos, bside, tank, column_length is None)
+        rho[nf:] -= self._wall_deficit(lat, *shaped, bpos, bside, tank, column_length is None)
         n_tank = len(wall_tank.pos)
         walls = [SIDES[w.side] for w in scene.walls if w.side in SIDES]  # deformable sides
         bside = wet_parts.claim_shadows(plates, shape, bpos, bside, n_tank, layers * lat.dx, walls)
@@ -239,18 +240,42 @@ class FluidSolver:
             self._warm_up()
 
     # ------------------------------------------------------------------ internals
-    def _pack(self, fpos, fvol, eta, solids, lat):
-        """(positions, volumes, the number moved) of the liquid relaxed against the obstacles
-        and wet parts off its lattice (`packing.off_lattice`; ``solids`` the tank's particles,
-        then each obstacle's and each wet part's); as it is where ``packing`` is off."""
+    def _pack(self, fpos, fvol, eta, solids, lat, cleared):
+        """(positions, volumes, the number moved) of the liquid relaxed against the obstacles,
+        wet parts and container faces off its lattice (`packing.off_lattice`; ``solids`` the
+        tank's particles, then each obstacle's and each wet part's); as it is where
+        ``packing`` is off."""
         turn = [packing.off_lattice(o) for o in self.obstacles]
-        if not self.packing or not any(turn):
+        tank_turned = packing.off_lattice(self.shape)  # a meshed container's turned faces
+        if not self.packing or not (any(turn) or tank_turned):
             return fpos, fvol, 0
         support = SUPPORT * self.h
         near = np.zeros(len(fpos), dtype=bool)
         for o, t in zip(self.obstacles, turn, strict=True):
             if t:
                 near |= o.signed_distance(fpos, support) < support
+        half = 0.5 * min(lat.dx, lat.dz)
+        for o, t in zip(self.obstacles, turn, strict=True):
+            if t and hasattr(o, "volume_below"):  # a rigid body's share of its gap
+                back = packing.taken_back(o, cleared, eta, lat)
+                others = [b for b in self.obstacles if b is not o]
+                back = back[clear_of(others, back, half)]
+                back = back[-self.shape.signed_distance(back, 2.0 * half) >= half * (1 - 1e-6)]
+                fpos = np.concatenate([fpos, back])
+                fvol = np.concatenate([fvol, np.full(len(back), lat.volume)])
+                near = np.concatenate([near, np.ones(len(back), dtype=bool)])
+        level = None
+        if tank_turned:
+            # the liquid's share of the gap along a meshed container's turned faces, which
+            # `fluid` left out (`MeshTank.gap_points`); the liquid beside those faces relaxed
+            # up to its (flat) surface, within 2h of it in the horizontal plane
+            gap_pts = self.shape.gap_points(lat, eta)
+            gap_pts = gap_pts[clear_of(self.obstacles, gap_pts, half)]
+            fpos = np.concatenate([fpos, gap_pts])
+            fvol = np.concatenate([fvol, np.full(len(gap_pts), lat.volume)])
+            near = np.concatenate([near, np.zeros(len(gap_pts), dtype=bool)])
+            level = self.shape.turned_distance(fpos, support) < support
+            near |= level
         gap = min(lat.dx, lat.dz)  # twice the clearance that `packing.relax` asks for
 
         def clearance(points):  # to the nearest solid (the tank's walls and every body)
@@ -265,26 +290,29 @@ class FluidSolver:
         bvol = np.concatenate([w.vol for w in solids])
         return packing.relax(
             fpos, fvol, depth, bpos, bvol, near, clearance, lat, self.kernel.id, self.h,
-            self.dim,
+            self.dim, level,
         )  # fmt: skip
 
-    def _wall_deficit(self, lat, fpos, bpos, bside, tank, full_tank: bool) -> np.ndarray:
+    def _wall_deficit(self, lat, fpos, fvol, bpos, bside, tank, full_tank) -> np.ndarray:
         """Density offset of the side-wall particles near and above the free surface.
 
         A boundary particle's continuity equation integrates the change of its fluid kernel sum
         S = Σ_fluid m W, so a wall particle above the surface, started at ρ0, would be
         compressed by the liquid rising past it (S grows from ~0) and block the run-up. Starting
         it at ρ_hydro − (S_full − S), with S_full the sum of a tank full to the brim, makes it
-        reach its hydrostatic density exactly when the liquid covers it."""
+        reach its hydrostatic density exactly when the liquid covers it. S is that of the
+        liquid as the shape made it (``fpos``, ``fvol``), before it was packed (`_pack`): S_full
+        − S is then the liquid above the surface alone, whereas below it the packed liquid
+        stays as it starts, when the full tank's lattice is not packed."""
         from scipy.spatial import cKDTree
 
         walls = bside != SIDES["bottom"]  # side walls and obstacles
         if not full_tank or not walls.any():
             return np.zeros(len(bpos))
         top = self.shape.bounds()[0][2] + tank.height + 2 * self.h
-        full, fvol = self.shape.fluid(lat, lambda x, y: np.full(np.shape(x), top))
+        full, vfull = self.shape.fluid(lat, lambda x, y: np.full(np.shape(x), top))
         clear = clear_of(self.obstacles, full, 0.5 * min(lat.dx, lat.dz))
-        full, fvol = full[clear], fvol[clear]
+        full, vfull = full[clear], vfull[clear]
         radius = SUPPORT * self.h
 
         def ksum(src, vol, dst):  # Σ_src V W(|dst − src|) at each dst point
@@ -296,7 +324,7 @@ class FluidSolver:
         base = self.shape.bounds()[0][2]
         near = walls & (bpos[:, 2] > base + tank.fill_depth - radius - tank.initial_amplitude)
         pts = bpos[near]
-        d[near] = ksum(full, fvol, pts) - ksum(fpos, self._fvol, pts)
+        d[near] = ksum(full, vfull, pts) - ksum(fpos, fvol, pts)
         return d
 
     def _cap_guess(self) -> int:

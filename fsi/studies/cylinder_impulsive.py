@@ -44,11 +44,19 @@ the base, the distribution's peak: near the surface C_i → 0).
 The whole history is compared too: the peak of the measured shear against the peak of the
 theory's m_i A_g + Σ m_cn A_cn (its own ω_n, undamped), which falls in the pulse.
 
+With ``--tank mesh`` the same cylinder is a closed surface mesh (a regular 128-gon, written as
+STL into --out, `cylinder_surface`) read as `[tank] mesh_file`: its liquid on the Cartesian
+lattice, packed against the mantle (`fsi.fluid.packing`), its walls in shells behind the
+facets (`geometry.MeshTank`), where the analytic cylinder's liquid and walls lie on rings. It
+checks a user's meshed container against the same theory; the pressure probes then stand Δ/2
+inside the wall.
+
 Printed and written (cylinder_impulsive.json/.csv/.png in --out): per R/dx, the particle counts,
-α/m against m_i/m, β, the C_i errors, the wall time.
+α/m against m_i/m, β, the C_i errors, the peak shear against the theory's, the first mode's
+frequency against eq. (1) of `cylinder_sloshing`, the wall time.
 
     fsi study cylinder_impulsive --out runs/cyl-imp [--quick] [--radius-cells 6,8,11]
-        [--amplitude-g 0.05] [--preset linear] [--wall mdbc] ...
+        [--amplitude-g 0.05] [--tank mesh] [--facets 128] [--preset linear] [--wall mdbc] ...
 """
 
 from __future__ import annotations
@@ -79,13 +87,49 @@ def pulse(a0: float, length: float, duration: float, step: float = PULSE_STEP):
     return t, a
 
 
-def impulsive_scene(spacing, duration, record, **numerics_fields):
-    """The study's scene: the rigid cylinder under the pulse ``record`` (CSV t, a [m/s²]),
-    pressure probes on the liquid's outer ring at θ = 0 and π."""
-    from fsi import scene
-    from fsi.fluid.geometry import CylinderTank
+def cylinder_surface(radius: float, height: float, facets: int):
+    """(vertices, triangles) of a closed upright cylinder about the z axis, 0 <= z <= height:
+    a regular ``facets``-gon (its faces within R (1 − cos(π/facets)) of the circle), the floor
+    and the lid fans about their centres."""
+    th = 2.0 * np.pi * np.arange(facets) / facets
+    ring = np.column_stack([radius * np.cos(th), radius * np.sin(th)])
+    v = np.vstack([np.column_stack([ring, np.zeros(facets)]),
+                   np.column_stack([ring, np.full(facets, height)]),
+                   [[0.0, 0.0, 0.0], [0.0, 0.0, height]]])  # fmt: skip
+    i, j = np.arange(facets), (np.arange(facets) + 1) % facets
+    side = np.vstack([np.column_stack([i, j, j + facets]),
+                      np.column_stack([i, j + facets, i + facets])])  # fmt: skip
+    bottom = np.column_stack([np.full(facets, 2 * facets), j, i])
+    top = np.column_stack([np.full(facets, 2 * facets + 1), i + facets, j + facets])
+    return v, np.vstack([side, bottom, top])
 
-    dr = CylinderTank(R, 2.0 * H).lattice(spacing, H).dx
+
+def tank_table(tank: str, spacing: float, out: Path, facets: int) -> tuple[dict, float]:
+    """The [tank] of the study: the cylinder (``tank = "cylinder"``, its liquid on rings) or
+    the same cylinder as a closed surface mesh of ``facets`` sides written into ``out`` as STL
+    (``"mesh"``, its liquid on the Cartesian lattice); and the spacing of the liquid's outer
+    column (the ring spacing, or the lattice's)."""
+    from fsi.fluid.geometry import CylinderTank, fitted
+
+    if tank == "cylinder":
+        table = {"shape": "cylinder", "radius": R, "height": 2.0 * H, "fill_depth": H}
+        return table, CylinderTank(R, 2.0 * H).lattice(spacing, H).dx
+    import meshio
+
+    path = out / f"cylinder_{facets}.stl"
+    if not path.exists():
+        v, t = cylinder_surface(R, 2.0 * H, facets)
+        meshio.write(str(path), meshio.Mesh(v, [("triangle", t)]))
+    table = {"shape": "mesh", "mesh_file": str(path), "fill_depth": H}
+    return table, fitted(2.0 * R, spacing)[1]
+
+
+def impulsive_scene(spacing, duration, record, tank="cylinder", facets=128, **numerics_fields):
+    """The study's scene: the rigid cylinder (`tank_table`) under the pulse ``record`` (CSV t,
+    a [m/s²]), pressure probes on the liquid's outer column at θ = 0 and π."""
+    from fsi import scene
+
+    table, dr = tank_table(tank, spacing, Path(record).parent, facets)
     xr = R - 0.5 * dr
     probes = []
     for z in ZETAS:
@@ -93,7 +137,7 @@ def impulsive_scene(spacing, duration, record, **numerics_fields):
             probes.append({"name": f"p{side}{z}", "kind": "pressure", "position": [x, 0.0, z * H]})
     data = {
         "scene": {"name": "cylinder_impulsive", "dimension": 3, "duration": duration},
-        "tank": {"shape": "cylinder", "radius": R, "height": 2.0 * H, "fill_depth": H},
+        "tank": table,
         "fluid": {"numerics": {"spacing": spacing, **numerics_fields}},
         "excitation": {"kind": "record", "record": str(record), "direction": "x"},
         "probe": probes,
@@ -123,15 +167,16 @@ def convective_modes(t, ts, acc, shift=1.0, zeta=0.0) -> np.ndarray:
 def sloshing_of_the_run(t, shear, ts, acc, after) -> tuple[float, float]:
     """(ω1'/ω1, ζ1) of the SPH liquid's own first mode: the theory's convective shear with the
     first frequency shifted and damped, fitted to the measured shear after the pulse (t >
-    ``after``, A_g = 0: the convective part alone), over a grid of 0.2 % and 0.25 %. (The
-    spacing moves f1 by −3.3 % at R/dx = 6, `fsi study cylinder_sloshing`: with the theory's
-    own ω1 the free sloshing drifts out of phase and the fit would pass it to α.)"""
+    ``after``, A_g = 0: the convective part alone), over a grid of 0.2 % (0.85–1.15) and
+    0.25 % (0–10 %). (The spacing moves f1 by −3.3 % at R/dx = 6, `fsi study
+    cylinder_sloshing`: with the theory's own ω1 the free sloshing drifts out of phase and the
+    fit would pass it to α.)"""
     m = RHO * math.pi * R * R * H
     mc = m * theory.convective_mass_ratios(H / R, MODES)
     free = t > after
     best = (math.inf, 1.0, 0.0)
-    for shift in np.arange(0.90, 1.05, 0.002):
-        for zeta in np.arange(0.0, 0.0501, 0.0025):
+    for shift in np.arange(0.85, 1.15, 0.002):
+        for zeta in np.arange(0.0, 0.1001, 0.0025):
             qc = convective_modes(t[free], ts, acc, shift, zeta) @ mc
             _, res = fit(shear[free], qc)
             if res < best[0]:
@@ -155,7 +200,7 @@ class TankLoads:
         return [float(-force[0]), *(0.5 * (v[f"p-{z}"] - v[f"p+{z}"]) for z in self.zetas)]
 
 
-def case(cells: int, a0: float, out: Path, **numerics_fields):
+def case(cells: int, a0: float, out: Path, tank="cylinder", facets=128, **numerics_fields):
     """One pulse run at R/dx = ``cells`` (its record written into ``out``): the loads every
     4 ms."""
     from fsi.observers import AtEnd, Recorder
@@ -168,7 +213,7 @@ def case(cells: int, a0: float, out: Path, **numerics_fields):
     out.mkdir(parents=True, exist_ok=True)
     record = out / f"pulse_R{cells}.csv"
     np.savetxt(record, np.column_stack([ts, acc]), delimiter=",", header="t [s], a [m/s2]")
-    sc = impulsive_scene(R / cells, duration, record, **numerics_fields)
+    sc = impulsive_scene(R / cells, duration, record, tank, facets, **numerics_fields)
     marks = tuple(np.arange(1, int(duration / SAMPLE) + 1) * SAMPLE)
     return common.case(f"R{cells}", sc, lambda: [
         Recorder("loads", TankLoads(tuple(ZETAS)), every=0, at=marks),
@@ -208,6 +253,7 @@ def result(cells: int, a0: float, scene, summary: dict) -> dict:
     ci = np.array(ci)
     return {
         "R_over_dx": cells,
+        "tank": scene.tank.shape,
         "spacing": spacing,
         "ring_spacing": dr,
         "n_fluid": summary["n_fluid"],
@@ -246,6 +292,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--radius-cells", type=numbers(int), default="6,8,11",
                     help="comma list of R/dx")  # fmt: skip
     ap.add_argument("--amplitude-g", type=float, default=0.05, help="a0 of the pulse [g]")
+    ap.add_argument("--tank", choices=("cylinder", "mesh"), default="cylinder",
+                    help="the analytic cylinder (liquid on rings) or the same cylinder as a "
+                    "closed surface mesh (liquid on the lattice)")  # fmt: skip
+    ap.add_argument("--facets", type=int, default=128, help="the mesh's sides (--tank mesh)")
     numerics.add_arguments(ap, preset="scene")
     args = ap.parse_args(argv)
     cells = [6] if args.quick else args.radius_cells
@@ -255,14 +305,16 @@ def main(argv: list[str] | None = None) -> int:
     f1 = cylinder_sloshing_frequency(R, H, G)
     print(f"impulsive response of a rigid cylinder, R = {R} m, H = {H} m, m_i/m = {mi:.4f} "
           f"(eq. 5), pulse a0 = {args.amplitude_g} g over T1/2 = {0.5 / f1:.3f} s, "
+          f"tank {args.tank}{f' ({args.facets} facets)' if args.tank == 'mesh' else ''}, "
           f"{num}")  # fmt: skip
     print(
         f"{'R/dx':>5} {'fluid':>7} {'mi/m':>7} {'error':>8} {'beta':>6} "
         + " ".join(f"{'Ci ' + str(z) + ' SPH/th':>11}" for z in ZETAS)
-        + f" {'max':>6} {'peak Q':>7} {'wall [s]':>8}"
+        + f" {'max':>6} {'peak Q':>7} {'f1 SPH/th':>9} {'wall [s]':>8}"
     )
     a0 = args.amplitude_g * G
-    cases = [case(c, a0, args.out, **num) for c in cells]
+    args.out.mkdir(parents=True, exist_ok=True)
+    cases = [case(c, a0, args.out, args.tank, args.facets, **num) for c in cells]
     rows = []
     for c, k, summary in zip(cells, cases, common.run(cases, args), strict=True):
         r = result(c, a0, k.scene, summary)
@@ -270,7 +322,7 @@ def main(argv: list[str] | None = None) -> int:
         cis = " ".join(f"{a:.3f}/{b:.3f}" for a, b in zip(r["ci"], r["ci_theory"], strict=True))
         print(f"{c:5d} {r['n_fluid']:7d} {r['mi_over_m']:7.4f} {r['error_mi']:+8.2%} "
               f"{r['beta_convective']:6.3f} {cis} {r['ci_max_error_of_peak']:6.2%} "
-              f"{r['error_peak_shear']:+7.2%} "
+              f"{r['error_peak_shear']:+7.2%} {r['f1_shift']:9.3f} "
               f"{r['wall_time_s']:8.1f}", flush=True)  # fmt: skip
     table = [{k: v for k, v in r.items() if not isinstance(v, list)} for r in rows]
     for t, r in zip(table, rows, strict=True):

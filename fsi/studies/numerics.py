@@ -4,7 +4,8 @@ resonance): a preset and per-field overrides, turned into `[fluid.numerics]` fie
     --preset linear   `fsi.fluid.cases.LINEAR_SLOSHING` (h = 3 dx, laminar, δ-SPH: no wall spring)
     --preset scene    the scene defaults of `fsi.scene.FluidNumerics` (h = 1.5 dx, α = 0.01, MLS)
     --h-ratio, --kernel, --viscosity, --alpha, --delta, --reinit, --wall, --wall-viscosity,
-    --wall-alpha, --wall-repulsion, --shifting, --integrator   replace one field of the preset
+    --wall-alpha, --wall-repulsion, --shifting, --integrator, --packing   replace one field of
+                      the preset
     --threads         Numba threads of a run (fluid.numerics.threads)
 """
 
@@ -14,6 +15,17 @@ import argparse
 
 from fsi.fluid.boundaries import layers_needed
 from fsi.fluid.cases import LINEAR_SLOSHING
+
+
+def _boolean(text: str) -> bool:
+    """true/false (or yes/no, 1/0) of a flag option."""
+    t = text.strip().lower()
+    if t in ("true", "yes", "1"):
+        return True
+    if t in ("false", "no", "0"):
+        return False
+    raise argparse.ArgumentTypeError(f"{text!r}: must be true or false")
+
 
 PRESETS = {"linear": LINEAR_SLOSHING, "scene": {"kernel": "wendland"}}
 
@@ -31,6 +43,7 @@ _FIELDS = {
     "wall_repulsion": ("wall_repulsion", float),
     "shifting": ("shifting", float),
     "integrator": ("integrator", str),
+    "packing": ("packing", _boolean),
     "threads": ("threads", int),
 }
 

@@ -14,6 +14,7 @@ import pytest
 from fsi import scene as scenes
 from fsi.fluid import geometry as G
 from fsi.fluid.linear_theory import cylinder_sloshing_frequency
+from fsi.studies.cylinder_impulsive import cylinder_surface
 
 R, HEIGHT, DEPTH, DX = 0.25, 0.4, 0.25, 0.025
 
@@ -76,17 +77,7 @@ def _box_surface(lo, hi):
 
 def _cylinder_surface(radius, height, n=96):
     """A closed, outward triangulated cylinder about the z axis, 0 <= z <= height."""
-    th = 2 * np.pi * np.arange(n) / n
-    ring = np.column_stack([radius * np.cos(th), radius * np.sin(th)])
-    v = np.vstack(
-        [np.column_stack([ring, np.zeros(n)]), np.column_stack([ring, np.full(n, height)]),
-         [[0, 0, 0], [0, 0, height]]]
-    )  # fmt: skip
-    i, j = np.arange(n), (np.arange(n) + 1) % n
-    side = np.vstack([np.column_stack([i, j, j + n]), np.column_stack([i, j + n, i + n])])
-    bottom = np.column_stack([np.full(n, 2 * n), j, i])
-    top = np.column_stack([np.full(n, 2 * n + 1), i + n, j + n])
-    return v, np.vstack([side, bottom, top])
+    return cylinder_surface(radius, height, n)
 
 
 def test_a_box_shaped_mesh_gives_the_box_tank_particles(tmp_path):
@@ -130,6 +121,45 @@ def test_mesh_inside_test_and_distance_match_the_analytic_cylinder():
     assert np.array_equal(inside[off], truth[off]), "parity test disagrees with the cylinder"
     sd = mesh.signed_distance(p[off & truth], reach=1.0)
     assert np.allclose(sd, exact[off & truth], atol=2e-4)
+
+
+def test_mesh_inside_test_counts_a_crossing_on_an_edge_once():
+    """A cube's floor and lid are each split along the diagonal x = y, and the lattice's
+    columns (i + ½) Δ, (i + ½) Δ run down it exactly: each crossing there counts for one of the
+    diagonal's two triangles (`geometry._counts`), so the cube holds every lattice point inside
+    it (counted for both or neither, a column would be outside)."""
+    v, t = _box_surface((0.0, 0.0, 0.0), (0.3, 0.3, 0.3))
+    mesh = G.MeshTank(G.check_surface(v, t), DX)
+    q = G._lattice_points(mesh.mesh.lo, mesh.mesh.hi, (DX, DX, DX), 1)
+    truth = np.all((q > 0.0) & (q < 0.3), axis=1)
+    assert np.array_equal(mesh.inside(q), truth)
+
+
+def test_a_meshed_cylinder_tanks_walls_stand_in_layers_behind_its_faces():
+    """The meshed cylinder's wall particles in layers (k + ½) Δ behind its mantle, as the box
+    tank's behind its faces (not at the lattice's every depth, `MeshTank`), within the 96-gon's
+    0.13 mm of the circle; the floor's on the lattice, and about the rim, a sharp edge, the
+    lattice's points as they are; every particle outside the liquid's region, its foot on the
+    surface, and no two nearer than Δ/2."""
+    mesh = G.MeshTank(G.check_surface(*_cylinder_surface(R, HEIGHT)), DX)
+    lat = mesh.lattice(DX, DEPTH)
+    layers = 2
+    w = mesh.surface_particles(lat, layers)
+    _check_wall(mesh, w, layers, DX)
+    r = np.hypot(w.pos[:, 0], w.pos[:, 1])
+    mantle = (w.pos[:, 2] > 0.0) & (w.pos[:, 2] < HEIGHT)
+    shell = (r[mantle] - R) / DX - 0.5
+    assert np.abs(shell - np.round(shell)).max() < 0.2e-3 / DX + 1e-9
+    assert set(np.round(shell).astype(int)) == set(range(layers))
+    rim = ~mantle & (r > R)  # beside the floor's and the lid's rims: the lattice's own points
+    on_lattice = (w.pos - mesh.mesh.lo) / DX - 0.5
+    assert np.allclose(on_lattice[rim], np.round(on_lattice[rim]), atol=1e-9)
+    floor = w.pos[:, 2] < 0.0
+    assert np.allclose(np.unique(np.round(w.pos[floor, 2] / DX, 9)), [-1.5, -0.5])
+    from scipy.spatial import cKDTree
+
+    nn, _ = cKDTree(w.pos).query(w.pos, 2)
+    assert nn[:, 1].min() > 0.5 * DX
 
 
 def test_open_and_inconsistent_meshes_are_refused():

@@ -16,6 +16,7 @@ from fsi.fluid.equations import FLUID
 from fsi.fluid.geometry import (
     CylinderObstacle,
     MeshObstacle,
+    MeshTank,
     OrientedBox,
     check_surface,
     plate_axes,
@@ -23,13 +24,15 @@ from fsi.fluid.geometry import (
 from fsi.fluid.solver import FluidSolver
 from fsi.scene.overrides import apply
 from fsi.studies import held_bodies
+from fsi.studies.cylinder_impulsive import cylinder_surface
 
 
 def test_only_solids_off_the_lattice_are_packed():
     """An axis-aligned box, a plate normal to an axis and a 2D plate normal to x are on the
     lattice; a plate with an oblique normal in 3D or in the x–z plane of a 2D scene is not (its
     y axis, out of the 2D plane, is not counted), nor an upright column (its mantle) nor a
-    meshed body (its particles on a lattice of its own)."""
+    meshed body (its particles on a lattice of its own); a meshed container is where a face
+    is turned off the axes (a faceted cylinder's mantle; not a box's six faces)."""
     eye = np.eye(3)
     assert packing.off_lattice(CylinderObstacle((0, 0, 0), 0.05, 0.1))
     v, t = held_bodies.icosphere(0.05, 1)
@@ -40,6 +43,48 @@ def test_only_solids_off_the_lattice_are_packed():
     n = (-math.sin(0.5), 0.0, math.cos(0.5))
     assert packing.off_lattice(OrientedBox((0, 0, 0), (1, 1, 0.1), plate_axes(n), 3))
     assert packing.off_lattice(OrientedBox((0, 0, 0), (0, 1, 0.1), plate_axes(n), 2))
+    assert packing.off_lattice(MeshTank(check_surface(*cylinder_surface(0.2, 0.3, 32)), 0.02))
+    box = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    tris = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
+    assert not packing.off_lattice(MeshTank(check_surface(box, np.array(tris)), 0.1))
+
+
+def test_a_meshed_cylinder_holds_its_liquid_at_rest_and_its_hydrostatic_pressure(tmp_path):
+    """A closed 128-gon cylinder, R = 0.25 m (8Δ), its liquid H = 0.25 m deep, written as STL
+    and read as `[tank] mesh_file`. Hydrostatics is a state of rest with p = ρ g (H − z). The
+    lattice clipped Δ/2 off the mantle holds 14.5 % less than π R² H (the 128-gon 0.04 % less
+    than the circle), and released it falls into the gap: on the axis 0.05 H above the floor
+    the pressure averages 11.7 % under ρ g (H − z) over 0.1–0.3 s (5 ms samples; −85 … +49 %),
+    and the rms speed is 0.08 √(g H) at 0.3 s (measured). Packed (`MeshTank.gap_points`,
+    `packing`), the liquid's volume is π R² H within 1 % (measured +0.2 %), no particle stands
+    nearer the wall than Δ/2, the pressure's mean is within 3 % (measured +0.9 %) and the rms
+    speed under 0.03 √(g H) (measured 0.011; the analytic cylinder's rings, 0.0025)."""
+    import meshio
+
+    r, depth, dx = 0.25, 0.25, 0.25 / 8
+    v, t = cylinder_surface(r, 2.0 * depth, 128)
+    path = tmp_path / "cylinder.stl"
+    meshio.write(str(path), meshio.Mesh(v, [("triangle", t)]))
+    z = 0.05 * depth
+    sc = scenes.from_dict({
+        "scene": {"name": "meshed_cylinder", "dimension": 3, "duration": 0.3},
+        "tank": {"shape": "mesh", "mesh_file": str(path), "fill_depth": depth},
+        "fluid": {"numerics": {"spacing": dx, "kernel": "wendland"}},
+        "probe": [{"name": "p", "kind": "pressure", "position": [0.0, 0.0, z]}],
+    })  # fmt: skip
+    fl = FluidSolver(sc)
+    fluid = fl.kind == FLUID
+    volume = (fl.mass[fluid] / fl.rho[fluid]).sum()
+    assert volume == pytest.approx(math.pi * r * r * depth, rel=0.01)
+    assert -fl.shape.signed_distance(fl.pos[fluid]).max() >= 0.5 * dx * (1.0 - 1e-6)
+    p = []
+    for k in range(1, 61):
+        fl.advance(0.005 * k)
+        p.append(fl.probe_values()["p"])
+    assert np.mean(p[19:]) == pytest.approx(1000.0 * 9.81 * (depth - z), rel=0.03)
+    v = np.linalg.norm(fl.vel[fluid], axis=1)
+    assert np.sqrt(np.mean(v**2)) < 0.03 * math.sqrt(9.81 * depth)
 
 
 def test_liquid_around_a_tilted_plate_starts_at_rest_in_2d():
@@ -72,6 +117,23 @@ def test_liquid_around_a_tilted_plate_starts_at_rest_in_2d():
         assert np.sqrt(np.mean(v**2)) < 0.006 * scale, (t, np.sqrt(np.mean(v**2)) / scale)
 
 
+@pytest.mark.parametrize("body", ["sphere", "column"])
+def test_the_liquid_around_a_held_body_holds_the_tank_less_the_body(tmp_path, body):
+    """Volume: the liquid around a body held in it fills the tank's liquid less the body's
+    volume V. A meshed sphere of radius 5Δ and an upright column of radius 5Δ, height 10Δ, in
+    0.2 m of water at Δ = 10 mm (fsi/studies/held_bodies.py): the lattice clipped Δ/2 off
+    their curved faces leaves a gap, and the liquid falls short by 1.29 V and 1.12 V
+    (measured: the body reads larger by that); packed, without the gap's points taken back,
+    by 1.12 V and 1.08 V. With them (`packing.taken_back`) within 5 % of V (measured +3.3 %
+    and +3.8 %: the packing's volumes (P2), not the count, which is V's to the particle)."""
+    sc, volume = held_bodies.scene(body, 0.01, True, tmp_path, 0.01)
+    tank = held_bodies.scene("none", 0.01, False, tmp_path, 0.01)[0]
+    full = FluidSolver(tank, warmup=False)
+    liquid = lambda fl: (fl.mass / fl.rho)[fl.kind == FLUID].sum()  # noqa: E731
+    missing = liquid(full) - liquid(FluidSolver(sc, warmup=False))
+    assert missing == pytest.approx(volume, rel=0.05)
+
+
 @pytest.mark.slow
 def test_sphere_held_in_still_water_takes_archimedes_buoyancy(tmp_path):
     """Archimedes: a body wholly in liquid at rest takes ρ g V upwards and no horizontal force.
@@ -80,8 +142,9 @@ def test_sphere_held_in_still_water_takes_archimedes_buoyancy(tmp_path):
     the dynamic boundary holds, and unpacked the liquid pushes it up by 1.18 ρ g V over
     0.1–0.25 s (measured); packed, but with the body's particles left at the lattice's every
     depth below its surface instead of in layers (`geometry.MeshObstacle`), by 1.079 ρ g V.
-    Both packed and layered, the mean is within 6 % of ρ g V (measured +2.8 %, the
-    discretisation error at R/Δ = 5: +1.5 % at R/Δ = 10, benchmarks/results/held_bodies), and
+    Both packed and layered, the mean is within 6 % of ρ g V (measured +2.0 %, +2.8 % before
+    the gap's points were taken back; the discretisation error at R/Δ = 5: +0.4 % at
+    R/Δ = 10, benchmarks/results/held_bodies), and
     the horizontal force stays under 1e-3 of it (the lattice is symmetric about the centre)."""
     assert held_bodies.main(["--quick", "--out", str(tmp_path)]) == 0
     (row,) = json.loads((tmp_path / "held_bodies.json").read_text())
