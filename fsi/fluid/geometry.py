@@ -729,6 +729,14 @@ def _lattice_points(lo, hi, d, pad, dim=3):
     return np.column_stack([a.ravel() for a in g])
 
 
+def _mid_shell(pts, near, dist, step):
+    """(points, depths): each point ``dist`` from its nearest surface point ``near``, k s ≤ d
+    < (k + 1) s with s = ``step``, moved along the line from ``near`` to the middle of its
+    shell, depth (k + ½) s (a flat wall's particles stand there behind its face)."""
+    depth = (np.floor(dist / step) + 0.5) * step
+    return near + (pts - near) * (depth / dist)[:, None], depth
+
+
 def _barycentric(q, a, b, c) -> np.ndarray:
     """Barycentric weights (n, 3) of the points q in the triangles abc (rows)."""
     v0, v1, v2 = b - a, c - a, q - a
@@ -901,10 +909,9 @@ class MeshTank:
         dist, near, tri = self.index.nearest(pts, reach)
         face = (dist > 0.0) & self.on_face(near, tri)
         step = 1.0 / np.linalg.norm(self.normals[tri[face]] / d, axis=1)  # s_n
-        depth = (np.floor(dist[face] / step) + 0.5) * step
+        moved, depth = _mid_shell(pts[face], near[face], dist[face], step)
         keep = np.ones(len(pts), dtype=bool)
         keep[np.flatnonzero(face)[depth > layers * step]] = False  # beyond the last shell
-        moved = near[face] + (pts[face] - near[face]) * (depth / dist[face])[:, None]
         pts[face] = moved
         pts = pts[keep]
         # the moved points' distance and normal (the nearest face may be another one)
@@ -1082,8 +1089,7 @@ class MeshObstacle:
         dist, near, _ = self.index.nearest(pts, layers * max(d))
         keep = (dist > 0.0) & (dist < layers * s)
         pts, dist, near = pts[keep], dist[keep], near[keep]
-        depth = (np.floor(dist / s) + 0.5) * s  # the middle of the point's shell (docstring)
-        pts = near + (pts - near) * (depth / dist)[:, None]
+        pts, _ = _mid_shell(pts, near, dist, s)  # (docstring)
         # the distance and normal of the moved point (its nearest face may be another one)
         dist, near, _ = self.index.nearest(pts, (layers + 1) * s)
         normal = (near - pts) / dist[:, None]  # out of the solid, towards the liquid
