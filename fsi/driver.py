@@ -342,6 +342,8 @@ def drive(
     model, scene, out, progress=None, control=None, loop=None, observers=(), threads=None
 ) -> str:
     """The time loop (module docstring); returns "complete", "interrupted" or "diverged".
+    Without a run folder ``out`` (a study's run in memory) an interrupt is raised on to the
+    caller: the observers' records stop short, and a study would take them for the whole run.
 
     ``loop``: the next probe and snapshot times of a resumed run (from its checkpoint).
     ``observers``: `fsi.observers.Observer`s, started here and called after every step; one
@@ -418,6 +420,8 @@ def drive(
         status = "diverged"
         control.diverged(model, err)
     except KeyboardInterrupt:
+        if out is None:  # nothing to write, and the caller must not take the part for the whole
+            raise
         status = "interrupted"
         log.warning("interrupted at t = %.4f s: writing what was computed", model.time)
     finally:

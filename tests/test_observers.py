@@ -152,6 +152,22 @@ def test_a_resumed_run_ends_with_the_whole_record(tmp_path):
             signal.signal(s, handler)
 
 
+def test_an_interrupt_without_a_run_folder_reaches_the_caller():
+    # a study runs in memory (out = None): a stop there must end the study, not hand it a
+    # record cut short as if the run were whole
+    class Stopper(Interrupt):
+        def after_step(self, model):
+            if model.steps == self.step:
+                raise KeyboardInterrupt
+
+    scene = tiny(0.03)
+    model = driver.FluidModel(scene)
+    rec = Recorder("p", Probe("p_0.1H"))
+    with pytest.raises(KeyboardInterrupt):
+        driver.drive(model, scene, None, observers=[rec, Stopper(5)])
+    assert model.steps == 5
+
+
 def _stop_and_resume(tmp_path):
     from fsi import signals
     from fsi.run import resume

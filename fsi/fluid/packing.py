@@ -7,10 +7,11 @@ front of the face, as the solid's particles lie Δ/2, 3Δ/2, ... behind it: one 
 across the face. Against a face turned off the lattice the clipped lattice is a staircase,
 its first particles between Δ/2 and 3Δ/2 from the face, and the dynamic boundary holds the
 gaps: the liquid pressed into them raises the wall particles' density, which then holds it
-off. Measured on a shelf of thickness t = 2Δ tilted by 30° about its length, held rigid in
-still water (fsi/studies/submerged_plate.py), the liquid's net vertical force on it was +39 %
-of Archimedes' ρ g V on average over 0.1–0.4 s at Δ = 10 mm, swinging between −18 % and +64 %,
-and +24 % at 5 mm; on the untilted shelf, along the lattice, within 2 %.
+off. Measured on a shelf 0.02 m thick (2Δ at Δ = 10 mm) tilted by 30° about its length,
+held rigid in the middle of still water (fsi/studies/held_bodies.py), the liquid's net
+vertical force on it was +64 % of Archimedes' ρ g V on average over 0.1–0.4 s at Δ = 10 mm,
+swinging between −0.7 % and +151 %; on the untilted shelf, along the lattice, within 0.5 %
+(clamped at a wall, fsi/studies/submerged_plate.py).
 
 So before the run the liquid near such faces is relaxed towards an even packing (gradient
 descent on the particle positions, as the cylinder's columns are relaxed,
@@ -31,10 +32,10 @@ takes the volume
 
 with S0 the sum at a particle of the unbounded lattice of volume V0: the kernel density
 Σ_j m_j W_ij stays ρ where the particles are sparser, and the liquid fills part of the gap it
-now covers. Packed, the tilted shelf's net force is +4.1 % at Δ = 10 mm (−6 % to +6 % from
-one 25 ms sample to the next) and +2.5 % at 5 mm, and its liquid's start at rest is nearer
-one: the rms speed over the first 20 ms 0.008 √(g d) instead of 0.029 at 10 mm (the
-lattice's own, on the untilted shelf: 0.003).
+now covers. Packed, and the gap's share of the lattice taken back (below), the tilted
+shelf's net force is +1.98 % at Δ = 10 mm (0 to +4 % from one 5 ms sample to the next),
+and its liquid's start at rest is nearer one: the rms speed over the first 20 ms
+0.0021 √(g d) instead of 0.0174 (the tank alone: 0.0014).
 
 A curved body leaves the same staircase, and its own particles lie off the liquid's lattice
 too (a column's on rings, a meshed body's in layers along its surface). Held in the middle of
@@ -46,7 +47,9 @@ the lattice clipped Δ/2 off a turned face loses a layer Δ/2 deep on average, a
 around the sphere held 1.12 V less than the tank less the sphere's V (the column 1.08 V).
 So the points of that gap are taken back, as many as make the body's take its volume
 (`taken_back`), and packed with the rest: the sphere then takes +2.0 % at 10 mm and +0.4 %
-at 5 mm (×0.19 where it was ×0.53), the column +1.7 %.
+at 5 mm (×0.19 where it was ×0.53), the column +1.7 %. A plate's turned faces leave the same
+gap: the tilted shelf clamped at a wall took +4.7 % of Archimedes' at 10 mm and +3.8 % at
+5 mm with it left empty, +1.2 % and +1.1 % with it taken back (fsi/studies/submerged_plate.py).
 
 A meshed container (`geometry.MeshTank`) shares the liquid's lattice, and against its turned
 faces the staircase's gap, Δ/2 deep on average, is liquid missing: a 128-gon cylinder of
@@ -129,8 +132,9 @@ def _neighbours(points, pos, reach) -> tuple[np.ndarray, np.ndarray]:
 
 
 def taken_back(shape, cleared, eta, lat) -> np.ndarray:
-    """The liquid's share of the gap a rigid body turned off the lattice leaves (an upright
-    column, a meshed body: ``shape`` with `volume_below`), as points Δ/2 off its surface.
+    """The liquid's share of the gap a solid turned off the lattice leaves (an upright column,
+    a meshed body, a tilted plate or box: ``shape`` with `volume_below`), as points Δ/2 off
+    its surface.
 
     The lattice clipped Δ/2 off the body (`geometry.clear_of`) loses the points within Δ/2 of
     it, ``cleared``: against a face along the lattice, none that lay outside it; against a

@@ -256,7 +256,7 @@ class FluidSolver:
                 near |= o.signed_distance(fpos, support) < support
         half = 0.5 * min(lat.dx, lat.dz)
         for o, t in zip(self.obstacles, turn, strict=True):
-            if t and hasattr(o, "volume_below"):  # a rigid body's share of its gap
+            if t:  # a solid's share of its gap
                 back = packing.taken_back(o, cleared, eta, lat)
                 others = [b for b in self.obstacles if b is not o]
                 back = back[clear_of(others, back, half)]

@@ -1,17 +1,20 @@
-"""Curved bodies held in still water: the liquid's net force on them against Archimedes', with
+"""Bodies held in still water: the liquid's net force on them against Archimedes', with
 the liquid packed against them before the run (`fsi.fluid.packing`) and without.
 
 A body wholly in liquid at rest takes the buoyancy ρ g V upwards and no horizontal force
 (Archimedes). The liquid starts on a Cartesian lattice clipped half a spacing Δ from every
 solid; against a curved face the clipped lattice is a staircase, and the gaps it leaves are held
-by the dynamic boundary, whose particles are then compressed. Two bodies, each held rigid in
-the middle of a box 0.3 × 0.3 m filled 0.2 m deep:
+by the dynamic boundary, whose particles are then compressed. Three bodies, each held rigid
+in the middle of a box 0.3 × 0.3 m filled 0.2 m deep:
 
 - ``sphere``: radius 0.05 m about (0.15, 0.15, 0.10), a closed triangle surface (the
   icosahedron subdivided four times, 5120 triangles, written as STL), a `[[obstacle]]` of kind
   "mesh"; V the volume the triangles enclose (0.2 % under (4/3) π R³);
 - ``column``: an upright cylinder of radius 0.05 m and height 0.1 m about the same centre,
-  kind "cylinder" (its mantle is curved, its end faces lie along the lattice).
+  kind "cylinder" (its mantle is curved, its end faces lie along the lattice);
+- ``shelf``: a plate 0.15 m long along x, 0.06 m wide and 0.02 m thick about the same centre,
+  tilted by 30° about its length (normal (0, −sin 30°, cos 30°)), kind "plate": flat faces
+  turned off the lattice, 2Δ apart at Δ = 10 mm.
 
 The liquid takes the Wendland kernel of the shipped 3D scenes: under the cubic spline (the
 schema's default) the still box leaves its lattice of itself after about 0.25 s at Δ = 10 mm
@@ -42,9 +45,11 @@ import fsi.scene as scenes
 from fsi.fluid.equations import FLUID
 from fsi.fluid.geometry import check_surface
 
-BODIES = ("none", "sphere", "column")
+BODIES = ("none", "sphere", "column", "shelf")
 LENGTH, DEPTH, RADIUS = 0.3, 0.2, 0.05
 CENTRE = (0.15, 0.15, 0.10)
+#: the shelf's (length, width, thickness) [m] and its tilt about its length [deg]
+SHELF, TILT = (0.15, 0.06, 0.02), 30.0
 DURATION, SAMPLE, MEAN_FROM = 0.4, 0.005, 0.1
 
 
@@ -87,6 +92,11 @@ def obstacle(body: str, workdir: Path) -> tuple[list, float]:
         path = workdir / "sphere.stl"
         meshio.write(str(path), meshio.Mesh(v, [("triangle", f)]))
         return [{"kind": "mesh", "mesh_file": str(path)}], check_surface(v, f).volume()
+    if body == "shelf":
+        a = math.radians(TILT)
+        ob = {"kind": "plate", "centre": list(CENTRE), "size": [*SHELF[:2], 0.0],
+              "normal": [0.0, -math.sin(a), math.cos(a)], "thickness": SHELF[2]}  # fmt: skip
+        return [ob], math.prod(SHELF)
     height = 2.0 * RADIUS
     ob = {"kind": "cylinder", "centre": list(CENTRE), "radius": RADIUS, "height": height}
     return [ob], math.pi * RADIUS**2 * height

@@ -29,26 +29,30 @@ Not a reference: an inclined plate clamped at its foot on the floor (n = (−sin
 The liquid under it meets the floor in a wedge of angle α, thinner than the kernel over
 2h / tan α of its length, so the lower face there carries less than hydrostatics and its net
 force is not Archimedes': at α = 45°, 0.1 m long, its vertical force was 12 % of ρf g V at
-Δ = 10 mm (14 % and 39 % at 10 and 5 mm before the liquid was packed against it).
+Δ = 10 mm with the liquid packed against it and the gap left empty (14 % and 39 % at 10 and
+5 mm unpacked).
 
 Measured (benchmarks/results/submerged_plate/; the means over 0.3–0.6 s, the tip against the
 strip, the vertical force against Archimedes' ρf g t L B = 1.766 N):
 
     case        Δ = 10 mm: tip, force     Δ = 5 mm: tip, force
     shelf        +0.76 %, −0.24 %          −0.10 %, +0.42 %
-    tilted_30    −6.10 %, +4.74 %          −4.20 %, +3.84 %
-    tilted_60    −8.39 %, +6.82 %          −2.97 %, +3.43 %
+    tilted_30    −0.45 %, +1.20 %          −0.52 %, +1.09 %
+    tilted_60    −1.09 %, +3.58 %          −0.79 %, +1.23 %
 
-On the lattice (the shelf) both converge; tilted, the liquid packed against the turned faces
-(fsi/fluid/packing.py) places them to about Δ/25, and the buoyancy's excess, ρf/(ρs − ρf) = 1
-times the net load's, is the tip's deficit. Under load = "pressure" (``--loads pressure``: the
-jump sampled on each face over its own side's liquid, at Δt_s = 0.5 ms, ρf c0 Δt_s / (ρs t) =
-0.136, with β = 1e-4 s), the jump along the normal against ρf g t L B cos α:
+On the lattice (the shelf) both converge. Tilted, the liquid is packed against the turned
+faces and the gap the clipping leaves taken back (fsi/fluid/packing.py); left empty, the
+liquid fell short by about a quarter of the plate's volume, and the buoyancy's excess
+(ρf/(ρs − ρf) = 1 times the net load's) was the tip's deficit: −6.10 % and −8.39 % at
+10 mm.
+Under load = "pressure" (``--loads pressure``: the jump sampled on each face over its own
+side's liquid, at Δt_s = 0.5 ms, ρf c0 Δt_s / (ρs t) = 0.136, with β = 1e-4 s), the jump along
+the normal against ρf g t L B cos α:
 
     case        Δ = 10 mm: tip, jump      Δ = 5 mm: tip, jump
     shelf        +1.24 %, −1.87 %          +1.63 %, −2.97 %
-    tilted_30   +10.91 %, −12.22 %         +2.31 %, −2.64 %
-    tilted_60   +10.58 %, −12.19 %         −1.35 %, +2.09 %
+    tilted_30    +2.01 %, −1.93 %          +1.89 %, −1.63 %
+    tilted_60    +0.30 %, −1.67 %          +2.18 %, −2.04 %
 
     fsi study submerged_plate --out benchmarks/results/submerged_plate [--quick]
         [--spacings 0.01,0.005] [--cases shelf,tilted_30,tilted_60]

@@ -453,10 +453,10 @@ def test_liquid_against_a_tilted_plate_starts_at_rest():
     """Hydrostatics is a state of rest (u = 0). The liquid's lattice clipped at a shelf tilted
     by 30° about its length is a staircase whose gaps the dynamic boundary holds
     (fsi/fluid/packing.py): unrelaxed, its rms speed reaches 0.026–0.029 √(g d) over the first
-    20 ms at Δ = 10 mm. Relaxed (E = Σ V ∇W → 0 within 2h of the turned faces), it is held
-    under 0.012 √(g d) (measured 0.0072–0.0078; the untilted shelf, on the lattice,
-    0.0026–0.0033), and no liquid particle lies nearer a solid than the lattice's clearance
-    Δ/2."""
+    20 ms at Δ = 10 mm. Relaxed (E = Σ V ∇W → 0 within 2h of the turned faces), the gap the
+    clipping leaves taken back, it is held under 0.0065 √(g d) (measured 0.0055, and 0.0058 at
+    60°; 0.0071 and 0.0080 with the gap left empty; the untilted shelf, on the lattice,
+    0.0033), and no liquid particle lies nearer a solid than the lattice's clearance Δ/2."""
     from fsi.fluid.equations import FLUID
     from fsi.fluid.solver import FluidSolver
     from fsi.fluid.wet_parts import plate_shape
@@ -475,40 +475,41 @@ def test_liquid_against_a_tilted_plate_starts_at_rest():
         fl.advance(t)
         v = np.linalg.norm(fl.vel[fl.kind == FLUID], axis=1)
         rms = max(rms, float(np.sqrt(np.mean(v**2))))
-    assert rms < 0.012 * np.sqrt(sc.fluid.gravity * sc.tank.fill_depth), rms
+    assert rms < 0.0065 * np.sqrt(sc.fluid.gravity * sc.tank.fill_depth), rms
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
     ("case", "load"),
-    [("shelf", "particle_force"), ("tilted_30", "particle_force"), ("shelf", "pressure")],
-)
+    [("shelf", "particle_force"), ("tilted_30", "particle_force"), ("shelf", "pressure"),
+     ("tilted_30", "pressure")],
+)  # fmt: skip
 def test_submerged_plate_at_rest_against_archimedes_and_the_strip(case, load):
     """A shelf wholly under water, clamped at a tank wall, twice the water's density, Δ = 10 mm
-    (t = 2Δ), the means over 0.3–0.6 s (fsi/studies/submerged_plate.py; about 15 s CPU each):
+    (t = 2Δ), horizontal or tilted by 30° about its length, the means over 0.3–0.6 s
+    (fsi/studies/submerged_plate.py; 40–110 s CPU each):
 
     - the liquid's vertical force on its particles against Archimedes' ρf g V and its y force
-      against zero: within 3 % on the horizontal shelf (on the lattice; the weir's bound);
-      within 8 % on the shelf tilted by 30°, whose faces the liquid packed off the lattice
-      places to about Δ/25 per face (fsi/fluid/packing.py; the excess O(Δ/t), measured +4.7 %
-      at Δ = 10 mm and +3.8 % at 5 mm; the rigid shelf's force swings by ±8 % from one 25 ms
-      window to the next);
+      against zero: within 3 % (the weir's bound). Tilted, its faces lie off the lattice, and
+      the liquid is packed against them and the gap the clipping leaves taken back
+      (fsi/fluid/packing.py): with the gap left empty the force was +4.7 %;
     - the tip's deflection normal to it against the Mindlin cantilever strip under its weight
-      less its buoyancy, q = (ρs − ρf) g t cos α: within 4 % on the horizontal shelf (the
-      weir's bound: the shell's cells and the load's smoothing); within 10 % tilted, where the
-      buoyancy's excess is the net load's deficit in full (ρs = 2 ρf).
+      less its buoyancy, q = (ρs − ρf) g t cos α: within 4 % (the weir's bound: the shell's
+      cells and the load's smoothing); the buoyancy's excess is the net load's deficit in full
+      (ρs = 2 ρf), −6.1 % with the gap left empty.
 
     Under load = "pressure" (the jump p⁺ − p⁻ sampled on each face over its own side's liquid,
-    at the structure step 0.5 ms, ρf c0 Δt_s / (ρs t) = 0.136), the horizontal shelf's jump,
-    whose resultant acts along the normal only, within 3 % of ρf g t L B and its tip within 4 %
-    (the same bounds; about 20 s CPU).
+    at the structure step 0.5 ms, ρf c0 Δt_s / (ρs t) = 0.136), the jump, whose resultant acts
+    along the normal only, within 3 % of ρf g t L B cos α and the tip within 4 % (the same
+    bounds; tilted with the gap left empty −12.2 % and +10.9 %).
 
-    Measured: shelf −0.24 % / +0.76 %, tilted +4.74 % / −6.10 %, the shelf's jump −1.87 % /
-    +1.24 % (benchmarks/results/submerged_plate/)."""
+    Measured (force / tip): shelf −0.24 % / +0.76 %, tilted +1.20 % / −0.45 % (y +0.60 %);
+    the jump: shelf −1.87 % / +1.24 %, tilted −1.93 % / +2.01 %
+    (benchmarks/results/submerged_plate/)."""
     from fsi.studies import submerged_plate
 
     row = submerged_plate.run_case(case, 0.01, 0.6, load)
-    force, tip = (0.03, 0.04) if case == "shelf" else (0.08, 0.10)
+    force, tip = 0.03, 0.04
     assert abs(row["normal_force_error"]) < force
     assert abs(row["tip_error"]) < tip
     if load == "particle_force":

@@ -216,6 +216,30 @@ def test_obstacles_leave_the_liquid_half_a_spacing_off_their_faces():
     assert np.allclose(np.unique(np.round(plate.pos[:, 0], 9)), [0.3875, 0.4125])
 
 
+def test_a_tilted_box_volume_below_a_level_is_the_cut_prism():
+    """A box of sides L × W × L turned 45° about y stands on an edge: its x–z section is a
+    square on a corner, so below a height h over that corner lies a triangle of area h² (h at
+    most L/√2), and the volume under z = z_low + h is h² W; under its centre half of L² W, over
+    its top all of it. In 2D the same square, one unit deep, gives the areas (by hand)."""
+    L, W, c = 0.2, 0.1, np.array([0.3, 0.2, 0.4])
+    a = math.radians(45.0)
+    n = (-math.sin(a), 0.0, math.cos(a))
+    for dim, depth in ((3, W), (2, 1.0)):
+        box = G.OrientedBox(c, (0.5 * W, 0.5 * L, 0.5 * L), G.plate_axes(n), dim)  # e1 along y
+        low = c[2] - L / math.sqrt(2.0)
+        for h in (0.03, 0.1, L / math.sqrt(2.0)):
+            assert box.volume_below(low + h) == pytest.approx(h * h * depth, rel=1e-12)
+        assert box.volume_below(low - 0.01) == 0.0
+        assert box.volume_below(c[2] + L) == pytest.approx(L * L * depth, rel=1e-12)
+    # turned by 30° about y and 20° about z it is still all of L × W × L, and half under its
+    # centre (the box is symmetric about it)
+    axes = G.plate_axes((math.sin(0.5) * math.cos(0.3), math.sin(0.5) * math.sin(0.3),
+                         math.cos(0.5)))  # fmt: skip
+    box = G.OrientedBox(c, (0.5 * L, 0.5 * W, 0.02), axes, 3)
+    assert box.volume_below(c[2] + L) == pytest.approx(L * W * 0.04, rel=1e-12)
+    assert box.volume_below(c[2]) == pytest.approx(0.5 * L * W * 0.04, rel=1e-12)
+
+
 def test_cylinder_f1_formula():
     """f1 = (1/2π) √(g ξ1/R tanh(ξ1 H/R)) for R = 0.25 m, H = 0.25 m, by hand: 1.3192 Hz."""
     xi = 1.8411837813406593

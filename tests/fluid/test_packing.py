@@ -92,8 +92,9 @@ def test_liquid_around_a_tilted_plate_starts_at_rest_in_2d():
     30° from the horizontal, under 0.15 m of water in a 2D box at Δ = 5 mm: the lattice clipped
     at it is a staircase, and unrelaxed the liquid's rms speed is 0.0094 and 0.0080 √(g d)
     after 10 and 20 ms (measured). Packed (`packing`: the liquid within 2h of its faces
-    relaxed, 140 particles), it is held under 0.006 √(g d) at both (measured 0.0033 and
-    0.0041), and no liquid particle stands nearer the plate or a wall than Δ/2."""
+    relaxed, 162 particles with the gap's share taken back), it is held under 0.004 √(g d)
+    at both (measured 0.0023 and 0.0031; 0.0033 and 0.0041 without the gap's share), and no
+    liquid particle stands nearer the plate or a wall than Δ/2."""
     a = math.radians(30.0)
     sc = scenes.from_dict({
         "scene": {"name": "tilted_plate", "dimension": 2, "duration": 0.02},
@@ -114,7 +115,7 @@ def test_liquid_around_a_tilted_plate_starts_at_rest_in_2d():
     for t in (0.01, 0.02):
         fl.advance(t)
         v = np.linalg.norm(fl.vel[fl.kind == FLUID], axis=1)
-        assert np.sqrt(np.mean(v**2)) < 0.006 * scale, (t, np.sqrt(np.mean(v**2)) / scale)
+        assert np.sqrt(np.mean(v**2)) < 0.004 * scale, (t, np.sqrt(np.mean(v**2)) / scale)
 
 
 @pytest.mark.parametrize("body", ["sphere", "column"])
@@ -132,6 +133,33 @@ def test_the_liquid_around_a_held_body_holds_the_tank_less_the_body(tmp_path, bo
     liquid = lambda fl: (fl.mass / fl.rho)[fl.kind == FLUID].sum()  # noqa: E731
     missing = liquid(full) - liquid(FluidSolver(sc, warmup=False))
     assert missing == pytest.approx(volume, rel=0.05)
+
+
+@pytest.mark.parametrize("dim, angle", [(2, 30.0), (3, 30.0), (3, 60.0)])
+def test_the_liquid_around_a_tilted_plate_holds_the_tank_less_the_plate(dim, angle):
+    """Volume: the liquid about a rigid plate 2Δ thick, 0.1 m long (and wide in 3D), tilted
+    from the horizontal, wholly under 0.15 m of water, fills the tank's liquid less the
+    plate's volume V. The lattice clipped Δ/2 off its turned faces loses a layer Δ/2 deep on
+    each, and packed, without the gap's points taken back, the liquid falls short by 1.23 V
+    (2D, Δ = 5 mm), 1.26 V and 1.27 V (3D, Δ = 10 mm, 30° and 60°) (measured). With them
+    (`packing.taken_back`) within 5 % of V (measured −0.2 %, −1.4 %, −0.7 %)."""
+    dx = 0.005 if dim == 2 else 0.01
+    a = math.radians(angle)
+
+    def liquid(plate):
+        sc = scenes.from_dict({
+            "scene": {"name": "tilted_plate", "dimension": dim, "duration": 0.02},
+            "tank": {"length": 0.4, "width": 0.2, "height": 0.2, "fill_depth": 0.15},
+            "fluid": {"numerics": {"spacing": dx}},
+            "obstacle": [{"kind": "plate", "centre": [0.2, 0.1 * (dim == 3), 0.07],
+                          "size": [0.1 * (dim == 3), 0.1, 0.0], "thickness": 2.0 * dx,
+                          "normal": [-math.sin(a), 0.0, math.cos(a)]}] if plate else [],
+        })  # fmt: skip
+        fl = FluidSolver(sc, warmup=False)
+        return (fl.mass / fl.rho)[fl.kind == FLUID].sum()
+
+    volume = 0.1 * 2.0 * dx * (0.1 if dim == 3 else 1.0)  # in 2D one unit deep
+    assert liquid(False) - liquid(True) == pytest.approx(volume, rel=0.05)
 
 
 @pytest.mark.slow
