@@ -956,29 +956,20 @@ class OrientedBox:
         s[:, ~self.active] = 0.0
         return self.c + (s * self.e) @ self.axes
 
-    def surface(self) -> Surface:
-        """The box as a closed triangle surface oriented outwards; in 2D one unit deep along
-        y, the depth of the lattice's particle volume Δx·1·Δz."""
-        e = np.where(self.active, self.e, 0.5)
-        s = np.array(np.meshgrid(*([[-1.0, 1.0]] * 3), indexing="ij")).reshape(3, -1).T
-        verts = self.c + (s * e) @ self.axes
-        tris = []
-        for k in range(3):  # the faces ±e_k, each a cycle of its four corners
-            i, j = (m for m in range(3) if m != k)
-            for side in (-1.0, 1.0):
-                ring = [int(np.flatnonzero((s[:, k] == side) & (s[:, i] == a) & (s[:, j] == b))[0])
-                        for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1))]  # fmt: skip
-                quad = [ring[:3], [ring[0], ring[2], ring[3]]]
-                a, b, c = verts[ring[0]], verts[ring[1]], verts[ring[2]]
-                if np.cross(b - a, c - a) @ (a + c - 2.0 * self.c) < 0.0:  # face inwards
-                    quad = [t[::-1] for t in quad]
-                tris += quad
-        return Surface(verts, np.array(tris, dtype=np.int64))
+    #: the six faces as cycles of the corners numbered 4 i + 2 j + k by their signs (i, j, k)
+    #: (0: −, 1: +) along the axes, each outward in a right-handed frame
+    FACES = ((0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3))
 
     def volume_below(self, level: float) -> float:
-        """The box's volume under the plane z = ``level`` (in 2D its area there, one unit
-        deep), from its triangles (`Surface.volume_below`)."""
-        return self.surface().volume_below(level)
+        """The box's volume under the plane z = ``level`` (in 2D its area there, one unit deep
+        along y, the depth of the lattice's particle volume Δx·1·Δz), from its 12 outward
+        triangles (`Surface.volume_below`)."""
+        s = np.array(np.meshgrid(*([[-1.0, 1.0]] * 3), indexing="ij")).reshape(3, -1).T
+        verts = self.c + (s * np.where(self.active, self.e, 0.5)) @ self.axes
+        tris = np.array([t for a, b, c, d in self.FACES for t in ((a, b, c), (a, c, d))], np.int64)
+        if np.linalg.det(self.axes) < 0.0:  # a left-handed frame turns every face inwards
+            tris = tris[:, ::-1]
+        return Surface(verts, tris).volume_below(level)
 
     def surface_particles(self, lat, layers) -> Wall:
         spacing = min(lat.dx, lat.dz)

@@ -231,8 +231,8 @@ def test_a_tilted_box_volume_below_a_level_is_the_cut_prism():
             assert box.volume_below(low + h) == pytest.approx(h * h * depth, rel=1e-12)
         assert box.volume_below(low - 0.01) == 0.0
         assert box.volume_below(c[2] + L) == pytest.approx(L * L * depth, rel=1e-12)
-    # turned by 30° about y and 20° about z it is still all of L × W × L, and half under its
-    # centre (the box is symmetric about it)
+    # a thin box turned off every axis (its normal 0.5 rad from z, 0.3 rad round it): all of
+    # it over its top, and half under its centre (the box is symmetric about it)
     axes = G.plate_axes((math.sin(0.5) * math.cos(0.3), math.sin(0.5) * math.sin(0.3),
                          math.cos(0.5)))  # fmt: skip
     box = G.OrientedBox(c, (0.5 * L, 0.5 * W, 0.02), axes, 3)
