@@ -175,11 +175,18 @@ def lattice_sum(lat, kid, h, dim) -> float:
     return float(sum(kernel_w(kid, x, h, dim) for x in r[r < 2.0 * h]))
 
 
-def relax(fpos, fvol, depth, bpos, bvol, near_turned, clearance, lat, kid, h, dim, level=None):
+def relax(
+    fpos, fvol, depth, bpos, bvol, bdepth, near_turned, clearance, lat, kid, h, dim, level=None
+):
     """The liquid's positions and volumes (P1, P2) with its particles ``near_turned`` (within 2h
     of a turned face) relaxed, those at a ``depth`` under 2h held, or, where the mask ``level``
     holds, moved in the horizontal plane alone: at a flat free surface the support's cut is
-    what E's vertical part holds, not the packing. Returns (positions, volumes, the number
+    what E's vertical part holds, not the packing. The solids' particles (``bpos``, ``bvol``)
+    at a ``bdepth`` under zero, above the still surface, are left out of the sums, as the air
+    is: they hold no liquid (a dry wall particle's pressure is zero, `eos.pressures`), and
+    counted, they would fill the support's cut on the solid's side alone, and E's horizontal
+    part would push the liquid off the wall. A lattice against a flat wall is then a fixed
+    point of (P1) up to the surface, as it is deeper. Returns (positions, volumes, the number
     moved). A step that would bring a particle nearer the solids than half a spacing
     (``clearance(points)``, the distance to the nearest solid) is not taken for it: beside a
     convex edge or corner of a solid, whose particles fill less of its support, E points away
@@ -193,6 +200,8 @@ def relax(fpos, fvol, depth, bpos, bvol, near_turned, clearance, lat, kid, h, di
     free = near_turned & deep | flat
     if not free.any():
         return fpos, fvol, 0
+    wet = bdepth >= 0.0
+    bpos, bvol = bpos[wet], bvol[wet]
     every = np.concatenate([fpos, bpos])
     if dim == 2:
         every[:, 1] = 0.0

@@ -288,9 +288,10 @@ class FluidSolver:
         depth = eta(fpos[:, 0], fpos[:, 1]) - fpos[:, 2]
         bpos = np.concatenate([w.pos for w in solids])
         bvol = np.concatenate([w.vol for w in solids])
+        bdepth = eta(bpos[:, 0], bpos[:, 1]) - bpos[:, 2]
         return packing.relax(
-            fpos, fvol, depth, bpos, bvol, near, clearance, lat, self.kernel.id, self.h,
-            self.dim, level,
+            fpos, fvol, depth, bpos, bvol, bdepth, near, clearance, lat, self.kernel.id,
+            self.h, self.dim, level,
         )  # fmt: skip
 
     def _wall_deficit(self, lat, fpos, fvol, bpos, bside, tank, full_tank) -> np.ndarray:

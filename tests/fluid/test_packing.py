@@ -21,6 +21,8 @@ from fsi.fluid.geometry import (
     check_surface,
     plate_axes,
 )
+from fsi.fluid.kernels import WENDLAND
+from fsi.fluid.particles import Lattice
 from fsi.fluid.solver import FluidSolver
 from fsi.scene.overrides import apply
 from fsi.studies import held_bodies
@@ -48,6 +50,34 @@ def test_only_solids_off_the_lattice_are_packed():
     quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
     tris = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
     assert not packing.off_lattice(MeshTank(check_surface(box, np.array(tris)), 0.1))
+
+
+def test_a_lattice_against_a_flat_wall_is_left_as_it_is_up_to_the_surface():
+    """The box tank's start, the liquid on the lattice and a wall's particles Δ/2, 3Δ/2, ...
+    behind its face, is a state of rest: there E of (P1) is zero by symmetry, deep down, and
+    up to the free surface, whose cut of the support is the same on both sides of a particle
+    once the wall's particles above the surface are left out as the air is. Counted, they
+    would fill the cut on the wall's side alone (E_x h = 0.164 at the top layer beside the
+    wall, Wendland, h = 1.5Δ, measured), and the descent would pull the surface's liquid off
+    the wall (a meshed cylinder's top layer stood 0.75Δ off its mantle at R = 6Δ, not Δ/2).
+    So relaxed, the liquid beside the wall, deep and within 2h of the surface, stays where
+    the lattice put it, with its volumes."""
+    d, h = 0.01, 0.015
+    k = (np.arange(-12, 12) + 0.5) * d
+    x, y, z = (a.ravel() for a in np.meshgrid(k, k, k, indexing="ij"))
+    every = np.column_stack([x, y, z])
+    liquid = every[(x < 0.0) & (z < 0.0)]
+    wall = every[(x > 0.0) & (x < 3 * d)]  # three layers, up to 0.12 m above the surface
+    near = (liquid[:, 0] > -2 * h) & (np.abs(liquid[:, 1]) < 0.03) & (liquid[:, 2] > -0.06)
+    fvol, bvol = np.full(len(liquid), d**3), np.full(len(wall), d**3)
+    lat = Lattice(d, d, d, 3)
+    pos, vol, moving = packing.relax(
+        liquid, fvol, -liquid[:, 2], wall, bvol, -wall[:, 2], near, lambda p: -p[:, 0], lat,
+        WENDLAND, h, 3, np.ones(len(liquid), dtype=bool),
+    )  # fmt: skip
+    assert moving == near.sum() > 0
+    np.testing.assert_allclose(pos, liquid, rtol=0.0, atol=1e-9 * d)
+    np.testing.assert_allclose(vol, fvol, rtol=1e-9)
 
 
 def test_a_meshed_cylinder_holds_its_liquid_at_rest_and_its_hydrostatic_pressure(tmp_path):
