@@ -57,9 +57,15 @@ R = 8Δ held 14.5 % less than π R² H, and released its liquid fell into the ga
 lattice's points nearer than Δ/2 to a turned face are taken back, moved out to Δ/2, as many
 as bring the liquid's volume to the mesh's (`MeshTank.gap_points`), and the liquid within 2h
 of those faces is relaxed up to its flat surface, within 2h of it in the horizontal plane
-only (there E's vertical part is the surface's own cut). The same cylinder then holds π R² H
+only (there E's vertical part is the surface's own cut), the container's particles above the
+surface left out of the sums as the air is (`relax`). The same cylinder then holds π R² H
 within 0.2 %, and its liquid's rms speed at 0.3 s is 0.011 √(g H) against 0.08 unpacked
-(the analytic cylinder's rings, relaxed in columns, 0.0025). Packing is on by default
+(the analytic cylinder's rings, relaxed in columns, 0.0025). With the wall above the
+surface counted, the top layer stood 0.75Δ off the mantle at R = 6Δ (the layers below
+Δ/2), and under the pulse of fsi/studies/cylinder_impulsive.py (DBC) the impulsive mass
+read +16.6, +12.4, +10.0 % of Veletsos' at R/Δ = 6, 8, 11 and the first mode 5.6, 3.6,
+4.2 % fast; left out, +10.2, +9.0, +8.4 % and 1.0, 1.6, 2.8 % (the rings: +6.2, +5.8,
++4.5 % and −2.4 … +0.2 %). Packing is on by default
 (``[fluid.numerics] packing``); off, the clipped lattice is taken as it is.
 """
 

@@ -88,7 +88,7 @@ def test_a_meshed_cylinder_holds_its_liquid_at_rest_and_its_hydrostatic_pressure
     the pressure averages 11.7 % under ρ g (H − z) over 0.1–0.3 s (5 ms samples; −85 … +49 %),
     and the rms speed is 0.08 √(g H) at 0.3 s (measured). Packed (`MeshTank.gap_points`,
     `packing`), the liquid's volume is π R² H within 1 % (measured +0.2 %), no particle stands
-    nearer the wall than Δ/2, the pressure's mean is within 3 % (measured +0.9 %) and the rms
+    nearer the wall than Δ/2, the pressure's mean is within 3 % (measured +0.5 %) and the rms
     speed under 0.03 √(g H) (measured 0.011; the analytic cylinder's rings, 0.0025)."""
     import meshio
 
@@ -108,6 +108,15 @@ def test_a_meshed_cylinder_holds_its_liquid_at_rest_and_its_hydrostatic_pressure
     volume = (fl.mass[fluid] / fl.rho[fluid]).sum()
     assert volume == pytest.approx(math.pi * r * r * depth, rel=0.01)
     assert -fl.shape.signed_distance(fl.pos[fluid]).max() >= 0.5 * dx * (1.0 - 1e-6)
+    # the liquid fills the same disc at every depth: in each layer Σ V r² / Σ V, R²/2 for a
+    # disc of radius R, within 2 % (measured −1.0 … +0.4 %; the top layer −4.7 % when the
+    # packing counted the wall above the surface, which pulled it off the mantle)
+    x, vol = fl.pos[fluid], fl.mass[fluid] / fl.rho[fluid]
+    layer = np.floor(x[:, 2] / dx)
+    for k in np.unique(layer):
+        m = layer == k
+        moment = (vol[m] * (x[m, 0] ** 2 + x[m, 1] ** 2)).sum() / vol[m].sum()
+        assert moment == pytest.approx(0.5 * r * r, rel=0.02), k
     p = []
     for k in range(1, 61):
         fl.advance(0.005 * k)
