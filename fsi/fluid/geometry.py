@@ -737,24 +737,6 @@ def _mid_shell(pts, near, dist, step):
     return near + (pts - near) * (depth / dist)[:, None], depth
 
 
-def pushed_out(points, distance, half) -> np.ndarray:
-    """``points`` moved to ``half`` from a solid, ``distance(points, reach)`` their distance
-    from it on the liquid's side: Newton on the distance, p + (Δ/2 − d) ∇d, its gradient by
-    central differences, three times (a point moved off one face or edge may come nearer the
-    face beside it). The gap points the packing takes back (`fsi.fluid.packing.taken_back`,
-    `MeshTank.gap_points`)."""
-    reach = 4.0 * half
-    eps = 1e-4 * half
-    pts = np.asarray(points, dtype=np.float64)
-    for _ in range(3):
-        grad = np.column_stack(
-            [distance(pts + eps * e, reach) - distance(pts - eps * e, reach) for e in np.eye(3)]
-        ) / (2.0 * eps)
-        grad /= np.linalg.norm(grad, axis=1)[:, None]
-        pts = pts + (half - distance(pts, reach))[:, None] * grad
-    return np.ascontiguousarray(pts)
-
-
 def _barycentric(q, a, b, c) -> np.ndarray:
     """Barycentric weights (n, 3) of the points q in the triangles abc (rows)."""
     v0, v1, v2 = b - a, c - a, q - a
@@ -887,13 +869,17 @@ class MeshTank:
 
     def gap_points(self, lat, eta) -> np.ndarray:
         """The liquid's share of the staircase's gap along the turned faces (`fsi.fluid.packing`),
-        as points moved along the normal to Δ/2 off the wall (`pushed_out`).
+        as points moved along the normal to Δ/2 off the wall.
 
         `fluid` leaves the lattice's points nearer than Δ/2 to the wall out: against a face
         turned off the lattice the gap that leaves is Δ/2 deep on average, and the liquid's
         volume falls short by that layer (a cylinder of R = 8Δ by 14.5 %). As many of those
         points are taken back, the ones farthest from the wall first, as bring the lattice's
-        volume nearest to the mesh's volume under the (flat) surface, `Surface.volume_below`."""
+        volume nearest to the mesh's volume under the (flat) surface, `Surface.volume_below`.
+        Each goes out along the line from its nearest surface point, which the triangle index
+        gives at hand; a body's gap points (`fsi.fluid.packing.taken_back`) take Newton steps
+        on its distance alone, whose gradient by central differences would cost this 21
+        queries where it takes 3 (a five times slower set-up of the gap points, measured)."""
         if self.turned is None:
             return np.zeros((0, 3))
         pts, d = self._liquid(lat, eta)
@@ -905,7 +891,10 @@ class MeshTank:
         turned = self.turned_distance(pts, half) < half  # beside a turned face
         pts, d = pts[turned], d[turned]
         pts = pts[np.argsort(-d, kind="stable")[: max(n_add, 0)]]
-        return pushed_out(pts, lambda p, reach: -self.signed_distance(p, reach), half)
+        for _ in range(3):  # moved off an edge, a point may come nearer the faces beside it
+            dist, q, _ = self.index.nearest(pts, lat.dx)
+            pts = q + (pts - q) * (np.maximum(dist, half) / dist)[:, None]
+        return np.ascontiguousarray(pts)
 
     def surface_particles(self, lat, layers) -> Wall:
         """The band of lattice points outside the surface (class docstring), those in front of

@@ -76,7 +76,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .geometry import CylinderObstacle, MeshObstacle, MeshTank, OrientedBox, pushed_out
+from .geometry import CylinderObstacle, MeshObstacle, MeshTank, OrientedBox
 from .kernels import kernel_fac, kernel_w
 
 #: descent steps at most, and the largest |E| h left (as for the cylinder's columns). The
@@ -158,7 +158,16 @@ def taken_back(shape, cleared, eta, lat) -> np.ndarray:
     n_add = int(taken.sum()) - int(round(shape.volume_below(level) / lat.volume))
     outside = np.flatnonzero(taken & (d > 0.0))
     pts = cleared[outside[np.argsort(-d[outside], kind="stable")[: max(n_add, 0)]]]
-    return pushed_out(pts, shape.signed_distance, half)
+    eps = 1e-4 * half
+    for _ in range(3):  # Newton on the distance: p + (Δ/2 − d) ∇d
+        grad = np.column_stack([
+            shape.signed_distance(pts + eps * e, 4.0 * half)
+            - shape.signed_distance(pts - eps * e, 4.0 * half)
+            for e in np.eye(3)
+        ]) / (2.0 * eps)  # fmt: skip
+        grad /= np.linalg.norm(grad, axis=1)[:, None]
+        pts = pts + (half - shape.signed_distance(pts, 4.0 * half))[:, None] * grad
+    return np.ascontiguousarray(pts)
 
 
 def lattice_sum(lat, kid, h, dim) -> float:
