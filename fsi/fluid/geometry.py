@@ -1062,6 +1062,93 @@ class CylinderObstacle:
         return Wall(np.ascontiguousarray(self.c + q), normal, dist, side, vol)
 
 
+def _even_shells(index, normals, pts, k, tri, cells, s, d, layers):
+    """The particles ``pts`` inside a body bounded by a triangle surface (``index``, its
+    outward ``normals``), each in shell ``k`` (k s ≤ depth < (k + 1) s, moved to its
+    middle by `_mid_shell`) below triangle ``tri``, with each shell made even in number and
+    place. ``cells``: (centre, depth, triangle) of the lattice's cells about the surface,
+    the depth positive inside.
+
+    Moved to the middle of its shell, each lattice point keeps its place along the face,
+    so a shell holds the lattice points of a slab one step thick, whose count departs from
+    its volume as the lattice-point count of a sphere does from its volume: the two shells
+    of a sphere of radius 5Δ held +6.5 and −7.1 %, of 10Δ −2.0 and +3.0 %, their nearest
+    neighbours down to 0.35 Δ. So each shell takes N = round(Σ n_c / M³) particles: each
+    cell split into M³ = 27 sub-cells, and n_c those whose depth d_c − o·n (o a point of
+    the sub-cell, drawn at random in it, the face taken as flat across a cell) lies in the
+    shell. The sub-cells' centres, moved onto the shell's middle, are its measure. Faces
+    along the lattice keep their particles (exact there). The particles beneath turned
+    faces are first thinned where nearest, or added at the measure's points farthest from
+    them. They are then moved by Lloyd's iterations to the centroids of their Voronoi cells
+    in the measure, towards the centroidal Voronoi tessellation of the shell (Du, Faber &
+    Gunzburger 1999, SIAM Review 41, eq. 2.2): evenly spaced, each holding the lattice's
+    volume, the shells within 1 % of their volumes and no two particles nearer than 0.66 Δ
+    (measured at 5Δ and 10Δ). Six iterations do it (on a 128-gon's shells, tried, they
+    spaced the particles as sixty did). A centroid lies off the curved middle by its
+    cell's sag, ~Δ²/8R, so the particles are put back onto it at the end."""
+    from scipy.spatial import cKDTree
+
+    centre, depth, ctri = cells
+    M = 3
+    off = (np.arange(M) - 0.5 * (M - 1)) / M
+    o = np.stack(np.meshgrid(off, off, off, indexing="ij"), -1).reshape(-1, 3)
+    jitter = np.random.default_rng(0).uniform(-0.5 / M, 0.5 / M, (len(centre), M**3, 3))
+    n = -normals[ctri]  # into the solid
+    kj = np.floor((depth[:, None] + np.einsum("ck,csk->cs", n, (o + jitter) * d)) / s)
+    o = o * d
+    sd = depth[:, None] + n @ o.T  # (cells, M³) the sub-cells' depths
+    ks = np.floor(sd / s)
+    turned = np.count_nonzero(np.abs(normals) > 1e-9, axis=1) > 1
+    free = turned[tri] & (k >= 0)
+    if not free.any():
+        return pts
+    # the measure where the turned faces' particles can reach (the held ones' far off those
+    # faces is theirs alone)
+    by = np.isfinite(cKDTree(pts[free]).query(centre, distance_upper_bound=2.0 * d.max())[0])
+    out = []
+    for shell in range(layers):
+        ci, si = np.nonzero((ks == shell) & by[:, None])
+        lift = ((shell + 0.5) * s - sd[ci, si])[:, None] * n[ci]
+        cloud = centre[ci] + o[si] + lift  # the sub-cells' centres on the shell's middle
+        mine = k == shell
+        held, c = pts[mine & ~free], pts[mine & free]
+        want = int(round(np.count_nonzero(kj == shell) / M**3)) - len(held)
+        if len(c) == 0 or want <= 0:
+            out.append(pts[mine])
+            continue
+        while len(c) > want:  # the nearest dropped, one of each pair
+            nn, j = cKDTree(c).query(c, 2)
+            drop = np.zeros(len(c), dtype=bool)
+            drop[np.argsort(nn[:, 1], kind="stable")[: len(c) - want]] = True
+            i = np.flatnonzero(drop)
+            drop[i[drop[j[i, 1]] & (j[i, 1] < i)]] = False
+            c = c[~drop]
+        while len(c) < want:  # added at the measure's points farthest from any
+            gap, _ = cKDTree(np.vstack([held, c])).query(cloud, workers=-1)
+            top = np.argsort(-gap, kind="stable")[: 4 * (want - len(c))]
+            cell = np.floor(cloud[top] / d).astype(np.int64)  # the farthest in a cell
+            _, first = np.unique(cell, axis=0, return_index=True)
+            top = top[np.sort(first)]
+            pairs = cKDTree(cloud[top]).query_pairs(0.5 * d.min(), output_type="ndarray")
+            top = np.delete(top, pairs.max(axis=1)) if len(pairs) else top
+            c = np.vstack([c, cloud[top[: want - len(c)]]])
+        sites = np.vstack([held, c])
+        nh = len(held)
+        for _ in range(6):
+            owner = cKDTree(sites).query(cloud, workers=-1)[1]
+            cnt = np.bincount(owner, minlength=len(sites))[nh:]
+            has = cnt > 0
+            mean = np.stack([np.bincount(owner, cloud[:, a], len(sites))[nh:] for a in range(3)], 1)
+            moved = np.abs(mean[has] / cnt[has, None] - sites[nh:][has]).max() / d.min()
+            sites[nh + np.flatnonzero(has)] = mean[has] / cnt[has, None]
+            if moved < 1e-3:
+                break
+        dist, near, _ = index.nearest(sites[nh:], (shell + 1.5) * s)
+        sites[nh:] = near + (sites[nh:] - near) * ((shell + 0.5) * s / dist)[:, None]
+        out.append(sites)
+    return np.vstack(out)
+
+
 class MeshObstacle:
     """A rigid body bounded by a closed surface; its particles from the lattice fitted to its
     bounding box, inside it within ``layers`` spacings of the surface.
@@ -1076,16 +1163,18 @@ class MeshObstacle:
     radius 10 s (fsi/studies/held_bodies.py; +2.0 % and +0.4 % with the liquid's share of the
     gap taken back, `fsi.fluid.packing.taken_back`). Faces along the lattice keep their points
     (their depths are (k + ½) s already); at a re-entrant edge the point whose nearest surface point
-    is the edge moves along the diagonal to s/2 from it. The layers are not even: two points of
-    one shell, s apart nearly along the normal, close to s/2 or less (on spheres of radius
-    5–10 s the nearest neighbours 0.35–0.47 s at the least, 4–22 % of the particles nearer
-    than s/2).
+    is the edge moves along the diagonal to s/2 from it. Moved so, a shell holds the lattice's
+    points of a slab, as many as its volume to the lattice-point count's error (a sphere's of
+    radius 5 s +6.5 and −7.1 %), unevenly (nearest neighbours down to 0.35 s), so each shell
+    is then made even in number and place (`_even_shells`): held in still water, the sphere
+    of radius 5 s packed takes +0.16 % of ρ g V (+2.0 % with its shells uneven; Δ = 10 mm).
     """
 
     def __init__(self, surface: Surface, spacing: float):
         self.mesh = surface
         self.index = _TriangleIndex(surface, 2.0 * spacing)
         self.reach = 8.0 * spacing
+        self.normals = surface.normals()
 
     def signed_distance(self, points, reach=None) -> np.ndarray:
         return self.index.signed_distance(points, self.reach if reach is None else reach)
@@ -1101,14 +1190,24 @@ class MeshObstacle:
 
     def surface_particles(self, lat, layers) -> Wall:
         lo, hi = self.mesh.lo, self.mesh.hi
-        d = tuple(fitted(s, min(lat.dx, lat.dz))[1] for s in hi - lo)
-        s = min(d)
-        pts = _lattice_points(lo, hi, d, 0)
-        pts = pts[self.index.inside(pts)]
-        dist, near, _ = self.index.nearest(pts, layers * max(d))
-        keep = (dist > 0.0) & (dist < layers * s)
-        pts, dist, near = pts[keep], dist[keep], near[keep]
-        pts, _ = _mid_shell(pts, near, dist, s)  # (docstring)
+        d = np.array([fitted(s, min(lat.dx, lat.dz))[1] for s in hi - lo])
+        s = d.min()
+        from scipy.ndimage import binary_dilation
+
+        shape = tuple(int(round((hi[k] - lo[k]) / d[k])) + 2 for k in range(3))
+        grid = _lattice_points(lo, hi, d, 1)
+        inside = self.index.inside(grid)
+        skin = binary_dilation(inside.reshape(shape), np.ones((3, 3, 3), bool)).ravel() & ~inside
+        dist, near = np.full(len(grid), np.inf), np.zeros_like(grid)
+        tri = np.full(len(grid), -1, dtype=np.int64)
+        for sel, reach in ((inside, (layers + 1) * d.max()), (skin, d.max())):
+            dist[sel], near[sel], tri[sel] = self.index.nearest(grid[sel], reach)
+        keep = inside & (dist > 0.0) & (dist < layers * s)
+        pts, _ = _mid_shell(grid[keep], near[keep], dist[keep], s)  # (docstring)
+        cell = np.isfinite(dist) & (inside | (dist < s))
+        cells = (grid[cell], np.where(inside, dist, -dist)[cell], tri[cell])
+        k = np.floor(dist[keep] / s).astype(np.int64)
+        pts = _even_shells(self.index, self.normals, pts, k, tri[keep], cells, s, d, layers)
         # the distance and normal of the moved point (its nearest face may be another one)
         dist, near, _ = self.index.nearest(pts, (layers + 1) * s)
         normal = (near - pts) / dist[:, None]  # out of the solid, towards the liquid

@@ -162,6 +162,30 @@ def test_a_meshed_cylinder_tanks_walls_stand_in_layers_behind_its_faces():
     assert nn[:, 1].min() > 0.5 * DX
 
 
+@pytest.mark.parametrize("cells", [5, 10])
+def test_each_shell_of_a_meshed_sphere_holds_its_volume_evenly(cells):
+    """Each of the two shells inside a meshed sphere of radius R = 5Δ and 10Δ (the held
+    body of `held_bodies`, its icosphere split four times) holds its spherical shell's
+    volume, 4π((R − kΔ)³ − (R − (k+1)Δ)³)/3Δ³ particles, within 3 %, where the lattice
+    points moved onto it hold +6.5 and −7.1 % at 5Δ (the lattice-point count of a sphere);
+    no two nearer than 0.6 Δ (the lattice points moved: 0.35–0.47 Δ)."""
+    from scipy.spatial import cKDTree
+
+    from fsi.studies.held_bodies import icosphere
+
+    dx = 0.01
+    radius, centre = cells * dx, np.array([0.3, 0.3, 0.3])
+    v, t = icosphere(radius, 4)
+    body = G.MeshObstacle(G.check_surface(v + centre, t), dx)
+    w = body.surface_particles(G.Lattice(dx, dx, dx, 3), 2)
+    for k in range(2):
+        shell = np.abs(w.dist / dx - (k + 0.5)) < 0.25
+        share = 4.0 / 3.0 * math.pi * ((radius - k * dx) ** 3 - (radius - (k + 1) * dx) ** 3)
+        assert shell.sum() == pytest.approx(share / dx**3, rel=0.03), f"shell {k}"
+        nn, _ = cKDTree(w.pos[shell]).query(w.pos[shell], 2)
+        assert nn[:, 1].min() > 0.6 * dx, f"shell {k}: particles {nn[:, 1].min() / dx:.2f} Δ apart"
+
+
 def test_open_and_inconsistent_meshes_are_refused():
     v, t = _box_surface((0, 0, 0), (1, 1, 1))
     with pytest.raises(G.MeshError, match="not closed"):

@@ -209,13 +209,14 @@ def test_sphere_held_in_still_water_takes_archimedes_buoyancy(tmp_path):
     the dynamic boundary holds, and unpacked the liquid pushes it up by 1.18 ρ g V over
     0.1–0.25 s (measured); packed, but with the body's particles left at the lattice's every
     depth below its surface instead of in layers (`geometry.MeshObstacle`), by 1.079 ρ g V.
-    Both packed and layered, the mean is within 6 % of ρ g V (measured +2.0 %, +2.8 % before
-    the gap's points were taken back; the discretisation error at R/Δ = 5: +0.4 % at
-    R/Δ = 10, benchmarks/results/held_bodies), and
-    the horizontal force stays under 1e-3 of it (the lattice is symmetric about the centre)."""
+    Both packed and layered, the mean is within 1 % of ρ g V (measured +0.22 % with the
+    body's shells even, `geometry._even_shells`; +2.0 % with them uneven, +2.8 % before the
+    gap's points were taken back; benchmarks/results/held_bodies), and the horizontal force
+    stays under 1e-3 of it (measured 7e-4: the evened shells are not quite symmetric about
+    the centre, as the lattice is)."""
     assert held_bodies.main(["--quick", "--out", str(tmp_path)]) == 0
     (row,) = json.loads((tmp_path / "held_bodies.json").read_text())
     assert (row["body"], row["spacing_m"], row["packed"]) == ("sphere", 0.01, True)
     assert row["moved"] > 0
-    assert abs(row["vertical_error_mean"]) < 0.06, row["vertical_error_mean"]
+    assert abs(row["vertical_error_mean"]) < 0.01, row["vertical_error_mean"]
     assert row["horizontal_mean"] < 1e-3, row["horizontal_mean"]
