@@ -1099,7 +1099,7 @@ def _even_shells(index, normals, pts, k, tri, cells, s, d, layers):
     sd = depth[:, None] + n @ o.T  # (cells, M³) the sub-cells' depths
     ks = np.floor(sd / s)
     turned = np.count_nonzero(np.abs(normals) > 1e-9, axis=1) > 1
-    free = turned[tri] & (k >= 0)
+    free = turned[tri]
     if not free.any():
         return pts
     # the measure where the turned faces' particles can reach (the held ones' far off those
@@ -1190,10 +1190,10 @@ class MeshObstacle:
 
     def surface_particles(self, lat, layers) -> Wall:
         lo, hi = self.mesh.lo, self.mesh.hi
-        d = np.array([fitted(s, min(lat.dx, lat.dz))[1] for s in hi - lo])
-        s = d.min()
         from scipy.ndimage import binary_dilation
 
+        d = np.array([fitted(s, min(lat.dx, lat.dz))[1] for s in hi - lo])
+        s = d.min()
         shape = tuple(int(round((hi[k] - lo[k]) / d[k])) + 2 for k in range(3))
         grid = _lattice_points(lo, hi, d, 1)
         inside = self.index.inside(grid)
