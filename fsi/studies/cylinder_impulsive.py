@@ -35,11 +35,12 @@ frequency and damping, fitted to that free part (`sloshing_of_the_run`: the spac
 by −3.3 % at R/dx = 6): with the theory's ω1 the free sloshing drifts out of phase and the fit
 passes the mismatch to α. α is the measured impulsive mass, compared with m_i of eq. (5)
 (limit 5 %); β ≈ 1 says the convective part is the theory's too (within the SPH damping). The
-wall pressure is read as the antisymmetric part (p(x < 0) − p(x > 0))/2 on the liquid's outer
-ring (ξ = 1 − Δr/2R, where the hydrostatic part cancels) at ζ = 0.1 … 0.7, regressed the same
-way on A_g and that point's convective pressure Σ ψ_n cosh(λ_n γ ζ) J1(λ_n ξ) A_cn; its A_g
-coefficient over ρ H is the measured C_i(ξ, ζ), compared with eq. (A.2) (limit: 5 % of C_i at
-the base, the distribution's peak: near the surface C_i → 0).
+wall pressure is read as its cos θ part on the liquid's outer ring (ξ = 1 − Δr/2R), from
+eight probes around it (`probe_angles`; the hydrostatic part cancels) at ζ = 0.1 … 0.7,
+regressed the same way on A_g and that point's convective pressure
+Σ ψ_n cosh(λ_n γ ζ) J1(λ_n ξ) A_cn; its A_g coefficient over ρ H is the measured C_i(ξ, ζ),
+compared with eq. (A.2) (limit: 5 % of C_i at the base, the distribution's peak: near the
+surface C_i → 0).
 
 The whole history is compared too: the peak of the measured shear against the peak of the
 theory's m_i A_g + Σ m_cn A_cn (its own ω_n, undamped), which falls in the pulse.
@@ -78,6 +79,18 @@ ZETAS = (0.1, 0.3, 0.5, 0.7)  # ζ = z/H of the wall pressure probes
 MODES = 3  # convective modes in the theory's shapes (m_c4/m < 0.15 % at γ = 1)
 PULSE_STEP = 0.001  # [s] the pulse's samples (the record is linear between them)
 SAMPLE = 0.004  # [s] the loads recorded after the first step past each multiple of it
+PROBES = 8  # pressure probes around the liquid's outer column at each height
+
+
+def probe_angles() -> np.ndarray:
+    """θ_k = 2π k/N of the wall pressure probes. The pressure's cos θ part, the theory's
+    C_i, is their discrete Fourier coefficient, which no other harmonic below N − 1 enters.
+    Two probes at θ = 0 and π alone read where a Cartesian lattice's axes meet the wall
+    square on (`--tank mesh`): there the meshed tank's C_i error read 15.2, 22.2 and 11.3 %
+    at R/dx = 6, 8, 11, by eight probes 22.4, 29.4 and 12.3 %; on the analytic tank's rings,
+    the same all round, the two agree within 1.3 points (benchmarks/results/cylinder_impulsive
+    and cylinder_impulsive_mesh)."""
+    return 2.0 * math.pi * np.arange(PROBES) / PROBES
 
 
 def pulse(a0: float, length: float, duration: float, step: float = PULSE_STEP):
@@ -126,15 +139,16 @@ def tank_table(tank: str, spacing: float, out: Path, facets: int) -> tuple[dict,
 
 def impulsive_scene(spacing, duration, record, tank="cylinder", facets=128, **numerics_fields):
     """The study's scene: the rigid cylinder (`tank_table`) under the pulse ``record`` (CSV t,
-    a [m/s²]), pressure probes on the liquid's outer column at θ = 0 and π."""
+    a [m/s²]), pressure probes around the liquid's outer column (`probe_angles`)."""
     from fsi import scene
 
     table, dr = tank_table(tank, spacing, Path(record).parent, facets)
     xr = R - 0.5 * dr
     probes = []
     for z in ZETAS:
-        for side, x in (("+", xr), ("-", -xr)):
-            probes.append({"name": f"p{side}{z}", "kind": "pressure", "position": [x, 0.0, z * H]})
+        for k, th in enumerate(probe_angles()):
+            at = [xr * math.cos(th), xr * math.sin(th), z * H]
+            probes.append({"name": f"p{z}_{k}", "kind": "pressure", "position": at})
     data = {
         "scene": {"name": "cylinder_impulsive", "dimension": 3, "duration": duration},
         "tank": table,
@@ -186,8 +200,9 @@ def sloshing_of_the_run(t, shear, ts, acc, after) -> tuple[float, float]:
 
 @dataclass
 class TankLoads:
-    """The base shear Q = −F_x of the liquid on the tank and the dynamic wall pressure
-    ½ (p(θ = π) − p(θ = 0)) at each height of ``zetas`` (a quantity to record)."""
+    """The base shear Q = −F_x of the liquid on the tank and, at each height of ``zetas``,
+    the dynamic wall pressure's cos θ part, −(2/N) Σ_k p(θ_k) cos θ_k over the N probes
+    around the liquid's outer column (a quantity to record)."""
 
     zetas: tuple
 
@@ -197,7 +212,9 @@ class TankLoads:
         s = fluid_of(model)
         force, _ = s.tank_load()
         v = s.probe_values()
-        return [float(-force[0]), *(0.5 * (v[f"p-{z}"] - v[f"p+{z}"]) for z in self.zetas)]
+        c = np.cos(probe_angles())
+        p = [np.array([v[f"p{z}_{k}"] for k in range(len(c))]) for z in self.zetas]
+        return [float(-force[0]), *(float(-2.0 / len(c) * (c @ pz)) for pz in p)]
 
 
 def case(cells: int, a0: float, out: Path, tank="cylinder", facets=128, **numerics_fields):
