@@ -737,6 +737,13 @@ def _mid_shell(pts, near, dist, step):
     return near + (pts - near) * (depth / dist)[:, None], depth
 
 
+def turned_off_the_lattice(normals) -> np.ndarray:
+    """Whether each unit vector (a row: a face's normal, a box's axis) is turned off the
+    lattice's axes, more than one of its components nonzero (the lattice's points do not
+    stand in layers parallel to such a face)."""
+    return np.count_nonzero(np.abs(normals) > 1e-9, axis=1) > 1
+
+
 def _barycentric(q, a, b, c) -> np.ndarray:
     """Barycentric weights (n, 3) of the points q in the triangles abc (rows)."""
     v0, v1, v2 = b - a, c - a, q - a
@@ -786,7 +793,7 @@ class MeshTank:
         self.normals = surface.normals()
         self.sharp_edge, self.sharp_vertex = self._sharp()
         # the faces turned off the lattice (the liquid is packed against them, `packing`)
-        turned = np.count_nonzero(np.abs(self.normals) > 1e-9, axis=1) > 1
+        turned = turned_off_the_lattice(self.normals)
         self.turned = (
             _TriangleIndex(Surface(surface.vertices, surface.triangles[turned]), 2.0 * spacing)
             if turned.any()
@@ -1098,7 +1105,7 @@ def _even_shells(index, normals, pts, k, tri, cells, s, d, layers):
     o = o * d
     sd = depth[:, None] + n @ o.T  # (cells, M³) the sub-cells' depths
     ks = np.floor(sd / s)
-    turned = np.count_nonzero(np.abs(normals) > 1e-9, axis=1) > 1
+    turned = turned_off_the_lattice(normals)
     free = turned[tri]
     if not free.any():
         return pts

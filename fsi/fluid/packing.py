@@ -76,7 +76,13 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .geometry import CylinderObstacle, MeshObstacle, MeshTank, OrientedBox
+from .geometry import (
+    CylinderObstacle,
+    MeshObstacle,
+    MeshTank,
+    OrientedBox,
+    turned_off_the_lattice,
+)
 from .kernels import kernel_fac, kernel_w
 
 #: descent steps at most, and the largest |E| h left (as for the cylinder's columns). The
@@ -98,8 +104,7 @@ def off_lattice(shape) -> bool:
         return shape.turned is not None
     if not isinstance(shape, OrientedBox):
         return False
-    rows = shape.axes[shape.active]
-    return bool(np.any(np.count_nonzero(np.abs(rows) > 1e-12, axis=1) > 1))
+    return bool(turned_off_the_lattice(shape.axes[shape.active]).any())
 
 
 @njit(cache=True, parallel=True)
