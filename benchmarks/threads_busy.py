@@ -37,7 +37,9 @@ n = int(sys.argv[2]); t = time.perf_counter()
 for _ in range(n):
     policy.step(sol.step)
 ms = 1e3 * (time.perf_counter() - t) / n
-print(json.dumps({"ms_per_step": ms, "threads": policy.summary()["threads_used"],
+summary = policy.summary()
+print(json.dumps({"ms_per_step": ms, "threads": summary["threads_used"],
+    "fallbacks": summary["thread_policy"]["fallbacks"],
     "layer": numba.threading_layer(),
     "particles": sol.n_fluid + sol.n_boundary}))
 """
@@ -98,7 +100,8 @@ def main() -> None:
                     print(
                         f"{'busy' if busy else 'idle':5s} {name:12s} threads {threads}: "
                         f"{r['ms_per_step']:8.2f} ms/step  (layer {r['layer']}, "
-                        f"{r['particles']} particles, load {r['load']:.2f})",
+                        f"{r['particles']} particles, load {r['load']:.2f}, steps per "
+                        f"count {r['threads']}, fall-backs {r['fallbacks']})",
                         flush=True,
                     )
         finally:

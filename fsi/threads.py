@@ -38,6 +38,18 @@ against that class's own level. A run on a machine where another process
 holds a core therefore runs no slower than on one thread, and one that finds the machine idle
 uses every core.
 
+A trial's five steps can miss the stalls of a thread behind a busy core: they come in phases,
+as the scheduler places and wakes the threads (the small 2D tank with a core held: two threads
+at 0.67–0.77 ms a step in the trial against 0.95 ms on one, then a phase in which most steps
+took 10.3–11.3 ms). The chosen count's own level, set from its first steps after the trial, is
+then the stalled one, so the drift never fires and the run loses until the next re-check. So
+the chosen count is held against what *one thread* did in the trial, class by class: where its
+recent steps' median is over one thread's by the margin, or their mean over ``stall`` times
+one thread's (a stall of ten steps' length among five), the run falls back to one thread at
+once (``fallbacks``), and the due re-check measures again. ``stall`` = 2 lets a single
+hiccup of the machine pass (a 1-2 ms pause of the OS among the small tank's five 0.4 ms steps
+on an idle machine), not a stall.
+
 Two further effects made two threads 10–40 times slower than one on a machine where another
 process held a core: the OpenMP layer Numba uses here spin-waits between parallel regions
 (for seconds: libgomp's default when OMP_WAIT_POLICY is ACTIVE), burning the core the other
@@ -142,6 +154,7 @@ class ThreadPolicy:
         recheck_steps: int = 500,
         margin: float = 0.05,
         drift: float = 1.5,
+        stall: float = 2.0,
         most: int | None = None,
         initial: int | None = None,
         apply=numba.set_num_threads,
@@ -159,6 +172,7 @@ class ThreadPolicy:
         self.recheck_steps = recheck_steps
         self.margin = margin
         self.drift = drift
+        self.stall = stall
         self._initial = initial
         #: a callable, True while the run's own background work takes a core (`step`)
         self.busy = None
@@ -171,11 +185,13 @@ class ThreadPolicy:
         self.current = self.fixed
         self.used: Counter = Counter()
         self.trials: list[dict] = []
+        self.fallbacks: list[dict] = []
         self._plan: list[int] = []
         self._rounds = 0
         self._times: dict[int, dict] = {}
         self._recent: dict = {}  # the chosen count's recent steps, by class
         self._expect: dict = {}  # ... and their level after the trial
+        self._one: dict = {}  # one thread's median step in the last trial, by class
         self._since_steps = 0
         self._since_t = 0.0
         self._previous = None
@@ -249,6 +265,9 @@ class ThreadPolicy:
             recent.append(seconds)
             if kind not in self._expect and len(recent) == recent.maxlen:
                 self._expect[kind] = float(np.median(recent))  # the chosen count's level
+            if self._stalls(recent, kind):
+                self._fall_back(kind)
+                return
         level = self._expect.get(kind, 0.0)
         slower = (  # not sooner than 10 trials' length after the last: a noisy machine
             level > 0.0  # would otherwise keep the loop measuring
@@ -261,6 +280,29 @@ class ThreadPolicy:
         )
         if due or slower:
             self._plan_trial()
+
+    def _stalls(self, recent: deque, kind: tuple) -> bool:
+        """Whether the chosen count's recent steps of a class are slower than one thread's
+        in the last trial (module docstring): median over it by the margin, or mean over
+        ``stall`` times it."""
+        one = self._one.get(kind)
+        if self.current == 1 or one is None or len(recent) < recent.maxlen:
+            return False
+        return bool(
+            np.median(recent) > (1.0 + self.margin) * one or np.mean(recent) > self.stall * one
+        )
+
+    def _fall_back(self, kind: tuple) -> None:
+        """One thread from the next step on; the due re-check measures again."""
+        recent = self._recent[kind]
+        self.fallbacks.append(
+            {"step": sum(self.used.values()), "from": self.current, "class": list(kind),
+             "ms_per_step": [1e3 * x for x in recent], "one_thread_ms": 1e3 * self._one[kind]}
+        )  # fmt: skip
+        self.current = 1
+        self._apply(1)
+        self._expect = {}
+        self._recent = {}
 
     def _common_class(self) -> tuple[tuple | None, int]:
         """The class of steps every count of the trial measured most often, and the fewest
@@ -289,6 +331,7 @@ class ThreadPolicy:
         mean = {n: float(np.mean(v)) for n, v in steps.items()}
         if 1 in mean and mean[choice] > (1.0 + self.margin) * mean[1]:
             choice = 1
+        self._one = {k: float(np.median(v)) for k, v in self._times.get(1, {}).items()}
         self.current = choice
         self._apply(choice)
         self._expect = {}  # set from the next steps (module docstring)
@@ -312,6 +355,8 @@ class ThreadPolicy:
                 "cores": self.most,
                 "trials": len(self.trials),
                 "last_trials": self.trials[-20:],
+                "fallbacks": len(self.fallbacks),
+                "last_fallbacks": self.fallbacks[-20:],
             },
         }
 

@@ -107,10 +107,12 @@ def test_a_busy_core_gives_one_thread_and_a_freed_core_two_again():
     for _ in range(60):
         p.step(m.step)
     assert p.current == 2 and p.summary()["thread_policy"]["trials"] == 2
-    m.seconds = {1: 2.0, 2: 4.0}  # busy again: the chosen count's steps 7x slower, so the
-    for _ in range(60):  # policy measures again 50 steps (10 trial lengths) after the last
-        p.step(m.step)
-    assert p.current == 1 and p.summary()["thread_policy"]["trials"] == 3
+    m.seconds = {1: 2.0, 2: 4.0}  # busy again: two threads' steps slower than one thread's
+    for _ in range(60):  # in the last trial, so the run falls back to one thread within a
+        p.step(m.step)  # trial's length; the due re-check (50 steps) measures again
+    s = p.summary()["thread_policy"]
+    assert s["fallbacks"] == 1 and m.log[-60 + 5 :].count(2) <= 5  # 5: the re-check's own
+    assert p.current == 1 and s["trials"] == 3
     assert m.log[-10:] == [1] * 10
 
 
@@ -159,6 +161,37 @@ def test_two_threads_that_stall_now_and_then_give_one_thread():
     assert q.current == 2
 
 
+def test_two_threads_that_begin_to_stall_after_their_trial_fall_back_to_one():
+    """The stalls come in phases: two threads at 0.7 ms in the trial against 0.95 ms on one,
+    then a phase in which every second step is 10 ms longer (the small 2D tank beside a held
+    core, measured in CI: most steps 10.3-11.3 ms). The chosen count's own first steps are
+    then the stalled ones, so its drift never fires; held against one thread's steps in the
+    trial, the run is back on one thread within a trial's length (5 steps), not at the next
+    re-check. A single 1.5 ms pause of the machine among two threads' 0.4 ms steps (one
+    thread 0.71 ms, an idle machine) is no stall: two threads are kept."""
+    m = StallingMachine({1: 0.95e-3, 2: 0.7e-3}, stall=10e-3, period=10**9)
+    p = policy(m, trial_steps=5, recheck_steps=10**9, recheck_s=1e9)
+    p.start()
+    for _ in range(15):
+        p.step(m.step)
+    assert p.current == 2
+    m.period, m.k = 2, 0
+    for _ in range(100):
+        p.step(m.step)
+    s = p.summary()["thread_policy"]
+    assert s["fallbacks"] == 1 and m.log[15 + 5 :] == [1] * 95 and s["trials"] == 1
+    fell = s["last_fallbacks"][0]
+    assert fell["from"] == 2 and fell["one_thread_ms"] == pytest.approx(0.95)
+
+    m = FakeMachine({1: 0.71e-3, 2: 0.4e-3})
+    p = policy(m, trial_steps=5, recheck_steps=10**9, recheck_s=1e9)
+    p.start()
+    for k in range(100):
+        m.seconds[2] = 0.4e-3 + (1.5e-3 if k == 50 else 0.0)
+        p.step(m.step)
+    assert p.summary()["thread_policy"]["fallbacks"] == 0 and m.log[10:] == [2] * 90
+
+
 def test_recheck_every_minute_of_wall_time():
     m = FakeMachine({1: 1.0, 2: 0.5})
     p = policy(m, recheck_s=60.0, recheck_steps=10**9)
@@ -192,11 +225,13 @@ SPIN = "while True: pass"
 @pytest.mark.slow
 @pytest.mark.skipif(threads.max_threads() < 2, reason="needs two cores")
 def test_with_a_core_held_by_another_process_never_slower_than_one_thread():
-    # a spinning process pinned to one core; the auto policy runs a small 2D case. Its choice
-    # is then timed against one thread, interleaved step by step (so that the changing load of
-    # a shared machine hits both alike): the chosen count must not be slower than one thread
-    # beyond the noise of single steps (25 %). Two threads behind a busy core were 10-40 times
-    # slower before the measured choice.
+    # a spinning process pinned to one core; the auto policy runs a small 2D case. After its
+    # first trial the policy's steps (it goes on choosing: its fall-back and re-checks are
+    # part of the run) are timed against one thread, interleaved step by step (so that the
+    # changing load of a shared machine hits both alike): they must not be slower than one
+    # thread beyond the noise of single steps (25 %). Two threads behind a busy core were
+    # 10-40 times slower before the measured choice, and a choice held without the fall-back
+    # lost once in ~13 runs: a phase of stalls after the trial (median 10.4 ms against 0.95).
     from fsi.fluid.solver import FluidSolver
     from fsi.scene.cases import sloshing_scene
 
@@ -212,21 +247,24 @@ def test_with_a_core_held_by_another_process_never_slower_than_one_thread():
         try:
             for _ in range(15):
                 p.step(s.step)
-            chosen = p.current
-            times = {1: [], chosen: []}
-            for _ in range(10):
-                for n in (1, chosen):
-                    numba.set_num_threads(n)
-                    t0 = time.perf_counter()
-                    s.step()
-                    times[n].append(time.perf_counter() - t0)
+            times = {"auto": [], 1: []}
+            for _ in range(20):
+                t0 = time.perf_counter()
+                p.step(s.step)
+                times["auto"].append(time.perf_counter() - t0)
+                numba.set_num_threads(1)
+                t0 = time.perf_counter()
+                s.step()
+                times[1].append(time.perf_counter() - t0)
+                numba.set_num_threads(p.current)
         finally:
             p.stop()
     finally:
         spin.kill()
         spin.wait()
-    assert p.summary()["thread_policy"]["trials"] >= 1
-    assert np.median(times[chosen]) <= 1.25 * np.median(times[1]), (chosen, times)
+    summary = p.summary()
+    assert summary["thread_policy"]["trials"] >= 1
+    assert np.median(times["auto"]) <= 1.25 * np.median(times[1]), (summary, times)
 
 
 def test_steps_beside_the_runs_own_background_work_count_in_no_measurement():
