@@ -476,31 +476,41 @@ def read_surface(path: str) -> Surface:
 
 @njit(cache=True)
 def _closest_on_triangle(p, a, b, c):
-    """The point of triangle abc nearest to p (Ericson 2005, §5.1.5, by Voronoi regions)."""
-    ab, ac, ap = b - a, c - a, p - a
-    d1, d2 = ab @ ap, ac @ ap
+    """The point (x, y, z) of triangle abc nearest to p (Ericson 2005, §5.1.5, by Voronoi
+    regions), in scalars: the array form allocated its differences and took its dot products
+    through BLAS, four fifths of a meshed tank's set-up."""
+    abx, aby, abz = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    acx, acy, acz = c[0] - a[0], c[1] - a[1], c[2] - a[2]
+    apx, apy, apz = p[0] - a[0], p[1] - a[1], p[2] - a[2]
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
     if d1 <= 0.0 and d2 <= 0.0:
-        return a
-    bp = p - b
-    d3, d4 = ab @ bp, ac @ bp
+        return a[0], a[1], a[2]
+    bpx, bpy, bpz = p[0] - b[0], p[1] - b[1], p[2] - b[2]
+    d3 = abx * bpx + aby * bpy + abz * bpz
+    d4 = acx * bpx + acy * bpy + acz * bpz
     if d3 >= 0.0 and d4 <= d3:
-        return b
+        return b[0], b[1], b[2]
     vc = d1 * d4 - d3 * d2
     if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
-        return a + d1 / (d1 - d3) * ab
-    cp = p - c
-    d5, d6 = ab @ cp, ac @ cp
+        v = d1 / (d1 - d3)
+        return a[0] + v * abx, a[1] + v * aby, a[2] + v * abz
+    cpx, cpy, cpz = p[0] - c[0], p[1] - c[1], p[2] - c[2]
+    d5 = abx * cpx + aby * cpy + abz * cpz
+    d6 = acx * cpx + acy * cpy + acz * cpz
     if d6 >= 0.0 and d5 <= d6:
-        return c
+        return c[0], c[1], c[2]
     vb = d5 * d2 - d1 * d6
     if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
-        return a + d2 / (d2 - d6) * ac
+        w = d2 / (d2 - d6)
+        return a[0] + w * acx, a[1] + w * acy, a[2] + w * acz
     va = d3 * d6 - d5 * d4
     if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
         w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
-        return b + w * (c - b)
+        return b[0] + w * (c[0] - b[0]), b[1] + w * (c[1] - b[1]), b[2] + w * (c[2] - b[2])
     den = 1.0 / (va + vb + vc)
-    return a + ab * (vb * den) + ac * (vc * den)
+    v, w = vb * den, vc * den
+    return a[0] + abx * v + acx * w, a[1] + aby * v + acy * w, a[2] + abz * v + acz * w
 
 
 @njit(cache=True)
@@ -544,8 +554,9 @@ def _bin_triangles(verts, tris, lo, cs, n, flat):
                         centre[0] = lo[0] + (i + 0.5) * cs[0]
                         centre[1] = lo[1] + (j + 0.5) * cs[1]
                         centre[2] = 0.0 if flat else lo[2] + (k + 0.5) * cs[2]
-                        x = _closest_on_triangle(centre, a, b, c3)
-                        if math.sqrt(((x - centre) ** 2).sum()) > half * (1.0 + 1e-9):
+                        x, y, z = _closest_on_triangle(centre, a, b, c3)
+                        dd = (x - centre[0]) ** 2 + (y - centre[1]) ** 2 + (z - centre[2]) ** 2
+                        if math.sqrt(dd) > half * (1.0 + 1e-9):
                             continue
                         cell = i + n[0] * (j + n[1] * k)
                         if pas == 0:
@@ -584,12 +595,13 @@ def _nearest(points, verts, tris, tlo, thi, start, items, lo, cs, n, reach, out_
                             box += gap * gap
                         if box >= best:
                             continue
-                        x = _closest_on_triangle(p, verts[tris[t, 0]], verts[tris[t, 1]],
-                                                 verts[tris[t, 2]])  # fmt: skip
-                        d2 = ((x - p) ** 2).sum()
+                        x, y, z = _closest_on_triangle(
+                            p, verts[tris[t, 0]], verts[tris[t, 1]], verts[tris[t, 2]]
+                        )
+                        d2 = (x - p[0]) ** 2 + (y - p[1]) ** 2 + (z - p[2]) ** 2
                         if d2 < best:
                             best = d2
-                            bq[:] = x
+                            bq[0], bq[1], bq[2] = x, y, z
                             bt = t
         out_d[q] = math.sqrt(best) if best <= reach * reach else np.inf
         out_q[q] = bq
@@ -672,10 +684,15 @@ class _TriangleIndex:
         self.n = np.minimum(self.n, 128)  # at most 128³ cells
         self.cs = span / self.n
         self.start, self.items = _bin_triangles(v, t, self.lo, self.cs, self.n, False)
-        n2 = self.n.copy()
-        n2[2] = 1
-        cs2 = self.cs.copy()
-        cs2[2] = span[2]
+        # the ray's columns as fine as the triangles' own size across (at most 1024²): a
+        # point's ray is tested against every triangle listed in its column, and columns of
+        # the 3D cells (2 Δ across) listed 164 of a small body's triangles (the held sphere,
+        # R = 5 Δ, 5 120 facets, 6 x 6 columns; 13 in 30 x 30), a point of the packing's
+        # scattered liquid each, a third of that set-up
+        across = np.median((self.thi - self.tlo)[:, :2].max(axis=1))
+        n2 = np.ones(3, dtype=np.int64)
+        n2[:2] = np.clip(np.ceil(span[:2] / max(across, 1e-300)), self.n[:2], 1024)
+        cs2 = span / n2
         self.n2, self.cs2 = n2, cs2
         self.start2, self.items2 = _bin_triangles(v, t, self.lo, cs2, n2, True)
 
