@@ -816,6 +816,7 @@ class MeshTank:
             if turned.any()
             else None
         )
+        self._kept = None  # the last `_liquid`: (lattice, surface, its answer)
 
     def _sharp(self) -> tuple[np.ndarray, np.ndarray]:
         """(T, 3) whether edge k of each triangle (its vertices k, k + 1) is sharp: its two
@@ -877,12 +878,17 @@ class MeshTank:
 
     def _liquid(self, lat, eta) -> tuple[np.ndarray, np.ndarray]:
         """The lattice's points inside under the surface η, and their distances to the wall
-        (up to Δx; inf beyond)."""
+        (up to Δx; inf beyond); kept for the last lattice and surface, which `fluid` and
+        `gap_points` ask for in turn (a ray and a nearest-point query for each of the
+        lattice's points in the bounding box: 0.6 s of a 10⁶-particle tank's set-up)."""
+        if self._kept is not None and self._kept[0] == lat and self._kept[1] is eta:
+            return self._kept[2]
         lo, hi = self.bounds()
         pts = _lattice_points(lo, hi, (lat.dx, lat.dy, lat.dz), 0)
         pts = pts[pts[:, 2] < eta(pts[:, 0], pts[:, 1])]
         pts = pts[self.index.inside(pts)]
         d, _, _ = self.index.nearest(pts, lat.dx)
+        self._kept = (lat, eta, (pts, d))
         return pts, d
 
     def fluid(self, lat, eta, x1=None) -> tuple[np.ndarray, np.ndarray]:

@@ -123,6 +123,23 @@ def test_mesh_inside_test_and_distance_match_the_analytic_cylinder():
     assert np.allclose(sd, exact[off & truth], atol=2e-4)
 
 
+def test_a_meshed_tanks_liquid_is_kept_for_one_lattice_and_surface_alone():
+    """`MeshTank` keeps the lattice's liquid points for the last lattice and surface (`fluid`
+    and `gap_points` ask in turn): another surface or lattice gets its own, as a fresh tank
+    would give it, and the first surface its first answer again."""
+    surf = G.check_surface(*_cylinder_surface(R, HEIGHT))
+    mesh = G.MeshTank(surf, DX)
+    lat = mesh.lattice(DX, DEPTH)
+    low, high = mesh.surface("flat", DEPTH, 0.0), mesh.surface("flat", 1.5 * DEPTH, 0.0)
+    a, _ = mesh.fluid(lat, low)
+    b, _ = mesh.fluid(lat, high)
+    assert len(b) > len(a)
+    assert np.array_equal(b, G.MeshTank(surf, DX).fluid(lat, high)[0])
+    assert np.array_equal(mesh.fluid(lat, low)[0], a)
+    coarse = mesh.lattice(2 * DX, DEPTH)
+    assert np.array_equal(mesh.fluid(coarse, low)[0], G.MeshTank(surf, DX).fluid(coarse, low)[0])
+
+
 def test_mesh_inside_test_counts_a_crossing_on_an_edge_once():
     """A cube's floor and lid are each split along the diagonal x = y, and the lattice's
     columns (i + ½) Δ, (i + ½) Δ run down it exactly: each crossing there counts for one of the
