@@ -46,9 +46,14 @@ then the stalled one, so the drift never fires and the run loses until the next 
 the chosen count is held against what *one thread* did in the trial, class by class: where its
 recent steps' median is over one thread's by the margin, or their mean over ``stall`` times
 one thread's (a stall of ten steps' length among five), the run falls back to one thread at
-once (``fallbacks``), and the due re-check measures again. ``stall`` = 2 lets a single
-hiccup of the machine pass (a 1-2 ms pause of the OS among the small tank's five 0.4 ms steps
-on an idle machine), not a stall.
+once (``fallbacks``). It measures again 10 trial lengths later, or at the due re-check if
+that comes first: a machine that became slower as a whole (another process on every core)
+also slows the chosen count past one thread's old level, and there more threads may still be
+the faster. Where the trials keep choosing a count that then stalls, each fall-back doubles
+that wait (up to ``recheck_steps``; a choice that holds to its due re-check resets it), so the
+stalls cost a few steps a re-check. ``stall`` = 2 lets a single hiccup of the machine pass (a
+1-2 ms pause of the OS among the small tank's five 0.4 ms steps on an idle machine), not a
+stall.
 
 Two further effects made two threads 10–40 times slower than one on a machine where another
 process held a core: the OpenMP layer Numba uses here spin-waits between parallel regions
@@ -195,6 +200,10 @@ class ThreadPolicy:
         self._since_steps = 0
         self._since_t = 0.0
         self._previous = None
+        self._cool = 10 * trial_steps  # the steps a fall-back waits before a trial ...
+        self._retry = None  # ... the last one's (None: none since the last trial)
+        self._fell_at = 0  # the steps since the trial at the last fall-back
+        self._fell = False  # a fall-back since the last trial
 
     def start(self) -> int:
         """Set the first count (the idle cores now, for auto) and plan a trial; returns it."""
@@ -278,7 +287,10 @@ class ThreadPolicy:
             self._since_steps >= self.recheck_steps
             or self._clock() - self._since_t >= self.recheck_s
         )
-        if due or slower:
+        retry = self._retry is not None and self._since_steps - self._fell_at >= self._retry
+        if due and not self._fell:
+            self._cool = 10 * self.trial_steps  # the last choice held: no back-off
+        if due or slower or retry:
             self._plan_trial()
 
     def _stalls(self, recent: deque, kind: tuple) -> bool:
@@ -293,7 +305,8 @@ class ThreadPolicy:
         )
 
     def _fall_back(self, kind: tuple) -> None:
-        """One thread from the next step on; the due re-check measures again."""
+        """One thread from the next step on, and a trial after the back-off's wait (module
+        docstring)."""
         recent = self._recent[kind]
         self.fallbacks.append(
             {"step": sum(self.used.values()), "from": self.current, "class": list(kind),
@@ -303,6 +316,8 @@ class ThreadPolicy:
         self._apply(1)
         self._expect = {}
         self._recent = {}
+        self._retry, self._fell_at, self._fell = self._cool, self._since_steps, True
+        self._cool = min(2 * self._cool, self.recheck_steps)
 
     def _common_class(self) -> tuple[tuple | None, int]:
         """The class of steps every count of the trial measured most often, and the fewest
@@ -338,6 +353,7 @@ class ThreadPolicy:
         self._recent = {}
         self._since_steps = 0
         self._since_t = self._clock()
+        self._retry, self._fell = None, False
         self.trials.append(
             {"step": sum(self.used.values()), "ms_per_step": {str(n): 1e3 * m for n, m in
                                                              med.items()}, "chosen": choice}

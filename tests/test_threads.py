@@ -167,8 +167,9 @@ def test_two_threads_that_begin_to_stall_after_their_trial_fall_back_to_one():
     core, measured in CI: most steps 10.3-11.3 ms). The chosen count's own first steps are
     then the stalled ones, so its drift never fires; held against one thread's steps in the
     trial, the run is back on one thread within a trial's length (5 steps), not at the next
-    re-check. A single 1.5 ms pause of the machine among two threads' 0.4 ms steps (one
-    thread 0.71 ms, an idle machine) is no stall: two threads are kept."""
+    re-check, and measures again 10 trial lengths later: the stalls now show in the trial,
+    which keeps one thread. A single 1.5 ms pause of the machine among two threads' 0.4 ms
+    steps (one thread 0.71 ms, an idle machine) is no stall: two threads are kept."""
     m = StallingMachine({1: 0.95e-3, 2: 0.7e-3}, stall=10e-3, period=10**9)
     p = policy(m, trial_steps=5, recheck_steps=10**9, recheck_s=1e9)
     p.start()
@@ -179,9 +180,12 @@ def test_two_threads_that_begin_to_stall_after_their_trial_fall_back_to_one():
     for _ in range(100):
         p.step(m.step)
     s = p.summary()["thread_policy"]
-    assert s["fallbacks"] == 1 and m.log[15 + 5 :] == [1] * 95 and s["trials"] == 1
     fell = s["last_fallbacks"][0]
+    assert s["fallbacks"] == 1 and fell["step"] <= 15 + 5
     assert fell["from"] == 2 and fell["one_thread_ms"] == pytest.approx(0.95)
+    assert m.log[fell["step"] : fell["step"] + 50] == [1] * 50
+    assert s["trials"] == 2 and s["last_trials"][1]["chosen"] == 1 and p.current == 1
+    assert m.log[fell["step"] :].count(2) <= 5  # the second trial's own two-thread steps
 
     m = FakeMachine({1: 0.71e-3, 2: 0.4e-3})
     p = policy(m, trial_steps=5, recheck_steps=10**9, recheck_s=1e9)
@@ -190,6 +194,57 @@ def test_two_threads_that_begin_to_stall_after_their_trial_fall_back_to_one():
         m.seconds[2] = 0.4e-3 + (1.5e-3 if k == 50 else 0.0)
         p.step(m.step)
     assert p.summary()["thread_policy"]["fallbacks"] == 0 and m.log[10:] == [2] * 90
+
+
+def test_a_machine_slower_as_a_whole_falls_back_and_measures_two_threads_again():
+    # another process on every core slows one thread and two alike (2.2x): two threads are
+    # then slower than one thread was in the trial, so the run falls back, but two threads
+    # are still the faster now; the trial 10 trial lengths later finds them again, well
+    # before the due re-check (500 steps)
+    m = FakeMachine({1: 1.0, 2: 0.5})
+    p = policy(m, recheck_s=1e9)
+    p.start()
+    for _ in range(30):
+        p.step(m.step)
+    m.seconds = {1: 2.2, 2: 1.1}
+    for _ in range(100):
+        p.step(m.step)
+    s = p.summary()["thread_policy"]
+    assert s["fallbacks"] == 1 and s["trials"] == 2 and p.current == 2
+    assert m.log[30:].count(1) <= 3 + 50 + 5  # the steps to fall back, the wait, the trial's
+
+
+class SleeperMachine(FakeMachine):
+    """Two threads behind a held core that stall only when they run step after step: after a
+    step on one thread (the second thread slept, the scheduler wakes it at once) two threads
+    are fast, so every trial, which alternates the counts, finds two threads faster, and
+    every second one of their consecutive steps stalls."""
+
+    def __init__(self, seconds, stall: float):
+        super().__init__(seconds)
+        self.stall, self.run = stall, 0
+
+    def step(self) -> None:
+        self.run = self.run + 1 if self.count > 1 and self.log and self.log[-1] > 1 else 0
+        super().step()
+        if self.run % 2 == 1:
+            self.now += self.stall
+
+
+def test_trials_that_keep_choosing_a_count_that_stalls_back_off():
+    # each fall-back doubles the wait before the next trial (50, 100, 200, 400, 500 steps):
+    # over 5 000 steps the trials that choose two threads, and the stalls after them, cost
+    # 13 fall-backs and the run 1.075 times one thread's time (5 000 x 0.95 ms), where a wait
+    # of 50 steps each time costs 77 fall-backs and 1.45 times (measured)
+    m = SleeperMachine({1: 0.95e-3, 2: 0.7e-3}, stall=10e-3)
+    p = policy(m, trial_steps=5, recheck_s=1e9)
+    p.start()
+    for _ in range(5000):
+        p.step(m.step)
+    s = p.summary()["thread_policy"]
+    assert all(t["chosen"] == 2 for t in s["last_trials"])
+    assert s["fallbacks"] <= 20
+    assert m.now <= 1.10 * 5000 * 0.95e-3
 
 
 def test_recheck_every_minute_of_wall_time():
