@@ -201,9 +201,8 @@ class ThreadPolicy:
         self._since_t = 0.0
         self._previous = None
         self._cool = 10 * trial_steps  # the steps a fall-back waits before a trial ...
-        self._retry = None  # ... the last one's (None: none since the last trial)
+        self._retry = None  # ... the last one's (None: no fall-back since the last trial)
         self._fell_at = 0  # the steps since the trial at the last fall-back
-        self._fell = False  # a fall-back since the last trial
 
     def start(self) -> int:
         """Set the first count (the idle cores now, for auto) and plan a trial; returns it."""
@@ -288,7 +287,7 @@ class ThreadPolicy:
             or self._clock() - self._since_t >= self.recheck_s
         )
         retry = self._retry is not None and self._since_steps - self._fell_at >= self._retry
-        if due and not self._fell:
+        if due and self._retry is None:
             self._cool = 10 * self.trial_steps  # the last choice held: no back-off
         if due or slower or retry:
             self._plan_trial()
@@ -316,7 +315,7 @@ class ThreadPolicy:
         self._apply(1)
         self._expect = {}
         self._recent = {}
-        self._retry, self._fell_at, self._fell = self._cool, self._since_steps, True
+        self._retry, self._fell_at = self._cool, self._since_steps
         self._cool = min(2 * self._cool, self.recheck_steps)
 
     def _common_class(self) -> tuple[tuple | None, int]:
@@ -346,14 +345,14 @@ class ThreadPolicy:
         mean = {n: float(np.mean(v)) for n, v in steps.items()}
         if 1 in mean and mean[choice] > (1.0 + self.margin) * mean[1]:
             choice = 1
-        self._one = {k: float(np.median(v)) for k, v in self._times.get(1, {}).items()}
+        self._one = {k: float(np.median(v)) for k, v in self._times[1].items()}
         self.current = choice
         self._apply(choice)
         self._expect = {}  # set from the next steps (module docstring)
         self._recent = {}
         self._since_steps = 0
         self._since_t = self._clock()
-        self._retry, self._fell = None, False
+        self._retry = None
         self.trials.append(
             {"step": sum(self.used.values()), "ms_per_step": {str(n): 1e3 * m for n, m in
                                                              med.items()}, "chosen": choice}
